@@ -1,0 +1,71 @@
+//! A behavior-tree engine with py_trees 2.6 semantics: reactive and memory Sequences and
+//! Fallbacks, Parallels, decorators, exact halts, injectable time, observable ticks,
+//! text and Graphviz renderings, and BehaviorTree.CPP v4 XML.
+//!
+//! It knows nothing of robots: the context type `C` is your blackboard, a plain struct
+//! whose fields every condition and action reads and writes with compile-time types.
+//!
+//! ```
+//! use bt_core::{Node, Status, Symbols, Tree};
+//!
+//! #[derive(Default)]
+//! struct Blackboard { have_plan: bool, pushes: u32 }
+//!
+//! let root = Node::reactive_fallback("Task", vec![
+//!     Node::condition("AtTarget?", |b: &Blackboard| b.pushes >= 3),
+//!     Node::reactive_sequence("Manipulate", vec![
+//!         Node::reactive_fallback("Plan", vec![
+//!             Node::condition("HavePlan?", |b: &Blackboard| b.have_plan),
+//!             Node::action_fn("ComputePlan!", |b: &mut Blackboard| {
+//!                 b.have_plan = true;
+//!                 Status::Running
+//!             }),
+//!         ]),
+//!         Node::action_fn("Push!", |b: &mut Blackboard| {
+//!             b.pushes += 1;
+//!             Status::Running
+//!         }),
+//!     ]),
+//! ]);
+//! let mut tree = Tree::new(root)?;
+//! let mut bb = Blackboard::default();
+//! let mut ticks = 0;
+//! while tree.tick(&mut bb) == Status::Running {
+//!     ticks += 1;
+//! }
+//! assert_eq!(ticks, 4); // plan, push, push, push
+//! println!("{}", tree.render_text(Symbols::Unicode));
+//! # Ok::<(), bt_core::Error>(())
+//! ```
+//!
+//! | paper / py_trees 2.6 | BehaviorTree.CPP v4 | here |
+//! |---|---|---|
+//! | `Sequence(memory=False)` | `ReactiveSequence` | [`Node::reactive_sequence`] |
+//! | `Sequence(memory=True)` | `Sequence` | [`Node::sequence_with_memory`] |
+//! | `Selector(memory=False)` | `ReactiveFallback` | [`Node::reactive_fallback`] |
+//! | `Selector(memory=True)` | `Fallback` | [`Node::fallback_with_memory`] |
+//! | `Parallel(policy)` | `Parallel` | [`Node::parallel`], [`ParallelPolicy`] |
+//! | `Inverter`, `FailureIsSuccess`, `SuccessIsFailure` | `Inverter`, `ForceSuccess`, `ForceFailure` | [`Node::inverter`], [`Node::force_success`], [`Node::force_failure`] |
+//! | `Repeat`, `Retry`, `Timeout`, `OneShot` | `Repeat`, `RetryUntilSuccessful`, `Timeout`, `RunOnce` | [`Node::repeat`], [`Node::retry`], [`Node::timeout`], [`Node::run_once`] |
+//! | `EternalGuard` | `_while` | [`Node::guard`] |
+//! | `terminate(INVALID)` | `halt()` | [`Action::on_halted`] |
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+mod clock;
+mod error;
+mod node;
+mod observer;
+mod render;
+mod status;
+mod tree;
+pub mod xml;
+
+pub use clock::{Clock, LoopReport, MonotonicClock, TickLoop, TickTiming, VirtualClock};
+pub use error::Error;
+pub use node::{Action, Node, NodeType, ParallelPolicy, SuccessThreshold};
+pub use observer::{Event, JsonLinesRecorder, NoObserver, Observer, TickRecord, TickTrace};
+pub use render::Symbols;
+pub use status::Status;
+pub use tree::{NodeId, Tree};
+pub use xml::Registry;

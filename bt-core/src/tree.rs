@@ -1,0 +1,681 @@
+//! A built tree: the arena of nodes and the tick and halt algorithms.
+
+use crate::clock::{Clock, MonotonicClock};
+use crate::node::{Body, ConditionFn, DecoratorKind, Node, NodeType, SuccessThreshold};
+use crate::observer::{Event, NoObserver, Observer};
+use crate::{Action, Error, Status};
+use serde::{Deserialize, Serialize};
+use std::time::Duration;
+
+/// A node's index in its [`Tree`]; ids are assigned in depth-first pre-order, so the root
+/// is `NodeId(0)` and every node's children follow it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct NodeId(pub u32);
+
+impl NodeId {
+    /// The index as `usize`.
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+const NONE: u32 = u32::MAX;
+
+/// What the tick needs of a node, kept apart from names so the hot loop stays compact.
+struct Slot<C> {
+    status: Option<Status>,
+    first_child: u32,
+    child_count: u32,
+    exec: Exec<C>,
+}
+
+enum Exec<C> {
+    Condition(ConditionFn<C>),
+    Action(Box<dyn Action<C>>),
+    Sequence {
+        memory: bool,
+        current: u32,
+    },
+    Fallback {
+        memory: bool,
+        current: u32,
+    },
+    Parallel {
+        success_needed: u32,
+        failure_threshold: u32,
+        synchronise: bool,
+    },
+    Inverter,
+    ForceSuccess,
+    ForceFailure,
+    Repeat {
+        n: u32,
+        count: u32,
+    },
+    Retry {
+        n: u32,
+        failures: u32,
+    },
+    Timeout {
+        duration: Duration,
+        deadline: Duration,
+    },
+    RunOnce {
+        result: Option<Status>,
+    },
+    Guard(ConditionFn<C>),
+}
+
+struct Meta {
+    name: String,
+    type_id: String,
+    kind: NodeType,
+    parent: Option<NodeId>,
+}
+
+/// A behavior tree over a context (blackboard) type `C`, ready to tick.
+///
+/// Semantics are py_trees 2.6's, node for node, including which running nodes are halted
+/// and when (see [`Node`] for each node). Ticking allocates nothing, takes no lock and
+/// reads the [`Clock`] only when a timing node asks for the time.
+///
+/// **Halt contract.** A node that returned `Running` and is then abandoned (a
+/// higher-priority branch took over, a reactive parent restarted, a Parallel completed, a
+/// Guard or Timeout fired, or [`Tree::halt`] was called) is halted exactly once, before
+/// the call that abandoned it returns, children before parents. A completed node is
+/// never halted.
+///
+/// ```
+/// use bt_core::{Node, Status, Tree};
+///
+/// let mut tree = Tree::new(Node::reactive_sequence("Root", vec![
+///     Node::condition("Ready?", |ready: &bool| *ready),
+///     Node::action_fn("Work!", |_: &mut bool| Status::Running),
+/// ])).unwrap();
+/// let mut ready = true;
+/// assert_eq!(tree.tick(&mut ready), Status::Running);
+/// ready = false; // the reactive sequence halts Work! and fails
+/// assert_eq!(tree.tick(&mut ready), Status::Failure);
+/// ```
+pub struct Tree<C> {
+    slots: Vec<Slot<C>>,
+    meta: Vec<Meta>,
+    child_ids: Vec<NodeId>,
+    clock: Box<dyn Clock>,
+    tick_count: u64,
+}
+
+impl<C> Tree<C> {
+    /// Builds a tree from its root, checking every node (Parallel thresholds,
+    /// decorator counts). The clock is a [`MonotonicClock`]; see [`Tree::with_clock`].
+    pub fn new(root: Node<C>) -> Result<Self, Error> {
+        let mut tree = Tree {
+            slots: Vec::new(),
+            meta: Vec::new(),
+            child_ids: Vec::new(),
+            clock: Box::new(MonotonicClock::new()),
+            tick_count: 0,
+        };
+        tree.add(root, None)?;
+        if tree.slots.len() >= NONE as usize {
+            return Err(Error::TooManyNodes(tree.slots.len()));
+        }
+        Ok(tree)
+    }
+
+    /// Replaces the clock used by timing nodes (a [`VirtualClock`](crate::VirtualClock) in
+    /// simulation, monotonic time on hardware).
+    pub fn with_clock(mut self, clock: impl Clock + 'static) -> Self {
+        self.clock = Box::new(clock);
+        self
+    }
+
+    fn add(&mut self, node: Node<C>, parent: Option<NodeId>) -> Result<NodeId, Error> {
+        let index = self.slots.len();
+        if index >= NONE as usize {
+            return Err(Error::TooManyNodes(index));
+        }
+        let id = NodeId(index as u32);
+        let Node {
+            name,
+            id: type_id,
+            body,
+        } = node;
+        let kind = body.node_type();
+        let type_id = type_id.unwrap_or_else(|| default_type_id(&name, &kind));
+        let (exec, children): (Exec<C>, Vec<Node<C>>) = match body {
+            Body::Condition(f) => (Exec::Condition(f), Vec::new()),
+            Body::Action(a) => (Exec::Action(a), Vec::new()),
+            Body::Sequence(memory, children) => (
+                Exec::Sequence {
+                    memory,
+                    current: NONE,
+                },
+                children,
+            ),
+            Body::Fallback(memory, children) => (
+                Exec::Fallback {
+                    memory,
+                    current: NONE,
+                },
+                children,
+            ),
+            Body::Parallel(policy, children) => {
+                let n = children.len();
+                let success_needed = match policy.success {
+                    SuccessThreshold::All => n,
+                    SuccessThreshold::AtLeast(k) if k == 0 || k > n => {
+                        return Err(Error::ParallelThreshold {
+                            node: name,
+                            which: "success",
+                            threshold: k,
+                            children: n,
+                        })
+                    }
+                    SuccessThreshold::AtLeast(k) => k,
+                };
+                let f = policy.failure_threshold;
+                if n > 0 && (f == 0 || f > n) {
+                    return Err(Error::ParallelThreshold {
+                        node: name,
+                        which: "failure",
+                        threshold: f,
+                        children: n,
+                    });
+                }
+                let exec = Exec::Parallel {
+                    success_needed: success_needed as u32,
+                    failure_threshold: f.max(1) as u32,
+                    synchronise: policy.synchronise,
+                };
+                (exec, children)
+            }
+            Body::Decorator(decorator, child) => {
+                let exec = match decorator {
+                    DecoratorKind::Inverter => Exec::Inverter,
+                    DecoratorKind::ForceSuccess => Exec::ForceSuccess,
+                    DecoratorKind::ForceFailure => Exec::ForceFailure,
+                    DecoratorKind::Repeat(0) | DecoratorKind::Retry(0) => {
+                        let decorator = if matches!(kind, NodeType::Repeat(_)) {
+                            "Repeat"
+                        } else {
+                            "Retry"
+                        };
+                        return Err(Error::ZeroCount {
+                            node: name,
+                            decorator,
+                        });
+                    }
+                    DecoratorKind::Repeat(n) => Exec::Repeat { n, count: 0 },
+                    DecoratorKind::Retry(n) => Exec::Retry { n, failures: 0 },
+                    DecoratorKind::Timeout(duration) => Exec::Timeout {
+                        duration,
+                        deadline: Duration::ZERO,
+                    },
+                    DecoratorKind::RunOnce => Exec::RunOnce { result: None },
+                    DecoratorKind::Guard(_, f) => Exec::Guard(f),
+                };
+                (exec, vec![*child])
+            }
+        };
+        self.slots.push(Slot {
+            status: None,
+            first_child: self.child_ids.len() as u32,
+            child_count: children.len() as u32,
+            exec,
+        });
+        self.meta.push(Meta {
+            name,
+            type_id,
+            kind,
+            parent,
+        });
+        // Reserve this node's contiguous run of child ids, then fill it depth-first.
+        let first = self.child_ids.len();
+        self.child_ids
+            .extend(std::iter::repeat_n(NodeId(NONE), children.len()));
+        for (k, child) in children.into_iter().enumerate() {
+            let child_id = self.add(child, Some(id))?;
+            self.child_ids[first + k] = child_id;
+        }
+        Ok(id)
+    }
+
+    // ---------------------------------------------------------------- introspection
+
+    /// The root's id (always `NodeId(0)`).
+    pub fn root(&self) -> NodeId {
+        NodeId(0)
+    }
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        self.slots.len()
+    }
+    /// Never true: a tree has at least its root.
+    pub fn is_empty(&self) -> bool {
+        self.slots.is_empty()
+    }
+    /// All node ids in pre-order.
+    pub fn ids(&self) -> impl Iterator<Item = NodeId> + '_ {
+        (0..self.slots.len() as u32).map(NodeId)
+    }
+    /// A node's name, or `None` for an id not in this tree.
+    pub fn name(&self, id: NodeId) -> Option<&str> {
+        self.meta.get(id.index()).map(|m| m.name.as_str())
+    }
+    /// A node's type ID (its element name in BehaviorTree.CPP XML).
+    pub fn type_id(&self, id: NodeId) -> Option<&str> {
+        self.meta.get(id.index()).map(|m| m.type_id.as_str())
+    }
+    /// What a node is.
+    pub fn node_type(&self, id: NodeId) -> Option<&NodeType> {
+        self.meta.get(id.index()).map(|m| &m.kind)
+    }
+    /// A node's parent (`None` for the root or an unknown id).
+    pub fn parent(&self, id: NodeId) -> Option<NodeId> {
+        self.meta.get(id.index()).and_then(|m| m.parent)
+    }
+    /// A node's children in order (empty for leaves and unknown ids).
+    pub fn children(&self, id: NodeId) -> &[NodeId] {
+        match self.slots.get(id.index()) {
+            Some(s) => {
+                let a = s.first_child as usize;
+                &self.child_ids[a..a + s.child_count as usize]
+            }
+            None => &[],
+        }
+    }
+    /// A node's status after the last tick; `None` if not ticked since it was reset or halted.
+    pub fn status(&self, id: NodeId) -> Option<Status> {
+        self.slots.get(id.index()).and_then(|s| s.status)
+    }
+    /// The first node (in pre-order) with this name.
+    pub fn find(&self, name: &str) -> Option<NodeId> {
+        self.meta
+            .iter()
+            .position(|m| m.name == name)
+            .map(|i| NodeId(i as u32))
+    }
+    /// How many times the tree has been ticked.
+    pub fn tick_count(&self) -> u64 {
+        self.tick_count
+    }
+    /// The clock timing nodes read.
+    pub fn clock(&self) -> &dyn Clock {
+        self.clock.as_ref()
+    }
+    /// The leaves that are running after the last tick, in pre-order (py_trees' `tip`
+    /// generalised to parallels): what the tree is doing now.
+    pub fn running_leaves(&self) -> impl Iterator<Item = NodeId> + '_ {
+        self.ids().filter(|&id| {
+            let s = &self.slots[id.index()];
+            s.child_count == 0 && s.status == Some(Status::Running) && self.is_active(id)
+        })
+    }
+
+    /// A node is active if it and every ancestor are running.
+    fn is_active(&self, mut id: NodeId) -> bool {
+        loop {
+            if self.slots[id.index()].status != Some(Status::Running) {
+                return false;
+            }
+            match self.meta[id.index()].parent {
+                Some(p) => id = p,
+                None => return true,
+            }
+        }
+    }
+
+    // ---------------------------------------------------------------- ticking
+
+    /// Ticks the tree once from the root.
+    pub fn tick(&mut self, ctx: &mut C) -> Status {
+        self.tick_with(ctx, &mut NoObserver)
+    }
+
+    /// Ticks the tree once, reporting every event to `observer`.
+    pub fn tick_with<O: Observer + ?Sized>(&mut self, ctx: &mut C, observer: &mut O) -> Status {
+        self.tick_count += 1;
+        let tick = self.tick_count;
+        observer.on_event(&Event::TickStarted { tick });
+        let status = self.tick_node(0, ctx, observer);
+        observer.on_event(&Event::TickFinished { tick, status });
+        status
+    }
+
+    /// Halts every running node (children before parents) and resets the tree, as
+    /// py_trees' `root.stop(INVALID)` and BT.CPP's `haltTree()`.
+    pub fn halt(&mut self, ctx: &mut C) {
+        self.halt_with(ctx, &mut NoObserver)
+    }
+
+    /// [`Tree::halt`], reporting the halts to `observer`.
+    pub fn halt_with<O: Observer + ?Sized>(&mut self, ctx: &mut C, observer: &mut O) {
+        if self.slots[0].status.is_some() {
+            self.reset(0, ctx, observer);
+        }
+    }
+
+    #[inline]
+    fn child(&self, i: usize, k: u32) -> usize {
+        self.child_ids[(self.slots[i].first_child + k) as usize].index()
+    }
+
+    fn tick_node<O: Observer + ?Sized>(&mut self, i: usize, ctx: &mut C, obs: &mut O) -> Status {
+        let previous = self.slots[i].status;
+        let status = match &mut self.slots[i].exec {
+            Exec::Condition(f) => Status::from(f(ctx)),
+            Exec::Action(a) => {
+                if previous == Some(Status::Running) {
+                    a.on_running(ctx)
+                } else {
+                    a.on_start(ctx)
+                }
+            }
+            Exec::Sequence { memory, .. } => {
+                let memory = *memory;
+                self.tick_sequence(i, memory, ctx, obs)
+            }
+            Exec::Fallback { memory, .. } => {
+                let memory = *memory;
+                self.tick_fallback(i, memory, ctx, obs)
+            }
+            Exec::Parallel { .. } => self.tick_parallel(i, ctx, obs),
+            _ => self.tick_decorator(i, ctx, obs),
+        };
+        self.slots[i].status = Some(status);
+        let tick = self.tick_count;
+        let node = NodeId(i as u32);
+        let name = self.meta[i].name.as_str();
+        obs.on_event(&Event::Ticked {
+            tick,
+            node,
+            name,
+            previous,
+            status,
+        });
+        if previous != Some(status) {
+            obs.on_event(&Event::StatusChanged {
+                tick,
+                node,
+                name,
+                from: previous,
+                to: Some(status),
+            });
+        }
+        status
+    }
+
+    fn set_current(&mut self, i: usize, k: u32) {
+        if let Exec::Sequence { current, .. } | Exec::Fallback { current, .. } =
+            &mut self.slots[i].exec
+        {
+            *current = k;
+        }
+    }
+
+    fn current(&self, i: usize) -> u32 {
+        match &self.slots[i].exec {
+            Exec::Sequence { current, .. } | Exec::Fallback { current, .. } => *current,
+            _ => NONE,
+        }
+    }
+
+    /// Resets children `from..` of node `i` that have a status (halting running ones).
+    fn reset_children_from<O: Observer + ?Sized>(
+        &mut self,
+        i: usize,
+        from: u32,
+        to: u32,
+        ctx: &mut C,
+        obs: &mut O,
+    ) {
+        for k in from..to {
+            let c = self.child(i, k);
+            if self.slots[c].status.is_some() {
+                self.reset(c, ctx, obs);
+            }
+        }
+    }
+
+    // py_trees 2.6 composites.Sequence.tick
+    fn tick_sequence<O: Observer + ?Sized>(
+        &mut self,
+        i: usize,
+        memory: bool,
+        ctx: &mut C,
+        obs: &mut O,
+    ) -> Status {
+        let len = self.slots[i].child_count;
+        let mut index = 0;
+        if self.slots[i].status != Some(Status::Running) {
+            self.set_current(i, 0);
+            self.reset_children_from(i, 0, len, ctx, obs);
+        } else if memory && self.current(i) != NONE {
+            index = self.current(i);
+        } else {
+            self.set_current(i, 0);
+        }
+        if len == 0 {
+            self.set_current(i, NONE);
+            return Status::Success;
+        }
+        for k in index..len {
+            let c = self.child(i, k);
+            let s = self.tick_node(c, ctx, obs);
+            if s != Status::Success {
+                if !memory {
+                    self.reset_children_from(i, k + 1, len, ctx, obs);
+                }
+                return s;
+            }
+            if k + 1 < len {
+                self.set_current(i, k + 1);
+            }
+        }
+        Status::Success
+    }
+
+    // py_trees 2.6 composites.Selector.tick
+    fn tick_fallback<O: Observer + ?Sized>(
+        &mut self,
+        i: usize,
+        memory: bool,
+        ctx: &mut C,
+        obs: &mut O,
+    ) -> Status {
+        let len = self.slots[i].child_count;
+        if self.slots[i].status != Some(Status::Running) {
+            self.set_current(i, 0);
+        }
+        if len == 0 {
+            self.set_current(i, NONE);
+            return Status::Failure;
+        }
+        let index = if memory {
+            let current = self.current(i);
+            self.reset_children_from(i, 0, current, ctx, obs);
+            current
+        } else {
+            0
+        };
+        let previous = self.current(i);
+        for k in index..len {
+            let c = self.child(i, k);
+            let s = self.tick_node(c, ctx, obs);
+            if s != Status::Failure {
+                self.set_current(i, k);
+                if previous != k {
+                    self.reset_children_from(i, k + 1, len, ctx, obs);
+                }
+                return s;
+            }
+        }
+        self.set_current(i, len - 1);
+        Status::Failure
+    }
+
+    // py_trees 2.6 composites.Parallel.tick, generalised to thresholds
+    fn tick_parallel<O: Observer + ?Sized>(
+        &mut self,
+        i: usize,
+        ctx: &mut C,
+        obs: &mut O,
+    ) -> Status {
+        let (needed, failure_threshold, synchronise) = match self.slots[i].exec {
+            Exec::Parallel {
+                success_needed,
+                failure_threshold,
+                synchronise,
+            } => (success_needed, failure_threshold, synchronise),
+            _ => return Status::Failure,
+        };
+        let len = self.slots[i].child_count;
+        if self.slots[i].status != Some(Status::Running) {
+            self.reset_children_from(i, 0, len, ctx, obs);
+        }
+        if len == 0 {
+            return Status::Success;
+        }
+        let (mut successes, mut failures) = (0u32, 0u32);
+        for k in 0..len {
+            let c = self.child(i, k);
+            let s = match self.slots[c].status {
+                Some(done) if synchronise && done.is_completed() => done,
+                _ => self.tick_node(c, ctx, obs),
+            };
+            match s {
+                Status::Success => successes += 1,
+                Status::Failure => failures += 1,
+                Status::Running => {}
+            }
+        }
+        let status = if failures >= failure_threshold || len - failures < needed {
+            Status::Failure
+        } else if successes >= needed {
+            Status::Success
+        } else {
+            Status::Running
+        };
+        if status != Status::Running {
+            for k in 0..len {
+                let c = self.child(i, k);
+                if self.slots[c].status == Some(Status::Running) {
+                    self.reset(c, ctx, obs);
+                }
+            }
+        }
+        status
+    }
+
+    // py_trees 2.6 decorators: Decorator.tick plus each one's initialise/update/terminate
+    fn tick_decorator<O: Observer + ?Sized>(
+        &mut self,
+        i: usize,
+        ctx: &mut C,
+        obs: &mut O,
+    ) -> Status {
+        let c = self.child(i, 0);
+        let started = self.slots[i].status != Some(Status::Running);
+        match &mut self.slots[i].exec {
+            Exec::Guard(condition) if !condition(ctx) => {
+                if self.slots[c].status == Some(Status::Running) {
+                    self.reset(c, ctx, obs);
+                }
+                return Status::Failure;
+            }
+            Exec::RunOnce { result: Some(s) } => return *s,
+            Exec::Repeat { count, .. } if started => *count = 0,
+            Exec::Retry { failures, .. } if started => *failures = 0,
+            Exec::Timeout { duration, deadline } if started => {
+                *deadline = self.clock.now() + *duration;
+            }
+            _ => {}
+        }
+        let child_status = self.tick_node(c, ctx, obs);
+        let status = match &mut self.slots[i].exec {
+            Exec::Inverter => child_status.inverted(),
+            Exec::ForceSuccess if child_status == Status::Failure => Status::Success,
+            Exec::ForceFailure if child_status == Status::Success => Status::Failure,
+            Exec::Repeat { n, count } if child_status == Status::Success => {
+                *count += 1;
+                if *count >= *n {
+                    Status::Success
+                } else {
+                    Status::Running
+                }
+            }
+            Exec::Retry { n, failures } if child_status == Status::Failure => {
+                *failures += 1;
+                if *failures < *n {
+                    Status::Running
+                } else {
+                    Status::Failure
+                }
+            }
+            Exec::Timeout { deadline, .. } if child_status == Status::Running => {
+                let deadline = *deadline;
+                if self.clock.now() > deadline {
+                    self.reset(c, ctx, obs);
+                    Status::Failure
+                } else {
+                    Status::Running
+                }
+            }
+            Exec::RunOnce { result } if child_status.is_completed() => {
+                *result = Some(child_status);
+                child_status
+            }
+            _ => child_status,
+        };
+        if status.is_completed() && self.slots[c].status == Some(Status::Running) {
+            self.reset(c, ctx, obs);
+        }
+        status
+    }
+
+    /// py_trees `stop(INVALID)`: halts the node if it runs, resets it and its subtree.
+    fn reset<O: Observer + ?Sized>(&mut self, i: usize, ctx: &mut C, obs: &mut O) {
+        let was_running = self.slots[i].status == Some(Status::Running);
+        let len = self.slots[i].child_count;
+        match &mut self.slots[i].exec {
+            Exec::Condition(_) => {}
+            Exec::Action(a) => {
+                if was_running {
+                    a.on_halted(ctx);
+                }
+            }
+            Exec::Sequence { current, .. } | Exec::Fallback { current, .. } => {
+                *current = NONE;
+                self.reset_children_from(i, 0, len, ctx, obs);
+            }
+            _ => self.reset_children_from(i, 0, len, ctx, obs),
+        }
+        self.slots[i].status = None;
+        if was_running {
+            obs.on_event(&Event::Halted {
+                tick: self.tick_count,
+                node: NodeId(i as u32),
+                name: self.meta[i].name.as_str(),
+            });
+        }
+    }
+}
+
+fn default_type_id(name: &str, kind: &NodeType) -> String {
+    match crate::xml::builtin_id(kind) {
+        Some(id) => id.to_string(),
+        None => {
+            let id: String = name
+                .chars()
+                .filter(|c| c.is_ascii_alphanumeric() || *c == '_')
+                .collect();
+            if id.is_empty() || id.starts_with(|c: char| c.is_ascii_digit()) {
+                format!("Leaf{id}")
+            } else {
+                id
+            }
+        }
+    }
+}
