@@ -171,10 +171,7 @@ fn replay(case: &Case, period: Duration) -> Result<(), String> {
     let mut tree = Tree::new(build(&case.tree))
         .map_err(|e| e.to_string())?
         .with_clock(clock.clone());
-    let is_leaf: Vec<bool> = tree
-        .ids()
-        .map(|id| tree.children(id).is_empty())
-        .collect();
+    let is_leaf: Vec<bool> = tree.ids().map(|id| tree.children(id).is_empty()).collect();
     let names: Vec<String> = tree
         .ids()
         .map(|id| tree.name(id).unwrap_or_default().to_string())
@@ -254,7 +251,12 @@ fn paper_tree_story_is_in_the_fixture() {
     let t5 = &paper.ticks[5];
     assert_eq!(
         t5.ticked,
-        ["ObjectAtTarget?", "ReferenceFeasible?", "ProperContact?", "AlignWithSide!"]
+        [
+            "ObjectAtTarget?",
+            "ReferenceFeasible?",
+            "ProperContact?",
+            "AlignWithSide!"
+        ]
     );
     replay(paper, Duration::from_millis(200)).unwrap();
 }
