@@ -42,7 +42,10 @@ fn ticks_allocate_nothing() {
     // The counter sees this thread's allocations.
     let probe = allocations();
     let v: Vec<u64> = Vec::with_capacity(4);
-    assert!(allocations() > probe && v.capacity() >= 4, "the counter counts");
+    assert!(
+        allocations() > probe && v.capacity() >= 4,
+        "the counter counts"
+    );
 
     // The paper's tree through every branch: pushing, contact lost, repositioning,
     // replanning, at target, and halts.
@@ -53,9 +56,21 @@ fn ticks_allocate_nothing() {
         ctx.contact = i % 7 != 0;
         ctx.far = i % 3 == 0;
         ctx.feasible = i % 11 != 0;
-        ctx.plan = if i % 2 == 0 { Status::Running } else { Status::Success };
-        ctx.align = if i % 5 == 0 { Status::Success } else { Status::Running };
-        ctx.move_in = if i % 4 == 0 { Status::Success } else { Status::Running };
+        ctx.plan = if i % 2 == 0 {
+            Status::Running
+        } else {
+            Status::Success
+        };
+        ctx.align = if i % 5 == 0 {
+            Status::Success
+        } else {
+            Status::Running
+        };
+        ctx.move_in = if i % 4 == 0 {
+            Status::Success
+        } else {
+            Status::Running
+        };
         ctx.at_target = i % 101 == 100;
         tree.tick(&mut ctx);
         if i % 97 == 0 {

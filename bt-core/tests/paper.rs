@@ -60,18 +60,14 @@ pub fn paper_tree() -> Node<PaperCtx> {
                                     Node::reactive_fallback(
                                         "RobotIsFree",
                                         vec![
-                                            Node::condition("FarFromObject?", |c: &PaperCtx| {
-                                                c.far
-                                            }),
+                                            Node::condition("FarFromObject?", |c: &PaperCtx| c.far),
                                             Node::action_fn("MoveAway!", |c: &mut PaperCtx| {
                                                 c.move_away
                                             }),
                                         ],
                                     ),
                                     Node::action_fn("AlignWithSide!", |c: &mut PaperCtx| c.align),
-                                    Node::action_fn("MoveInContact!", |c: &mut PaperCtx| {
-                                        c.move_in
-                                    }),
+                                    Node::action_fn("MoveInContact!", |c: &mut PaperCtx| c.move_in),
                                 ],
                             ),
                         ],
