@@ -217,7 +217,7 @@ fn repeat_retry_run_once_and_forcing() {
     let counter = |n: u32| {
         move |c: &mut u32| {
             *c += 1;
-            if *c % n == 0 {
+            if (*c).is_multiple_of(n) {
                 Status::Success
             } else {
                 Status::Failure

@@ -47,7 +47,8 @@ impl Action<Ctx> for Scripted {
 
 pub fn build(spec: &Spec, counter: &mut usize) -> Node<Ctx> {
     *counter += 1;
-    let name = format!("n{counter}");
+    let me = *counter;
+    let name = format!("n{me}");
     match spec {
         Spec::Action(script) => Node::action(name, Scripted(script.clone())),
         Spec::Condition(script) => {
@@ -96,7 +97,7 @@ pub fn build(spec: &Spec, counter: &mut usize) -> Node<Ctx> {
                     let script = script.clone();
                     Node::guard(
                         name,
-                        "g",
+                        format!("g{me}"),
                         move |c: &Ctx| script[c.tick % script.len()],
                         child,
                     )
