@@ -66,6 +66,10 @@ pub enum Event<'a> {
 pub trait Observer {
     /// One event; called synchronously from the tick, so keep it cheap.
     fn on_event(&mut self, event: &Event<'_>);
+    /// `false` lets the engine skip building events altogether (only [`NoObserver`]).
+    fn enabled(&self) -> bool {
+        true
+    }
 }
 
 /// The observer of [`Tree::tick`](crate::Tree::tick): does nothing, compiled away.
@@ -75,11 +79,18 @@ pub struct NoObserver;
 impl Observer for NoObserver {
     #[inline(always)]
     fn on_event(&mut self, _: &Event<'_>) {}
+    #[inline(always)]
+    fn enabled(&self) -> bool {
+        false
+    }
 }
 
 impl<O: Observer + ?Sized> Observer for &mut O {
     fn on_event(&mut self, event: &Event<'_>) {
         (**self).on_event(event)
+    }
+    fn enabled(&self) -> bool {
+        (**self).enabled()
     }
 }
 

@@ -385,26 +385,42 @@ impl<C> Tree<C> {
             _ => self.tick_decorator(i, ctx, obs),
         };
         self.slots[i].status = Some(status);
-        let tick = self.tick_count;
-        let node = NodeId(i as u32);
-        let name = self.meta[i].name.as_str();
-        obs.on_event(&Event::Ticked {
-            tick,
-            node,
-            name,
-            previous,
-            status,
-        });
-        if previous != Some(status) {
-            obs.on_event(&Event::StatusChanged {
+        if obs.enabled() {
+            let tick = self.tick_count;
+            let node = NodeId(i as u32);
+            let name = self.meta[i].name.as_str();
+            obs.on_event(&Event::Ticked {
                 tick,
                 node,
                 name,
-                from: previous,
-                to: Some(status),
+                previous,
+                status,
             });
+            if previous != Some(status) {
+                obs.on_event(&Event::StatusChanged {
+                    tick,
+                    node,
+                    name,
+                    from: previous,
+                    to: Some(status),
+                });
+            }
         }
         status
+    }
+
+    /// Ticks a child, evaluating a condition in place (no call, no event to build) when
+    /// nobody observes: conditions are most of a tree's leaves.
+    #[inline(always)]
+    fn tick_child<O: Observer + ?Sized>(&mut self, c: usize, ctx: &mut C, obs: &mut O) -> Status {
+        if !obs.enabled() {
+            if let Exec::Condition(f) = &self.slots[c].exec {
+                let s = Status::from(f(ctx));
+                self.slots[c].status = Some(s);
+                return s;
+            }
+        }
+        self.tick_node(c, ctx, obs)
     }
 
     fn set_current(&mut self, i: usize, k: u32) {
@@ -463,17 +479,16 @@ impl<C> Tree<C> {
         }
         for k in index..len {
             let c = self.child(i, k);
-            let s = self.tick_node(c, ctx, obs);
+            let s = self.tick_child(c, ctx, obs);
             if s != Status::Success {
+                self.set_current(i, k);
                 if !memory {
                     self.reset_children_from(i, k + 1, len, ctx, obs);
                 }
                 return s;
             }
-            if k + 1 < len {
-                self.set_current(i, k + 1);
-            }
         }
+        self.set_current(i, len - 1);
         Status::Success
     }
 
@@ -503,7 +518,7 @@ impl<C> Tree<C> {
         let previous = self.current(i);
         for k in index..len {
             let c = self.child(i, k);
-            let s = self.tick_node(c, ctx, obs);
+            let s = self.tick_child(c, ctx, obs);
             if s != Status::Failure {
                 self.set_current(i, k);
                 if previous != k {
@@ -653,7 +668,7 @@ impl<C> Tree<C> {
             _ => self.reset_children_from(i, 0, len, ctx, obs),
         }
         self.slots[i].status = None;
-        if was_running {
+        if was_running && obs.enabled() {
             obs.on_event(&Event::Halted {
                 tick: self.tick_count,
                 node: NodeId(i as u32),
