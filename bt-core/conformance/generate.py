@@ -5,6 +5,8 @@ Regenerate with one command from the repository root:
 
     python3 bt-core/conformance/generate.py
 
+`--check` regenerates in memory and fails if the committed fixtures differ (CI runs it).
+
 It installs nothing itself: it needs `pip install py-trees==2.6.0` (see .ci/run).
 Each case is a tree (JSON, see `build`) whose leaves return scripted statuses by tick
 number (`script[t % len(script)]`, t = 0, 1, ...), ticked TICKS times with a virtual
@@ -221,10 +223,16 @@ def main():
         "tick_period_s": TICK_PERIOD,
         "cases": cases,
     }
+    text = json.dumps(doc, separators=(",", ":")) + "\n"
+    if "--check" in sys.argv:
+        with open(OUT) as f:
+            if f.read() != text:
+                sys.exit(f"{os.path.relpath(OUT)} differs from what py_trees produces now: regenerate it")
+        print(f"{os.path.relpath(OUT)} matches py_trees {py_trees.version.__version__}", file=sys.stderr)
+        return
     os.makedirs(os.path.dirname(OUT), exist_ok=True)
     with open(OUT, "w") as f:
-        json.dump(doc, f, separators=(",", ":"))
-        f.write("\n")
+        f.write(text)
     ticks = sum(len(c["ticks"]) for c in cases)
     halts = sum(len(t["halted"]) for c in cases for t in c["ticks"])
     print(f"wrote {len(cases)} cases, {ticks} ticks, {halts} leaf halts to {os.path.relpath(OUT)}", file=sys.stderr)

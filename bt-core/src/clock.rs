@@ -1,6 +1,6 @@
 //! Time for timing nodes and the fixed-rate tick loop: virtual in simulation, monotonic on hardware.
 
-use crate::{Error, Status, Tree};
+use crate::{Error, NoObserver, Observer, Status, Tree};
 use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
@@ -150,7 +150,7 @@ pub struct LoopReport {
 /// })).unwrap();
 /// let tick_loop = TickLoop::new(Duration::from_millis(200)).unwrap();
 /// let mut n = 0;
-/// let report = tick_loop.run(&mut tree, &mut n, &clock, |_, status, _| {
+/// let report = tick_loop.run(&mut tree, &mut n, &clock, |_, _, status, _| {
 ///     if status.is_running() { ControlFlow::Continue(()) } else { ControlFlow::Break(()) }
 /// });
 /// assert_eq!(report.ticks, 5);
@@ -177,19 +177,32 @@ impl TickLoop {
     }
 
     /// Ticks `tree` until `after_tick` breaks, sleeping on `clock` between ticks.
-    /// `after_tick` sees the context, the root status and the tick's timing.
+    /// `after_tick` sees the tree (for its statuses), the context, the root status and the
+    /// tick's timing.
     pub fn run<C>(
         &self,
         tree: &mut Tree<C>,
         ctx: &mut C,
         clock: &dyn Clock,
-        mut after_tick: impl FnMut(&mut C, Status, &TickTiming) -> ControlFlow<()>,
+        after_tick: impl FnMut(&Tree<C>, &mut C, Status, &TickTiming) -> ControlFlow<()>,
+    ) -> LoopReport {
+        self.run_with(tree, ctx, clock, &mut NoObserver, after_tick)
+    }
+
+    /// [`TickLoop::run`], reporting every tick's events to `observer`.
+    pub fn run_with<C, O: Observer + ?Sized>(
+        &self,
+        tree: &mut Tree<C>,
+        ctx: &mut C,
+        clock: &dyn Clock,
+        observer: &mut O,
+        mut after_tick: impl FnMut(&Tree<C>, &mut C, Status, &TickTiming) -> ControlFlow<()>,
     ) -> LoopReport {
         let mut report = LoopReport::default();
         let mut deadline = clock.now();
         loop {
             let started = clock.now();
-            let status = tree.tick(ctx);
+            let status = tree.tick_with(ctx, observer);
             report.ticks += 1;
             report.last_status = Some(status);
             let timing = TickTiming {
@@ -198,7 +211,7 @@ impl TickLoop {
                 started,
                 elapsed: clock.now().saturating_sub(started),
             };
-            if after_tick(ctx, status, &timing).is_break() {
+            if after_tick(tree, ctx, status, &timing).is_break() {
                 return report;
             }
             deadline += self.period;

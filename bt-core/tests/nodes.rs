@@ -481,16 +481,17 @@ fn tick_loop_counts_overruns_and_skips_missed_deadlines() {
     .unwrap();
     let period = Duration::from_millis(200);
     let mut starts = Vec::new();
-    let report = TickLoop::new(period)
-        .unwrap()
-        .run(&mut tree, &mut 0, &clock, |_, _, timing| {
-            starts.push(timing.started.as_millis());
-            if timing.tick == 6 {
-                ControlFlow::Break(())
-            } else {
-                ControlFlow::Continue(())
-            }
-        });
+    let report =
+        TickLoop::new(period)
+            .unwrap()
+            .run(&mut tree, &mut 0, &clock, |_, _, _, timing| {
+                starts.push(timing.started.as_millis());
+                if timing.tick == 6 {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                }
+            });
     assert_eq!(starts, [0, 200, 400, 900, 1100, 1300]);
     assert_eq!(report.ticks, 6);
     assert_eq!(report.overruns, 1);
