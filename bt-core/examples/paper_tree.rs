@@ -34,7 +34,7 @@ struct Timed {
 }
 
 impl Timed {
-    fn new(name: &'static str, ticks: u32, done: fn(&mut World)) -> Node<World> {
+    fn node(name: &'static str, ticks: u32, done: fn(&mut World)) -> Node<World> {
         let action = Timed {
             name,
             ticks,
@@ -82,19 +82,19 @@ impl Action<World> for Push {
 }
 
 fn paper_tree() -> Node<World> {
-    let plan = Timed::new("ComputePlan!", 2, |w| {
+    let plan = Timed::node("ComputePlan!", 2, |w| {
         w.plan_version += 1;
         w.plan_feasible = true;
         w.log.push(format!("plan v{} ready", w.plan_version));
     });
-    let move_away = Timed::new("MoveAway!", 2, |w| w.far_from_object = true);
-    let align = Timed::new("AlignWithSide!", 2, |w| {
+    let move_away = Timed::node("MoveAway!", 2, |w| w.far_from_object = true);
+    let align = Timed::node("AlignWithSide!", 2, |w| {
         w.aligned = true;
         // Aligning brings the robot near the object again: the memory sequence must not
         // restart at FarFromObject?.
         w.far_from_object = false;
     });
-    let move_in = Timed::new("MoveInContact!", 2, |w| w.in_contact = w.aligned);
+    let move_in = Timed::node("MoveInContact!", 2, |w| w.in_contact = w.aligned);
     Node::reactive_fallback(
         "ManipulationTask",
         vec![
