@@ -1,0 +1,28 @@
+//! The physics of flat-bumper pushing: object polygons and sides, contact geometry, the
+//! stable-pushing motion cone, sticking-contact kinematics, the proper-contact test, and a
+//! quasi-static plant to simulate it.
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+mod error;
+mod pose;
+mod shape;
+
+pub use error::Error;
+pub use nalgebra::{Isometry2, Vector2};
+pub use pose::{integrate_arc, normalize_angle, Pose2, Unicycle};
+pub use shape::{ObjectShape, Side};
+mod cone;
+mod contact;
+mod kinematics;
+mod pusher;
+mod reference;
+
+pub use cone::MotionCone;
+pub use contact::{
+    contact_offset, ideal_robot_pose, object_pose_in_contact, proper_contact, ContactFault,
+    ContactTolerance, ProperContact,
+};
+pub use kinematics::{Discretization, StickingModel};
+pub use pusher::{PusherGeometry, VelocityLimits};
+pub use reference::{ReferenceSample, ReferenceTrajectory};
