@@ -26,3 +26,8 @@ pub use contact::{
 pub use kinematics::{Discretization, StickingModel};
 pub use pusher::{PusherGeometry, VelocityLimits};
 pub use reference::{ReferenceSample, ReferenceTrajectory};
+mod collide;
+mod plant;
+mod rng;
+
+pub use plant::{ContactMode, ContactState, PlantParams, PoseNoise, QuasiStaticPlant, StepOutcome};
