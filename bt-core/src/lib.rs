@@ -69,8 +69,3 @@ pub use render::Symbols;
 pub use status::Status;
 pub use tree::{NodeId, Tree};
 pub use xml::Registry;
-
-/// The README's examples, compiled and run as doctests.
-#[doc = include_str!("../../README.md")]
-#[cfg(doctest)]
-pub struct ReadmeDoctests;

@@ -31,3 +31,8 @@ mod plant;
 mod rng;
 
 pub use plant::{ContactMode, ContactState, PlantParams, PoseNoise, QuasiStaticPlant, StepOutcome};
+
+/// The README's examples, compiled and run as doctests (bt-core is a dev-dependency for them).
+#[doc = include_str!("../../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

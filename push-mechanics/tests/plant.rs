@@ -313,3 +313,19 @@ fn bad_input_is_a_typed_error() {
         Some(Error::Overlap("the robot"))
     );
 }
+
+proptest! {
+    /// No input to `step`, `shove_object` or `displace_object` panics; bad ones are errors.
+    #[test]
+    fn plant_api_never_panics(dt in any::<f64>(), v in any::<f64>(), w in any::<f64>(), x in any::<f64>(), y in any::<f64>()) {
+        let mut plant = setup(Pose2::default(), 2, PlantParams::default());
+        let valid = dt.is_finite() && dt > 0.0 && v.is_finite() && w.is_finite();
+        // Long valid steps are shortened only to keep the test fast.
+        let r = plant.step(if valid { dt.min(0.05) } else { dt }, Unicycle::new(v, w));
+        prop_assert_eq!(r.is_ok(), valid);
+        let _ = plant.shove_object(x, y, Vector2::new(v, w), dt);
+        let _ = plant.displace_object(Pose2 { x, y, theta: w });
+        let _ = plant.step(0.01, Unicycle::new(0.05, 0.0));
+        prop_assert!(plant.object().is_finite() && plant.robot().is_finite());
+    }
+}
