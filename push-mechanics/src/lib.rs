@@ -36,3 +36,5 @@ pub use plant::{ContactMode, ContactState, PlantParams, PoseNoise, QuasiStaticPl
 #[doc = include_str!("../../README.md")]
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
+mod polygon;
+pub use polygon::ConvexPolygon;

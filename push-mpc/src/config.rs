@@ -1,0 +1,308 @@
+//! The MPC's settings, as a validated builder.
+
+use crate::Error;
+use push_mechanics::{MotionCone, ObjectShape, PusherGeometry, StickingModel};
+
+/// A circle of a footprint, in the robot frame (m): obstacle constraints keep its centre at
+/// least `radius` (plus the margin) from every obstacle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FootprintCircle {
+    /// Centre x in the robot frame (m).
+    pub x: f64,
+    /// Centre y in the robot frame (m).
+    pub y: f64,
+    /// Radius (m).
+    pub radius: f64,
+}
+
+/// Everything [`LtvMpc`](crate::LtvMpc) needs, validated by [`MpcConfigBuilder::build`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct MpcConfig {
+    pub(crate) horizon: usize,
+    pub(crate) sample_time: f64,
+    pub(crate) q: [f64; 3],
+    pub(crate) r: [f64; 2],
+    pub(crate) terminal: [f64; 3],
+    pub(crate) v_max: f64,
+    pub(crate) omega_max: f64,
+    pub(crate) rate: Option<[f64; 2]>,
+    pub(crate) cone: Option<MotionCone>,
+    pub(crate) model: StickingModel,
+    pub(crate) circles: Vec<FootprintCircle>,
+    pub(crate) obstacle_margin: f64,
+    pub(crate) activation_distance: f64,
+    pub(crate) slack_weight: f64,
+    pub(crate) max_iter: u32,
+    pub(crate) time_limit: f64,
+}
+
+impl MpcConfig {
+    /// A builder with the paper's defaults (see [`MpcConfigBuilder`]).
+    pub fn builder() -> MpcConfigBuilder {
+        MpcConfigBuilder::default()
+    }
+    /// Horizon N (steps).
+    pub fn horizon(&self) -> usize {
+        self.horizon
+    }
+    /// Sample time T (s).
+    pub fn sample_time(&self) -> f64 {
+        self.sample_time
+    }
+    /// The sticking model the MPC predicts with.
+    pub fn model(&self) -> &StickingModel {
+        &self.model
+    }
+    /// The motion cone, if enforced.
+    pub fn cone(&self) -> Option<&MotionCone> {
+        self.cone.as_ref()
+    }
+    /// Largest forward speed (m/s).
+    pub fn v_max(&self) -> f64 {
+        self.v_max
+    }
+    /// Largest turn rate (rad/s).
+    pub fn omega_max(&self) -> f64 {
+        self.omega_max
+    }
+    /// Footprint circles (robot frame) kept clear of obstacles; the first is the object's.
+    pub fn circles(&self) -> &[FootprintCircle] {
+        &self.circles
+    }
+}
+
+/// Builds an [`MpcConfig`]. Defaults: the paper's task (9 cm box pushed on side 2 by a
+/// Turtlebot3 Burger, μ_c = 0.2), N = 25, T = 0.1 s, Q = diag(200, 200, 2),
+/// R = diag(1, 0.05), terminal 5·Q, 0 ≤ v ≤ 0.22 m/s, |ω| ≤ 2.84 rad/s, no rate bounds,
+/// footprints: the object's circumcircle and two circles covering the robot, 1 cm margin,
+/// obstacles considered within 0.3 m, slack weight 1e4, at most 50 iterations and 50 ms.
+///
+/// ```
+/// use push_mpc::MpcConfig;
+/// let config = MpcConfig::builder().horizon(50).build().unwrap();
+/// assert_eq!(config.horizon(), 50);
+/// assert!(MpcConfig::builder().horizon(0).build().is_err());
+/// assert!(MpcConfig::builder().weights([1.0, -1.0, 1.0], [1.0, 1.0]).build().is_err());
+/// ```
+#[derive(Debug, Clone)]
+pub struct MpcConfigBuilder {
+    config: Settings,
+    pushing: Option<(ObjectShape, usize, PusherGeometry, f64)>,
+}
+
+/// The builder's numbers; the model, cone and footprints are derived in `build`.
+#[derive(Debug, Clone)]
+struct Settings {
+    horizon: usize,
+    sample_time: f64,
+    q: [f64; 3],
+    r: [f64; 2],
+    terminal: [f64; 3],
+    v_max: f64,
+    omega_max: f64,
+    rate: Option<[f64; 2]>,
+    obstacle_margin: f64,
+    activation_distance: f64,
+    slack_weight: f64,
+    max_iter: u32,
+    time_limit: f64,
+}
+
+impl Default for MpcConfigBuilder {
+    fn default() -> Self {
+        let mut builder = MpcConfigBuilder {
+            config: Settings {
+                horizon: 25,
+                sample_time: 0.1,
+                q: [200.0, 200.0, 2.0],
+                r: [1.0, 0.05],
+                terminal: [1000.0, 1000.0, 10.0],
+                v_max: 0.22,
+                omega_max: 2.84,
+                rate: None,
+                obstacle_margin: 0.01,
+                activation_distance: 0.3,
+                slack_weight: 1e4,
+                max_iter: 50,
+                time_limit: 0.05,
+            },
+            pushing: None,
+        };
+        let shape = ObjectShape::square(0.09);
+        if let Ok(shape) = shape {
+            builder = builder.pushing(&shape, 2, &PusherGeometry::turtlebot3_burger(), 0.2);
+        }
+        builder
+    }
+}
+
+impl MpcConfigBuilder {
+    /// Sets the model, motion cone and footprints for pushing `side` of `shape` with `pusher`
+    /// at pusher–object friction `mu_c` (the model's friction; the plant's may differ).
+    pub fn pushing(
+        mut self,
+        shape: &ObjectShape,
+        side: usize,
+        pusher: &PusherGeometry,
+        mu_c: f64,
+    ) -> Self {
+        self.pushing = Some((shape.clone(), side, pusher.clone(), mu_c));
+        let l = pusher.limits();
+        self.config.v_max = l.v_max;
+        self.config.omega_max = l.omega_max;
+        self
+    }
+    /// Horizon N ≥ 1 (the paper's Table I: 25, 50, 75 at T = 0.1 s).
+    pub fn horizon(mut self, n: usize) -> Self {
+        self.config.horizon = n;
+        self
+    }
+    /// Sample time T > 0 (s).
+    pub fn sample_time(mut self, t: f64) -> Self {
+        self.config.sample_time = t;
+        self
+    }
+    /// Stage weights: Q on (x, y, θ) errors, R on (v, ω) deviations from the reference.
+    pub fn weights(mut self, q: [f64; 3], r: [f64; 2]) -> Self {
+        self.config.q = q;
+        self.config.r = r;
+        self
+    }
+    /// Terminal weight on the last predicted state's error.
+    pub fn terminal_weight(mut self, q_n: [f64; 3]) -> Self {
+        self.config.terminal = q_n;
+        self
+    }
+    /// Input bounds: 0 ≤ v ≤ `v_max`, |ω| ≤ `omega_max`.
+    pub fn input_bounds(mut self, v_max: f64, omega_max: f64) -> Self {
+        self.config.v_max = v_max;
+        self.config.omega_max = omega_max;
+        self
+    }
+    /// Bounds on the change of (v, ω) between consecutive steps (m/s, rad/s per step).
+    pub fn rate_bounds(mut self, dv: f64, domega: f64) -> Self {
+        self.config.rate = Some([dv, domega]);
+        self
+    }
+    /// Turns the motion-cone rows off (for robot motions that need not keep contact).
+    pub fn without_motion_cone(mut self) -> Self {
+        self.pushing = self.pushing.map(|(s, i, p, _)| (s, i, p, f64::INFINITY));
+        self
+    }
+    /// Obstacle handling: clearance margin (m), the distance within which an obstacle
+    /// constrains a step (m), and the exact-penalty weight of the constraint slacks.
+    pub fn obstacles(mut self, margin: f64, activation_distance: f64, slack_weight: f64) -> Self {
+        self.config.obstacle_margin = margin;
+        self.config.activation_distance = activation_distance;
+        self.config.slack_weight = slack_weight;
+        self
+    }
+    /// Solver limits: iterations and seconds.
+    pub fn solver_limits(mut self, max_iter: u32, time_limit: f64) -> Self {
+        self.config.max_iter = max_iter;
+        self.config.time_limit = time_limit;
+        self
+    }
+
+    /// Checks everything and derives the model, cone and footprints.
+    pub fn build(self) -> Result<MpcConfig, Error> {
+        let c = self.config;
+        let bad = |field: &'static str, problem: &str| Error::Config {
+            field,
+            problem: problem.to_string(),
+        };
+        if c.horizon == 0 {
+            return Err(bad("horizon", "must be at least 1"));
+        }
+        if c.horizon > 1000 {
+            return Err(bad("horizon", "must be at most 1000"));
+        }
+        let positive = |v: f64| v.is_finite() && v > 0.0;
+        let non_negative = |v: f64| v.is_finite() && v >= 0.0;
+        if !positive(c.sample_time) {
+            return Err(bad("sample_time", "must be positive and finite"));
+        }
+        if !c.q.iter().chain(&c.terminal).all(|&w| non_negative(w)) {
+            return Err(bad(
+                "weights",
+                "state weights must be finite and not negative",
+            ));
+        }
+        if !c.r.iter().all(|&w| positive(w)) {
+            return Err(bad("weights", "input weights must be positive and finite"));
+        }
+        if !positive(c.v_max) || !positive(c.omega_max) {
+            return Err(bad("input_bounds", "v_max and omega_max must be positive"));
+        }
+        if let Some(r) = c.rate {
+            if !r.iter().all(|&w| positive(w)) {
+                return Err(bad("rate_bounds", "must be positive"));
+            }
+        }
+        if !non_negative(c.obstacle_margin)
+            || !positive(c.activation_distance)
+            || !positive(c.slack_weight)
+        {
+            return Err(bad(
+                "obstacles",
+                "margin ≥ 0, activation distance and slack weight > 0",
+            ));
+        }
+        if c.max_iter == 0 || !positive(c.time_limit) {
+            return Err(bad(
+                "solver_limits",
+                "need at least one iteration and a positive time",
+            ));
+        }
+        let Some((shape, side, pusher, mu)) = self.pushing else {
+            return Err(bad("pushing", "no object, side and robot given"));
+        };
+        let s = shape.side(side)?;
+        let b = pusher.contact_distance(s);
+        let model = StickingModel::centred(b)?;
+        let cone = if mu.is_finite() {
+            Some(MotionCone::for_side(&shape, side, &pusher, mu, 0.0)?)
+        } else {
+            None
+        };
+        let mut circles = vec![FootprintCircle {
+            x: b,
+            y: 0.0,
+            radius: shape.circumradius(),
+        }];
+        let fp = pusher.footprint();
+        let (x0, x1) = fp
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.x), b.max(p.x)));
+        let (y0, y1) = fp
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.y), b.max(p.y)));
+        let (len, half_w) = (x1 - x0, 0.5 * (y1 - y0));
+        let radius = (0.25 * len).hypot(half_w);
+        for f in [0.25, 0.75] {
+            circles.push(FootprintCircle {
+                x: x0 + f * len,
+                y: 0.5 * (y0 + y1),
+                radius,
+            });
+        }
+        Ok(MpcConfig {
+            horizon: c.horizon,
+            sample_time: c.sample_time,
+            q: c.q,
+            r: c.r,
+            terminal: c.terminal,
+            v_max: c.v_max,
+            omega_max: c.omega_max,
+            rate: c.rate,
+            cone,
+            model,
+            circles,
+            obstacle_margin: c.obstacle_margin,
+            activation_distance: c.activation_distance,
+            slack_weight: c.slack_weight,
+            max_iter: c.max_iter,
+            time_limit: c.time_limit,
+        })
+    }
+}

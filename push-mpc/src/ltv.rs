@@ -1,0 +1,534 @@
+//! The LTV-MPC: linearise the sticking model along the reference, solve a sparse QP.
+
+use crate::config::MpcConfig;
+use crate::qp::{Limits, Pattern, Qp};
+use crate::Error;
+use clarabel::solver::SolverStatus;
+use push_mechanics::{
+    normalize_angle, ConvexPolygon, Discretization, Pose2, ReferenceTrajectory, Unicycle, Vector2,
+};
+use std::time::{Duration, Instant};
+
+/// How the solver finished when it returned a usable solution.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SolveStatus {
+    /// Solved to full accuracy.
+    Solved,
+    /// Solved to reduced accuracy (accepted).
+    AlmostSolved,
+}
+
+/// One MPC solution.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MpcSolution {
+    /// The command to apply now (clamped to the bounds and the motion cone).
+    pub command: Unicycle,
+    /// The whole optimal input sequence, N commands.
+    pub inputs: Vec<Unicycle>,
+    /// Predicted pushing states (object centre, robot heading; world frame), N + 1 of them,
+    /// from the current state: the sticking model rolled out under `inputs`.
+    pub prediction: Vec<Pose2>,
+    /// Predicted robot poses (world frame), N + 1.
+    pub robot_prediction: Vec<Pose2>,
+    /// The reference window the prediction was compared with, N + 1 states.
+    pub reference: Vec<Pose2>,
+    /// QP objective.
+    pub cost: f64,
+    /// Solver status.
+    pub status: SolveStatus,
+    /// Interior-point iterations.
+    pub iterations: u32,
+    /// Time for linearisation, data update and solve.
+    pub solve_time: Duration,
+    /// Largest obstacle-constraint slack used (m): 0 when every footprint keeps its margin.
+    pub max_slack: f64,
+}
+
+/// Linear time-varying MPC that makes a pushed object track a [`ReferenceTrajectory`].
+///
+/// State: the pushing state (object centre, robot heading). Input: the robot's (v, ω). At
+/// each solve the sticking model is linearised around the reference window (not the current
+/// state) with exact discretisation, and a sparse QP over deviations from the reference is
+/// solved by one kept clarabel solver whose data is updated in place:
+///
+/// * cost `Σ δxᵀQδx + δuᵀRδu + δx_Nᵀ Q_N δx_N + ρ Σ s`,
+/// * dynamics `δx_{k+1} = A_k δx_k + B_k δu_k + r_k` (`r_k`: the reference's own model error),
+/// * `0 ≤ v ≤ v_max`, `|ω| ≤ ω_max`, optional rate bounds, motion cone `−v/R_R ≤ ω ≤ v/R_L`,
+/// * obstacles: for every step and footprint circle, the half-plane through the nearest
+///   obstacle point, `nᵀ(c − o) ≥ radius + margin − s`, `s ≥ 0` (exact penalty ρ, so the
+///   problem stays feasible when a footprint is already too close).
+///
+/// The window starts at a reference index chosen by the caller: by time
+/// ([`ReferenceTrajectory::index_at`]) while tracking, which keeps the reference's timing;
+/// by [`ReferenceTrajectory::nearest_index`] when rejoining after a reposition. A window past
+/// the reference's end is padded with its final pose at zero velocity.
+///
+/// ```
+/// use push_mpc::{LtvMpc, MpcConfig};
+/// use push_mechanics::{Pose2, ReferenceTrajectory, Unicycle};
+///
+/// let config = MpcConfig::builder().build().unwrap();
+/// let model = *config.model();
+/// let reference = ReferenceTrajectory::from_commands(
+///     Pose2::default(), &[Unicycle::new(0.05, 0.02); 100], 0.1, &model, 2).unwrap();
+/// let mut mpc = LtvMpc::new(config).unwrap();
+/// // 1 cm to the left of the reference: the MPC steers back right.
+/// let state = Pose2::new(0.0, 0.01, 0.0).unwrap();
+/// let solution = mpc.solve(state, &reference, 0, &[]).unwrap();
+/// assert!(solution.command.v > 0.0 && solution.command.omega < 0.02);
+/// assert_eq!(solution.prediction.len(), 26);
+/// ```
+pub struct LtvMpc {
+    config: MpcConfig,
+    qp: Qp,
+    layout: Layout,
+    a_values: Vec<f64>,
+    q: Vec<f64>,
+    b: Vec<f64>,
+    x: Vec<f64>,
+    previous: Option<Unicycle>,
+}
+
+/// Where variables and rows live.
+#[derive(Debug, Clone, Copy)]
+struct Layout {
+    n: usize,
+    circles: usize,
+    du: usize,
+    slack: usize,
+    vars: usize,
+    eq_rows: usize,
+    rows_per_step: usize,
+    rows: usize,
+}
+
+const INPUT_ROWS: usize = 4;
+
+impl Layout {
+    fn new(c: &MpcConfig) -> Self {
+        let n = c.horizon;
+        let circles = c.circles.len();
+        let du = 3 * (n + 1);
+        let slack = du + 2 * n;
+        let vars = slack + circles * n;
+        let eq_rows = 3 * (n + 1);
+        let rows_per_step = INPUT_ROWS
+            + if c.cone.is_some() { 2 } else { 0 }
+            + if c.rate.is_some() { 4 } else { 0 };
+        let rows = eq_rows + n * rows_per_step + 2 * circles * n;
+        Layout {
+            n,
+            circles,
+            du,
+            slack,
+            vars,
+            eq_rows,
+            rows_per_step,
+            rows,
+        }
+    }
+}
+
+impl LtvMpc {
+    /// Builds the QP's sparsity pattern and the solver for this configuration.
+    pub fn new(config: MpcConfig) -> Result<Self, Error> {
+        let layout = Layout::new(&config);
+        let (p_pattern, p_values) = Self::cost_pattern(&config, &layout);
+        let (a_pattern, a_values) = Self::constraint_pattern(&config, &layout);
+        let mut q = vec![0.0; layout.vars];
+        for v in q.iter_mut().skip(layout.slack) {
+            *v = config.slack_weight;
+        }
+        let b = vec![0.0; layout.rows];
+        let limits = Limits {
+            max_iter: config.max_iter,
+            time_limit: config.time_limit,
+        };
+        let qp = Qp::new(
+            p_pattern,
+            &p_values,
+            &q,
+            a_pattern,
+            &a_values,
+            &b,
+            layout.eq_rows,
+            limits,
+        )?;
+        Ok(LtvMpc {
+            config,
+            qp,
+            layout,
+            a_values,
+            q,
+            b,
+            x: Vec::new(),
+            previous: None,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &MpcConfig {
+        &self.config
+    }
+
+    /// Forgets the previous command (used by the rate bounds).
+    pub fn reset(&mut self) {
+        self.previous = None;
+    }
+
+    fn cost_pattern(c: &MpcConfig, l: &Layout) -> (Pattern, Vec<f64>) {
+        let mut entries = Vec::with_capacity(l.vars);
+        let mut values = Vec::with_capacity(l.vars);
+        for k in 0..=l.n {
+            let w = if k == 0 {
+                [0.0; 3]
+            } else if k == l.n {
+                c.terminal
+            } else {
+                c.q
+            };
+            for (i, wi) in w.iter().enumerate() {
+                entries.push((3 * k + i, 3 * k + i));
+                values.push(2.0 * wi);
+            }
+        }
+        for k in 0..l.n {
+            for (i, ri) in c.r.iter().enumerate() {
+                entries.push((l.du + 2 * k + i, l.du + 2 * k + i));
+                values.push(2.0 * ri);
+            }
+        }
+        for j in l.slack..l.vars {
+            entries.push((j, j));
+            values.push(1e-6 * c.slack_weight);
+        }
+        (Pattern::new(l.vars, l.vars, &entries), values)
+    }
+
+    /// The constraint matrix's pattern; the values are those of a straight reference and are
+    /// overwritten at every solve in the same order (see `fill`).
+    fn constraint_pattern(c: &MpcConfig, l: &Layout) -> (Pattern, Vec<f64>) {
+        let mut entries = Vec::new();
+        let mut push = |r: usize, col: usize| entries.push((r, col));
+        // Dynamics.
+        for i in 0..3 {
+            push(i, i);
+        }
+        for k in 0..l.n {
+            let row = 3 * (k + 1);
+            for i in 0..3 {
+                push(row + i, 3 * (k + 1) + i);
+                for j in 0..3 {
+                    push(row + i, 3 * k + j);
+                }
+                for j in 0..2 {
+                    push(row + i, l.du + 2 * k + j);
+                }
+            }
+        }
+        // Inputs.
+        for k in 0..l.n {
+            let row = l.eq_rows + k * l.rows_per_step;
+            let (v, w) = (l.du + 2 * k, l.du + 2 * k + 1);
+            push(row, v);
+            push(row + 1, v);
+            push(row + 2, w);
+            push(row + 3, w);
+            let mut r = row + INPUT_ROWS;
+            if c.cone.is_some() {
+                push(r, v);
+                push(r, w);
+                push(r + 1, v);
+                push(r + 1, w);
+                r += 2;
+            }
+            if c.rate.is_some() {
+                for (off, col) in [(0, v), (1, v), (2, w), (3, w)] {
+                    push(r + off, col);
+                    if k > 0 {
+                        push(r + off, col - 2);
+                    }
+                }
+            }
+        }
+        // Obstacles: per step k = 1..N and circle j, a row on δx_k and its slack, and the
+        // slack's sign row.
+        let obs = l.eq_rows + l.n * l.rows_per_step;
+        for k in 1..=l.n {
+            for j in 0..l.circles {
+                let row = obs + 2 * ((k - 1) * l.circles + j);
+                let s = l.slack + (k - 1) * l.circles + j;
+                for i in 0..3 {
+                    push(row, 3 * k + i);
+                }
+                push(row, s);
+                push(row + 1, s);
+            }
+        }
+        let pattern = Pattern::new(l.rows, l.vars, &entries);
+        let values = vec![0.0; entries.len()];
+        (pattern, values)
+    }
+
+    /// Solves for the command at pushing state `state` (world frame), tracking `reference`
+    /// from sample `start`, keeping clear of `obstacles` (world frame).
+    ///
+    /// On `Err` the caller should stop the robot (see [`Error`]).
+    pub fn solve(
+        &mut self,
+        state: Pose2,
+        reference: &ReferenceTrajectory,
+        start: usize,
+        obstacles: &[ConvexPolygon],
+    ) -> Result<MpcSolution, Error> {
+        let began = Instant::now();
+        let state = state.validated()?;
+        let l = self.layout;
+        let c = &self.config;
+        let model = c.model;
+        let dt = c.sample_time;
+
+        // Reference window: N + 1 states, N inputs, headings unwrapped along the window.
+        let samples = reference.samples();
+        let last = samples.len() - 1;
+        let mut xr = Vec::with_capacity(l.n + 1);
+        let mut ur = Vec::with_capacity(l.n);
+        for k in 0..=l.n {
+            let i = start.saturating_add(k);
+            let (mut s, u) = if i <= last {
+                (samples[i].state, samples[i].u)
+            } else {
+                (samples[last].state, Unicycle::STOP)
+            };
+            if let Some(prev) = xr.last() {
+                let p: &Pose2 = prev;
+                s.theta = p.theta + normalize_angle(s.theta - p.theta);
+            }
+            xr.push(s);
+            if k < l.n {
+                ur.push(if i < last { u } else { Unicycle::STOP });
+            }
+        }
+
+        // Values of A in the pattern's insertion order, b, and q.
+        let a = &mut self.a_values;
+        let b = &mut self.b;
+        let mut idx = 0;
+        let mut put = |v: f64| {
+            a[idx] = v;
+            idx += 1;
+        };
+        put(1.0);
+        put(1.0);
+        put(1.0);
+        b[0] = state.x - xr[0].x;
+        b[1] = state.y - xr[0].y;
+        b[2] = normalize_angle(state.theta - xr[0].theta);
+        for k in 0..l.n {
+            let (ad, bd) = model.discrete_jacobians(xr[k], ur[k], dt, Discretization::Exact);
+            for i in 0..3 {
+                put(1.0);
+                for j in 0..3 {
+                    put(-ad[(i, j)]);
+                }
+                for j in 0..2 {
+                    put(-bd[(i, j)]);
+                }
+            }
+            let next = model.step(xr[k], ur[k], dt);
+            let row = 3 * (k + 1);
+            b[row] = next.x - xr[k + 1].x;
+            b[row + 1] = next.y - xr[k + 1].y;
+            b[row + 2] = normalize_angle(next.theta - xr[k + 1].theta);
+        }
+        for k in 0..l.n {
+            let row = l.eq_rows + k * l.rows_per_step;
+            let u = ur[k];
+            put(1.0);
+            b[row] = c.v_max - u.v;
+            put(-1.0);
+            b[row + 1] = u.v;
+            put(1.0);
+            b[row + 2] = c.omega_max - u.omega;
+            put(-1.0);
+            b[row + 3] = c.omega_max + u.omega;
+            let mut r = row + INPUT_ROWS;
+            if let Some(cone) = &c.cone {
+                let (kl, kr) = (cone.kappa_left(), cone.kappa_right());
+                put(-kl);
+                put(1.0);
+                b[r] = kl * u.v - u.omega;
+                put(-kr);
+                put(-1.0);
+                b[r + 1] = kr * u.v + u.omega;
+                r += 2;
+            }
+            if let Some([dv, dw]) = c.rate {
+                // u_k − u_{k−1} within ±rate, with u_{−1} the previous command.
+                let prev = if k == 0 {
+                    self.previous.unwrap_or(u)
+                } else {
+                    ur[k - 1]
+                };
+                for (off, sign, bound, du_ref) in [
+                    (0, 1.0, dv, u.v - prev.v),
+                    (1, -1.0, dv, u.v - prev.v),
+                    (2, 1.0, dw, u.omega - prev.omega),
+                    (3, -1.0, dw, u.omega - prev.omega),
+                ] {
+                    put(sign);
+                    if k > 0 {
+                        put(-sign);
+                    }
+                    b[r + off] = bound - sign * du_ref;
+                }
+            }
+        }
+        let obs_row = l.eq_rows + l.n * l.rows_per_step;
+        for (k, x) in xr.iter().enumerate().skip(1) {
+            let (s, co) = x.theta.sin_cos();
+            let d = model.offset();
+            for (j, circle) in c.circles.iter().enumerate() {
+                let row = obs_row + 2 * ((k - 1) * c.circles.len() + j);
+                // Circle centre: c = p_o + R(θ)(ℓ − d); ∂c/∂θ = R'(θ)(ℓ − d).
+                let (lx, ly) = (circle.x - d.x, circle.y - d.y);
+                let centre = Vector2::new(x.x + co * lx - s * ly, x.y + s * lx + co * ly);
+                let dtheta = Vector2::new(-s * lx - co * ly, co * lx - s * ly);
+                let mut nearest: Option<(Vector2<f64>, f64)> = None;
+                for o in obstacles {
+                    let (p, dist) = o.closest_point(centre);
+                    if nearest.is_none_or(|(_, d0)| dist < d0) {
+                        nearest = Some((p, dist));
+                    }
+                }
+                match nearest {
+                    Some((p, dist)) if dist < c.activation_distance && dist.abs() > 1e-9 => {
+                        // Outward normal from the obstacle towards the circle (flipped inside).
+                        let n = (centre - p) / dist;
+                        put(-n.x);
+                        put(-n.y);
+                        put(-n.dot(&dtheta));
+                        put(-1.0);
+                        b[row] = dist - circle.radius - c.obstacle_margin;
+                    }
+                    _ => {
+                        put(0.0);
+                        put(0.0);
+                        put(0.0);
+                        put(-1.0);
+                        b[row] = 1e3;
+                    }
+                }
+                put(-1.0);
+                b[row + 1] = 0.0;
+            }
+        }
+
+        let result = self.qp.solve(&self.a_values, &self.q, &self.b)?;
+        let (objective, iterations, solver_status) =
+            (result.objective, result.iterations, result.status);
+        self.x.clear();
+        self.x.extend_from_slice(result.x);
+        let status = match solver_status {
+            SolverStatus::Solved => SolveStatus::Solved,
+            SolverStatus::AlmostSolved => SolveStatus::AlmostSolved,
+            other => {
+                return Err(Error::Solver {
+                    status: format!("{other:?}"),
+                    iterations,
+                })
+            }
+        };
+        let x = &self.x;
+        if x.iter().any(|v| !v.is_finite()) {
+            return Err(Error::Solver {
+                status: "non-finite solution".into(),
+                iterations,
+            });
+        }
+        let inputs: Vec<Unicycle> = (0..l.n)
+            .map(|k| {
+                let u = Unicycle::new(ur[k].v + x[l.du + 2 * k], ur[k].omega + x[l.du + 2 * k + 1]);
+                self.safe(u)
+            })
+            .collect();
+        let max_slack = x[l.slack..].iter().fold(0.0f64, |m, &v| m.max(v));
+        let mut prediction = Vec::with_capacity(l.n + 1);
+        let mut s = state;
+        prediction.push(s);
+        for u in &inputs {
+            s = model.step(s, *u, dt);
+            prediction.push(s);
+        }
+        let robot_prediction = prediction.iter().map(|p| model.robot_pose(*p)).collect();
+        let command = inputs[0];
+        self.previous = Some(command);
+        Ok(MpcSolution {
+            command,
+            inputs,
+            prediction,
+            robot_prediction,
+            reference: xr,
+            cost: objective,
+            status,
+            iterations,
+            solve_time: began.elapsed(),
+            max_slack,
+        })
+    }
+
+    /// [`LtvMpc::solve`] with the window chosen by time `t` (s) since the reference's start.
+    pub fn solve_at_time(
+        &mut self,
+        state: Pose2,
+        reference: &ReferenceTrajectory,
+        t: f64,
+        obstacles: &[ConvexPolygon],
+    ) -> Result<MpcSolution, Error> {
+        if !t.is_finite() {
+            return Err(Error::Mechanics(push_mechanics::Error::NotFinite {
+                what: "MPC time",
+                value: t,
+            }));
+        }
+        let start = reference.index_at(reference.first().t + t);
+        self.solve(state, reference, start, obstacles)
+    }
+
+    /// Changes the weights without rebuilding the solver.
+    pub fn set_weights(
+        &mut self,
+        q: [f64; 3],
+        r: [f64; 2],
+        terminal: [f64; 3],
+    ) -> Result<(), Error> {
+        let ok = q
+            .iter()
+            .chain(&terminal)
+            .all(|w| w.is_finite() && *w >= 0.0)
+            && r.iter().all(|w| w.is_finite() && *w > 0.0);
+        if !ok {
+            return Err(Error::Config {
+                field: "weights",
+                problem: "state weights ≥ 0, input weights > 0, all finite".into(),
+            });
+        }
+        self.config.q = q;
+        self.config.r = r;
+        self.config.terminal = terminal;
+        let (_, values) = Self::cost_pattern(&self.config, &self.layout);
+        self.qp.update_p(&values)
+    }
+
+    /// Clamps a command to the bounds and projects it into the motion cone (rounding can put
+    /// a QP solution a hair outside).
+    fn safe(&self, u: Unicycle) -> Unicycle {
+        let c = &self.config;
+        let v = u.v.clamp(0.0, c.v_max);
+        let mut w = u.omega.clamp(-c.omega_max, c.omega_max);
+        if let Some(cone) = &c.cone {
+            w = w.clamp(-cone.kappa_right() * v, cone.kappa_left() * v);
+        }
+        Unicycle::new(v, w)
+    }
+}

@@ -1,0 +1,101 @@
+//! Driving the robot alone to a pose (repositioning), with a closed-form controller.
+
+use crate::Error;
+use push_mechanics::{normalize_angle, Pose2, Unicycle, VelocityLimits};
+
+/// A pose-stabilising unicycle controller for repositioning moves (robot not in contact):
+/// the polar-coordinate law of Aicardi et al. / Astolfi, `v = k_ρ ρ cos α`,
+/// `ω = k_α α + k_ρ (sin α cos α / α)(α + k_φ φ)` (α: bearing of the goal from the robot's
+/// heading, φ: from the goal's heading), driving forwards or backwards (whichever
+/// faces the goal), with speeds clamped to the limits.
+///
+/// This is the documented alternative to running the MPC in a robot-only mode: a move
+/// away, an alignment or an approach are short, obstacle-free by construction of their goal
+/// poses (the coordinator places them around the object), and this law converges from any
+/// start without a solver. It does not itself avoid obstacles or the object: the caller picks
+/// goals with a clear straight approach.
+///
+/// ```
+/// use push_mechanics::{integrate_arc, Pose2, VelocityLimits};
+/// use push_mpc::PoseController;
+/// let ctl = PoseController::new(VelocityLimits::TURTLEBOT3_BURGER).unwrap();
+/// let goal = Pose2::new(0.5, 0.2, 1.0).unwrap();
+/// let mut p = Pose2::default();
+/// for _ in 0..600 {
+///     p = integrate_arc(p, ctl.command(p, goal), 0.02);
+/// }
+/// assert!(ctl.arrived(p, goal, 0.01, 0.05));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoseController {
+    limits: VelocityLimits,
+    k_rho: f64,
+    k_alpha: f64,
+    k_phi: f64,
+}
+
+impl PoseController {
+    /// Gains k_ρ = 0.8, k_α = 3.0, k_φ = 1.5 (a stable choice: k_ρ > 0, k_α > 0, k_φ > 0).
+    pub fn new(limits: VelocityLimits) -> Result<Self, Error> {
+        Ok(PoseController {
+            limits: limits.validated()?,
+            k_rho: 0.8,
+            k_alpha: 3.0,
+            k_phi: 1.5,
+        })
+    }
+
+    /// The command that moves `robot` towards `goal` (both world frame).
+    pub fn command(&self, robot: Pose2, goal: Pose2) -> Unicycle {
+        if !robot.is_finite() || !goal.is_finite() {
+            return Unicycle::STOP;
+        }
+        let (dx, dy) = (goal.x - robot.x, goal.y - robot.y);
+        let rho = dx.hypot(dy);
+        let heading_error = normalize_angle(goal.theta - robot.theta);
+        if rho < 1e-4 {
+            // At the position: turn in place to the heading.
+            let w =
+                (self.k_alpha * heading_error).clamp(-self.limits.omega_max, self.limits.omega_max);
+            return Unicycle::new(0.0, w);
+        }
+        let bearing = dy.atan2(dx);
+        // With the goal behind, drive backwards: a virtual robot facing the other way
+        // (heading + π) runs the same law towards a goal turned by π.
+        let (heading, goal_heading, direction) =
+            if normalize_angle(bearing - robot.theta).abs() > std::f64::consts::FRAC_PI_2 {
+                (
+                    robot.theta + std::f64::consts::PI,
+                    goal.theta + std::f64::consts::PI,
+                    -1.0,
+                )
+            } else {
+                (robot.theta, goal.theta, 1.0)
+            };
+        let alpha = normalize_angle(bearing - heading);
+        let phi = normalize_angle(bearing - goal_heading);
+        let v = direction * self.k_rho * rho * alpha.cos();
+        let sinc = if alpha.abs() < 1e-6 {
+            1.0
+        } else {
+            alpha.sin() / alpha
+        };
+        let w = self.k_alpha * alpha + self.k_rho * sinc * alpha.cos() * (alpha + self.k_phi * phi);
+        let l = self.limits;
+        let scale = (v.abs() / l.v_max).max(w.abs() / l.omega_max).max(1.0);
+        Unicycle::new(v / scale, w / scale)
+    }
+
+    /// `true` when `robot` is within `position_tolerance` (m) and `heading_tolerance` (rad)
+    /// of `goal`.
+    pub fn arrived(
+        &self,
+        robot: Pose2,
+        goal: Pose2,
+        position_tolerance: f64,
+        heading_tolerance: f64,
+    ) -> bool {
+        robot.distance(goal) <= position_tolerance
+            && normalize_angle(goal.theta - robot.theta).abs() <= heading_tolerance
+    }
+}
