@@ -124,6 +124,8 @@ impl Qp {
             tol_gap_rel: 1e-6,
             tol_feas: 1e-6,
             tol_ktratio: 1e-5,
+            // Refinement roughly doubled the solve time for no change the closed loop shows.
+            iterative_refinement_enable: false,
             ..DefaultSettings::default()
         };
         let solver = DefaultSolver::new(&p, q, &a, b, &cones, settings)
