@@ -1,5 +1,6 @@
 //! Dubins paths against Walker's reference C library (fixtures from
 //! `conformance/generate_dubins.py`): words, lengths and sampled poses within 1e-9.
+#![allow(clippy::needless_range_loop)]
 
 use push_mechanics::Pose2;
 use push_planner::{DubinsPath, DubinsWord, Error};
