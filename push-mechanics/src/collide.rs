@@ -38,6 +38,15 @@ fn max_separation(a: &[Vector2<f64>], b: &[Vector2<f64>]) -> (f64, usize) {
     best
 }
 
+/// The larger of the two polygons' separations along their own normals.
+pub(crate) fn separation(a: &[Vector2<f64>], b: &[Vector2<f64>]) -> f64 {
+    let ab = max_separation(a, b).0;
+    if ab > 0.0 {
+        return ab;
+    }
+    ab.max(max_separation(b, a).0)
+}
+
 /// `true` if the convex polygons overlap by more than `tolerance` (m).
 pub(crate) fn overlap(a: &[Vector2<f64>], b: &[Vector2<f64>], tolerance: f64) -> bool {
     max_separation(a, b).0 < -tolerance && max_separation(b, a).0 < -tolerance

@@ -31,10 +31,11 @@ mod plant;
 mod rng;
 
 pub use plant::{ContactMode, ContactState, PlantParams, PoseNoise, QuasiStaticPlant, StepOutcome};
+pub use rng::SplitMix64;
 
 /// The README's examples, compiled and run as doctests (bt-core is a dev-dependency for them).
 #[doc = include_str!("../../README.md")]
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
 mod polygon;
-pub use polygon::ConvexPolygon;
+pub use polygon::{separation, ConvexPolygon};

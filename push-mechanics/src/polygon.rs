@@ -69,3 +69,18 @@ impl ConvexPolygon {
         self.closest_point(p).1
     }
 }
+
+/// The separating-axis gap between two convex polygons given counter-clockwise: the largest
+/// separation of one from the other along either's edge normals. Positive: apart, and a
+/// lower bound on their distance (exact unless the nearest features are two vertices);
+/// negative: overlapping, by at least that much.
+///
+/// ```
+/// use push_mechanics::{separation, ConvexPolygon};
+/// let a = ConvexPolygon::rectangle(0.0, 0.0, 1.0, 1.0).unwrap();
+/// let b = ConvexPolygon::rectangle(1.5, 0.0, 2.0, 1.0).unwrap();
+/// assert!((separation(a.vertices(), b.vertices()) - 0.5).abs() < 1e-12);
+/// ```
+pub fn separation(a: &[Vector2<f64>], b: &[Vector2<f64>]) -> f64 {
+    crate::collide::separation(a, b)
+}

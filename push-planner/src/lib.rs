@@ -5,6 +5,17 @@
 
 mod dubins;
 mod error;
+mod feasibility;
+mod planner;
+mod svg;
+mod world;
 
 pub use dubins::{DubinsPath, DubinsWord, Segment};
 pub use error::Error;
+pub use feasibility::{
+    is_reference_feasible, Feasibility, FeasibilityChecker, FeasibilityConfig, Infeasibility,
+    Sampling,
+};
+pub use planner::{ManipulationPlan, Planner, PlannerConfig, PushAction, Target};
+pub use svg::{render_svg, SIDE_COLOURS};
+pub use world::{CollisionWorld, Footprint, AUTHORS_ARENA_RECTANGLES, MAX_PART_VERTICES};

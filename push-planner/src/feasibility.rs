@@ -1,0 +1,230 @@
+//! The paper's Alg. 1: is the current reference still reachable by a collision-free Dubins path?
+
+use crate::{CollisionWorld, DubinsPath, Error, Footprint};
+use push_mechanics::{
+    ideal_robot_pose, ObjectShape, Pose2, PusherGeometry, ReferenceTrajectory, StickingModel,
+};
+use serde::{Deserialize, Serialize};
+
+/// How paths are checked: a pose every `step` metres of arc length; with
+/// `guaranteed_gap`, each checked pose must also keep `step·(1 + r/ρ)/2` from obstacles
+/// (r: the footprint's radius), so nothing between two checked poses can touch one.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Sampling {
+    /// Arc length between checked poses (m).
+    pub step: f64,
+    /// Make the check conservative between samples.
+    pub guaranteed_gap: bool,
+}
+
+impl Default for Sampling {
+    /// The authors': every 0.1 m, no inflation.
+    fn default() -> Self {
+        Sampling {
+            step: 0.1,
+            guaranteed_gap: false,
+        }
+    }
+}
+
+impl CollisionWorld {
+    /// The arc length of the first checked pose where `footprint` (carried by `path`'s
+    /// poses) collides, or `None` if the path is free.
+    pub fn path_collision(
+        &self,
+        footprint: &Footprint,
+        path: &DubinsPath,
+        sampling: Sampling,
+    ) -> Option<f64> {
+        let margin = if sampling.guaranteed_gap {
+            0.5 * sampling.step * (1.0 + footprint.radius() / path.rho())
+        } else {
+            0.0
+        };
+        let length = path.length();
+        let n = (length / sampling.step).ceil() as usize;
+        for i in 0..=n {
+            let s = (i as f64 * sampling.step).min(length);
+            if self.separation(footprint, path.sample(s), margin) <= margin {
+                return Some(s);
+            }
+        }
+        None
+    }
+}
+
+/// Alg. 1's settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FeasibilityConfig {
+    /// Dubins turning radius of the robot's path (m): the authors' 0.47.
+    pub radius: f64,
+    /// How each candidate path is checked.
+    pub sampling: Sampling,
+}
+
+impl Default for FeasibilityConfig {
+    fn default() -> Self {
+        FeasibilityConfig {
+            radius: 0.47,
+            sampling: Sampling::default(),
+        }
+    }
+}
+
+/// The verdict of Alg. 1.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Feasibility {
+    /// Reference sample `index` is reachable by the collision-free Dubins path `path`
+    /// (robot poses, world frame): the controller can rejoin there.
+    Feasible {
+        /// The reachable sample.
+        index: usize,
+        /// The robot's path to it.
+        path: DubinsPath,
+        /// Candidates examined.
+        examined: usize,
+    },
+    /// No sample is reachable.
+    Infeasible {
+        /// Why.
+        reason: Infeasibility,
+        /// Candidates examined.
+        examined: usize,
+    },
+}
+
+impl Feasibility {
+    /// `true` for [`Feasibility::Feasible`].
+    pub fn is_feasible(&self) -> bool {
+        matches!(self, Feasibility::Feasible { .. })
+    }
+}
+
+/// Why a reference is infeasible.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Infeasibility {
+    /// Robot and object, in contact where they are now, already collide.
+    StartInCollision,
+    /// Every candidate path collides.
+    EveryPathCollides,
+}
+
+/// Alg. 1 with its footprints and model prepared once, for repeated checks.
+///
+/// For each reference sample (pushing state: object centre and robot heading), the sample
+/// is shifted back by b to a robot pose, the shortest Dubins path at radius ρ from the
+/// robot's current contact pose is built, and the robot and object in contact are checked
+/// along it. The first collision-free path proves feasibility. Candidates are examined
+/// starting at the sample nearest the object, going forward to the end, then backward:
+/// the order only changes which reachable sample is reported, never the verdict.
+///
+/// ```
+/// use push_planner::{CollisionWorld, FeasibilityChecker, FeasibilityConfig};
+/// use push_mechanics::*;
+/// let shape = ObjectShape::square(0.09).unwrap();
+/// let robot = PusherGeometry::turtlebot3_burger();
+/// let world = CollisionWorld::authors_arena();
+/// let model = StickingModel::centred(0.08).unwrap();
+/// let start = Pose2::new(-0.3, 0.5, 0.0).unwrap(); // pushing state at the corridor's mouth
+/// let reference = ReferenceTrajectory::from_commands(start, &[Unicycle::new(0.05, 0.0); 200], 0.1, &model, 2).unwrap();
+/// let checker = FeasibilityChecker::new(&shape, &robot, 2, FeasibilityConfig::default()).unwrap();
+/// let object = Pose2::new(-0.3, 0.52, 0.05).unwrap(); // a little off
+/// assert!(checker.check(&reference, object, &world).unwrap().is_feasible());
+/// ```
+#[derive(Debug, Clone)]
+pub struct FeasibilityChecker {
+    shape: ObjectShape,
+    pusher: PusherGeometry,
+    side: usize,
+    footprint: Footprint,
+    model: StickingModel,
+    config: FeasibilityConfig,
+}
+
+impl FeasibilityChecker {
+    /// Prepares the check for pushing `side` of `shape` with `pusher`.
+    pub fn new(
+        shape: &ObjectShape,
+        pusher: &PusherGeometry,
+        side: usize,
+        config: FeasibilityConfig,
+    ) -> Result<Self, Error> {
+        if !(config.radius.is_finite() && config.radius > 0.0) {
+            return Err(Error::BadRadius(config.radius));
+        }
+        if !(config.sampling.step.is_finite() && config.sampling.step > 0.0) {
+            return Err(Error::BadStep {
+                what: "sampling step",
+                value: config.sampling.step,
+            });
+        }
+        let s = shape.side(side)?;
+        Ok(FeasibilityChecker {
+            shape: shape.clone(),
+            pusher: pusher.clone(),
+            side,
+            footprint: Footprint::in_contact(shape, side, pusher)?,
+            model: StickingModel::centred(pusher.contact_distance(s))?,
+            config,
+        })
+    }
+
+    /// The robot+object footprint checked along paths (robot frame).
+    pub fn footprint(&self) -> &Footprint {
+        &self.footprint
+    }
+
+    /// Alg. 1 for the object at `object` (world frame) and `reference`.
+    pub fn check(
+        &self,
+        reference: &ReferenceTrajectory,
+        object: Pose2,
+        world: &CollisionWorld,
+    ) -> Result<Feasibility, Error> {
+        let robot = ideal_robot_pose(object, &self.shape, self.side, &self.pusher)?;
+        if world.collides(&self.footprint, robot) {
+            return Ok(Feasibility::Infeasible {
+                reason: Infeasibility::StartInCollision,
+                examined: 0,
+            });
+        }
+        let samples = reference.samples();
+        let here = self.model.object_state(robot);
+        let nearest = reference.nearest_index(here);
+        let order = (nearest..samples.len()).chain((0..nearest).rev());
+        let mut examined = 0;
+        for index in order {
+            examined += 1;
+            let goal = self.model.robot_pose(samples[index].state);
+            let path = DubinsPath::shortest(robot, goal, self.config.radius)?;
+            if world
+                .path_collision(&self.footprint, &path, self.config.sampling)
+                .is_none()
+            {
+                return Ok(Feasibility::Feasible {
+                    index,
+                    path,
+                    examined,
+                });
+            }
+        }
+        Ok(Feasibility::Infeasible {
+            reason: Infeasibility::EveryPathCollides,
+            examined,
+        })
+    }
+}
+
+/// Alg. 1 as one call: is `reference` (for its side) reachable from the object at `object`
+/// (world frame) in `world`? See [`FeasibilityChecker`] for repeated checks.
+pub fn is_reference_feasible(
+    reference: &ReferenceTrajectory,
+    object: Pose2,
+    shape: &ObjectShape,
+    pusher: &PusherGeometry,
+    world: &CollisionWorld,
+    config: FeasibilityConfig,
+) -> Result<Feasibility, Error> {
+    FeasibilityChecker::new(shape, pusher, reference.side(), config)?
+        .check(reference, object, world)
+}

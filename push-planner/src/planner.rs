@@ -1,0 +1,755 @@
+//! The two-layer planner: RRT* for a clearance-aware object path, then A* over pushing
+//! trajectories tied to the object's sides.
+
+use crate::{CollisionWorld, DubinsPath, Error, Footprint, Sampling};
+use push_mechanics::{
+    contact_offset, ideal_robot_pose, normalize_angle, ObjectShape, Pose2, PusherGeometry,
+    ReferenceSample, ReferenceTrajectory, SplitMix64, StickingModel, Unicycle, Vector2,
+};
+use std::collections::{BinaryHeap, HashMap};
+use std::time::{Duration, Instant};
+
+/// Where the object must go (world frame).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Target {
+    /// A position, any orientation (the authors' check).
+    Position(Vector2<f64>),
+    /// A full pose.
+    Pose(Pose2),
+}
+
+impl Target {
+    fn position(&self) -> Vector2<f64> {
+        match self {
+            Target::Position(p) => *p,
+            Target::Pose(p) => p.position(),
+        }
+    }
+}
+
+/// One pushing action: push `side` along `trajectory` (timed pushing states).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PushAction {
+    /// The side pushed.
+    pub side: usize,
+    /// The timed reference, a pose every `sample_time` at the pushing speed.
+    pub trajectory: ReferenceTrajectory,
+}
+
+/// A manipulation plan: pushing actions in order, and how it was found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ManipulationPlan {
+    /// The actions.
+    pub actions: Vec<PushAction>,
+    /// The RRT* path of the object's centre (world frame), start to target.
+    pub object_path: Vec<Vector2<f64>>,
+    /// The RRT* tree's edges, for pictures.
+    pub tree: Vec<(Vector2<f64>, Vector2<f64>)>,
+    /// Total pushing length (m).
+    pub length: f64,
+    /// Side changes (repositionings) between actions.
+    pub side_changes: usize,
+    /// RRT* iterations used.
+    pub iterations: usize,
+}
+
+/// Planner settings (SI units).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlannerConfig {
+    /// Turning radius of pushing paths (m): the authors' 0.47.
+    pub radius: f64,
+    /// Pushing speed (m/s): 0.05.
+    pub push_speed: f64,
+    /// Reference sample time (s): 0.1.
+    pub sample_time: f64,
+    /// RRT* iterations.
+    pub iterations: usize,
+    /// RRT* steering step (m).
+    pub step: f64,
+    /// Probability of sampling the target.
+    pub goal_bias: f64,
+    /// Largest rewiring radius (m).
+    pub rewire_radius: f64,
+    /// Clearance the object's centre keeps in the RRT* layer (m).
+    pub clearance: f64,
+    /// Weight of the clearance term: an edge costs `length · (1 + w / clearance)`.
+    pub clearance_weight: f64,
+    /// Cost of one repositioning (side change), in metres of pushing.
+    pub side_change_cost: f64,
+    /// Distance the robot backs off and approaches from (m): 0.25.
+    pub standoff: f64,
+    /// How A* edges are checked.
+    pub sampling: Sampling,
+    /// How far ahead along the waypoints one A* edge may reach.
+    pub lookahead: usize,
+    /// Largest heading error at a `Target::Pose` (rad).
+    pub heading_tolerance: f64,
+    /// Wall-clock budget for one plan.
+    pub time_budget: Duration,
+    /// Seed of the RRT* sampler.
+    pub seed: u64,
+}
+
+impl Default for PlannerConfig {
+    fn default() -> Self {
+        PlannerConfig {
+            radius: 0.47,
+            push_speed: 0.05,
+            sample_time: 0.1,
+            iterations: 1500,
+            step: 0.15,
+            goal_bias: 0.05,
+            rewire_radius: 0.5,
+            clearance: 0.12,
+            clearance_weight: 0.05,
+            side_change_cost: 1.0,
+            standoff: 0.25,
+            sampling: Sampling {
+                step: 0.05,
+                guaranteed_gap: true,
+            },
+            lookahead: 5,
+            heading_tolerance: 0.05,
+            time_budget: Duration::from_secs(5),
+            seed: 1,
+        }
+    }
+}
+
+/// The two-layer planner of the paper's framework.
+///
+/// 1. **RRT\*** over the object's position, cost = length + a clearance term, seeded and
+///    deterministic, within an iteration and a time budget; the path is then shortcut.
+/// 2. **A\*** over (waypoint, side): each edge is the robot's shortest Dubins path at the
+///    pushing radius between waypoint poses, checked for robot and object in contact; a
+///    side change costs a repositioning, allowed only where the robot alone has room to
+///    back off by the standoff, go round the object and approach the new side.
+///
+/// ```no_run
+/// use push_planner::{CollisionWorld, Planner, PlannerConfig, Target};
+/// use push_mechanics::*;
+/// let planner = Planner::new(ObjectShape::square(0.09).unwrap(), PusherGeometry::turtlebot3_burger(),
+///     CollisionWorld::authors_arena(), PlannerConfig::default()).unwrap();
+/// let plan = planner.plan(Pose2::new(-0.35, -0.5, 0.0).unwrap(), Target::Position(Vector2::new(1.9, 1.0))).unwrap();
+/// assert!(!plan.actions.is_empty());
+/// ```
+#[derive(Debug, Clone)]
+pub struct Planner {
+    shape: ObjectShape,
+    pusher: PusherGeometry,
+    world: CollisionWorld,
+    config: PlannerConfig,
+    contact: Vec<Footprint>,
+    robot: Footprint,
+    object: Footprint,
+    /// Robot heading minus object heading when pushing each side.
+    side_angle: Vec<f64>,
+    models: Vec<StickingModel>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct State {
+    cost: f64,
+    priority: f64,
+    id: usize,
+}
+
+impl Eq for State {}
+impl PartialOrd for State {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for State {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        // Min-heap on priority, ties by id for determinism.
+        other
+            .priority
+            .total_cmp(&self.priority)
+            .then_with(|| other.id.cmp(&self.id))
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+struct SearchNode {
+    waypoint: usize,
+    side: usize,
+    heading: f64,
+    parent: Option<usize>,
+    path: Option<DubinsPath>,
+    cost: f64,
+}
+
+impl Planner {
+    /// A planner for `shape` pushed by `pusher` in `world`.
+    pub fn new(
+        shape: ObjectShape,
+        pusher: PusherGeometry,
+        world: CollisionWorld,
+        config: PlannerConfig,
+    ) -> Result<Self, Error> {
+        let positive = |v: f64| v.is_finite() && v > 0.0;
+        if !positive(config.radius) {
+            return Err(Error::BadRadius(config.radius));
+        }
+        for (ok, field) in [
+            (positive(config.push_speed), "push_speed"),
+            (positive(config.sample_time), "sample_time"),
+            (positive(config.step), "step"),
+            (positive(config.rewire_radius), "rewire_radius"),
+            (
+                config.clearance.is_finite() && config.clearance >= 0.0,
+                "clearance",
+            ),
+            (
+                config.clearance_weight.is_finite() && config.clearance_weight >= 0.0,
+                "clearance_weight",
+            ),
+            (
+                config.side_change_cost.is_finite() && config.side_change_cost >= 0.0,
+                "side_change_cost",
+            ),
+            (positive(config.standoff), "standoff"),
+            (positive(config.sampling.step), "sampling.step"),
+            ((0.0..1.0).contains(&config.goal_bias), "goal_bias"),
+            (
+                config.iterations > 0 && config.lookahead > 0,
+                "iterations/lookahead",
+            ),
+            (positive(config.heading_tolerance), "heading_tolerance"),
+        ] {
+            if !ok {
+                return Err(Error::Config {
+                    field,
+                    problem: "out of range",
+                });
+            }
+        }
+        let mut contact = Vec::new();
+        let mut side_angle = Vec::new();
+        let mut models = Vec::new();
+        for side in 0..shape.sides().len() {
+            // Sides wider than the bumper cannot be pushed in full contact: left out.
+            match contact_offset(&shape, side, &pusher) {
+                Ok(o) => {
+                    contact.push(Footprint::in_contact(&shape, side, &pusher)?);
+                    side_angle.push(-o.theta);
+                    models.push(
+                        StickingModel::new(o.x, o.y)
+                            .or_else(|_| StickingModel::centred(o.x.abs().max(1e-6)))?,
+                    );
+                }
+                Err(push_mechanics::Error::SideWiderThanBumper { .. }) => {
+                    contact.push(Footprint::robot(&pusher)?);
+                    side_angle.push(f64::NAN);
+                    models.push(StickingModel::centred(1.0)?);
+                }
+                Err(e) => return Err(e.into()),
+            }
+        }
+        if side_angle.iter().all(|a| a.is_nan()) {
+            return Err(Error::Config {
+                field: "shape",
+                problem: "no side fits on the bumper",
+            });
+        }
+        Ok(Planner {
+            robot: Footprint::robot(&pusher)?,
+            object: Footprint::object(&shape)?,
+            shape,
+            pusher,
+            world,
+            config,
+            contact,
+            side_angle,
+            models,
+        })
+    }
+
+    /// The collision world.
+    pub fn world(&self) -> &CollisionWorld {
+        &self.world
+    }
+    /// The settings.
+    pub fn config(&self) -> &PlannerConfig {
+        &self.config
+    }
+    /// The robot+object footprint in contact on `side` (robot frame).
+    pub fn contact_footprint(&self, side: usize) -> Option<&Footprint> {
+        self.contact.get(side)
+    }
+
+    /// Plans from the object at `object` (world frame) to `target`: from the start, or
+    /// again from wherever the object is after a displacement.
+    pub fn plan(&self, object: Pose2, target: Target) -> Result<ManipulationPlan, Error> {
+        let began = Instant::now();
+        let object = object.validated()?;
+        let goal = target.position();
+        if !(goal.x.is_finite() && goal.y.is_finite()) {
+            return Err(Error::TargetInvalid("is not finite"));
+        }
+        if let Target::Pose(p) = target {
+            p.validated()?;
+        }
+        let b = self.world.bounds();
+        let inside = |p: Vector2<f64>| p.x > b[0] && p.x < b[2] && p.y > b[1] && p.y < b[3];
+        if !inside(object.position()) {
+            return Err(Error::StartInvalid("is outside the map"));
+        }
+        if self.world.collides(&self.object, object) {
+            return Err(Error::StartInvalid("overlaps an obstacle"));
+        }
+        if !inside(goal) {
+            return Err(Error::TargetInvalid("is outside the map"));
+        }
+        let target_pose = Pose2 {
+            x: goal.x,
+            y: goal.y,
+            theta: match target {
+                Target::Pose(p) => p.theta,
+                Target::Position(_) => object.theta,
+            },
+        };
+        if self.world.point_clearance(goal) <= 0.0 {
+            return Err(Error::TargetInvalid("lies inside an obstacle"));
+        }
+        if matches!(target, Target::Pose(_)) && self.world.collides(&self.object, target_pose) {
+            return Err(Error::TargetInvalid("pose overlaps an obstacle"));
+        }
+        let (path, tree, iterations) = self.rrt_star(object.position(), goal, began)?;
+        let waypoints = self.shortcut(&path);
+        let (actions, length, side_changes) = self.search(object, target, &waypoints, began)?;
+        Ok(ManipulationPlan {
+            actions,
+            object_path: waypoints,
+            tree,
+            length,
+            side_changes,
+            iterations,
+        })
+    }
+
+    fn edge_clearance(&self, a: Vector2<f64>, b: Vector2<f64>) -> f64 {
+        let d = (b - a).norm();
+        let n = (d / 0.02).ceil().max(1.0) as usize;
+        (0..=n)
+            .map(|i| {
+                self.world
+                    .point_clearance(a + (b - a) * (i as f64 / n as f64))
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    fn edge_cost(&self, a: Vector2<f64>, b: Vector2<f64>) -> Option<f64> {
+        let clear = self.edge_clearance(a, b);
+        (clear >= self.config.clearance)
+            .then(|| (b - a).norm() * (1.0 + self.config.clearance_weight / clear.min(1.0)))
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn rrt_star(
+        &self,
+        start: Vector2<f64>,
+        goal: Vector2<f64>,
+        began: Instant,
+    ) -> Result<(Vec<Vector2<f64>>, Vec<(Vector2<f64>, Vector2<f64>)>, usize), Error> {
+        let c = &self.config;
+        if self.world.point_clearance(goal) < c.clearance {
+            return Err(Error::TargetInvalid(
+                "has less clearance than the planner keeps",
+            ));
+        }
+        let mut rng = SplitMix64::new(c.seed);
+        let b = self.world.bounds();
+        let mut nodes: Vec<Vector2<f64>> = vec![start];
+        let mut parent: Vec<usize> = vec![0];
+        let mut cost: Vec<f64> = vec![0.0];
+        let mut best_goal: Option<(usize, f64)> = None;
+        let mut iterations = 0;
+        for it in 0..c.iterations {
+            iterations = it + 1;
+            if began.elapsed() > c.time_budget {
+                break;
+            }
+            let sample = if rng.uniform() < c.goal_bias {
+                goal
+            } else {
+                Vector2::new(
+                    b[0] + rng.uniform() * (b[2] - b[0]),
+                    b[1] + rng.uniform() * (b[3] - b[1]),
+                )
+            };
+            let (near_i, near_d) = nodes
+                .iter()
+                .enumerate()
+                .map(|(i, p)| (i, (p - sample).norm()))
+                .fold((0, f64::INFINITY), |a, x| if x.1 < a.1 { x } else { a });
+            if near_d < 1e-9 {
+                continue;
+            }
+            let new = if near_d > c.step {
+                nodes[near_i] + (sample - nodes[near_i]) * (c.step / near_d)
+            } else {
+                sample
+            };
+            if self.world.point_clearance(new) < c.clearance {
+                continue;
+            }
+            let n = nodes.len() as f64;
+            let radius =
+                (c.rewire_radius * (n.ln() / n).sqrt() * 3.0).clamp(c.step, c.rewire_radius);
+            let near: Vec<usize> = (0..nodes.len())
+                .filter(|&i| (nodes[i] - new).norm() <= radius)
+                .collect();
+            let mut best: Option<(usize, f64)> = None;
+            for &i in &near {
+                if let Some(e) = self.edge_cost(nodes[i], new) {
+                    let total = cost[i] + e;
+                    if best.is_none_or(|b| total < b.1) {
+                        best = Some((i, total));
+                    }
+                }
+            }
+            let Some((p, total)) = best else { continue };
+            let id = nodes.len();
+            nodes.push(new);
+            parent.push(p);
+            cost.push(total);
+            for &i in &near {
+                if i == p {
+                    continue;
+                }
+                if let Some(e) = self.edge_cost(new, nodes[i]) {
+                    if total + e < cost[i] {
+                        let delta = total + e - cost[i];
+                        parent[i] = id;
+                        // Propagate the improvement to i's descendants.
+                        let mut stack = vec![i];
+                        while let Some(k) = stack.pop() {
+                            cost[k] += delta;
+                            for (j, &pj) in parent.iter().enumerate() {
+                                if pj == k && j != k {
+                                    stack.push(j);
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+            if (new - goal).norm() <= c.step {
+                if let Some(e) = self.edge_cost(new, goal) {
+                    if best_goal.is_none_or(|g| total + e < g.1) {
+                        best_goal = Some((id, total + e));
+                    }
+                }
+            }
+        }
+        // Re-evaluate the goal connection with the rewired costs.
+        let mut best: Option<(usize, f64)> = None;
+        for i in 0..nodes.len() {
+            if (nodes[i] - goal).norm() <= c.step {
+                if let Some(e) = self.edge_cost(nodes[i], goal) {
+                    if best.is_none_or(|b| cost[i] + e < b.1) {
+                        best = Some((i, cost[i] + e));
+                    }
+                }
+            }
+        }
+        let _ = best_goal;
+        let Some((last, _)) = best else {
+            return Err(Error::NoPlan(format!(
+                "RRT* did not reach the target in {iterations} iterations"
+            )));
+        };
+        let mut path = vec![goal];
+        let mut k = last;
+        let mut guard = 0;
+        while k != 0 && guard <= nodes.len() {
+            path.push(nodes[k]);
+            k = parent[k];
+            guard += 1;
+        }
+        path.push(start);
+        path.reverse();
+        let tree = (1..nodes.len())
+            .map(|i| (nodes[parent[i]], nodes[i]))
+            .collect();
+        Ok((path, tree, iterations))
+    }
+
+    /// Greedy shortcutting, then waypoints at most `4·step` apart.
+    fn shortcut(&self, path: &[Vector2<f64>]) -> Vec<Vector2<f64>> {
+        let mut out = vec![path[0]];
+        let mut i = 0;
+        while i + 1 < path.len() {
+            let mut j = path.len() - 1;
+            while j > i + 1 && self.edge_clearance(path[i], path[j]) < self.config.clearance {
+                j -= 1;
+            }
+            out.push(path[j]);
+            i = j;
+        }
+        let spacing = 4.0 * self.config.step;
+        let mut dense = vec![out[0]];
+        for w in out.windows(2) {
+            let d = (w[1] - w[0]).norm();
+            let n = (d / spacing).ceil().max(1.0) as usize;
+            for k in 1..=n {
+                dense.push(w[0] + (w[1] - w[0]) * (k as f64 / n as f64));
+            }
+        }
+        dense
+    }
+
+    fn robot_at(&self, object_position: Vector2<f64>, heading: f64, side: usize) -> Pose2 {
+        let model = &self.models[side];
+        model.robot_pose(Pose2 {
+            x: object_position.x,
+            y: object_position.y,
+            theta: normalize_angle(heading),
+        })
+    }
+
+    /// Can the robot alone leave `from` side and reach `to` side of the object at `object`?
+    fn can_reposition(&self, object: Pose2, to: usize) -> bool {
+        let Ok(contact) = ideal_robot_pose(object, &self.shape, to, &self.pusher) else {
+            return false;
+        };
+        let (s, c) = contact.theta.sin_cos();
+        // Approach straight in from the standoff; the robot alone must fit at every step,
+        // and the object's surroundings must leave the standoff ring free around it.
+        for k in 0..=5 {
+            let d = self.config.standoff * k as f64 / 5.0;
+            let p = Pose2 {
+                x: contact.x - c * d,
+                y: contact.y - s * d,
+                theta: contact.theta,
+            };
+            if self.world.collides(&self.robot, p) {
+                return false;
+            }
+        }
+        true
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn search(
+        &self,
+        object: Pose2,
+        target: Target,
+        waypoints: &[Vector2<f64>],
+        began: Instant,
+    ) -> Result<(Vec<PushAction>, f64, usize), Error> {
+        let c = &self.config;
+        let last = waypoints.len() - 1;
+        let goal = waypoints[last];
+        let direction = |i: usize| -> f64 {
+            let (a, b) = if i == 0 {
+                (waypoints[0], waypoints[1.min(last)])
+            } else if i == last {
+                (waypoints[last - 1], waypoints[last])
+            } else {
+                (waypoints[i - 1], waypoints[i + 1])
+            };
+            (b.y - a.y).atan2(b.x - a.x)
+        };
+        let sides: Vec<usize> = (0..self.side_angle.len())
+            .filter(|&s| !self.side_angle[s].is_nan())
+            .collect();
+        let mut nodes: Vec<SearchNode> = Vec::new();
+        let mut heap = BinaryHeap::new();
+        let mut best: HashMap<(usize, usize, i64), f64> = HashMap::new();
+        let key = |w: usize, s: usize, h: f64| (w, s, (normalize_angle(h) * 1e4).round() as i64);
+        let h = |w: usize| (waypoints[w] - goal).norm();
+        for &s in &sides {
+            let heading = object.theta + self.side_angle[s];
+            if !self.can_reposition(object, s) {
+                continue;
+            }
+            let id = nodes.len();
+            nodes.push(SearchNode {
+                waypoint: 0,
+                side: s,
+                heading,
+                parent: None,
+                path: None,
+                cost: c.side_change_cost,
+            });
+            best.insert(key(0, s, heading), c.side_change_cost);
+            heap.push(State {
+                cost: c.side_change_cost,
+                priority: c.side_change_cost + h(0),
+                id,
+            });
+        }
+        let mut found = None;
+        while let Some(State { cost, id, .. }) = heap.pop() {
+            if began.elapsed() > c.time_budget {
+                return Err(Error::NoPlan("A* ran out of time".into()));
+            }
+            let node = nodes[id];
+            if cost > node.cost + 1e-12 {
+                continue;
+            }
+            if node.waypoint == last {
+                found = Some(id);
+                break;
+            }
+            let start_pose = self.robot_at(waypoints[node.waypoint], node.heading, node.side);
+            // Push along the same side to a later waypoint.
+            #[allow(clippy::needless_range_loop)] // j is also the node's waypoint index
+            for j in node.waypoint + 1..=(node.waypoint + c.lookahead).min(last) {
+                let end_heading = if j == last {
+                    match target {
+                        Target::Pose(p) => p.theta + self.side_angle[node.side],
+                        Target::Position(_) => direction(j),
+                    }
+                } else {
+                    direction(j)
+                };
+                let end_pose = self.robot_at(waypoints[j], end_heading, node.side);
+                let Ok(path) = DubinsPath::shortest(start_pose, end_pose, c.radius) else {
+                    continue;
+                };
+                let total = cost + path.length();
+                let k = key(j, node.side, end_heading);
+                if best.get(&k).is_some_and(|&b| b <= total) {
+                    continue;
+                }
+                if self
+                    .world
+                    .path_collision(&self.contact[node.side], &path, c.sampling)
+                    .is_some()
+                {
+                    continue;
+                }
+                best.insert(k, total);
+                let nid = nodes.len();
+                nodes.push(SearchNode {
+                    waypoint: j,
+                    side: node.side,
+                    heading: end_heading,
+                    parent: Some(id),
+                    path: Some(path),
+                    cost: total,
+                });
+                heap.push(State {
+                    cost: total,
+                    priority: total + h(j),
+                    id: nid,
+                });
+            }
+            // Change sides here: the object keeps its orientation, the robot repositions.
+            if node.path.is_some() {
+                let object_heading = node.heading - self.side_angle[node.side];
+                let here = waypoints[node.waypoint];
+                let object_pose = Pose2 {
+                    x: here.x,
+                    y: here.y,
+                    theta: normalize_angle(object_heading),
+                };
+                for &s in &sides {
+                    if s == node.side {
+                        continue;
+                    }
+                    let heading = object_heading + self.side_angle[s];
+                    let total = cost + c.side_change_cost;
+                    let k = key(node.waypoint, s, heading);
+                    if best.get(&k).is_some_and(|&b| b <= total) {
+                        continue;
+                    }
+                    if !self.can_reposition(object_pose, s) {
+                        continue;
+                    }
+                    best.insert(k, total);
+                    let nid = nodes.len();
+                    nodes.push(SearchNode {
+                        waypoint: node.waypoint,
+                        side: s,
+                        heading,
+                        parent: Some(id),
+                        path: None,
+                        cost: total,
+                    });
+                    heap.push(State {
+                        cost: total,
+                        priority: total + h(node.waypoint),
+                        id: nid,
+                    });
+                }
+            }
+        }
+        let Some(end) = found else {
+            return Err(Error::NoPlan(
+                "no sequence of pushes reaches the target".into(),
+            ));
+        };
+        // Walk back: (side, path) segments in order.
+        let mut segments: Vec<(usize, DubinsPath)> = Vec::new();
+        let mut k = Some(end);
+        while let Some(i) = k {
+            if let Some(p) = nodes[i].path {
+                segments.push((nodes[i].side, p));
+            }
+            k = nodes[i].parent;
+        }
+        segments.reverse();
+        let mut actions: Vec<PushAction> = Vec::new();
+        let mut length = 0.0;
+        let mut i = 0;
+        while i < segments.len() {
+            let side = segments[i].0;
+            let mut run = vec![segments[i].1];
+            while i + 1 < segments.len() && segments[i + 1].0 == side {
+                i += 1;
+                run.push(segments[i].1);
+            }
+            i += 1;
+            length += run.iter().map(|p| p.length()).sum::<f64>();
+            actions.push(PushAction {
+                side,
+                trajectory: self.timed(&run, side)?,
+            });
+        }
+        let changes = actions.len().saturating_sub(1);
+        Ok((actions, length, changes))
+    }
+
+    /// Samples robot paths at the pushing speed into a timed reference of pushing states.
+    fn timed(&self, paths: &[DubinsPath], side: usize) -> Result<ReferenceTrajectory, Error> {
+        let c = &self.config;
+        let ds = c.push_speed * c.sample_time;
+        let model = &self.models[side];
+        let mut samples = Vec::new();
+        let mut t = 0.0;
+        for (n, path) in paths.iter().enumerate() {
+            let length = path.length();
+            let steps = (length / ds).floor() as usize;
+            let first = if n == 0 { 0 } else { 1 };
+            for k in first..=steps {
+                let s = k as f64 * ds;
+                let robot = path.sample(s);
+                let kappa = path.curvature_at(s);
+                samples.push(ReferenceSample {
+                    t,
+                    state: model.object_state(robot),
+                    u: Unicycle::new(c.push_speed, c.push_speed * kappa),
+                });
+                t += c.sample_time;
+            }
+            if length - steps as f64 * ds > 1e-9 {
+                let robot = path.end();
+                samples.push(ReferenceSample {
+                    t: t - c.sample_time + (length - steps as f64 * ds) / c.push_speed,
+                    state: model.object_state(robot),
+                    u: Unicycle::new(c.push_speed, 0.0),
+                });
+                t = samples.last().map_or(t, |s| s.t) + c.sample_time;
+            }
+        }
+        if let Some(last) = samples.last_mut() {
+            last.u = Unicycle::STOP;
+        }
+        Ok(ReferenceTrajectory::new(samples, side)?)
+    }
+}

@@ -1,0 +1,304 @@
+//! The collision world: convex obstacles in a bounded map, footprints, and their queries.
+
+use crate::Error;
+use parry2d_f64::math::{Pose as ParryPose, Vector as ParryVector};
+use parry2d_f64::shape::ConvexPolygon as ParryPolygon;
+use push_mechanics::{
+    contact_offset, separation, ConvexPolygon, ObjectShape, Pose2, PusherGeometry, Vector2,
+};
+
+fn to_parry(v: &Vector2<f64>) -> ParryVector {
+    ParryVector::new(v.x, v.y)
+}
+
+fn parry_polygon(vertices: &[Vector2<f64>]) -> Result<ParryPolygon, Error> {
+    // `from_convex_polyline` returns None for degenerate input; ours is validated convex.
+    ParryPolygon::from_convex_polyline(vertices.iter().map(to_parry).collect()).ok_or(
+        Error::Mechanics(push_mechanics::Error::Degenerate(
+            "parry rejected the polygon",
+        )),
+    )
+}
+
+#[derive(Debug, Clone)]
+struct Obstacle {
+    polygon: ConvexPolygon,
+    shape: ParryPolygon,
+    aabb: [f64; 4],
+}
+
+/// Most vertices a footprint part may have (placed on the stack in the hot path).
+pub const MAX_PART_VERTICES: usize = 16;
+
+/// A rigid body (or several) moving with one pose: convex parts in the body frame.
+#[derive(Debug, Clone)]
+pub struct Footprint {
+    parts: Vec<Part>,
+    radius: f64,
+}
+
+#[derive(Debug, Clone)]
+struct Part {
+    local: Vec<Vector2<f64>>,
+    shape: ParryPolygon,
+}
+
+impl Footprint {
+    /// From convex parts given in the body frame.
+    pub fn new(parts: &[ConvexPolygon]) -> Result<Self, Error> {
+        if parts.is_empty() {
+            return Err(Error::Config {
+                field: "footprint",
+                problem: "needs at least one part",
+            });
+        }
+        let mut out = Vec::with_capacity(parts.len());
+        for p in parts {
+            if p.vertices().len() > MAX_PART_VERTICES {
+                return Err(Error::Config {
+                    field: "footprint",
+                    problem: "parts may have at most 16 vertices",
+                });
+            }
+            out.push(Part {
+                local: p.vertices().to_vec(),
+                shape: parry_polygon(p.vertices())?,
+            });
+        }
+        let radius = out
+            .iter()
+            .flat_map(|p| p.local.iter().map(|v| v.norm()))
+            .fold(0.0, f64::max);
+        Ok(Footprint { parts: out, radius })
+    }
+
+    /// The object alone, in its frame (at its centroid).
+    pub fn object(shape: &ObjectShape) -> Result<Self, Error> {
+        let v: Vec<[f64; 2]> = shape.vertices().iter().map(|p| [p.x, p.y]).collect();
+        Self::new(&[ConvexPolygon::new(&v)?])
+    }
+
+    /// The robot alone, in its frame (axle centre).
+    pub fn robot(pusher: &PusherGeometry) -> Result<Self, Error> {
+        let v: Vec<[f64; 2]> = pusher.footprint().iter().map(|p| [p.x, p.y]).collect();
+        Self::new(&[ConvexPolygon::new(&v)?])
+    }
+
+    /// Robot and object in full-side contact on `side`, in the robot frame.
+    pub fn in_contact(
+        shape: &ObjectShape,
+        side: usize,
+        pusher: &PusherGeometry,
+    ) -> Result<Self, Error> {
+        let o = contact_offset(shape, side, pusher)?;
+        let (s, c) = o.theta.sin_cos();
+        let object: Vec<[f64; 2]> = shape
+            .vertices()
+            .iter()
+            .map(|p| [o.x + c * p.x - s * p.y, o.y + s * p.x + c * p.y])
+            .collect();
+        let robot: Vec<[f64; 2]> = pusher.footprint().iter().map(|p| [p.x, p.y]).collect();
+        Self::new(&[ConvexPolygon::new(&robot)?, ConvexPolygon::new(&object)?])
+    }
+
+    /// Largest distance of any footprint point from the body origin (m).
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+}
+
+/// Convex obstacles (world frame) inside rectangular map bounds; leaving the bounds counts
+/// as a collision.
+///
+/// Point tests and the hot path of path checking use separating axes on the placed
+/// polygons behind an AABB cull (about 20 ns a pair, against parry's 160 ns for the same
+/// intersection test); exact distances ([`CollisionWorld::clearance`]) use parry2d-f64.
+///
+/// ```
+/// use push_planner::{CollisionWorld, Footprint};
+/// use push_mechanics::{ObjectShape, Pose2};
+/// let world = CollisionWorld::authors_arena();
+/// let object = Footprint::object(&ObjectShape::square(0.09).unwrap()).unwrap();
+/// assert!(!world.collides(&object, Pose2::new(-0.35, -0.5, 0.0).unwrap()));
+/// assert!(world.collides(&object, Pose2::new(0.75, 0.0, 0.0).unwrap())); // inside a block
+/// ```
+#[derive(Debug, Clone)]
+pub struct CollisionWorld {
+    bounds: [f64; 4],
+    obstacles: Vec<Obstacle>,
+}
+
+impl CollisionWorld {
+    /// An empty map `x ∈ [x0, x1]`, `y ∈ [y0, y1]` (world frame, m).
+    pub fn new(x0: f64, y0: f64, x1: f64, y1: f64) -> Result<Self, Error> {
+        if !(x0.is_finite()
+            && y0.is_finite()
+            && x1.is_finite()
+            && y1.is_finite()
+            && x0 < x1
+            && y0 < y1)
+        {
+            return Err(Error::Config {
+                field: "map bounds",
+                problem: "must be finite with x0 < x1 and y0 < y1",
+            });
+        }
+        Ok(CollisionWorld {
+            bounds: [x0, y0, x1, y1],
+            obstacles: Vec::new(),
+        })
+    }
+
+    /// The authors' arena (ARCHITECTURE.md): 3.0 × 2.5 m from (−0.75, −1.0), 5 cm walls
+    /// around, and two blocks at x ∈ [0.25, 1.25] leaving a 0.5 m corridor at
+    /// y ∈ [0.25, 0.75].
+    pub fn authors_arena() -> Self {
+        let mut w = CollisionWorld {
+            bounds: [-0.75, -1.0, 2.25, 1.5],
+            obstacles: Vec::new(),
+        };
+        for r in AUTHORS_ARENA_RECTANGLES {
+            if let Ok(p) = ConvexPolygon::rectangle(r[0], r[1], r[2], r[3]) {
+                let _ = w.add_obstacle(p);
+            }
+        }
+        w
+    }
+
+    /// Adds a convex obstacle (world frame).
+    pub fn add_obstacle(&mut self, polygon: ConvexPolygon) -> Result<(), Error> {
+        let shape = parry_polygon(polygon.vertices())?;
+        let v = polygon.vertices();
+        let aabb = v
+            .iter()
+            .fold([f64::MAX, f64::MAX, f64::MIN, f64::MIN], |a, p| {
+                [a[0].min(p.x), a[1].min(p.y), a[2].max(p.x), a[3].max(p.y)]
+            });
+        self.obstacles.push(Obstacle {
+            polygon,
+            shape,
+            aabb,
+        });
+        Ok(())
+    }
+
+    /// The map bounds `[x0, y0, x1, y1]`.
+    pub fn bounds(&self) -> [f64; 4] {
+        self.bounds
+    }
+
+    /// The obstacles.
+    pub fn obstacles(&self) -> impl Iterator<Item = &ConvexPolygon> + '_ {
+        self.obstacles.iter().map(|o| &o.polygon)
+    }
+
+    /// `true` if `p` (world frame) is inside the bounds and no obstacle.
+    pub fn point_free(&self, p: Vector2<f64>) -> bool {
+        let b = self.bounds;
+        p.x > b[0]
+            && p.x < b[2]
+            && p.y > b[1]
+            && p.y < b[3]
+            && self.obstacles.iter().all(|o| o.polygon.distance(p) > 0.0)
+    }
+
+    /// Distance from `p` to the nearest obstacle or map edge (m); negative inside one.
+    pub fn point_clearance(&self, p: Vector2<f64>) -> f64 {
+        let b = self.bounds;
+        let edge = (p.x - b[0]).min(b[2] - p.x).min(p.y - b[1]).min(b[3] - p.y);
+        self.obstacles
+            .iter()
+            .map(|o| o.polygon.distance(p))
+            .fold(edge, f64::min)
+    }
+
+    /// `true` if `footprint` at `pose` (world frame) overlaps an obstacle or leaves the map.
+    pub fn collides(&self, footprint: &Footprint, pose: Pose2) -> bool {
+        self.separation(footprint, pose, 0.0) <= 0.0
+    }
+
+    /// A lower bound on the distance from `footprint` at `pose` to obstacles and map edges,
+    /// exact enough to decide whether it is at least `margin` (m): stops early once it is
+    /// not. Negative when overlapping.
+    pub fn separation(&self, footprint: &Footprint, pose: Pose2, margin: f64) -> f64 {
+        let (s, c) = pose.theta.sin_cos();
+        let mut placed = [Vector2::zeros(); MAX_PART_VERTICES];
+        let mut worst = f64::INFINITY;
+        let b = self.bounds;
+        for part in &footprint.parts {
+            let n = part.local.len();
+            let mut aabb = [f64::MAX, f64::MAX, f64::MIN, f64::MIN];
+            for (dst, p) in placed.iter_mut().zip(&part.local) {
+                *dst = Vector2::new(pose.x + c * p.x - s * p.y, pose.y + s * p.x + c * p.y);
+                aabb = [
+                    aabb[0].min(dst.x),
+                    aabb[1].min(dst.y),
+                    aabb[2].max(dst.x),
+                    aabb[3].max(dst.y),
+                ];
+            }
+            let edge = (aabb[0] - b[0])
+                .min(b[2] - aabb[2])
+                .min(aabb[1] - b[1])
+                .min(b[3] - aabb[3]);
+            worst = worst.min(edge);
+            if worst <= margin {
+                return worst;
+            }
+            let body = &placed[..n];
+            for o in &self.obstacles {
+                let gap = (o.aabb[0] - aabb[2])
+                    .max(aabb[0] - o.aabb[2])
+                    .max(o.aabb[1] - aabb[3])
+                    .max(aabb[1] - o.aabb[3]);
+                if gap > margin {
+                    continue; // AABBs farther apart than the margin
+                }
+                worst = worst.min(separation(body, o.polygon.vertices()));
+                if worst <= margin {
+                    return worst;
+                }
+            }
+        }
+        worst
+    }
+
+    /// Exact distance from `footprint` at `pose` to the nearest obstacle or map edge (m),
+    /// by parry2d-f64; 0 when touching or overlapping.
+    pub fn clearance(&self, footprint: &Footprint, pose: Pose2) -> f64 {
+        let p = ParryPose::new(ParryVector::new(pose.x, pose.y), pose.theta);
+        let id = ParryPose::new(ParryVector::new(0.0, 0.0), 0.0);
+        let (s, c) = pose.theta.sin_cos();
+        let b = self.bounds;
+        let mut best = f64::INFINITY;
+        for part in &footprint.parts {
+            for v in &part.local {
+                let w = Vector2::new(pose.x + c * v.x - s * v.y, pose.y + s * v.x + c * v.y);
+                best = best.min(
+                    (w.x - b[0])
+                        .min(b[2] - w.x)
+                        .min(w.y - b[1])
+                        .min(b[3] - w.y)
+                        .max(0.0),
+                );
+            }
+            for o in &self.obstacles {
+                let d = parry2d_f64::query::distance(&p, &part.shape, &id, &o.shape)
+                    .map(|d| d.distance)
+                    .unwrap_or(0.0);
+                best = best.min(d);
+            }
+        }
+        best
+    }
+}
+
+/// The authors' arena as rectangles `[x0, y0, x1, y1]`: four walls and two blocks.
+pub const AUTHORS_ARENA_RECTANGLES: [[f64; 4]; 6] = [
+    [-0.75, -1.0, 2.25, -0.95],
+    [-0.75, 1.45, 2.25, 1.5],
+    [-0.75, -1.0, -0.7, 1.5],
+    [2.2, -1.0, 2.25, 1.5],
+    [0.25, -0.95, 1.25, 0.25],
+    [0.25, 0.75, 1.25, 1.45],
+];
