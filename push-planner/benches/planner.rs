@@ -1,1 +1,88 @@
-fn main() {}
+//! Dubins paths, Alg. 1 (worst and typical case) and a full plan in the authors' arena.
+//!
+//! `cargo bench -p push-planner --bench planner`
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use push_mechanics::{
+    ObjectShape, Pose2, PusherGeometry, ReferenceTrajectory, StickingModel, Unicycle, Vector2,
+};
+use push_planner::{
+    CollisionWorld, DubinsPath, Feasibility, FeasibilityChecker, FeasibilityConfig, Planner,
+    PlannerConfig, Target,
+};
+use std::hint::black_box;
+
+fn bench(c: &mut Criterion) {
+    let a = Pose2::new(0.1, -0.3, 0.4).unwrap();
+    let b = Pose2::new(1.3, 0.8, -2.0).unwrap();
+    c.bench_function("dubins_shortest_path", |bench| {
+        bench.iter(|| black_box(DubinsPath::shortest(black_box(a), black_box(b), 0.47)))
+    });
+
+    let shape = ObjectShape::square(0.09).unwrap();
+    let robot = PusherGeometry::turtlebot3_burger();
+    let world = CollisionWorld::authors_arena();
+    let model = StickingModel::centred(0.08).unwrap();
+    let checker = FeasibilityChecker::new(&shape, &robot, 2, FeasibilityConfig::default()).unwrap();
+
+    // Worst case: the reference lies beyond the lower block, every path runs into it.
+    let beyond = ReferenceTrajectory::from_commands(
+        Pose2::new(1.45, -0.6, 0.0).unwrap(),
+        &[Unicycle::new(0.05, 0.0); 199],
+        0.1,
+        &model,
+        2,
+    )
+    .unwrap();
+    let object = Pose2::new(-0.35, -0.5, 0.0).unwrap();
+    match checker.check(&beyond, object, &world).unwrap() {
+        Feasibility::Infeasible { examined, .. } => assert_eq!(examined, 200),
+        other => panic!("worst case must examine everything: {other:?}"),
+    }
+    c.bench_function("alg1_worst_case_200_poses", |bench| {
+        bench.iter(|| black_box(checker.check(&beyond, black_box(object), &world)))
+    });
+
+    // Typical: pushing along the reference, slightly off it.
+    let ahead = ReferenceTrajectory::from_commands(
+        Pose2::new(-0.35, -0.5, 0.0).unwrap(),
+        &[Unicycle::new(0.05, 0.01); 199],
+        0.1,
+        &model,
+        2,
+    )
+    .unwrap();
+    let near = Pose2::new(-0.3, -0.505, 0.02).unwrap();
+    assert!(checker.check(&ahead, near, &world).unwrap().is_feasible());
+    c.bench_function("alg1_typical_200_poses", |bench| {
+        bench.iter(|| black_box(checker.check(&ahead, black_box(near), &world)))
+    });
+
+    let planner = Planner::new(shape, robot, world, PlannerConfig::default()).unwrap();
+    let mut group = c.benchmark_group("full_plan");
+    group.sample_size(20);
+    let mut seed = 0;
+    group.bench_function("authors_arena", |bench| {
+        bench.iter(|| {
+            seed += 1;
+            let p = Planner::new(
+                ObjectShape::square(0.09).unwrap(),
+                PusherGeometry::turtlebot3_burger(),
+                planner.world().clone(),
+                PlannerConfig {
+                    seed,
+                    ..*planner.config()
+                },
+            )
+            .unwrap();
+            black_box(
+                p.plan(object, Target::Position(Vector2::new(1.9, 1.0)))
+                    .map(|p| p.length),
+            )
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -60,6 +60,10 @@ pub struct FeasibilityConfig {
     pub radius: f64,
     /// How each candidate path is checked.
     pub sampling: Sampling,
+    /// Candidates start this far (m, along the reference) ahead of the nearest sample: a
+    /// pose right beside the object needs a full Dubins loop, one a little ahead only an
+    /// S-curve. Changes the order of examination, never the verdict.
+    pub lookahead: f64,
 }
 
 impl Default for FeasibilityConfig {
@@ -67,6 +71,7 @@ impl Default for FeasibilityConfig {
         FeasibilityConfig {
             radius: 0.47,
             sampling: Sampling::default(),
+            lookahead: 0.25,
         }
     }
 }
@@ -115,8 +120,9 @@ pub enum Infeasibility {
 /// is shifted back by b to a robot pose, the shortest Dubins path at radius ρ from the
 /// robot's current contact pose is built, and the robot and object in contact are checked
 /// along it. The first collision-free path proves feasibility. Candidates are examined
-/// starting at the sample nearest the object, going forward to the end, then backward:
-/// the order only changes which reachable sample is reported, never the verdict.
+/// starting `lookahead` metres past the sample nearest the object, going forward to the
+/// end, then backward to the start: the order only changes which reachable sample is
+/// reported (and how soon), never the verdict.
 ///
 /// ```
 /// use push_planner::{CollisionWorld, FeasibilityChecker, FeasibilityConfig};
@@ -151,6 +157,12 @@ impl FeasibilityChecker {
     ) -> Result<Self, Error> {
         if !(config.radius.is_finite() && config.radius > 0.0) {
             return Err(Error::BadRadius(config.radius));
+        }
+        if !(config.lookahead.is_finite() && config.lookahead >= 0.0) {
+            return Err(Error::BadStep {
+                what: "lookahead",
+                value: config.lookahead,
+            });
         }
         if !(config.sampling.step.is_finite() && config.sampling.step > 0.0) {
             return Err(Error::BadStep {
@@ -191,7 +203,14 @@ impl FeasibilityChecker {
         let samples = reference.samples();
         let here = self.model.object_state(robot);
         let nearest = reference.nearest_index(here);
-        let order = (nearest..samples.len()).chain((0..nearest).rev());
+        let mut first = nearest;
+        let mut along = 0.0;
+        while first + 1 < samples.len() && along < self.config.lookahead {
+            along += samples[first].state.distance(samples[first + 1].state);
+            first += 1;
+        }
+        // From `first` to the end, then back from `first − 1` to the start.
+        let order = (first..samples.len()).chain((0..first).rev());
         let mut examined = 0;
         for index in order {
             examined += 1;

@@ -6,6 +6,7 @@
 mod dubins;
 mod error;
 mod feasibility;
+mod grid;
 mod planner;
 mod svg;
 mod world;
@@ -16,6 +17,7 @@ pub use feasibility::{
     is_reference_feasible, Feasibility, FeasibilityChecker, FeasibilityConfig, Infeasibility,
     Sampling,
 };
+pub use grid::OccupancyGrid;
 pub use planner::{ManipulationPlan, Planner, PlannerConfig, PushAction, Target};
 pub use svg::{render_svg, SIDE_COLOURS};
 pub use world::{CollisionWorld, Footprint, AUTHORS_ARENA_RECTANGLES, MAX_PART_VERTICES};

@@ -82,6 +82,11 @@ pub struct PlannerConfig {
     pub sampling: Sampling,
     /// How far ahead along the waypoints one A* edge may reach.
     pub lookahead: usize,
+    /// Pushing headings tried at each waypoint: the path's direction and this many more,
+    /// alternating ± multiples of `heading_spread`.
+    pub extra_headings: usize,
+    /// Spacing of the extra headings (rad).
+    pub heading_spread: f64,
     /// Largest heading error at a `Target::Pose` (rad).
     pub heading_tolerance: f64,
     /// Wall-clock budget for one plan.
@@ -109,6 +114,8 @@ impl Default for PlannerConfig {
                 guaranteed_gap: true,
             },
             lookahead: 5,
+            extra_headings: 4,
+            heading_spread: 0.35,
             heading_tolerance: 0.05,
             time_budget: Duration::from_secs(5),
             seed: 1,
@@ -217,6 +224,12 @@ impl Planner {
                 "iterations/lookahead",
             ),
             (positive(config.heading_tolerance), "heading_tolerance"),
+            (
+                config.heading_spread.is_finite()
+                    && config.heading_spread >= 0.0
+                    && config.extra_headings <= 16,
+                "headings",
+            ),
         ] {
             if !ok {
                 return Err(Error::Config {
@@ -363,12 +376,15 @@ impl Planner {
         let b = self.world.bounds();
         let mut nodes: Vec<Vector2<f64>> = vec![start];
         let mut parent: Vec<usize> = vec![0];
+        let mut children: Vec<Vec<usize>> = vec![Vec::new()];
         let mut cost: Vec<f64> = vec![0.0];
-        let mut best_goal: Option<(usize, f64)> = None;
+        let mut grid = NodeGrid::new(b, c.rewire_radius);
+        grid.insert(start, 0);
         let mut iterations = 0;
+        let mut near = Vec::new();
         for it in 0..c.iterations {
             iterations = it + 1;
-            if began.elapsed() > c.time_budget {
+            if it % 64 == 0 && began.elapsed() > c.time_budget {
                 break;
             }
             let sample = if rng.uniform() < c.goal_bias {
@@ -379,11 +395,10 @@ impl Planner {
                     b[1] + rng.uniform() * (b[3] - b[1]),
                 )
             };
-            let (near_i, near_d) = nodes
-                .iter()
-                .enumerate()
-                .map(|(i, p)| (i, (p - sample).norm()))
-                .fold((0, f64::INFINITY), |a, x| if x.1 < a.1 { x } else { a });
+            let Some(near_i) = grid.nearest(sample, &nodes) else {
+                continue;
+            };
+            let near_d = (nodes[near_i] - sample).norm();
             if near_d < 1e-9 {
                 continue;
             }
@@ -398,9 +413,7 @@ impl Planner {
             let n = nodes.len() as f64;
             let radius =
                 (c.rewire_radius * (n.ln() / n).sqrt() * 3.0).clamp(c.step, c.rewire_radius);
-            let near: Vec<usize> = (0..nodes.len())
-                .filter(|&i| (nodes[i] - new).norm() <= radius)
-                .collect();
+            grid.within(new, radius, &nodes, &mut near);
             let mut best: Option<(usize, f64)> = None;
             for &i in &near {
                 if let Some(e) = self.edge_cost(nodes[i], new) {
@@ -414,48 +427,41 @@ impl Planner {
             let id = nodes.len();
             nodes.push(new);
             parent.push(p);
+            children.push(Vec::new());
+            children[p].push(id);
             cost.push(total);
+            grid.insert(new, id);
             for &i in &near {
-                if i == p {
+                if i == p || i == 0 {
                     continue;
                 }
                 if let Some(e) = self.edge_cost(new, nodes[i]) {
-                    if total + e < cost[i] {
+                    if total + e < cost[i] - 1e-12 {
                         let delta = total + e - cost[i];
+                        let old = parent[i];
+                        children[old].retain(|&k| k != i);
                         parent[i] = id;
-                        // Propagate the improvement to i's descendants.
+                        children[id].push(i);
+                        // Propagate the improvement to i's subtree.
                         let mut stack = vec![i];
                         while let Some(k) = stack.pop() {
                             cost[k] += delta;
-                            for (j, &pj) in parent.iter().enumerate() {
-                                if pj == k && j != k {
-                                    stack.push(j);
-                                }
-                            }
+                            stack.extend_from_slice(&children[k]);
                         }
-                    }
-                }
-            }
-            if (new - goal).norm() <= c.step {
-                if let Some(e) = self.edge_cost(new, goal) {
-                    if best_goal.is_none_or(|g| total + e < g.1) {
-                        best_goal = Some((id, total + e));
                     }
                 }
             }
         }
         // Re-evaluate the goal connection with the rewired costs.
         let mut best: Option<(usize, f64)> = None;
-        for i in 0..nodes.len() {
-            if (nodes[i] - goal).norm() <= c.step {
-                if let Some(e) = self.edge_cost(nodes[i], goal) {
-                    if best.is_none_or(|b| cost[i] + e < b.1) {
-                        best = Some((i, cost[i] + e));
-                    }
+        grid.within(goal, c.step, &nodes, &mut near);
+        for &i in &near {
+            if let Some(e) = self.edge_cost(nodes[i], goal) {
+                if best.is_none_or(|b| cost[i] + e < b.1) {
+                    best = Some((i, cost[i] + e));
                 }
             }
         }
-        let _ = best_goal;
         let Some((last, _)) = best else {
             return Err(Error::NoPlan(format!(
                 "RRT* did not reach the target in {iterations} iterations"
@@ -510,26 +516,27 @@ impl Planner {
         })
     }
 
-    /// Can the robot alone leave `from` side and reach `to` side of the object at `object`?
+    /// Can the robot alone reach full contact with side `to` of the object at `object`?
+    /// It must fit at the contact pose and on a straight approach to it from the standoff,
+    /// or, in tight places, from half of it or from 8 cm.
     fn can_reposition(&self, object: Pose2, to: usize) -> bool {
         let Ok(contact) = ideal_robot_pose(object, &self.shape, to, &self.pusher) else {
             return false;
         };
         let (s, c) = contact.theta.sin_cos();
-        // Approach straight in from the standoff; the robot alone must fit at every step,
-        // and the object's surroundings must leave the standoff ring free around it.
-        for k in 0..=5 {
-            let d = self.config.standoff * k as f64 / 5.0;
-            let p = Pose2 {
-                x: contact.x - c * d,
-                y: contact.y - s * d,
-                theta: contact.theta,
-            };
-            if self.world.collides(&self.robot, p) {
-                return false;
-            }
-        }
-        true
+        let clear = |d: f64| {
+            (0..=5).all(|k| {
+                let back = d * k as f64 / 5.0;
+                let p = Pose2 {
+                    x: contact.x - c * back,
+                    y: contact.y - s * back,
+                    theta: contact.theta,
+                };
+                !self.world.collides(&self.robot, p)
+            })
+        };
+        let standoff = self.config.standoff;
+        [standoff, 0.5 * standoff, 0.08].into_iter().any(clear)
     }
 
     #[allow(clippy::type_complexity)]
@@ -561,6 +568,15 @@ impl Planner {
         let mut best: HashMap<(usize, usize, i64), f64> = HashMap::new();
         let key = |w: usize, s: usize, h: f64| (w, s, (normalize_angle(h) * 1e4).round() as i64);
         let h = |w: usize| (waypoints[w] - goal).norm();
+        // 0, +s, −s, +2s, −2s, …
+        let offset = |k: usize| {
+            let m = k.div_ceil(2) as f64 * c.heading_spread;
+            if k % 2 == 1 {
+                m
+            } else {
+                -m
+            }
+        };
         for &s in &sides {
             let heading = object.theta + self.side_angle[s];
             if !self.can_reposition(object, s) {
@@ -597,47 +613,46 @@ impl Planner {
             }
             let start_pose = self.robot_at(waypoints[node.waypoint], node.heading, node.side);
             // Push along the same side to a later waypoint.
-            #[allow(clippy::needless_range_loop)] // j is also the node's waypoint index
+            #[allow(clippy::needless_range_loop)] // j is also the new node's waypoint
             for j in node.waypoint + 1..=(node.waypoint + c.lookahead).min(last) {
-                let end_heading = if j == last {
-                    match target {
-                        Target::Pose(p) => p.theta + self.side_angle[node.side],
-                        Target::Position(_) => direction(j),
+                for extra in 0..=c.extra_headings {
+                    let end_heading = match (j == last, target) {
+                        (true, Target::Pose(_)) if extra > 0 => continue,
+                        (true, Target::Pose(p)) => p.theta + self.side_angle[node.side],
+                        _ => direction(j) + offset(extra),
+                    };
+                    let end_pose = self.robot_at(waypoints[j], end_heading, node.side);
+                    let Ok(path) = DubinsPath::shortest(start_pose, end_pose, c.radius) else {
+                        continue;
+                    };
+                    let total = cost + path.length();
+                    let k = key(j, node.side, end_heading);
+                    if best.get(&k).is_some_and(|&b| b <= total) {
+                        continue;
                     }
-                } else {
-                    direction(j)
-                };
-                let end_pose = self.robot_at(waypoints[j], end_heading, node.side);
-                let Ok(path) = DubinsPath::shortest(start_pose, end_pose, c.radius) else {
-                    continue;
-                };
-                let total = cost + path.length();
-                let k = key(j, node.side, end_heading);
-                if best.get(&k).is_some_and(|&b| b <= total) {
-                    continue;
+                    if self
+                        .world
+                        .path_collision(&self.contact[node.side], &path, c.sampling)
+                        .is_some()
+                    {
+                        continue;
+                    }
+                    best.insert(k, total);
+                    let nid = nodes.len();
+                    nodes.push(SearchNode {
+                        waypoint: j,
+                        side: node.side,
+                        heading: end_heading,
+                        parent: Some(id),
+                        path: Some(path),
+                        cost: total,
+                    });
+                    heap.push(State {
+                        cost: total,
+                        priority: total + h(j),
+                        id: nid,
+                    });
                 }
-                if self
-                    .world
-                    .path_collision(&self.contact[node.side], &path, c.sampling)
-                    .is_some()
-                {
-                    continue;
-                }
-                best.insert(k, total);
-                let nid = nodes.len();
-                nodes.push(SearchNode {
-                    waypoint: j,
-                    side: node.side,
-                    heading: end_heading,
-                    parent: Some(id),
-                    path: Some(path),
-                    cost: total,
-                });
-                heap.push(State {
-                    cost: total,
-                    priority: total + h(j),
-                    id: nid,
-                });
             }
             // Change sides here: the object keeps its orientation, the robot repositions.
             if node.path.is_some() {
@@ -751,5 +766,97 @@ impl Planner {
             last.u = Unicycle::STOP;
         }
         Ok(ReferenceTrajectory::new(samples, side)?)
+    }
+}
+
+/// A uniform grid over the map for RRT*'s nearest and radius queries.
+struct NodeGrid {
+    origin: Vector2<f64>,
+    cell: f64,
+    cols: usize,
+    rows: usize,
+    cells: Vec<Vec<usize>>,
+}
+
+impl NodeGrid {
+    fn new(bounds: [f64; 4], cell: f64) -> Self {
+        let cols = (((bounds[2] - bounds[0]) / cell).ceil() as usize).clamp(1, 4096);
+        let rows = (((bounds[3] - bounds[1]) / cell).ceil() as usize).clamp(1, 4096);
+        NodeGrid {
+            origin: Vector2::new(bounds[0], bounds[1]),
+            cell: ((bounds[2] - bounds[0]) / cols as f64)
+                .max((bounds[3] - bounds[1]) / rows as f64),
+            cols,
+            rows,
+            cells: vec![Vec::new(); cols * rows],
+        }
+    }
+
+    fn cell_of(&self, p: Vector2<f64>) -> (usize, usize) {
+        let cx = ((p.x - self.origin.x) / self.cell)
+            .floor()
+            .clamp(0.0, (self.cols - 1) as f64) as usize;
+        let cy = ((p.y - self.origin.y) / self.cell)
+            .floor()
+            .clamp(0.0, (self.rows - 1) as f64) as usize;
+        (cx, cy)
+    }
+
+    fn insert(&mut self, p: Vector2<f64>, id: usize) {
+        let (cx, cy) = self.cell_of(p);
+        self.cells[cy * self.cols + cx].push(id);
+    }
+
+    /// The nearest node, searching rings of cells outwards until no closer one can exist.
+    fn nearest(&self, p: Vector2<f64>, nodes: &[Vector2<f64>]) -> Option<usize> {
+        let (cx, cy) = self.cell_of(p);
+        let mut best: Option<(usize, f64)> = None;
+        for ring in 0..self.cols.max(self.rows) {
+            let r = ring as isize;
+            for dy in -r..=r {
+                for dx in -r..=r {
+                    if dx.abs() != r && dy.abs() != r {
+                        continue;
+                    }
+                    let (x, y) = (cx as isize + dx, cy as isize + dy);
+                    if x < 0 || y < 0 || x >= self.cols as isize || y >= self.rows as isize {
+                        continue;
+                    }
+                    for &i in &self.cells[y as usize * self.cols + x as usize] {
+                        let d = (nodes[i] - p).norm();
+                        if best.is_none_or(|b| d < b.1) {
+                            best = Some((i, d));
+                        }
+                    }
+                }
+            }
+            // Every node outside the rings searched is at least `ring · cell` away.
+            if let Some((_, d)) = best {
+                if d <= ring as f64 * self.cell {
+                    break;
+                }
+            }
+        }
+        best.map(|b| b.0)
+    }
+
+    fn within(&self, p: Vector2<f64>, radius: f64, nodes: &[Vector2<f64>], out: &mut Vec<usize>) {
+        out.clear();
+        let reach = (radius / self.cell).ceil() as isize;
+        let (cx, cy) = self.cell_of(p);
+        for dy in -reach..=reach {
+            for dx in -reach..=reach {
+                let (x, y) = (cx as isize + dx, cy as isize + dy);
+                if x < 0 || y < 0 || x >= self.cols as isize || y >= self.rows as isize {
+                    continue;
+                }
+                for &i in &self.cells[y as usize * self.cols + x as usize] {
+                    if (nodes[i] - p).norm() <= radius {
+                        out.push(i);
+                    }
+                }
+            }
+        }
+        out.sort_unstable();
     }
 }

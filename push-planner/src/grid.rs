@@ -1,0 +1,210 @@
+//! Occupancy grids (PGM images or plain 2-D arrays) turned into convex obstacles.
+
+use crate::{CollisionWorld, Error};
+use push_mechanics::ConvexPolygon;
+
+/// A grid of occupied cells: `resolution` metres per cell, the cell `(0, 0)` of the
+/// *bottom* row at `origin` (world frame), as a ROS map's origin.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OccupancyGrid {
+    width: usize,
+    height: usize,
+    resolution: f64,
+    origin: (f64, f64),
+    /// Row-major from the bottom row up.
+    occupied: Vec<bool>,
+}
+
+impl OccupancyGrid {
+    /// From rows given top row first (as an image is stored), `true` = occupied.
+    pub fn from_rows(
+        rows: &[Vec<bool>],
+        resolution: f64,
+        origin: (f64, f64),
+    ) -> Result<Self, Error> {
+        if !(resolution.is_finite() && resolution > 0.0) {
+            return Err(Error::Map(format!(
+                "resolution must be positive, got {resolution}"
+            )));
+        }
+        if !(origin.0.is_finite() && origin.1.is_finite()) {
+            return Err(Error::Map("origin must be finite".into()));
+        }
+        let height = rows.len();
+        let width = rows.first().map_or(0, Vec::len);
+        if width == 0 || height == 0 {
+            return Err(Error::Map("the grid is empty".into()));
+        }
+        if rows.iter().any(|r| r.len() != width) {
+            return Err(Error::Map("rows have different lengths".into()));
+        }
+        let occupied = rows.iter().rev().flat_map(|r| r.iter().copied()).collect();
+        Ok(OccupancyGrid {
+            width,
+            height,
+            resolution,
+            origin,
+            occupied,
+        })
+    }
+
+    /// From a PGM image (`P2` text or `P5` binary, 8-bit): a pixel darker than
+    /// `occupied_below` (0–255) is occupied, as ROS map_server reads a map with
+    /// `negate: 0` (occupied when `(255 − v)/255 > occupied_thresh`).
+    pub fn from_pgm(
+        bytes: &[u8],
+        resolution: f64,
+        origin: (f64, f64),
+        occupied_below: u8,
+    ) -> Result<Self, Error> {
+        let mut pos = 0;
+        let token = |pos: &mut usize| -> Result<String, Error> {
+            loop {
+                while *pos < bytes.len() && bytes[*pos].is_ascii_whitespace() {
+                    *pos += 1;
+                }
+                if *pos < bytes.len() && bytes[*pos] == b'#' {
+                    while *pos < bytes.len() && bytes[*pos] != b'\n' {
+                        *pos += 1;
+                    }
+                    continue;
+                }
+                break;
+            }
+            let start = *pos;
+            while *pos < bytes.len() && !bytes[*pos].is_ascii_whitespace() {
+                *pos += 1;
+            }
+            if start == *pos {
+                return Err(Error::Map("PGM header ended early".into()));
+            }
+            Ok(String::from_utf8_lossy(&bytes[start..*pos]).into_owned())
+        };
+        let magic = token(&mut pos)?;
+        let number = |s: String| {
+            s.parse::<usize>()
+                .map_err(|_| Error::Map(format!("PGM: '{s}' is not a number")))
+        };
+        let width = number(token(&mut pos)?)?;
+        let height = number(token(&mut pos)?)?;
+        let max = number(token(&mut pos)?)?;
+        if width == 0 || height == 0 || width.saturating_mul(height) > 100_000_000 {
+            return Err(Error::Map(format!("PGM size {width}×{height} is unusable")));
+        }
+        if max == 0 || max > 255 {
+            return Err(Error::Map(format!("PGM maxval {max} is not 1..=255")));
+        }
+        let scale = |v: usize| (v * 255 / max) as u8;
+        let mut pixels = Vec::with_capacity(width * height);
+        match magic.as_str() {
+            "P5" => {
+                pos += 1; // the single whitespace after maxval
+                let data = bytes
+                    .get(pos..pos + width * height)
+                    .ok_or_else(|| Error::Map("PGM pixel data is short".into()))?;
+                pixels.extend(data.iter().map(|&v| scale(v as usize)));
+            }
+            "P2" => {
+                for _ in 0..width * height {
+                    pixels.push(scale(number(token(&mut pos)?)?.min(max)));
+                }
+            }
+            other => return Err(Error::Map(format!("not an 8-bit PGM (magic '{other}')"))),
+        }
+        let rows: Vec<Vec<bool>> = pixels
+            .chunks(width)
+            .map(|r| r.iter().map(|&v| v < occupied_below).collect())
+            .collect();
+        Self::from_rows(&rows, resolution, origin)
+    }
+
+    /// Size in cells (width, height).
+    pub fn size(&self) -> (usize, usize) {
+        (self.width, self.height)
+    }
+
+    /// `true` if cell (column `x`, row `y` from the bottom) is occupied (outside: false).
+    pub fn is_occupied(&self, x: usize, y: usize) -> bool {
+        x < self.width && y < self.height && self.occupied[y * self.width + x]
+    }
+
+    /// The grid as a [`CollisionWorld`] bounded by the grid's extent: occupied cells merged
+    /// into rectangles (runs along rows, then equal runs stacked over rows).
+    pub fn to_world(&self) -> Result<CollisionWorld, Error> {
+        let (r, (ox, oy)) = (self.resolution, self.origin);
+        let mut world = CollisionWorld::new(
+            ox,
+            oy,
+            ox + self.width as f64 * r,
+            oy + self.height as f64 * r,
+        )?;
+        // Open rectangles: (x0, x1) run → first row.
+        let mut open: Vec<(usize, usize, usize)> = Vec::new();
+        let close = |x0: usize,
+                     x1: usize,
+                     y0: usize,
+                     y1: usize,
+                     world: &mut CollisionWorld|
+         -> Result<(), Error> {
+            let p = ConvexPolygon::rectangle(
+                ox + x0 as f64 * r,
+                oy + y0 as f64 * r,
+                ox + x1 as f64 * r,
+                oy + y1 as f64 * r,
+            )?;
+            world.add_obstacle(p)
+        };
+        for y in 0..=self.height {
+            let mut runs = Vec::new();
+            if y < self.height {
+                let mut x = 0;
+                while x < self.width {
+                    if self.is_occupied(x, y) {
+                        let start = x;
+                        while x < self.width && self.is_occupied(x, y) {
+                            x += 1;
+                        }
+                        runs.push((start, x));
+                    } else {
+                        x += 1;
+                    }
+                }
+            }
+            let mut still_open = Vec::new();
+            for &(x0, x1, y0) in &open {
+                if let Some(k) = runs.iter().position(|&run| run == (x0, x1)) {
+                    runs.remove(k);
+                    still_open.push((x0, x1, y0));
+                } else {
+                    close(x0, x1, y0, y, &mut world)?;
+                }
+            }
+            still_open.extend(runs.into_iter().map(|(x0, x1)| (x0, x1, y)));
+            open = still_open;
+        }
+        Ok(world)
+    }
+
+    /// The authors' map: 60 × 50 cells at 0.05 m from (−0.75, −1.0), walls one cell thick
+    /// and the two corridor blocks.
+    pub fn authors_map() -> Self {
+        let (w, h) = (60usize, 50usize);
+        let mut rows = vec![vec![false; w]; h];
+        for (row_from_top, row) in rows.iter_mut().enumerate() {
+            let y = h - 1 - row_from_top;
+            for (x, cell) in row.iter_mut().enumerate() {
+                let wall = x == 0 || y == 0 || x == w - 1 || y == h - 1;
+                // Blocks: x ∈ [0.25, 1.25] → columns 20..40; y < 0.25 → rows < 25, y ≥ 0.75 → rows ≥ 35.
+                let block = (20..40).contains(&x) && !(25..35).contains(&y);
+                *cell = wall || block;
+            }
+        }
+        OccupancyGrid {
+            width: w,
+            height: h,
+            resolution: 0.05,
+            origin: (-0.75, -1.0),
+            occupied: rows.iter().rev().flat_map(|r| r.iter().copied()).collect(),
+        }
+    }
+}
