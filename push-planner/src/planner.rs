@@ -615,10 +615,18 @@ impl Planner {
             // Push along the same side to a later waypoint.
             #[allow(clippy::needless_range_loop)] // j is also the new node's waypoint
             for j in node.waypoint + 1..=(node.waypoint + c.lookahead).min(last) {
-                for extra in 0..=c.extra_headings {
+                // At a position target any heading will do: also try arriving along the
+                // chord from here and with the heading we have (short final hops).
+                let here = waypoints[node.waypoint];
+                let chord = (waypoints[j].y - here.y).atan2(waypoints[j].x - here.x);
+                let free_end = j == last && matches!(target, Target::Position(_));
+                let candidates = c.extra_headings + 1 + if free_end { 2 } else { 0 };
+                for extra in 0..candidates {
                     let end_heading = match (j == last, target) {
                         (true, Target::Pose(_)) if extra > 0 => continue,
                         (true, Target::Pose(p)) => p.theta + self.side_angle[node.side],
+                        _ if extra == c.extra_headings + 1 => chord,
+                        _ if extra == c.extra_headings + 2 => node.heading,
                         _ => direction(j) + offset(extra),
                     };
                     let end_pose = self.robot_at(waypoints[j], end_heading, node.side);

@@ -1,0 +1,77 @@
+//! The paper's first task: push the 9 cm box from the bottom left of the authors' arena
+//! through the 0.5 m corridor to the top right, in simulation (motion-capture noise,
+//! plant friction as the scenario says). Prints progress, writes the run log (JSON lines)
+//! and an SVG picture, exits 0 on success and 1 with the reason on failure.
+//!
+//! `cargo run --release -p push-examples --example corridor -- [--scenario FILE] [--seed N] [--out DIR]`
+
+use push_examples::Scenario;
+use std::io::{IsTerminal, Write};
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let arg = |name: &str| {
+        args.iter()
+            .position(|a| a == name)
+            .and_then(|i| args.get(i + 1))
+            .cloned()
+    };
+    let mut scenario = match arg("--scenario") {
+        Some(path) => match std::fs::read_to_string(&path)
+            .map_err(|e| e.to_string())
+            .and_then(|t| Scenario::from_json(&t))
+        {
+            Ok(s) => s,
+            Err(e) => {
+                eprintln!("cannot read {path}: {e}");
+                std::process::exit(2);
+            }
+        },
+        None => Scenario::default(),
+    };
+    if let Some(seed) = arg("--seed").and_then(|s| s.parse().ok()) {
+        scenario.seed = seed;
+    }
+    let out = arg("--out").unwrap_or_else(|| "target/corridor".into());
+    let terminal = std::io::stdout().is_terminal();
+    let started = std::time::Instant::now();
+    let episode = scenario.run(|t, active, distance| {
+        if terminal {
+            print!("\r t = {t:6.1} s  {active:<22} {distance:6.3} m to target ");
+            let _ = std::io::stdout().flush();
+        } else if (t as u64).is_multiple_of(10) {
+            println!("t = {t:6.1} s  {active:<22} {distance:6.3} m to target");
+        }
+    });
+    if terminal {
+        println!();
+    }
+    let episode = match episode {
+        Ok(e) => e,
+        Err(e) => {
+            eprintln!("failure: {e}");
+            std::process::exit(1);
+        }
+    };
+    let _ = std::fs::create_dir_all(&out);
+    let log_path = format!("{out}/run.jsonl");
+    let svg_path = format!("{out}/run.svg");
+    if let Ok(mut f) = std::fs::File::create(&log_path) {
+        let _ = episode.log.write_jsonl(&mut f);
+    }
+    let _ = std::fs::write(&svg_path, episode.log.to_svg(&episode.world));
+    let wall = started.elapsed().as_secs_f64();
+    println!(
+        "{}: {} after {:.1} s simulated ({:.2} s wall, {:.0}× real time), {} plan(s), {} collisions; log {log_path}, picture {svg_path}",
+        if episode.success { "success" } else { "failure" },
+        episode.reason,
+        episode.time,
+        wall,
+        episode.time / wall.max(1e-9),
+        episode.log.plans.len(),
+        episode.collisions
+    );
+    if !episode.success {
+        std::process::exit(1);
+    }
+}

@@ -1,0 +1,313 @@
+//! Scenario files and an episode driver shared by the examples and their tests.
+//!
+//! A scenario (JSON) describes the arena, the object and robot, friction (the models' and
+//! the plant's), the target, motion-capture noise and disturbances. Field by field:
+//!
+//! | field | meaning | default |
+//! |---|---|---|
+//! | `bounds` | map `[x0, y0, x1, y1]` (m, world frame) | the authors' arena |
+//! | `obstacles` | convex polygons, each a list of `[x, y]` (m) | the authors' walls and blocks |
+//! | `grid` | optional occupancy grid instead: `{ "rows": ["#..", …] (top row first, `#` occupied), "resolution": m, "origin": [x, y] }` | — |
+//! | `object_side` | side of the square box (m) | 0.09 |
+//! | `object` / `robot` | start poses `{x, y, theta}` | (−0.35, −0.5, 0) / (−0.55, −0.6, 0) (the authors' −0.65 overlaps the 5 cm wall) |
+//! | `target` | `{x, y}` or `{x, y, theta}` | (1.9, 1.0) |
+//! | `model_mu_contact` | pusher–object friction the planner and MPC assume | 0.2 |
+//! | `plant_mu_contact`, `plant_mu_ground` | the simulated physics | 0.2, 0.35 |
+//! | `noise` | motion-capture σ `{position (m), heading (rad)}` | 0.002, 0.02 |
+//! | `seed` | noise and planner seed | 1 |
+//! | `feasibility` | `"dubins"`, `"mpc"` or `"both"` | `"dubins"` |
+//! | `disturbances` | list of `{"kind": "displace", "at": s, "pose": {…}}` or `{"kind": "shove", "at": s, "duration": s, "velocity": [vx, vy], "omega": w}` | none |
+//! | `dropouts` | localization dropouts `[[from, to], …]` (s) | none |
+//! | `time_limit` | give up after (s) | 300 |
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+use push_coordinator::{
+    Coordinator, CoordinatorConfig, CoordinatorEvent, Disturbance, Error, FeasibilityCondition,
+    PlanningMode, PushingTask, RunLog, RunRecord, SimConfig, SimWorld,
+};
+use push_mechanics::{
+    ConvexPolygon, ObjectShape, PlantParams, Pose2, PoseNoise, PusherGeometry, Vector2,
+};
+use push_planner::{CollisionWorld, OccupancyGrid, Target, AUTHORS_ARENA_RECTANGLES};
+use serde::{Deserialize, Serialize};
+use std::time::Duration;
+
+/// A scenario, as read from a file (see the crate docs for the fields).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Scenario {
+    /// Map bounds.
+    pub bounds: [f64; 4],
+    /// Obstacles (world frame).
+    pub obstacles: Vec<Vec<[f64; 2]>>,
+    /// Optional occupancy grid.
+    pub grid: Option<GridSpec>,
+    /// Box side (m).
+    pub object_side: f64,
+    /// Object start.
+    pub object: Pose2,
+    /// Robot start.
+    pub robot: Pose2,
+    /// Target.
+    pub target: TargetSpec,
+    /// Friction the models assume.
+    pub model_mu_contact: f64,
+    /// Plant friction at the bumper.
+    pub plant_mu_contact: f64,
+    /// Plant floor friction.
+    pub plant_mu_ground: f64,
+    /// Motion-capture noise.
+    pub noise: PoseNoise,
+    /// Seed.
+    pub seed: u64,
+    /// Feasibility condition.
+    pub feasibility: String,
+    /// Disturbances.
+    pub disturbances: Vec<Disturbance>,
+    /// Localization dropouts.
+    pub dropouts: Vec<(f64, f64)>,
+    /// Time limit (s).
+    pub time_limit: f64,
+}
+
+/// An occupancy grid in a scenario file.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct GridSpec {
+    /// Rows, top first; `#` is occupied.
+    pub rows: Vec<String>,
+    /// Metres per cell.
+    pub resolution: f64,
+    /// World position of the bottom-left cell's corner.
+    pub origin: [f64; 2],
+}
+
+/// A target in a scenario file: a position, or a pose with `theta`.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+pub struct TargetSpec {
+    /// x (m).
+    pub x: f64,
+    /// y (m).
+    pub y: f64,
+    /// Orientation (rad), if the target is a pose.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub theta: Option<f64>,
+}
+
+impl Default for Scenario {
+    /// The paper's corridor task in the authors' arena.
+    fn default() -> Self {
+        Scenario {
+            bounds: [-0.75, -1.0, 2.25, 1.5],
+            obstacles: AUTHORS_ARENA_RECTANGLES
+                .iter()
+                .map(|r| vec![[r[0], r[1]], [r[2], r[1]], [r[2], r[3]], [r[0], r[3]]])
+                .collect(),
+            grid: None,
+            object_side: 0.09,
+            object: Pose2 {
+                x: -0.35,
+                y: -0.5,
+                theta: 0.0,
+            },
+            // The authors start the robot at (−0.65, −0.6); with the map's 5 cm walls its
+            // footprint would overlap the left wall, so it starts 10 cm further in.
+            robot: Pose2 {
+                x: -0.55,
+                y: -0.6,
+                theta: 0.0,
+            },
+            target: TargetSpec {
+                x: 1.9,
+                y: 1.0,
+                theta: None,
+            },
+            model_mu_contact: 0.2,
+            plant_mu_contact: 0.2,
+            plant_mu_ground: 0.35,
+            noise: PoseNoise {
+                position: 0.002,
+                heading: 0.02,
+            },
+            seed: 1,
+            feasibility: "dubins".into(),
+            disturbances: Vec::new(),
+            dropouts: Vec::new(),
+            time_limit: 300.0,
+        }
+    }
+}
+
+/// How an episode ended.
+#[derive(Debug)]
+pub struct Episode {
+    /// The object reached the target.
+    pub success: bool,
+    /// Why it ended.
+    pub reason: String,
+    /// Simulated time (s).
+    pub time: f64,
+    /// Obstacle collisions the plant refused.
+    pub collisions: usize,
+    /// The run's record.
+    pub log: RunLog,
+    /// The collision world (for pictures).
+    pub world: CollisionWorld,
+}
+
+impl Scenario {
+    /// Reads a scenario from JSON text.
+    pub fn from_json(text: &str) -> Result<Self, String> {
+        serde_json::from_str(text).map_err(|e| format!("scenario: {e}"))
+    }
+
+    /// The obstacles as polygons (from the grid if one is given).
+    pub fn obstacle_polygons(&self) -> Result<(Vec<ConvexPolygon>, [f64; 4]), String> {
+        if let Some(g) = &self.grid {
+            let rows: Vec<Vec<bool>> = g
+                .rows
+                .iter()
+                .map(|r| r.chars().map(|c| c == '#').collect())
+                .collect();
+            let grid = OccupancyGrid::from_rows(&rows, g.resolution, (g.origin[0], g.origin[1]))
+                .map_err(|e| e.to_string())?;
+            let world = grid.to_world().map_err(|e| e.to_string())?;
+            return Ok((world.obstacles().cloned().collect(), world.bounds()));
+        }
+        let polys = self
+            .obstacles
+            .iter()
+            .map(|p| ConvexPolygon::new(p).map_err(|e| e.to_string()))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok((polys, self.bounds))
+    }
+
+    /// The coordinator's settings for this scenario (deterministic planning).
+    pub fn coordinator_config(&self) -> Result<CoordinatorConfig, String> {
+        let mut c = CoordinatorConfig {
+            mu_contact: self.model_mu_contact,
+            planning: PlanningMode::Deterministic,
+            ..CoordinatorConfig::default()
+        };
+        c.planner.seed = self.seed;
+        c.feasibility = match self.feasibility.as_str() {
+            "dubins" => FeasibilityCondition::Dubins,
+            "mpc" => FeasibilityCondition::MpcPrediction,
+            "both" => FeasibilityCondition::Both,
+            other => return Err(format!("unknown feasibility condition '{other}'")),
+        };
+        Ok(c)
+    }
+
+    /// Runs the scenario to the end; `progress` is called every simulated second.
+    pub fn run(&self, mut progress: impl FnMut(f64, &str, f64)) -> Result<Episode, Error> {
+        let shape = ObjectShape::square(self.object_side)?;
+        let pusher = PusherGeometry::turtlebot3_burger();
+        let (obstacles, bounds) = self.obstacle_polygons().map_err(Error::InvalidTask)?;
+        let plant = PlantParams {
+            mu_contact: self.plant_mu_contact,
+            mu_ground: self.plant_mu_ground,
+            noise: self.noise,
+            seed: self.seed,
+            ..PlantParams::default()
+        };
+        let mut sim = SimWorld::new(SimConfig {
+            shape: shape.clone(),
+            pusher,
+            plant,
+            bounds,
+            obstacles,
+            robot: self.robot,
+            object: self.object,
+            disturbances: self.disturbances.clone(),
+            dropouts: self.dropouts.clone(),
+        })?;
+        let target = match self.target.theta {
+            Some(theta) => Target::Pose(Pose2::new(self.target.x, self.target.y, theta)?),
+            None => Target::Position(Vector2::new(self.target.x, self.target.y)),
+        };
+        let config = self.coordinator_config().map_err(Error::Config)?;
+        let h = sim.handles();
+        let mut coordinator = Coordinator::new(
+            PushingTask { shape, target },
+            config,
+            h.robot,
+            h.localization,
+            h.obstacles,
+        )?;
+        let mut log = RunLog::default();
+        let dt = 0.1;
+        let mut step = 0u64;
+        let mut pending_events: Vec<CoordinatorEvent> = Vec::new();
+        let goal = Vector2::new(self.target.x, self.target.y);
+        loop {
+            let t = step as f64 * dt;
+            let report = coordinator.step(Duration::from_secs_f64(t))?;
+            pending_events.extend(report.events);
+            if log.plans.last().map(|p| p.0) != Some(coordinator.plan_version()) {
+                if let Some(plan) = coordinator.plan() {
+                    log.plans.push((coordinator.plan_version(), plan.clone()));
+                }
+            }
+            if let Some(status) = report.status {
+                let (robot, object) = coordinator.poses();
+                let u = sim.command();
+                log.records.push(RunRecord {
+                    t,
+                    status: status.as_str().to_string(),
+                    active: report.active.to_string(),
+                    command: [u.v, u.omega],
+                    plan_version: coordinator.plan_version(),
+                    action: coordinator.action(),
+                    contact: coordinator.in_proper_contact(),
+                    robot,
+                    object,
+                    events: std::mem::take(&mut pending_events),
+                });
+            }
+            if step.is_multiple_of(10) {
+                let (_, object) = sim.true_poses();
+                progress(t, report.active, (object.position() - goal).norm());
+            }
+            if let Some(status) = coordinator.finished() {
+                let success = status == bt_core::Status::Success;
+                let reason = if success {
+                    "object at target".to_string()
+                } else {
+                    log.events()
+                        .iter()
+                        .rev()
+                        .find_map(|(_, e)| match e {
+                            CoordinatorEvent::PlanFailed { reason } => Some(reason.clone()),
+                            _ => None,
+                        })
+                        .unwrap_or_else(|| "the tree failed".into())
+                };
+                return Ok(Episode {
+                    success,
+                    reason,
+                    time: t,
+                    collisions: sim.collisions(),
+                    log,
+                    world: coordinator.world().clone(),
+                });
+            }
+            if t > self.time_limit {
+                return Ok(Episode {
+                    success: false,
+                    reason: format!("time limit of {} s reached", self.time_limit),
+                    time: t,
+                    collisions: sim.collisions(),
+                    log,
+                    world: coordinator.world().clone(),
+                });
+            }
+            for d in sim.advance(dt)? {
+                let (_, object) = sim.true_poses();
+                log.disturbances.push((sim.time(), object));
+                let _ = d;
+            }
+            step += 1;
+        }
+    }
+}

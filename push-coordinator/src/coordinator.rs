@@ -1,0 +1,844 @@
+//! The paper's tree (Fig. 6) over a blackboard of poses, plan and modes; the 5 Hz / 10 Hz loop.
+
+use crate::config::{
+    target_pose, CoordinatorConfig, FeasibilityCondition, PlanningMode, PushingTask,
+};
+use crate::{Error, HardwareError, Localization, Obstacles, Robot};
+use bt_core::{Action, Node, Status, Tree};
+use push_mechanics::{
+    ideal_robot_pose, normalize_angle, proper_contact, ConvexPolygon, ObjectShape, Pose2,
+    PusherGeometry, Unicycle,
+};
+use push_mpc::{prediction_converges, LtvMpc, MpcConfig, MpcSolution, PoseController};
+use push_planner::{
+    CollisionWorld, FeasibilityChecker, Footprint, ManipulationPlan, Planner, Target,
+};
+use serde::Serialize;
+use std::sync::mpsc;
+use std::time::Duration;
+
+/// Something the coordinator noticed, for logs and pictures.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "event", rename_all = "snake_case")]
+pub enum CoordinatorEvent {
+    /// A plan is ready.
+    PlanReady {
+        /// Its version (1 for the first).
+        version: u32,
+        /// Pushing actions.
+        actions: usize,
+    },
+    /// Planning started because there was no feasible plan.
+    Replan {
+        /// Version of the plan judged infeasible (0: none yet).
+        previous: u32,
+    },
+    /// Planning failed.
+    PlanFailed {
+        /// Why.
+        reason: String,
+    },
+    /// Proper contact was lost while pushing.
+    ContactLost,
+    /// A pushing action finished; the next one starts.
+    ActionDone {
+        /// Index of the finished action.
+        action: usize,
+    },
+    /// Poses are missing or stale: the robot was stopped.
+    LocalizationLost {
+        /// What the localization said.
+        reason: String,
+    },
+    /// Poses are back.
+    LocalizationRestored,
+    /// The MPC failed: the robot was stopped for this period.
+    ControllerError {
+        /// What failed.
+        reason: String,
+    },
+}
+
+/// What the robot is doing between ticks; the control loop turns it into commands.
+#[derive(Debug, Clone, PartialEq)]
+enum Mode {
+    Idle,
+    Drive { goals: Vec<Pose2>, next: usize },
+    Push,
+}
+
+/// The tree's context: everything the leaves read and write.
+pub struct Blackboard {
+    now: Duration,
+    robot: Pose2,
+    object: Pose2,
+    shape: ObjectShape,
+    pusher: PusherGeometry,
+    target: Target,
+    config: CoordinatorConfig,
+    world: CollisionWorld,
+    planner: Planner,
+    checkers: Vec<Option<FeasibilityChecker>>,
+    plan: Option<ManipulationPlan>,
+    plan_exhausted: bool,
+    plan_version: u32,
+    action: usize,
+    push_start: Option<(usize, Duration)>,
+    mode: Mode,
+    mpc: Vec<Option<LtvMpc>>,
+    solution: Option<(Duration, MpcSolution)>,
+    robot_footprint: Footprint,
+    was_pushing_in_contact: bool,
+    events: Vec<CoordinatorEvent>,
+    active: &'static str,
+}
+
+impl Blackboard {
+    fn side(&self) -> Option<usize> {
+        let plan = self.plan.as_ref()?;
+        plan.actions.get(self.action).map(|a| a.side)
+    }
+
+    fn at_target(&self) -> bool {
+        let t = target_pose(&self.target);
+        let close = self.object.distance(t) <= self.config.target_tolerance;
+        match self.target {
+            Target::Pose(p) => {
+                close
+                    && normalize_angle(self.object.theta - p.theta).abs()
+                        <= self.config.target_heading_tolerance
+            }
+            Target::Position(_) => close,
+        }
+    }
+
+    fn pushing_state(&self) -> Pose2 {
+        Pose2 {
+            x: self.object.x,
+            y: self.object.y,
+            theta: self.robot.theta,
+        }
+    }
+
+    /// Alg. 1 on the current action.
+    fn dubins_feasible(&self) -> bool {
+        let (Some(plan), Some(side)) = (&self.plan, self.side()) else {
+            return false;
+        };
+        let Some(Some(checker)) = self.checkers.get(side) else {
+            return false;
+        };
+        let reference = &plan.actions[self.action].trajectory;
+        checker
+            .check(reference, self.object, &self.world)
+            .map(|f| f.is_feasible())
+            .unwrap_or(false)
+    }
+
+    /// The MPC-prediction condition on the latest prediction (fresh within 0.5 s); a plan
+    /// with no prediction yet counts as feasible.
+    fn mpc_feasible(&self) -> bool {
+        match &self.solution {
+            Some((t, s)) if self.now.saturating_sub(*t) <= Duration::from_millis(500) => {
+                prediction_converges(&s.prediction, &s.reference, self.config.convergence)
+            }
+            _ => true,
+        }
+    }
+
+    fn reference_feasible(&self) -> bool {
+        if self.plan.is_none() || self.plan_exhausted || self.side().is_none() {
+            return false;
+        }
+        match self.config.feasibility {
+            FeasibilityCondition::Dubins => self.dubins_feasible(),
+            FeasibilityCondition::MpcPrediction => self.mpc_feasible(),
+            FeasibilityCondition::Both => self.dubins_feasible() && self.mpc_feasible(),
+        }
+    }
+
+    fn proper_contact(&self) -> bool {
+        let Some(side) = self.side() else {
+            return false;
+        };
+        proper_contact(
+            self.robot,
+            self.object,
+            &self.shape,
+            side,
+            &self.pusher,
+            self.config.contact,
+        )
+        .map(|c| c.is_proper())
+        .unwrap_or(false)
+    }
+
+    fn far_from_object(&self) -> bool {
+        self.robot.distance(self.object) >= self.config.standoff
+    }
+
+    fn contact_pose(&self) -> Option<Pose2> {
+        ideal_robot_pose(self.object, &self.shape, self.side()?, &self.pusher).ok()
+    }
+
+    /// The aligned pose behind the side: `standoff` back from contact, or less where
+    /// obstacles leave no room for the robot to turn in place there.
+    fn standoff_pose(&self) -> Option<Pose2> {
+        let c = self.contact_pose()?;
+        let turn = self.robot_footprint.radius() + 0.01;
+        let at = |d: f64| Pose2 {
+            x: c.x - d * c.theta.cos(),
+            y: c.y - d * c.theta.sin(),
+            theta: c.theta,
+        };
+        let full = self.config.standoff;
+        [1.0, 0.8, 0.6, 0.45]
+            .iter()
+            .map(|f| at(f * full))
+            .find(|p| self.world.point_clearance(p.position()) >= turn)
+            .or(Some(at(0.45 * full)))
+    }
+}
+
+// ------------------------------------------------------------------------ leaves
+
+struct ComputePlan {
+    pending: Option<mpsc::Receiver<Result<ManipulationPlan, push_planner::Error>>>,
+}
+
+impl Action<Blackboard> for ComputePlan {
+    fn on_start(&mut self, bb: &mut Blackboard) -> Status {
+        bb.active = "ComputePlan!";
+        bb.mode = Mode::Idle;
+        bb.events.push(CoordinatorEvent::Replan {
+            previous: bb.plan_version,
+        });
+        let (tx, rx) = mpsc::channel();
+        let (planner, object, target) = (bb.planner.clone(), bb.object, bb.target);
+        match bb.config.planning {
+            PlanningMode::Deterministic => {
+                let _ = tx.send(planner.plan(object, target));
+            }
+            PlanningMode::Background => {
+                std::thread::spawn(move || {
+                    let _ = tx.send(planner.plan(object, target));
+                });
+            }
+        }
+        self.pending = Some(rx);
+        Status::Running
+    }
+
+    fn on_running(&mut self, bb: &mut Blackboard) -> Status {
+        bb.active = "ComputePlan!";
+        let Some(rx) = &self.pending else {
+            return Status::Failure;
+        };
+        match rx.try_recv() {
+            Ok(Ok(plan)) => {
+                self.pending = None;
+                bb.plan_version += 1;
+                bb.events.push(CoordinatorEvent::PlanReady {
+                    version: bb.plan_version,
+                    actions: plan.actions.len(),
+                });
+                bb.plan = Some(plan);
+                bb.plan_exhausted = false;
+                bb.action = 0;
+                bb.push_start = None;
+                bb.solution = None;
+                Status::Success
+            }
+            Ok(Err(e)) => {
+                self.pending = None;
+                bb.events.push(CoordinatorEvent::PlanFailed {
+                    reason: e.to_string(),
+                });
+                Status::Failure
+            }
+            Err(mpsc::TryRecvError::Empty) => Status::Running,
+            Err(mpsc::TryRecvError::Disconnected) => Status::Failure,
+        }
+    }
+
+    fn on_halted(&mut self, _: &mut Blackboard) {
+        // The planner cannot be interrupted; its thread ends within its time budget and
+        // the result, arriving on a dropped channel, is discarded.
+        self.pending = None;
+    }
+}
+
+/// A repositioning move: drive through goals computed when it starts.
+struct Move {
+    name: &'static str,
+    started: Duration,
+    goals: fn(&Blackboard) -> Option<Vec<Pose2>>,
+    done: fn(&Blackboard) -> bool,
+}
+
+impl Action<Blackboard> for Move {
+    fn on_start(&mut self, bb: &mut Blackboard) -> Status {
+        bb.active = self.name;
+        self.started = bb.now;
+        match (self.goals)(bb) {
+            Some(goals) if !goals.is_empty() => {
+                bb.mode = Mode::Drive { goals, next: 0 };
+                Status::Running
+            }
+            _ => Status::Failure,
+        }
+    }
+    fn on_running(&mut self, bb: &mut Blackboard) -> Status {
+        bb.active = self.name;
+        if (self.done)(bb) {
+            bb.mode = Mode::Idle;
+            return Status::Success;
+        }
+        if bb.now.saturating_sub(self.started) > bb.config.move_timeout {
+            bb.mode = Mode::Idle;
+            return Status::Failure;
+        }
+        if let Mode::Drive { goals, next } = &bb.mode {
+            if *next >= goals.len() {
+                // Arrived but the condition does not hold: let the tree decide again.
+                bb.mode = Mode::Idle;
+                return Status::Failure;
+            }
+        }
+        Status::Running
+    }
+    fn on_halted(&mut self, bb: &mut Blackboard) {
+        bb.mode = Mode::Idle;
+    }
+}
+
+fn move_away_goals(bb: &Blackboard) -> Option<Vec<Pose2>> {
+    let r = bb.robot;
+    let back = bb.config.standoff - r.distance(bb.object) + 0.05;
+    Some(vec![Pose2 {
+        x: r.x - back * r.theta.cos(),
+        y: r.y - back * r.theta.sin(),
+        theta: r.theta,
+    }])
+}
+
+/// Around the object at the standoff radius to the side's standoff pose, the way whose
+/// waypoints are clear of obstacles.
+fn align_goals(bb: &Blackboard) -> Option<Vec<Pose2>> {
+    let goal = bb.standoff_pose()?;
+    let o = bb.object.position();
+    let radius = (goal.position() - o).norm();
+    let from = (bb.robot.y - o.y).atan2(bb.robot.x - o.x);
+    let to = (goal.y - o.y).atan2(goal.x - o.x);
+    let sweep = normalize_angle(to - from);
+    let mut best: Option<(usize, Vec<Pose2>)> = None;
+    for total in [sweep, sweep - sweep.signum() * 2.0 * std::f64::consts::PI] {
+        let steps = (total.abs() / 0.6).ceil() as usize;
+        let mut goals = Vec::new();
+        for k in 1..steps {
+            let a = from + total * k as f64 / steps as f64;
+            let p = Pose2 {
+                x: o.x + radius * a.cos(),
+                y: o.y + radius * a.sin(),
+                theta: normalize_angle(a + total.signum() * std::f64::consts::FRAC_PI_2),
+            };
+            goals.push(p);
+        }
+        goals.push(goal);
+        let blocked = goals
+            .iter()
+            .filter(|g| bb.world.collides(&bb.robot_footprint, **g))
+            .count();
+        if best.as_ref().is_none_or(|(b, _)| blocked < *b) {
+            best = Some((blocked, goals));
+        }
+    }
+    best.map(|b| b.1)
+}
+
+fn align_done(bb: &Blackboard) -> bool {
+    bb.standoff_pose().is_some_and(|g| {
+        bb.robot.distance(g) <= 0.02 && normalize_angle(bb.robot.theta - g.theta).abs() <= 0.05
+    })
+}
+
+fn contact_goals(bb: &Blackboard) -> Option<Vec<Pose2>> {
+    Some(vec![bb.contact_pose()?])
+}
+
+fn contact_done(bb: &Blackboard) -> bool {
+    bb.proper_contact()
+}
+
+struct Push;
+
+impl Action<Blackboard> for Push {
+    fn on_start(&mut self, bb: &mut Blackboard) -> Status {
+        bb.active = "PushAlongTrajectory!";
+        let Some(plan) = &bb.plan else {
+            return Status::Failure;
+        };
+        let reference = &plan.actions[bb.action].trajectory;
+        bb.push_start = Some((reference.nearest_index(bb.pushing_state()), bb.now));
+        bb.mode = Mode::Push;
+        bb.was_pushing_in_contact = true;
+        self.on_running(bb)
+    }
+
+    fn on_running(&mut self, bb: &mut Blackboard) -> Status {
+        bb.active = "PushAlongTrajectory!";
+        let (Some(plan), Some((start, t0))) = (&bb.plan, bb.push_start) else {
+            return Status::Failure;
+        };
+        let reference = &plan.actions[bb.action].trajectory;
+        let elapsed = bb.now.saturating_sub(t0).as_secs_f64();
+        let progress = start + (elapsed / bb.config.planner.sample_time) as usize;
+        let end = reference.last().state;
+        let state = bb.pushing_state();
+        let near_end = state.distance(end) <= bb.config.push_done.0
+            && normalize_angle(state.theta - end.theta).abs() <= bb.config.push_done.1;
+        let overdue = progress > reference.len() + 30;
+        if (progress + 1 >= reference.len() && near_end) || overdue {
+            bb.events
+                .push(CoordinatorEvent::ActionDone { action: bb.action });
+            bb.mode = Mode::Idle;
+            bb.push_start = None;
+            if bb.action + 1 < plan.actions.len() {
+                bb.action += 1;
+            } else {
+                bb.plan_exhausted = true;
+            }
+            bb.was_pushing_in_contact = false;
+        }
+        Status::Running
+    }
+
+    fn on_halted(&mut self, bb: &mut Blackboard) {
+        bb.mode = Mode::Idle;
+        bb.push_start = None;
+        if bb.was_pushing_in_contact && !bb.proper_contact() && !bb.plan_exhausted {
+            bb.events.push(CoordinatorEvent::ContactLost);
+        }
+        bb.was_pushing_in_contact = false;
+    }
+}
+
+/// The tree of the paper's Fig. 6.
+pub fn paper_tree() -> Node<Blackboard> {
+    let mv = |name: &'static str,
+              goals: fn(&Blackboard) -> Option<Vec<Pose2>>,
+              done: fn(&Blackboard) -> bool| {
+        Node::action(
+            name,
+            Move {
+                name,
+                started: Duration::ZERO,
+                goals,
+                done,
+            },
+        )
+    };
+    Node::reactive_fallback(
+        "ManipulationTask",
+        vec![
+            Node::condition("ObjectAtTarget?", |bb: &Blackboard| bb.at_target()),
+            Node::reactive_sequence(
+                "Manipulate",
+                vec![
+                    Node::reactive_fallback(
+                        "PlanIsFeasible",
+                        vec![
+                            Node::condition("ReferenceFeasible?", |bb: &Blackboard| {
+                                bb.reference_feasible()
+                            }),
+                            Node::action("ComputePlan!", ComputePlan { pending: None }),
+                        ],
+                    ),
+                    Node::reactive_fallback(
+                        "RobotInContact",
+                        vec![
+                            Node::condition("ProperContact?", |bb: &Blackboard| {
+                                bb.proper_contact()
+                            }),
+                            Node::sequence_with_memory(
+                                "RepositionRobot",
+                                vec![
+                                    Node::reactive_fallback(
+                                        "RobotIsFree",
+                                        vec![
+                                            Node::condition("FarFromObject?", |bb: &Blackboard| {
+                                                bb.far_from_object()
+                                            }),
+                                            mv("MoveAway!", move_away_goals, |bb| {
+                                                bb.far_from_object()
+                                            }),
+                                        ],
+                                    ),
+                                    mv("AlignWithSide!", align_goals, align_done),
+                                    mv("MoveInContact!", contact_goals, contact_done),
+                                ],
+                            ),
+                        ],
+                    ),
+                    Node::action("PushAlongTrajectory!", Push),
+                ],
+            ),
+        ],
+    )
+}
+
+/// What one [`Coordinator::step`] did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepReport {
+    /// The root's status after this step's tick (`None`: no tick was due).
+    pub status: Option<Status>,
+    /// The command sent (`None`: no control update was due).
+    pub command: Option<Unicycle>,
+    /// The leaf that last ran.
+    pub active: &'static str,
+    /// Events since the last step.
+    pub events: Vec<CoordinatorEvent>,
+    /// The robot was stopped for safety (stale poses, controller error, task over).
+    pub stopped: bool,
+}
+
+/// Runs the paper's tree and the controller against a robot stack.
+///
+/// [`Coordinator::step`] does whatever is due at `now`: a tree tick every `tick_period`
+/// (5 Hz) and a control update every `control_period` (10 Hz). Drive it from a simulator's
+/// virtual time or a monotonic clock on hardware.
+pub struct Coordinator {
+    tree: Tree<Blackboard>,
+    bb: Blackboard,
+    robot: Box<dyn Robot>,
+    localization: Box<dyn Localization>,
+    obstacles: Box<dyn Obstacles>,
+    pose_controller: PoseController,
+    next_tick: Option<Duration>,
+    next_control: Option<Duration>,
+    poses_ok: bool,
+    finished: Option<Status>,
+}
+
+impl Coordinator {
+    /// Prepares the task. Fails, before any motion, if the target lies in an obstacle or
+    /// outside the map, or on invalid settings.
+    pub fn new(
+        task: PushingTask,
+        config: CoordinatorConfig,
+        robot: Box<dyn Robot>,
+        localization: Box<dyn Localization>,
+        obstacles: Box<dyn Obstacles>,
+    ) -> Result<Self, Error> {
+        config.validate()?;
+        let pusher = robot.geometry().clone();
+        let b = obstacles.bounds();
+        let mut world = CollisionWorld::new(b[0], b[1], b[2], b[3])?;
+        for o in obstacles.obstacles() {
+            world.add_obstacle(o)?;
+        }
+        let t = target_pose(&task.target);
+        if !t.is_finite() {
+            return Err(Error::InvalidTask("the target is not finite".into()));
+        }
+        if !(t.x > b[0] && t.x < b[2] && t.y > b[1] && t.y < b[3]) {
+            return Err(Error::InvalidTask(format!(
+                "the target ({:.3}, {:.3}) is outside the map",
+                t.x, t.y
+            )));
+        }
+        if world.point_clearance(t.position()) <= 0.0 {
+            return Err(Error::InvalidTask(format!(
+                "the target ({:.3}, {:.3}) lies inside an obstacle",
+                t.x, t.y
+            )));
+        }
+        let object_fp = Footprint::object(&task.shape)?;
+        if world.collides(&object_fp, t) && matches!(task.target, Target::Pose(_)) {
+            return Err(Error::InvalidTask(
+                "the object at the target pose overlaps an obstacle".into(),
+            ));
+        }
+        let planner = Planner::new(
+            task.shape.clone(),
+            pusher.clone(),
+            world.clone(),
+            config.planner,
+        )?;
+        let sides = task.shape.sides().len();
+        let checkers = (0..sides)
+            .map(|s| FeasibilityChecker::new(&task.shape, &pusher, s, config.dubins).ok())
+            .collect();
+        let mpc = (0..sides)
+            .map(|s| {
+                MpcConfig::builder()
+                    .pushing(&task.shape, s, &pusher, config.mu_contact)
+                    .horizon(config.mpc_horizon)
+                    .sample_time(config.planner.sample_time)
+                    .build()
+                    .and_then(LtvMpc::new)
+                    .ok()
+            })
+            .collect();
+        let pose_controller = PoseController::new(pusher.limits())?;
+        let bb = Blackboard {
+            now: Duration::ZERO,
+            robot: Pose2::default(),
+            object: Pose2::default(),
+            robot_footprint: Footprint::robot(&pusher)?,
+            shape: task.shape,
+            pusher,
+            target: task.target,
+            config,
+            world,
+            planner,
+            checkers,
+            plan: None,
+            plan_exhausted: false,
+            plan_version: 0,
+            action: 0,
+            push_start: None,
+            mode: Mode::Idle,
+            mpc,
+            solution: None,
+            was_pushing_in_contact: false,
+            events: Vec::new(),
+            active: "",
+        };
+        Ok(Coordinator {
+            tree: Tree::new(paper_tree())?,
+            bb,
+            robot,
+            localization,
+            obstacles,
+            pose_controller,
+            next_tick: None,
+            next_control: None,
+            poses_ok: true,
+            finished: None,
+        })
+    }
+
+    /// The tree (for rendering and inspection).
+    pub fn tree(&self) -> &Tree<Blackboard> {
+        &self.tree
+    }
+    /// The current plan.
+    pub fn plan(&self) -> Option<&ManipulationPlan> {
+        self.bb.plan.as_ref()
+    }
+    /// Its version (0: none yet).
+    pub fn plan_version(&self) -> u32 {
+        self.bb.plan_version
+    }
+    /// The collision world built from the obstacles.
+    pub fn world(&self) -> &CollisionWorld {
+        &self.bb.world
+    }
+    /// The latest MPC solution, if any.
+    pub fn mpc_solution(&self) -> Option<&MpcSolution> {
+        self.bb.solution.as_ref().map(|s| &s.1)
+    }
+    /// The last poses read (world frame): robot, object.
+    pub fn poses(&self) -> (Pose2, Pose2) {
+        (self.bb.robot, self.bb.object)
+    }
+    /// `Some` once the task succeeded or failed.
+    pub fn finished(&self) -> Option<Status> {
+        self.finished
+    }
+    /// Whether the current contact is proper (for logs).
+    pub fn in_proper_contact(&self) -> bool {
+        self.bb.proper_contact()
+    }
+    /// The current plan's action index.
+    pub fn action(&self) -> usize {
+        self.bb.action
+    }
+    /// The obstacle source, e.g. to refresh the world.
+    pub fn obstacles(&self) -> Vec<ConvexPolygon> {
+        self.obstacles.obstacles()
+    }
+
+    fn stop(&mut self, report: &mut StepReport) {
+        report.stopped = true;
+        if let Err(e) = self.robot.stop() {
+            report.events.push(CoordinatorEvent::ControllerError {
+                reason: format!("stop failed: {e}"),
+            });
+        }
+    }
+
+    /// Does what is due at `now` (coordinator clock): read poses, tick the tree, run the
+    /// controller, command the robot. Stale or failing poses stop the robot at once and
+    /// pause the tree until they return.
+    pub fn step(&mut self, now: Duration) -> Result<StepReport, Error> {
+        let mut report = StepReport {
+            status: None,
+            command: None,
+            active: self.bb.active,
+            events: Vec::new(),
+            stopped: false,
+        };
+        if let Some(done) = self.finished {
+            report.status = Some(done);
+            self.stop(&mut report);
+            return Ok(report);
+        }
+        let poses = self.read_poses(now);
+        match poses {
+            Err(reason) => {
+                if self.poses_ok {
+                    report
+                        .events
+                        .push(CoordinatorEvent::LocalizationLost { reason });
+                }
+                self.poses_ok = false;
+                self.bb.mode = match &self.bb.mode {
+                    Mode::Push => Mode::Push,
+                    _ => Mode::Idle,
+                };
+                self.stop(&mut report);
+                return Ok(report);
+            }
+            Ok((robot, object)) => {
+                if !self.poses_ok {
+                    report.events.push(CoordinatorEvent::LocalizationRestored);
+                }
+                self.poses_ok = true;
+                self.bb.robot = robot;
+                self.bb.object = object;
+            }
+        }
+        self.bb.now = now;
+        let tick_due = self.next_tick.is_none_or(|t| now >= t);
+        if tick_due {
+            let status = self.tree.tick(&mut self.bb);
+            report.status = Some(status);
+            let period = self.bb.config.tick_period;
+            let mut next = self.next_tick.unwrap_or(now) + period;
+            while next <= now {
+                next += period;
+            }
+            self.next_tick = Some(next);
+            if status != Status::Running {
+                self.finished = Some(status);
+                self.bb.mode = Mode::Idle;
+            }
+        }
+        let control_due = self.next_control.is_none_or(|t| now >= t);
+        if control_due {
+            let command = self.control(&mut report);
+            let period = self.bb.config.control_period;
+            let mut next = self.next_control.unwrap_or(now) + period;
+            while next <= now {
+                next += period;
+            }
+            self.next_control = Some(next);
+            match command {
+                Some(u) => {
+                    self.robot.send_velocity(u).map_err(Error::Robot)?;
+                    report.command = Some(u);
+                }
+                None => {
+                    self.stop(&mut report);
+                    report.command = Some(Unicycle::STOP);
+                }
+            }
+        }
+        report.active = self.bb.active;
+        report.events.append(&mut self.bb.events);
+        Ok(report)
+    }
+
+    fn read_poses(&mut self, now: Duration) -> Result<(Pose2, Pose2), String> {
+        let max = self.bb.config.max_pose_age;
+        let fresh = |s: Result<crate::Stamped<Pose2>, HardwareError>,
+                     what: &str|
+         -> Result<Pose2, String> {
+            let s = s.map_err(|e| format!("{what}: {e}"))?;
+            if !s.value.is_finite() {
+                return Err(format!("{what}: pose is not finite"));
+            }
+            if now.saturating_sub(s.stamp) > max {
+                return Err(format!(
+                    "{what}: pose is {:.3} s old",
+                    now.saturating_sub(s.stamp).as_secs_f64()
+                ));
+            }
+            Ok(s.value)
+        };
+        let r = fresh(self.localization.robot_pose(), "robot")?;
+        let o = fresh(self.localization.object_pose(), "object")?;
+        Ok((r, o))
+    }
+
+    /// The command for this control period; `None` means stop.
+    fn control(&mut self, report: &mut StepReport) -> Option<Unicycle> {
+        let bb = &mut self.bb;
+        // The MPC runs while pushing, and whenever a plan exists if its prediction decides
+        // feasibility.
+        let wanted = bb.mode == Mode::Push || bb.config.feasibility != FeasibilityCondition::Dubins;
+        if let (true, Some(plan), Some(side)) = (wanted, &bb.plan, bb.side()) {
+            let reference = &plan.actions[bb.action].trajectory;
+            let state = Pose2 {
+                x: bb.object.x,
+                y: bb.object.y,
+                theta: bb.robot.theta,
+            };
+            let start = match bb.push_start {
+                Some((k, t0)) => {
+                    k + (bb.now.saturating_sub(t0).as_secs_f64() / bb.config.planner.sample_time)
+                        as usize
+                }
+                None => reference.nearest_index(state),
+            };
+            let obstacles: Vec<ConvexPolygon> = bb.world.obstacles().cloned().collect();
+            if let Some(Some(mpc)) = bb.mpc.get_mut(side) {
+                match mpc.solve(state, reference, start, &obstacles) {
+                    Ok(sol) => bb.solution = Some((bb.now, sol)),
+                    Err(e) => {
+                        bb.solution = None;
+                        if bb.mode == Mode::Push {
+                            report.events.push(CoordinatorEvent::ControllerError {
+                                reason: e.to_string(),
+                            });
+                            return None;
+                        }
+                    }
+                }
+            }
+        }
+        match &mut bb.mode {
+            Mode::Idle => None,
+            Mode::Push => bb.solution.as_ref().map(|(_, s)| s.command),
+            Mode::Drive { goals, next } => {
+                while *next < goals.len() {
+                    let g = goals[*next];
+                    let last = *next + 1 == goals.len();
+                    let (pos_tol, head_tol) = if last {
+                        (0.01, 0.04)
+                    } else {
+                        (0.04, f64::INFINITY)
+                    };
+                    if self.pose_controller.arrived(bb.robot, g, pos_tol, head_tol) {
+                        *next += 1;
+                    } else {
+                        break;
+                    }
+                }
+                let g = *goals.get(*next)?;
+                let last = *next + 1 == goals.len();
+                let target = if last {
+                    g
+                } else {
+                    Pose2 {
+                        theta: (g.y - bb.robot.y).atan2(g.x - bb.robot.x),
+                        ..g
+                    }
+                };
+                Some(self.pose_controller.command(bb.robot, target))
+            }
+        }
+    }
+}

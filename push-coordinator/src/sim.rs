@@ -1,0 +1,294 @@
+//! A simulated robot stack over push-mechanics' quasi-static plant.
+
+use crate::{HardwareError, Localization, Obstacles, Robot, Stamped};
+use push_mechanics::{
+    ConvexPolygon, ObjectShape, PlantParams, Pose2, PusherGeometry, QuasiStaticPlant, Unicycle,
+    Vector2,
+};
+use serde::{Deserialize, Serialize};
+use std::cell::RefCell;
+use std::rc::Rc;
+use std::time::Duration;
+
+/// An external action on the object (the paper's "malicious actor"), at plant time `at` (s).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Disturbance {
+    /// Pick the object up and put it down at `pose` (world frame).
+    Displace {
+        /// When (s).
+        at: f64,
+        /// Where.
+        pose: Pose2,
+    },
+    /// Push the object by hand at `velocity` (m/s, world frame) and `omega` (rad/s) for
+    /// `duration` seconds.
+    Shove {
+        /// When (s).
+        at: f64,
+        /// How long (s).
+        duration: f64,
+        /// Linear velocity (m/s).
+        velocity: [f64; 2],
+        /// Turn rate (rad/s).
+        omega: f64,
+    },
+}
+
+impl Disturbance {
+    /// When it happens (s).
+    pub fn time(&self) -> f64 {
+        match self {
+            Disturbance::Displace { at, .. } | Disturbance::Shove { at, .. } => *at,
+        }
+    }
+}
+
+/// A simulated world's make-up.
+#[derive(Debug, Clone)]
+pub struct SimConfig {
+    /// The object.
+    pub shape: ObjectShape,
+    /// The robot.
+    pub pusher: PusherGeometry,
+    /// The plant's physics and noise (may differ from the models').
+    pub plant: PlantParams,
+    /// Map bounds `[x0, y0, x1, y1]`.
+    pub bounds: [f64; 4],
+    /// Obstacles (world frame).
+    pub obstacles: Vec<ConvexPolygon>,
+    /// Start poses (world frame).
+    pub robot: Pose2,
+    /// The object's start pose.
+    pub object: Pose2,
+    /// Scheduled disturbances.
+    pub disturbances: Vec<Disturbance>,
+    /// Seconds of localization dropout `(from, to)`, for testing the safety stop.
+    pub dropouts: Vec<(f64, f64)>,
+}
+
+struct Inner {
+    plant: QuasiStaticPlant,
+    command: Unicycle,
+    pending: Vec<Disturbance>,
+    dropouts: Vec<(f64, f64)>,
+    measured: Option<(Pose2, Pose2, f64)>,
+    collisions: usize,
+    applied: Vec<(f64, Disturbance)>,
+}
+
+/// The simulated world: advance it with [`SimWorld::advance`], give its [`SimHandles`] to
+/// a [`Coordinator`](crate::Coordinator). One virtual clock (the plant's) drives all, so a
+/// run is deterministic for a seed.
+pub struct SimWorld {
+    inner: Rc<RefCell<Inner>>,
+    pusher: PusherGeometry,
+    bounds: [f64; 4],
+    obstacles: Vec<ConvexPolygon>,
+}
+
+/// The three trait objects of a [`SimWorld`].
+pub struct SimHandles {
+    /// The robot.
+    pub robot: Box<dyn Robot>,
+    /// Motion capture (noisy, as configured).
+    pub localization: Box<dyn Localization>,
+    /// The obstacles.
+    pub obstacles: Box<dyn Obstacles>,
+}
+
+impl SimWorld {
+    /// Builds the plant with its obstacles.
+    pub fn new(config: SimConfig) -> Result<Self, push_mechanics::Error> {
+        let mut plant = QuasiStaticPlant::new(
+            config.shape,
+            config.pusher.clone(),
+            config.plant,
+            config.robot,
+            config.object,
+        )?;
+        for o in &config.obstacles {
+            let v: Vec<[f64; 2]> = o.vertices().iter().map(|p| [p.x, p.y]).collect();
+            plant.add_obstacle(&v)?;
+        }
+        let mut pending = config.disturbances;
+        pending.sort_by(|a, b| a.time().total_cmp(&b.time()));
+        Ok(SimWorld {
+            inner: Rc::new(RefCell::new(Inner {
+                plant,
+                command: Unicycle::STOP,
+                pending,
+                dropouts: config.dropouts,
+                measured: None,
+                collisions: 0,
+                applied: Vec::new(),
+            })),
+            pusher: config.pusher,
+            bounds: config.bounds,
+            obstacles: config.obstacles,
+        })
+    }
+
+    /// Handles for the coordinator, sharing this world.
+    pub fn handles(&self) -> SimHandles {
+        SimHandles {
+            robot: Box::new(SimRobot {
+                inner: self.inner.clone(),
+                pusher: self.pusher.clone(),
+            }),
+            localization: Box::new(SimLocalization {
+                inner: self.inner.clone(),
+            }),
+            obstacles: Box::new(SimObstacles {
+                bounds: self.bounds,
+                obstacles: self.obstacles.clone(),
+            }),
+        }
+    }
+
+    /// Advances the plant `dt` seconds under the last command, applying disturbances that
+    /// fall due. Returns those applied.
+    pub fn advance(&mut self, dt: f64) -> Result<Vec<Disturbance>, push_mechanics::Error> {
+        let mut inner = self.inner.borrow_mut();
+        let end = inner.plant.time() + dt;
+        let mut applied = Vec::new();
+        while let Some(d) = inner.pending.first().copied().filter(|d| d.time() < end) {
+            inner.pending.remove(0);
+            let until = d.time() - inner.plant.time();
+            if until > 1e-12 {
+                let u = inner.command;
+                let out = inner.plant.step(until, u)?;
+                inner.collisions += out.robot_collision.is_some() as usize
+                    + out.object_collision.is_some() as usize;
+            }
+            match d {
+                Disturbance::Displace { pose, .. } => {
+                    // An overlapping placement is refused by the plant: the hand misses.
+                    let _ = inner.plant.displace_object(pose);
+                }
+                Disturbance::Shove {
+                    at,
+                    duration,
+                    velocity,
+                    omega,
+                } => {
+                    inner.plant.shove_object(
+                        at,
+                        duration,
+                        Vector2::new(velocity[0], velocity[1]),
+                        omega,
+                    )?;
+                }
+            }
+            let t = inner.plant.time();
+            inner.applied.push((t, d));
+            applied.push(d);
+        }
+        let rest = end - inner.plant.time();
+        if rest > 1e-12 {
+            let u = inner.command;
+            let out = inner.plant.step(rest, u)?;
+            inner.collisions +=
+                out.robot_collision.is_some() as usize + out.object_collision.is_some() as usize;
+        }
+        inner.measured = None;
+        Ok(applied)
+    }
+
+    /// Plant time (s).
+    pub fn time(&self) -> f64 {
+        self.inner.borrow().plant.time()
+    }
+    /// True robot and object poses (world frame).
+    pub fn true_poses(&self) -> (Pose2, Pose2) {
+        let i = self.inner.borrow();
+        (i.plant.robot(), i.plant.object())
+    }
+    /// Steps in which the robot or the object would have hit an obstacle.
+    pub fn collisions(&self) -> usize {
+        self.inner.borrow().collisions
+    }
+    /// The command the robot is executing.
+    pub fn command(&self) -> Unicycle {
+        self.inner.borrow().command
+    }
+    /// Disturbances applied so far, with their times.
+    pub fn applied_disturbances(&self) -> Vec<(f64, Disturbance)> {
+        self.inner.borrow().applied.clone()
+    }
+}
+
+struct SimRobot {
+    inner: Rc<RefCell<Inner>>,
+    pusher: PusherGeometry,
+}
+
+impl Robot for SimRobot {
+    fn send_velocity(&mut self, command: Unicycle) -> Result<(), HardwareError> {
+        let command = command
+            .validated()
+            .map_err(|e| HardwareError::Other(e.to_string()))?;
+        self.inner.borrow_mut().command = command;
+        Ok(())
+    }
+    fn stop(&mut self) -> Result<(), HardwareError> {
+        self.inner.borrow_mut().command = Unicycle::STOP;
+        Ok(())
+    }
+    fn geometry(&self) -> &PusherGeometry {
+        &self.pusher
+    }
+}
+
+struct SimLocalization {
+    inner: Rc<RefCell<Inner>>,
+}
+
+impl SimLocalization {
+    fn measure(&mut self) -> Result<(Pose2, Pose2, f64), HardwareError> {
+        let mut inner = self.inner.borrow_mut();
+        let t = inner.plant.time();
+        if inner.dropouts.iter().any(|&(a, b)| t >= a && t < b) {
+            return Err(HardwareError::NoData("motion capture dropout".into()));
+        }
+        // One noisy measurement per plant state, shared by both calls.
+        if inner.measured.is_none() {
+            let (r, o) = inner.plant.measure();
+            inner.measured = Some((r, o, t));
+        }
+        inner
+            .measured
+            .ok_or_else(|| HardwareError::NoData("no measurement".into()))
+    }
+}
+
+impl Localization for SimLocalization {
+    fn robot_pose(&mut self) -> Result<Stamped<Pose2>, HardwareError> {
+        let (r, _, t) = self.measure()?;
+        Ok(Stamped {
+            stamp: Duration::from_secs_f64(t),
+            value: r,
+        })
+    }
+    fn object_pose(&mut self) -> Result<Stamped<Pose2>, HardwareError> {
+        let (_, o, t) = self.measure()?;
+        Ok(Stamped {
+            stamp: Duration::from_secs_f64(t),
+            value: o,
+        })
+    }
+}
+
+struct SimObstacles {
+    bounds: [f64; 4],
+    obstacles: Vec<ConvexPolygon>,
+}
+
+impl Obstacles for SimObstacles {
+    fn obstacles(&self) -> Vec<ConvexPolygon> {
+        self.obstacles.clone()
+    }
+    fn bounds(&self) -> [f64; 4] {
+        self.bounds
+    }
+}
