@@ -3,11 +3,16 @@
 use crate::Error;
 use push_mechanics::{normalize_angle, Pose2, Unicycle, VelocityLimits};
 
+/// Closer than this to the goal position (m), only the heading is steered.
+const NEAR: f64 = 0.03;
+
 /// A pose-stabilising unicycle controller for repositioning moves (robot not in contact):
 /// the polar-coordinate law of Aicardi et al. / Astolfi, `v = k_ρ ρ cos α`,
 /// `ω = k_α α + k_ρ (sin α cos α / α)(α + k_φ φ)` (α: bearing of the goal from the robot's
 /// heading, φ: from the goal's heading), driving forwards or backwards (whichever
-/// faces the goal), with speeds clamped to the limits.
+/// faces the goal), with speeds clamped to the limits. Within 3 cm of the goal, where the
+/// bearing is dominated by measurement noise, it turns to the goal heading and creeps
+/// along it.
 ///
 /// This is the documented alternative to running the MPC in a robot-only mode: a move
 /// away, an alignment or an approach are short, obstacle-free by construction of their goal
@@ -53,11 +58,13 @@ impl PoseController {
         let (dx, dy) = (goal.x - robot.x, goal.y - robot.y);
         let rho = dx.hypot(dy);
         let heading_error = normalize_angle(goal.theta - robot.theta);
-        if rho < 1e-4 {
-            // At the position: turn in place to the heading.
-            let w =
-                (self.k_alpha * heading_error).clamp(-self.limits.omega_max, self.limits.omega_max);
-            return Unicycle::new(0.0, w);
+        if rho < NEAR {
+            // At the position the bearing is noise: turn to the heading, creeping along it
+            // to take up what remains of the position error.
+            let along = dx * robot.theta.cos() + dy * robot.theta.sin();
+            let w = (2.0 * heading_error).clamp(-self.limits.omega_max, self.limits.omega_max);
+            let v = (self.k_rho * along).clamp(-self.limits.v_max, self.limits.v_max);
+            return Unicycle::new(v, w);
         }
         let bearing = dy.atan2(dx);
         // With the goal behind, drive backwards: a virtual robot facing the other way
