@@ -63,7 +63,11 @@ pub enum CoordinatorEvent {
 #[derive(Debug, Clone, PartialEq)]
 enum Mode {
     Idle,
-    Drive { goals: Vec<Pose2>, next: usize },
+    Drive {
+        owner: &'static str,
+        goals: Vec<Pose2>,
+        next: usize,
+    },
     Push,
 }
 
@@ -273,24 +277,40 @@ struct Move {
     name: &'static str,
     started: Duration,
     goals: fn(&Blackboard) -> Option<Vec<Pose2>>,
-    done: fn(&Blackboard) -> bool,
+    done: fn(&Blackboard, &[Pose2]) -> bool,
+    planned: Vec<Pose2>,
+}
+
+impl Move {
+    fn drive(&mut self, bb: &mut Blackboard) -> bool {
+        match (self.goals)(bb) {
+            Some(goals) if !goals.is_empty() => {
+                self.planned = goals.clone();
+                bb.mode = Mode::Drive {
+                    owner: self.name,
+                    goals,
+                    next: 0,
+                };
+                true
+            }
+            _ => false,
+        }
+    }
 }
 
 impl Action<Blackboard> for Move {
     fn on_start(&mut self, bb: &mut Blackboard) -> Status {
         bb.active = self.name;
         self.started = bb.now;
-        match (self.goals)(bb) {
-            Some(goals) if !goals.is_empty() => {
-                bb.mode = Mode::Drive { goals, next: 0 };
-                Status::Running
-            }
-            _ => Status::Failure,
+        if self.drive(bb) {
+            Status::Running
+        } else {
+            Status::Failure
         }
     }
     fn on_running(&mut self, bb: &mut Blackboard) -> Status {
         bb.active = self.name;
-        if (self.done)(bb) {
+        if (self.done)(bb, &self.planned) {
             bb.mode = Mode::Idle;
             return Status::Success;
         }
@@ -298,17 +318,21 @@ impl Action<Blackboard> for Move {
             bb.mode = Mode::Idle;
             return Status::Failure;
         }
-        if let Mode::Drive { goals, next } = &bb.mode {
-            if *next >= goals.len() {
-                // Arrived but the condition does not hold: let the tree decide again.
-                bb.mode = Mode::Idle;
-                return Status::Failure;
-            }
+        let exhausted = match &bb.mode {
+            Mode::Drive { goals, next, owner } => *owner != self.name || *next >= goals.len(),
+            _ => true,
+        };
+        // Arrived without the condition holding (noise, a nudged object): aim again.
+        if exhausted && !self.drive(bb) {
+            return Status::Failure;
         }
         Status::Running
     }
     fn on_halted(&mut self, bb: &mut Blackboard) {
-        bb.mode = Mode::Idle;
+        // Halts come after the branch that took over has started: clear only our own mode.
+        if matches!(&bb.mode, Mode::Drive { owner, .. } if *owner == self.name) {
+            bb.mode = Mode::Idle;
+        }
     }
 }
 
@@ -356,9 +380,9 @@ fn align_goals(bb: &Blackboard) -> Option<Vec<Pose2>> {
     best.map(|b| b.1)
 }
 
-fn align_done(bb: &Blackboard) -> bool {
-    bb.standoff_pose().is_some_and(|g| {
-        bb.robot.distance(g) <= 0.02 && normalize_angle(bb.robot.theta - g.theta).abs() <= 0.05
+fn align_done(bb: &Blackboard, planned: &[Pose2]) -> bool {
+    planned.last().is_some_and(|g| {
+        bb.robot.distance(*g) <= 0.02 && normalize_angle(bb.robot.theta - g.theta).abs() <= 0.06
     })
 }
 
@@ -366,7 +390,7 @@ fn contact_goals(bb: &Blackboard) -> Option<Vec<Pose2>> {
     Some(vec![bb.contact_pose()?])
 }
 
-fn contact_done(bb: &Blackboard) -> bool {
+fn contact_done(bb: &Blackboard, _: &[Pose2]) -> bool {
     bb.proper_contact()
 }
 
@@ -414,7 +438,9 @@ impl Action<Blackboard> for Push {
     }
 
     fn on_halted(&mut self, bb: &mut Blackboard) {
-        bb.mode = Mode::Idle;
+        if bb.mode == Mode::Push {
+            bb.mode = Mode::Idle;
+        }
         bb.push_start = None;
         if bb.was_pushing_in_contact && !bb.proper_contact() && !bb.plan_exhausted {
             bb.events.push(CoordinatorEvent::ContactLost);
@@ -427,7 +453,8 @@ impl Action<Blackboard> for Push {
 pub fn paper_tree() -> Node<Blackboard> {
     let mv = |name: &'static str,
               goals: fn(&Blackboard) -> Option<Vec<Pose2>>,
-              done: fn(&Blackboard) -> bool| {
+              done: fn(&Blackboard, &[Pose2]) -> bool| {
+        let planned = Vec::new();
         Node::action(
             name,
             Move {
@@ -435,6 +462,7 @@ pub fn paper_tree() -> Node<Blackboard> {
                 started: Duration::ZERO,
                 goals,
                 done,
+                planned,
             },
         )
     };
@@ -469,7 +497,7 @@ pub fn paper_tree() -> Node<Blackboard> {
                                             Node::condition("FarFromObject?", |bb: &Blackboard| {
                                                 bb.far_from_object()
                                             }),
-                                            mv("MoveAway!", move_away_goals, |bb| {
+                                            mv("MoveAway!", move_away_goals, |bb, _| {
                                                 bb.far_from_object()
                                             }),
                                         ],
@@ -812,7 +840,7 @@ impl Coordinator {
         match &mut bb.mode {
             Mode::Idle => None,
             Mode::Push => bb.solution.as_ref().map(|(_, s)| s.command),
-            Mode::Drive { goals, next } => {
+            Mode::Drive { goals, next, .. } => {
                 while *next < goals.len() {
                     let g = goals[*next];
                     let last = *next + 1 == goals.len();
