@@ -9,7 +9,7 @@
 //! | `obstacles` | convex polygons, each a list of `[x, y]` (m) | the authors' walls and blocks |
 //! | `grid` | optional occupancy grid instead: `{ "rows": ["#..", …] (top row first, `#` occupied), "resolution": m, "origin": [x, y] }` | — |
 //! | `object_side` | side of the square box (m) | 0.09 |
-//! | `object` / `robot` | start poses `{x, y, theta}` | (−0.35, −0.5, 0) / (−0.55, −0.6, 0) (the authors' −0.65 overlaps the 5 cm wall) |
+//! | `object` / `robot` | start poses `{x, y, theta}` | (−0.35, −0.5, 0) / (−0.5, −0.7, 0) (the authors' (−0.65, −0.6) overlaps the 5 cm wall) |
 //! | `target` | `{x, y}` or `{x, y, theta}` | (1.9, 1.0) |
 //! | `model_mu_contact` | pusher–object friction the planner and MPC assume | 0.2 |
 //! | `plant_mu_contact`, `plant_mu_ground` | the simulated physics | 0.2, 0.35 |
@@ -111,10 +111,10 @@ impl Default for Scenario {
                 theta: 0.0,
             },
             // The authors start the robot at (−0.65, −0.6); with the map's 5 cm walls its
-            // footprint would overlap the left wall, so it starts 10 cm further in.
+            // footprint would overlap the left wall, so it starts where it has room to turn.
             robot: Pose2 {
-                x: -0.55,
-                y: -0.6,
+                x: -0.5,
+                y: -0.7,
                 theta: 0.0,
             },
             target: TargetSpec {
@@ -149,6 +149,8 @@ pub struct Episode {
     pub time: f64,
     /// Obstacle collisions the plant refused.
     pub collisions: usize,
+    /// Each refused move: time, robot and object poses, robot (true) or object.
+    pub collision_log: Vec<(f64, Pose2, Pose2, bool)>,
     /// The run's record.
     pub log: RunLog,
     /// The collision world (for pictures).
@@ -288,6 +290,7 @@ impl Scenario {
                     reason,
                     time: t,
                     collisions: sim.collisions(),
+                    collision_log: sim.collision_log(),
                     log,
                     world: coordinator.world().clone(),
                 });
@@ -298,6 +301,7 @@ impl Scenario {
                     reason: format!("time limit of {} s reached", self.time_limit),
                     time: t,
                     collisions: sim.collisions(),
+                    collision_log: sim.collision_log(),
                     log,
                     world: coordinator.world().clone(),
                 });

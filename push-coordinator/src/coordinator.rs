@@ -116,6 +116,19 @@ impl Blackboard {
         }
     }
 
+    /// The pushing state the object would have with the robot in ideal contact on `side`.
+    fn ideal_pushing_state(&self, side: usize) -> Pose2 {
+        let heading = push_mechanics::contact_offset(&self.shape, side, &self.pusher)
+            .map_or(self.robot.theta, |o| {
+                normalize_angle(self.object.theta - o.theta)
+            });
+        Pose2 {
+            x: self.object.x,
+            y: self.object.y,
+            theta: heading,
+        }
+    }
+
     fn pushing_state(&self) -> Pose2 {
         Pose2 {
             x: self.object.x,
@@ -124,7 +137,7 @@ impl Blackboard {
         }
     }
 
-    /// Alg. 1 on the current action.
+    /// Alg. 1 on the current action (after the on-reference test below).
     fn dubins_feasible(&self) -> bool {
         let (Some(plan), Some(side)) = (&self.plan, self.side()) else {
             return false;
@@ -133,15 +146,31 @@ impl Blackboard {
             return false;
         };
         let reference = &plan.actions[self.action].trajectory;
+        // An object already on the reference (within 2 cm and 0.1 rad of a sample: the
+        // measurement noise) is on it, not off it. Pure Alg. 1 needs a full Dubins loop to
+        // rejoin a pose a millimetre to the side, which near walls collides: the paper's
+        // false negatives.
+        let state = self.ideal_pushing_state(side);
+        let on_reference = reference.samples().iter().any(|s| {
+            s.state.distance(state) <= 0.02
+                && normalize_angle(s.state.theta - state.theta).abs() <= 0.1
+        });
+        if on_reference {
+            return true;
+        }
         checker
             .check(reference, self.object, &self.world)
             .map(|f| f.is_feasible())
             .unwrap_or(false)
     }
 
-    /// The MPC-prediction condition on the latest prediction (fresh within 0.5 s); a plan
-    /// with no prediction yet counts as feasible.
+    /// The MPC-prediction condition on the latest prediction (fresh within 0.5 s). Out of
+    /// contact, or with no prediction yet, it holds (the tree repositions first).
     fn mpc_feasible(&self) -> bool {
+        // The prediction means something only for the robot pushing in contact.
+        if !self.proper_contact() {
+            return true;
+        }
         match &self.solution {
             Some((t, s)) if self.now.saturating_sub(*t) <= Duration::from_millis(500) => {
                 prediction_converges(&s.prediction, &s.reference, self.config.convergence)
@@ -177,6 +206,7 @@ impl Blackboard {
         .unwrap_or(false)
     }
 
+    /// FarFromObject?: the robot is free to move, at the standoff from the object.
     fn far_from_object(&self) -> bool {
         self.robot.distance(self.object) >= self.config.standoff
     }
@@ -421,7 +451,8 @@ impl Action<Blackboard> for Push {
         let state = bb.pushing_state();
         let near_end = state.distance(end) <= bb.config.push_done.0
             && normalize_angle(state.theta - end.theta).abs() <= bb.config.push_done.1;
-        let overdue = progress > reference.len() + 30;
+        // Past the reference's end the MPC holds its final pose; give it 10 s to get there.
+        let overdue = progress > reference.len() + 100;
         if (progress + 1 >= reference.len() && near_end) || overdue {
             bb.events
                 .push(CoordinatorEvent::ActionDone { action: bb.action });
@@ -526,7 +557,8 @@ pub struct StepReport {
     pub active: &'static str,
     /// Events since the last step.
     pub events: Vec<CoordinatorEvent>,
-    /// The robot was stopped for safety (stale poses, controller error, task over).
+    /// The robot was stopped for safety: stale or missing poses, a controller error, or the
+    /// task is over.
     pub stopped: bool,
 }
 
@@ -769,7 +801,8 @@ impl Coordinator {
                     report.command = Some(u);
                 }
                 None => {
-                    self.stop(&mut report);
+                    // An ordinary stop (idle, arrived): not a safety stop.
+                    self.robot.stop().map_err(Error::Robot)?;
                     report.command = Some(Unicycle::STOP);
                 }
             }

@@ -74,7 +74,20 @@ struct Inner {
     dropouts: Vec<(f64, f64)>,
     measured: Option<(Pose2, Pose2, f64)>,
     collisions: usize,
+    collision_log: Vec<(f64, Pose2, Pose2, bool)>,
     applied: Vec<(f64, Disturbance)>,
+}
+
+impl Inner {
+    fn note(&mut self, out: push_mechanics::StepOutcome) {
+        for (hit, robot) in [(out.robot_collision, true), (out.object_collision, false)] {
+            if hit.is_some() {
+                self.collisions += 1;
+                let (r, o) = (self.plant.robot(), self.plant.object());
+                self.collision_log.push((self.plant.time(), r, o, robot));
+            }
+        }
+    }
 }
 
 /// The simulated world: advance it with [`SimWorld::advance`], give its [`SimHandles`] to
@@ -121,6 +134,7 @@ impl SimWorld {
                 dropouts: config.dropouts,
                 measured: None,
                 collisions: 0,
+                collision_log: Vec::new(),
                 applied: Vec::new(),
             })),
             pusher: config.pusher,
@@ -158,8 +172,7 @@ impl SimWorld {
             if until > 1e-12 {
                 let u = inner.command;
                 let out = inner.plant.step(until, u)?;
-                inner.collisions += out.robot_collision.is_some() as usize
-                    + out.object_collision.is_some() as usize;
+                inner.note(out);
             }
             match d {
                 Disturbance::Displace { pose, .. } => {
@@ -188,8 +201,7 @@ impl SimWorld {
         if rest > 1e-12 {
             let u = inner.command;
             let out = inner.plant.step(rest, u)?;
-            inner.collisions +=
-                out.robot_collision.is_some() as usize + out.object_collision.is_some() as usize;
+            inner.note(out);
         }
         inner.measured = None;
         Ok(applied)
@@ -207,6 +219,11 @@ impl SimWorld {
     /// Steps in which the robot or the object would have hit an obstacle.
     pub fn collisions(&self) -> usize {
         self.inner.borrow().collisions
+    }
+    /// Each refused move: time, robot and object poses, and whether the robot (or the
+    /// object) would have hit.
+    pub fn collision_log(&self) -> Vec<(f64, Pose2, Pose2, bool)> {
+        self.inner.borrow().collision_log.clone()
     }
     /// The command the robot is executing.
     pub fn command(&self) -> Unicycle {

@@ -1,0 +1,110 @@
+//! Whole scenarios: the corridor task over seeds with noise and wrong friction, the
+//! adversary experiment's event order, and the scenario files.
+
+use push_coordinator::CoordinatorEvent;
+use push_examples::Scenario;
+use push_mechanics::SplitMix64;
+
+#[test]
+fn corridor_succeeds_for_95_percent_of_50_seeds_with_noise_and_friction_error() {
+    let mut successes = 0;
+    let mut failures = Vec::new();
+    for seed in 0..50u64 {
+        let mut rng = SplitMix64::new(1000 + seed);
+        // Plant friction within ±30 % of the model's; σ 2 mm / 0.02 rad motion capture.
+        let plant_mu_contact = 0.2 * (0.7 + 0.6 * rng.uniform());
+        let plant_mu_ground = 0.35 * (0.7 + 0.6 * rng.uniform());
+        let s = Scenario {
+            seed,
+            plant_mu_contact,
+            plant_mu_ground,
+            ..Scenario::default()
+        };
+        let e = s.run(|_, _, _| {}).expect("episode runs");
+        assert_eq!(
+            e.collisions, 0,
+            "seed {seed}: the plant refused {} obstacle moves",
+            e.collisions
+        );
+        if e.success {
+            successes += 1;
+        } else {
+            failures.push((seed, e.reason));
+        }
+    }
+    assert!(
+        successes >= 48,
+        "{successes} of 50 succeeded; failures: {failures:?}"
+    );
+}
+
+#[test]
+fn adversary_loses_contact_repositions_then_replans() {
+    let text = include_str!("../scenarios/adversary.json");
+    let s = Scenario::from_json(text).unwrap();
+    let e = s.run(|_, _, _| {}).unwrap();
+    assert!(e.success, "{}", e.reason);
+    let events: Vec<(f64, &CoordinatorEvent)> = e.log.events();
+    let contact_lost = events
+        .iter()
+        .position(|(_, e)| matches!(e, CoordinatorEvent::ContactLost))
+        .expect("contact lost");
+    let replan = events
+        .iter()
+        .position(|(_, e)| matches!(e, CoordinatorEvent::Replan { previous } if *previous >= 1))
+        .expect("replanned");
+    assert!(contact_lost < replan);
+    // Between the first displacement and the replan: move away, align, move in, push.
+    let (t_lost, t_replan) = (events[contact_lost].0, events[replan].0);
+    let actives: Vec<&str> = e
+        .log
+        .records
+        .iter()
+        .filter(|r| r.t > t_lost && r.t < t_replan)
+        .map(|r| r.active.as_str())
+        .collect();
+    let order = [
+        "MoveAway!",
+        "AlignWithSide!",
+        "MoveInContact!",
+        "PushAlongTrajectory!",
+    ];
+    let mut at = 0;
+    for a in actives {
+        if at < order.len() && a == order[at] {
+            at += 1;
+        }
+    }
+    assert_eq!(
+        at,
+        order.len(),
+        "the reposition sequence ran in order, then pushing resumed"
+    );
+    assert_eq!(e.log.plans.len(), 2);
+    assert!(e.log.disturbances.len() == 2);
+}
+
+#[test]
+fn scenario_files_parse_and_match_the_built_in_task() {
+    let file = Scenario::from_json(include_str!("../scenarios/corridor.json")).unwrap();
+    let built_in = Scenario::default();
+    assert_eq!(
+        serde_json::to_value(&file).unwrap(),
+        serde_json::to_value(&built_in).unwrap()
+    );
+    assert!(Scenario::from_json("{\"bogus\": 1}").is_err());
+    assert!(Scenario::from_json("{\"feasibility\": \"psychic\"}")
+        .unwrap()
+        .coordinator_config()
+        .is_err());
+}
+
+#[test]
+fn mpc_feasibility_condition_also_completes_the_task() {
+    let s = Scenario {
+        feasibility: "mpc".into(),
+        ..Scenario::default()
+    };
+    let e = s.run(|_, _, _| {}).unwrap();
+    assert!(e.success, "{}", e.reason);
+}
