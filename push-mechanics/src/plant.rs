@@ -135,8 +135,8 @@ struct Shove {
 #[derive(Debug, Clone)]
 struct Obstacle {
     vertices: Vec<Vector2<f64>>,
-    centre: Vector2<f64>,
-    radius: f64,
+    /// `[x0, y0, x1, y1]`: walls are long and thin, so a box culls far better than a circle.
+    aabb: [f64; 4],
 }
 
 const MARGIN: f64 = 1e-3;
@@ -234,22 +234,14 @@ impl QuasiStaticPlant {
     /// overlaps the robot or the object now. Returns its index, used in [`StepOutcome`].
     pub fn add_obstacle(&mut self, vertices: &[[f64; 2]]) -> Result<usize, Error> {
         let vertices = convex_ccw(vertices)?;
-        let centre = vertices.iter().sum::<Vector2<f64>>() / vertices.len() as f64;
-        let radius = vertices
-            .iter()
-            .map(|v| (v - centre).norm())
-            .fold(0.0, f64::max);
+        let aabb = aabb(&vertices);
         if overlap(&vertices, &self.robot_world, 0.0) {
             return Err(Error::Overlap("an obstacle (robot inside it)"));
         }
         if overlap(&vertices, &self.object_world, 0.0) {
             return Err(Error::Overlap("an obstacle"));
         }
-        self.obstacles.push(Obstacle {
-            vertices,
-            centre,
-            radius,
-        });
+        self.obstacles.push(Obstacle { vertices, aabb });
         Ok(self.obstacles.len() - 1)
     }
 
@@ -449,9 +441,14 @@ impl QuasiStaticPlant {
     }
 
     fn hit(&self, body: &[Vector2<f64>]) -> Option<usize> {
-        let (centre, radius) = bounding_circle(body);
+        let b = aabb(body);
         self.obstacles.iter().position(|o| {
-            (o.centre - centre).norm() <= o.radius + radius && overlap(&o.vertices, body, 1e-9)
+            let a = o.aabb;
+            a[0] <= b[2]
+                && b[0] <= a[2]
+                && a[1] <= b[3]
+                && b[1] <= a[3]
+                && overlap(&o.vertices, body, 1e-9)
         })
     }
 
@@ -703,8 +700,10 @@ fn advance(pose: Pose2, xi: Vector3<f64>, h: f64) -> Pose2 {
     }
 }
 
-fn bounding_circle(body: &[Vector2<f64>]) -> (Vector2<f64>, f64) {
-    let centre = body.iter().sum::<Vector2<f64>>() / body.len().max(1) as f64;
-    let radius = body.iter().map(|v| (v - centre).norm()).fold(0.0, f64::max);
-    (centre, radius)
+fn aabb(points: &[Vector2<f64>]) -> [f64; 4] {
+    points
+        .iter()
+        .fold([f64::MAX, f64::MAX, f64::MIN, f64::MIN], |a, p| {
+            [a[0].min(p.x), a[1].min(p.y), a[2].max(p.x), a[3].max(p.y)]
+        })
 }

@@ -79,6 +79,14 @@ pub struct MpcSolution {
 /// assert_eq!(solution.prediction.len(), 26);
 /// ```
 pub struct LtvMpc {
+    /// With the obstacle rows.
+    full: Core,
+    /// Without them, for windows where no obstacle is near: a smaller QP.
+    free: Core,
+}
+
+/// One QP of fixed structure and its solver.
+struct Core {
     config: MpcConfig,
     qp: Qp,
     layout: Layout,
@@ -130,8 +138,100 @@ impl Layout {
 }
 
 impl LtvMpc {
-    /// Builds the QP's sparsity pattern and the solver for this configuration.
+    /// Builds the QPs' sparsity patterns and their solvers for this configuration.
     pub fn new(config: MpcConfig) -> Result<Self, Error> {
+        let mut bare = config.clone();
+        bare.circles.clear();
+        Ok(LtvMpc {
+            full: Core::new(config)?,
+            free: Core::new(bare)?,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &MpcConfig {
+        &self.full.config
+    }
+
+    /// Forgets the previous command (used by the rate bounds).
+    pub fn reset(&mut self) {
+        self.full.previous = None;
+        self.free.previous = None;
+    }
+
+    /// Solves for the command at pushing state `state` (world frame), tracking `reference`
+    /// from sample `start`, keeping clear of `obstacles` (world frame).
+    ///
+    /// On `Err` the caller should stop the robot (see [`Error`]).
+    pub fn solve(
+        &mut self,
+        state: Pose2,
+        reference: &ReferenceTrajectory,
+        start: usize,
+        obstacles: &[ConvexPolygon],
+    ) -> Result<MpcSolution, Error> {
+        // Footprint circles stay within this of the object's centre.
+        let c = &self.full.config;
+        let reach = c
+            .circles
+            .iter()
+            .map(|k| (k.x - c.model.offset().x).hypot(k.y - c.model.offset().y) + k.radius)
+            .fold(0.0, f64::max);
+        let samples = reference.samples();
+        let near = |p: Vector2<f64>| {
+            obstacles
+                .iter()
+                .any(|o| o.distance(p) < c.activation_distance + reach)
+        };
+        let window = samples
+            .iter()
+            .skip(start.min(samples.len() - 1))
+            .take(c.horizon + 1);
+        let active = near(state.position()) || window.clone().any(|s| near(s.state.position()));
+        let result = if active {
+            self.full.solve(state, reference, start, obstacles)
+        } else {
+            self.free.solve(state, reference, start, &[])
+        };
+        if let Ok(sol) = &result {
+            self.full.previous = Some(sol.command);
+            self.free.previous = Some(sol.command);
+        }
+        result
+    }
+
+    /// [`LtvMpc::solve`] with the window chosen by time `t` (s) since the reference's start.
+    pub fn solve_at_time(
+        &mut self,
+        state: Pose2,
+        reference: &ReferenceTrajectory,
+        t: f64,
+        obstacles: &[ConvexPolygon],
+    ) -> Result<MpcSolution, Error> {
+        if !t.is_finite() {
+            return Err(Error::Mechanics(push_mechanics::Error::NotFinite {
+                what: "MPC time",
+                value: t,
+            }));
+        }
+        let start = reference.index_at(reference.first().t + t);
+        self.solve(state, reference, start, obstacles)
+    }
+
+    /// Changes the weights without rebuilding the solvers.
+    pub fn set_weights(
+        &mut self,
+        q: [f64; 3],
+        r: [f64; 2],
+        terminal: [f64; 3],
+    ) -> Result<(), Error> {
+        self.full.set_weights(q, r, terminal)?;
+        self.free.set_weights(q, r, terminal)
+    }
+}
+
+impl Core {
+    fn new(config: MpcConfig) -> Result<Self, Error> {
         let layout = Layout::new(&config);
         let (p_pattern, p_values) = Self::cost_pattern(&config, &layout);
         let (a_pattern, a_values) = Self::constraint_pattern(&config, &layout);
@@ -154,7 +254,7 @@ impl LtvMpc {
             layout.eq_rows,
             limits,
         )?;
-        Ok(LtvMpc {
+        Ok(Core {
             config,
             qp,
             layout,
@@ -164,16 +264,6 @@ impl LtvMpc {
             x: Vec::new(),
             previous: None,
         })
-    }
-
-    /// The configuration.
-    pub fn config(&self) -> &MpcConfig {
-        &self.config
-    }
-
-    /// Forgets the previous command (used by the rate bounds).
-    pub fn reset(&mut self) {
-        self.previous = None;
     }
 
     fn cost_pattern(c: &MpcConfig, l: &Layout) -> (Pattern, Vec<f64>) {
@@ -270,11 +360,7 @@ impl LtvMpc {
         (pattern, values)
     }
 
-    /// Solves for the command at pushing state `state` (world frame), tracking `reference`
-    /// from sample `start`, keeping clear of `obstacles` (world frame).
-    ///
-    /// On `Err` the caller should stop the robot (see [`Error`]).
-    pub fn solve(
+    fn solve(
         &mut self,
         state: Pose2,
         reference: &ReferenceTrajectory,
@@ -462,7 +548,6 @@ impl LtvMpc {
         }
         let robot_prediction = prediction.iter().map(|p| model.robot_pose(*p)).collect();
         let command = inputs[0];
-        self.previous = Some(command);
         Ok(MpcSolution {
             command,
             inputs,
@@ -477,31 +562,7 @@ impl LtvMpc {
         })
     }
 
-    /// [`LtvMpc::solve`] with the window chosen by time `t` (s) since the reference's start.
-    pub fn solve_at_time(
-        &mut self,
-        state: Pose2,
-        reference: &ReferenceTrajectory,
-        t: f64,
-        obstacles: &[ConvexPolygon],
-    ) -> Result<MpcSolution, Error> {
-        if !t.is_finite() {
-            return Err(Error::Mechanics(push_mechanics::Error::NotFinite {
-                what: "MPC time",
-                value: t,
-            }));
-        }
-        let start = reference.index_at(reference.first().t + t);
-        self.solve(state, reference, start, obstacles)
-    }
-
-    /// Changes the weights without rebuilding the solver.
-    pub fn set_weights(
-        &mut self,
-        q: [f64; 3],
-        r: [f64; 2],
-        terminal: [f64; 3],
-    ) -> Result<(), Error> {
+    fn set_weights(&mut self, q: [f64; 3], r: [f64; 2], terminal: [f64; 3]) -> Result<(), Error> {
         let ok = q
             .iter()
             .chain(&terminal)
