@@ -567,6 +567,37 @@ pub struct StepReport {
 /// [`Coordinator::step`] does whatever is due at `now`: a tree tick every `tick_period`
 /// (5 Hz) and a control update every `control_period` (10 Hz). Drive it from a simulator's
 /// virtual time or a monotonic clock on hardware.
+///
+/// ```
+/// use push_coordinator::*;
+/// use push_mechanics::{ConvexPolygon, ObjectShape, PlantParams, Pose2, PusherGeometry, Vector2};
+/// use push_planner::{Target, AUTHORS_ARENA_RECTANGLES};
+/// use std::time::Duration;
+///
+/// let obstacles = AUTHORS_ARENA_RECTANGLES.iter()
+///     .map(|r| ConvexPolygon::rectangle(r[0], r[1], r[2], r[3]).unwrap()).collect();
+/// let mut world = SimWorld::new(SimConfig {
+///     shape: ObjectShape::square(0.09).unwrap(),
+///     pusher: PusherGeometry::turtlebot3_burger(),
+///     plant: PlantParams::default(),
+///     bounds: [-0.75, -1.0, 2.25, 1.5],
+///     obstacles,
+///     robot: Pose2::new(-0.5, -0.7, 0.0).unwrap(),
+///     object: Pose2::new(-0.35, -0.5, 0.0).unwrap(),
+///     disturbances: vec![],
+///     dropouts: vec![],
+/// }).unwrap();
+/// let h = world.handles();
+/// let config = CoordinatorConfig { planning: PlanningMode::Deterministic, ..CoordinatorConfig::default() };
+/// let task = PushingTask { shape: ObjectShape::square(0.09).unwrap(), target: Target::Position(Vector2::new(1.9, 1.0)) };
+/// let mut coordinator = Coordinator::new(task, config, h.robot, h.localization, h.obstacles).unwrap();
+/// for k in 0..30 {
+///     coordinator.step(Duration::from_millis(100 * k)).unwrap();
+///     world.advance(0.1).unwrap();
+/// }
+/// assert_eq!(coordinator.plan_version(), 1);
+/// assert!(coordinator.finished().is_none()); // still on its way
+/// ```
 pub struct Coordinator {
     tree: Tree<Blackboard>,
     bb: Blackboard,

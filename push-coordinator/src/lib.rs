@@ -17,3 +17,8 @@ pub use error::{Error, HardwareError};
 pub use log::{RunLog, RunRecord};
 pub use sim::{Disturbance, SimConfig, SimHandles, SimWorld};
 pub use traits::{Localization, Obstacles, Robot, Stamped};
+
+/// The README's examples, compiled and run as doctests.
+#[doc = include_str!("../../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -33,9 +33,5 @@ mod rng;
 pub use plant::{ContactMode, ContactState, PlantParams, PoseNoise, QuasiStaticPlant, StepOutcome};
 pub use rng::SplitMix64;
 
-/// The README's examples, compiled and run as doctests (bt-core is a dev-dependency for them).
-#[doc = include_str!("../../README.md")]
-#[cfg(doctest)]
-pub struct ReadmeDoctests;
 mod polygon;
 pub use polygon::{separation, ConvexPolygon};
