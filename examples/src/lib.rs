@@ -22,6 +22,8 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+pub mod bridge;
+
 use push_coordinator::{
     Coordinator, CoordinatorConfig, CoordinatorEvent, Disturbance, Error, FeasibilityCondition,
     PlanningMode, PushingTask, RunLog, RunRecord, SimConfig, SimWorld,
