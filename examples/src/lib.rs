@@ -204,7 +204,17 @@ impl Scenario {
     }
 
     /// Runs the scenario to the end; `progress` is called every simulated second.
-    pub fn run(&self, mut progress: impl FnMut(f64, &str, f64)) -> Result<Episode, Error> {
+    pub fn run(&self, progress: impl FnMut(f64, &str, f64)) -> Result<Episode, Error> {
+        self.run_with(progress, |_, _, _| {})
+    }
+
+    /// [`Scenario::run`], calling `hook` after every tree tick with the time, the coordinator
+    /// and the simulated world (for studies that look over its shoulder).
+    pub fn run_with(
+        &self,
+        mut progress: impl FnMut(f64, &str, f64),
+        mut hook: impl FnMut(f64, &Coordinator, &SimWorld),
+    ) -> Result<Episode, Error> {
         let shape = ObjectShape::square(self.object_side)?;
         let pusher = PusherGeometry::turtlebot3_burger();
         let (obstacles, bounds) = self.obstacle_polygons().map_err(Error::InvalidTask)?;
@@ -254,6 +264,7 @@ impl Scenario {
                 }
             }
             if let Some(status) = report.status {
+                hook(t, &coordinator, &sim);
                 let (robot, object) = coordinator.poses();
                 let u = sim.command();
                 log.records.push(RunRecord {

@@ -746,6 +746,19 @@ impl Coordinator {
     pub fn action(&self) -> usize {
         self.bb.action
     }
+    /// While pushing: the current action's reference and the sample the MPC tracks now.
+    pub fn pushing_progress(&self) -> Option<(&push_mechanics::ReferenceTrajectory, usize)> {
+        let plan = self.bb.plan.as_ref()?;
+        let (start, t0) = self.bb.push_start?;
+        if self.bb.mode != Mode::Push {
+            return None;
+        }
+        let reference = &plan.actions.get(self.bb.action)?.trajectory;
+        let k = start
+            + (self.bb.now.saturating_sub(t0).as_secs_f64() / self.bb.config.planner.sample_time)
+                as usize;
+        Some((reference, k.min(reference.len() - 1)))
+    }
     /// The obstacle source, e.g. to refresh the world.
     pub fn obstacles(&self) -> Vec<ConvexPolygon> {
         self.obstacles.obstacles()

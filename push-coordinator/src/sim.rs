@@ -211,6 +211,10 @@ impl SimWorld {
     pub fn time(&self) -> f64 {
         self.inner.borrow().plant.time()
     }
+    /// A copy of the plant in its current (true) state, e.g. to roll a what-if forward.
+    pub fn plant(&self) -> QuasiStaticPlant {
+        self.inner.borrow().plant.clone()
+    }
     /// True robot and object poses (world frame).
     pub fn true_poses(&self) -> (Pose2, Pose2) {
         let i = self.inner.borrow();

@@ -1,0 +1,587 @@
+//! Table I at scale: how good is each plan-feasibility condition?
+//!
+//! Runs seeded trials of the corridor task (motion-capture noise σ 2 mm / 0.02 rad, plant
+//! friction drawn within ±30 % of the model's). Every `--check-every` ticks while the robot
+//! pushes in proper contact, every condition judges the current reference **on the same
+//! noisy state**: Alg. 1 (Dubins), the MPC-prediction condition at T = 2.5, 5.0 and 7.5 s,
+//! and two of ours (below). Alg. 1 with the on-reference test drives the tree. Half the
+//! trials have the box shoved mid-push (3–15 cm, up to ±0.6 rad over 1 s), so that some
+//! checks meet plans that truly are infeasible.
+//!
+//! **Ground truth** of a check: from the true (noise-free) plant state, copied, a rollout
+//! follows the current reference from the tracked sample with the MPC (N = 25), no
+//! replanning, for 7.5 s (or to the reference's end): the plan was feasible if the plant
+//! reports no obstacle collision, proper contact is never lost for more than 0.5 s, and the
+//! object stays within 5 cm of the reference sample of the same time.
+//!
+//! Rates: a **false negative** is "infeasible" when the truth is feasible (an unnecessary
+//! replan), a **false positive** "feasible" when it is not (the dangerous error the paper does
+//! not report). Per trial (share of trials with at least one, the paper's reading) and per
+//! check, with 95 % Wilson intervals.
+//!
+//! Our conditions: **tube + Alg. 1** — feasible if the object is within 2 cm / 0.1 rad of a
+//! reference sample (measurement noise), else Alg. 1; **MPC 2.5 s, noise-aware** — the MPC
+//! condition with a convergence tolerance of 2 cm (3σ of the noise) instead of 1 cm.
+//!
+//! `cargo run --release -p push-examples --example table1 -- [--trials 500] [--seed 1] [--threads 2] [--shard K/N] [--out DIR] [--merge A.csv B.csv …]`
+
+use push_examples::Scenario;
+use push_mechanics::{
+    proper_contact, ContactTolerance, ConvexPolygon, ObjectShape, Pose2, PusherGeometry,
+    ReferenceTrajectory, SplitMix64,
+};
+use push_mpc::{prediction_converges, ConvergenceMetric, LtvMpc, MpcConfig};
+use push_planner::{FeasibilityChecker, FeasibilityConfig};
+use std::io::{IsTerminal, Write};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+
+const CONDITIONS: [&str; 6] = [
+    "Dubins (Alg. 1)",
+    "MPC T=2.5 s",
+    "MPC T=5.0 s",
+    "MPC T=7.5 s",
+    "tube + Alg. 1 (ours)",
+    "MPC 2.5 s noise-aware (ours)",
+];
+const PAPER_FN: [&str; 6] = ["40 %", "5 %", "20 %", "35 %", "—", "—"];
+
+/// One check: the trial, time, each condition's verdict and the truth.
+#[derive(Clone, Copy)]
+struct Check {
+    trial: u64,
+    t: f64,
+    verdicts: [bool; 6],
+    truth: bool,
+}
+
+struct Judges {
+    shape: ObjectShape,
+    pusher: PusherGeometry,
+    /// Alg. 1 for each side of the box.
+    checkers: Vec<FeasibilityChecker>,
+    mpc: [LtvMpc; 3],
+    truth_mpc: LtvMpc,
+    obstacles: Vec<ConvexPolygon>,
+}
+
+impl Judges {
+    fn new(scenario: &Scenario) -> Result<Self, Box<dyn std::error::Error>> {
+        let shape = ObjectShape::square(scenario.object_side)?;
+        let pusher = PusherGeometry::turtlebot3_burger();
+        let mpc = |n| {
+            MpcConfig::builder()
+                .pushing(&shape, 2, &pusher, scenario.model_mu_contact)
+                .horizon(n)
+                .build()
+                .and_then(LtvMpc::new)
+        };
+        Ok(Judges {
+            checkers: (0..shape.sides().len())
+                .map(|side| {
+                    FeasibilityChecker::new(&shape, &pusher, side, FeasibilityConfig::default())
+                })
+                .collect::<Result<_, _>>()?,
+            mpc: [mpc(25)?, mpc(50)?, mpc(75)?],
+            truth_mpc: mpc(25)?,
+            obstacles: scenario.obstacle_polygons()?.0,
+            shape,
+            pusher,
+        })
+    }
+}
+
+/// Every condition's verdict on the measured (noisy) poses, in the order of `CONDITIONS`.
+fn judge(
+    j: &mut Judges,
+    reference: &ReferenceTrajectory,
+    k: usize,
+    robot: Pose2,
+    object: Pose2,
+    world: &push_planner::CollisionWorld,
+) -> [bool; 6] {
+    let dubins = j
+        .checkers
+        .get(reference.side())
+        .and_then(|c| c.check(reference, object, world).ok())
+        .is_some_and(|f| f.is_feasible());
+    let state = Pose2 {
+        x: object.x,
+        y: object.y,
+        theta: robot.theta,
+    };
+    let mut mpc = [false; 3];
+    let mut first_solution = None;
+    for (i, m) in j.mpc.iter_mut().enumerate() {
+        if let Ok(sol) = m.solve(state, reference, k, &j.obstacles) {
+            mpc[i] = prediction_converges(
+                &sol.prediction,
+                &sol.reference,
+                ConvergenceMetric::default(),
+            );
+            if i == 0 {
+                first_solution = Some(sol);
+            }
+        }
+    }
+    let on_reference = reference.samples().iter().any(|s| {
+        s.state.distance(state) <= 0.02
+            && push_mechanics::normalize_angle(s.state.theta - state.theta).abs() <= 0.1
+    });
+    let noise_aware = first_solution.is_some_and(|sol| {
+        prediction_converges(
+            &sol.prediction,
+            &sol.reference,
+            ConvergenceMetric {
+                tolerance: 0.02,
+                ..ConvergenceMetric::default()
+            },
+        )
+    });
+    [
+        dubins,
+        mpc[0],
+        mpc[1],
+        mpc[2],
+        on_reference || dubins,
+        noise_aware,
+    ]
+}
+
+/// The ground-truth rollout (see the module docs).
+fn truth(
+    j: &mut Judges,
+    plant: &push_mechanics::QuasiStaticPlant,
+    reference: &ReferenceTrajectory,
+    k: usize,
+    side: usize,
+) -> bool {
+    let mut p = plant.clone();
+    let steps = 75.min(reference.len().saturating_sub(k).max(1));
+    let mut lost = 0;
+    for i in 0..steps {
+        let state = Pose2 {
+            x: p.object().x,
+            y: p.object().y,
+            theta: p.robot().theta,
+        };
+        let Ok(sol) = j.truth_mpc.solve(state, reference, k + i, &j.obstacles) else {
+            return false;
+        };
+        let Ok(out) = p.step(0.1, sol.command) else {
+            return false;
+        };
+        if out.robot_collision.is_some() || out.object_collision.is_some() {
+            return false;
+        }
+        let proper = proper_contact(
+            p.robot(),
+            p.object(),
+            &j.shape,
+            side,
+            &j.pusher,
+            ContactTolerance::default(),
+        )
+        .is_ok_and(|c| c.is_proper());
+        lost = if proper { 0 } else { lost + 1 };
+        if lost > 5 {
+            return false;
+        }
+        let r = reference.samples()[(k + i + 1).min(reference.len() - 1)].state;
+        if p.object().distance(r) > 0.05 {
+            return false;
+        }
+    }
+    true
+}
+
+fn run_trial(trial: u64, seed: u64, check_every: usize) -> Result<Vec<Check>, String> {
+    let mut rng = SplitMix64::new(seed ^ (trial.wrapping_mul(0x9E37_79B9_7F4A_7C15)));
+    // Half the trials have a hand displace the box mid-push by 3–15 cm and up to ±0.6 rad,
+    // so that some checks meet a plan that truly is infeasible.
+    let mut disturbances = Vec::new();
+    if rng.uniform() < 0.5 {
+        let at = 15.0 + 30.0 * rng.uniform();
+        let (d, a, turn) = (
+            0.03 + 0.12 * rng.uniform(),
+            2.0 * std::f64::consts::PI * rng.uniform(),
+            1.2 * (rng.uniform() - 0.5),
+        );
+        disturbances.push((at, d * a.cos(), d * a.sin(), turn));
+    }
+    let scenario = Scenario {
+        seed: seed.wrapping_add(trial),
+        plant_mu_contact: 0.2 * (0.7 + 0.6 * rng.uniform()),
+        plant_mu_ground: 0.35 * (0.7 + 0.6 * rng.uniform()),
+        time_limit: 200.0,
+        ..Scenario::default()
+    };
+    // The displacement is relative to where the box is then: place it when it falls due.
+    let mut scenario = scenario;
+    let pending = disturbances;
+    let mut judges = Judges::new(&scenario).map_err(|e| e.to_string())?;
+    if let Some(&(at, dx, dy, turn)) = pending.first() {
+        scenario
+            .disturbances
+            .push(push_coordinator::Disturbance::Shove {
+                at,
+                duration: 1.0,
+                velocity: [dx, dy],
+                omega: turn,
+            });
+    }
+    let mut checks = Vec::new();
+    let mut ticks = 0usize;
+    scenario
+        .run_with(
+            |_, _, _| {},
+            |t, coordinator, sim| {
+                ticks += 1;
+                if !ticks.is_multiple_of(check_every) || !coordinator.in_proper_contact() {
+                    return;
+                }
+                let Some((reference, k)) = coordinator.pushing_progress() else {
+                    return;
+                };
+                let side = reference.side();
+                let (robot, object) = coordinator.poses();
+                let verdicts = judge(
+                    &mut judges,
+                    reference,
+                    k,
+                    robot,
+                    object,
+                    coordinator.world(),
+                );
+                let truth = truth(&mut judges, &sim.plant(), reference, k, side);
+                checks.push(Check {
+                    trial,
+                    t,
+                    verdicts,
+                    truth,
+                });
+            },
+        )
+        .map_err(|e| e.to_string())?;
+    Ok(checks)
+}
+
+fn wilson(k: usize, n: usize) -> (f64, f64, f64) {
+    if n == 0 {
+        return (f64::NAN, f64::NAN, f64::NAN);
+    }
+    let (k, n, z) = (k as f64, n as f64, 1.96);
+    let p = k / n;
+    let d = 1.0 + z * z / n;
+    let c = (p + z * z / (2.0 * n)) / d;
+    let h = z * ((p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt()) / d;
+    (p, (c - h).max(0.0), (c + h).min(1.0))
+}
+
+fn read_csv(path: &str) -> Result<Vec<Check>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
+    let mut out = Vec::new();
+    for (i, line) in text.lines().enumerate().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() != 9 {
+            return Err(format!("{path}:{}: expected 9 fields", i + 1));
+        }
+        let b = |s: &str| s == "1";
+        let num = |s: &str| {
+            s.parse::<f64>()
+                .map_err(|_| format!("{path}:{}: bad number {s}", i + 1))
+        };
+        let mut v = [false; 6];
+        for (k, slot) in v.iter_mut().enumerate() {
+            *slot = b(f[2 + k]);
+        }
+        out.push(Check {
+            trial: num(f[0])? as u64,
+            t: num(f[1])?,
+            verdicts: v,
+            truth: b(f[8]),
+        });
+    }
+    Ok(out)
+}
+
+fn write_csv(path: &str, checks: &[Check]) -> std::io::Result<()> {
+    let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
+    writeln!(
+        f,
+        "trial,t,dubins,mpc25,mpc50,mpc75,tube_dubins,mpc25_noise_aware,truth"
+    )?;
+    for c in checks {
+        let v: Vec<&str> = c
+            .verdicts
+            .iter()
+            .map(|&b| if b { "1" } else { "0" })
+            .collect();
+        writeln!(
+            f,
+            "{},{:.1},{},{}",
+            c.trial,
+            c.t,
+            v.join(","),
+            if c.truth { 1 } else { 0 }
+        )?;
+    }
+    f.flush()
+}
+
+struct Rates {
+    fn_trial: (f64, f64, f64),
+    fn_check: (f64, f64, f64),
+    fp_check: (f64, f64, f64),
+}
+
+fn rates(checks: &[Check]) -> Vec<Rates> {
+    let trials: std::collections::BTreeSet<u64> = checks.iter().map(|c| c.trial).collect();
+    (0..6)
+        .map(|i| {
+            let feasible: Vec<&Check> = checks.iter().filter(|c| c.truth).collect();
+            let infeasible: Vec<&Check> = checks.iter().filter(|c| !c.truth).collect();
+            let fn_checks = feasible.iter().filter(|c| !c.verdicts[i]).count();
+            let fp_checks = infeasible.iter().filter(|c| c.verdicts[i]).count();
+            let fn_trials = trials
+                .iter()
+                .filter(|&&t| {
+                    checks
+                        .iter()
+                        .any(|c| c.trial == t && c.truth && !c.verdicts[i])
+                })
+                .count();
+            Rates {
+                fn_trial: wilson(fn_trials, trials.len()),
+                fn_check: wilson(fn_checks, feasible.len()),
+                fp_check: wilson(fp_checks, infeasible.len()),
+            }
+        })
+        .collect()
+}
+
+fn svg(r: &[Rates]) -> String {
+    let (w, h) = (760.0, 360.0);
+    let mut s = format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="Helvetica" font-size="11"><rect width="{w}" height="{h}" fill="white"/>"#
+    );
+    let y = |p: f64| 300.0 - 260.0 * p;
+    s += r##"<line x1="60" y1="300" x2="740" y2="300" stroke="#333"/><text x="10" y="20">false-negative rate per trial (blue), per check (light blue), false-positive rate per check (red); 95 % CI</text>"##;
+    for p in [0.0, 0.25, 0.5, 0.75, 1.0] {
+        s += &format!(
+            r##"<text x="20" y="{:.1}">{:.0} %</text><line x1="60" y1="{:.1}" x2="740" y2="{:.1}" stroke="#eee"/>"##,
+            y(p) + 4.0,
+            p * 100.0,
+            y(p),
+            y(p)
+        );
+    }
+    for (i, rate) in r.iter().enumerate() {
+        let x0 = 70.0 + i as f64 * 112.0;
+        for (j, (v, colour)) in [
+            (rate.fn_trial, "#1f77b4"),
+            (rate.fn_check, "#9ecae1"),
+            (rate.fp_check, "#d62728"),
+        ]
+        .iter()
+        .enumerate()
+        {
+            if v.0.is_nan() {
+                continue;
+            }
+            let x = x0 + j as f64 * 30.0;
+            s += &format!(
+                r#"<rect x="{x:.1}" y="{:.1}" width="26" height="{:.1}" fill="{colour}"/>"#,
+                y(v.0),
+                260.0 * v.0
+            );
+            s += &format!(
+                r##"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="#000"/>"##,
+                x + 13.0,
+                y(v.1),
+                x + 13.0,
+                y(v.2)
+            );
+        }
+        s += &format!(
+            r#"<text x="{:.1}" y="318" font-size="10">{}</text>"#,
+            x0, CONDITIONS[i]
+        );
+    }
+    s + "</svg>\n"
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().collect();
+    let arg = |name: &str| {
+        args.iter()
+            .position(|a| a == name)
+            .and_then(|i| args.get(i + 1))
+            .cloned()
+    };
+    let out = arg("--out").unwrap_or_else(|| "target/table1".into());
+    std::fs::create_dir_all(&out)?;
+    let checks: Vec<Check> = if let Some(i) = args.iter().position(|a| a == "--merge") {
+        let mut all = Vec::new();
+        for path in args[i + 1..].iter().take_while(|a| !a.starts_with("--")) {
+            all.extend(read_csv(path)?);
+        }
+        all
+    } else {
+        let trials: u64 = arg("--trials").and_then(|s| s.parse().ok()).unwrap_or(500);
+        let seed: u64 = arg("--seed").and_then(|s| s.parse().ok()).unwrap_or(1);
+        let threads: usize = arg("--threads")
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(2)
+            .max(1);
+        let check_every: usize = arg("--check-every")
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(10)
+            .max(1);
+        let (shard, shards) = arg("--shard")
+            .and_then(|s| {
+                s.split_once('/')
+                    .and_then(|(a, b)| Some((a.parse::<u64>().ok()?, b.parse::<u64>().ok()?)))
+            })
+            .filter(|&(k, n)| n > 0 && k < n)
+            .unwrap_or((0, 1));
+        let mine: Vec<u64> = (0..trials).filter(|t| t % shards == shard).collect();
+        let next = AtomicUsize::new(0);
+        let results = Mutex::new(Vec::new());
+        let done = AtomicUsize::new(0);
+        let started = Instant::now();
+        let terminal = std::io::stderr().is_terminal();
+        std::thread::scope(|scope| {
+            for _ in 0..threads {
+                scope.spawn(|| loop {
+                    let i = next.fetch_add(1, Ordering::SeqCst);
+                    let Some(&trial) = mine.get(i) else { break };
+                    let r = run_trial(trial, seed, check_every);
+                    if let Ok(mut v) = results.lock() {
+                        match r {
+                            Ok(c) => v.extend(c),
+                            Err(e) => eprintln!("trial {trial}: {e}"),
+                        }
+                    }
+                    let n = done.fetch_add(1, Ordering::SeqCst) + 1;
+                    let rate = n as f64 / started.elapsed().as_secs_f64();
+                    let eta = (mine.len() - n) as f64 / rate.max(1e-9);
+                    if terminal {
+                        eprint!(
+                            "\r{n}/{} trials, {rate:.2}/s, ETA {eta:.0} s   ",
+                            mine.len()
+                        );
+                    } else if n.is_multiple_of(25) || n == mine.len() {
+                        eprintln!("{n}/{} trials, {rate:.2}/s, ETA {eta:.0} s", mine.len());
+                    }
+                });
+            }
+        });
+        if terminal {
+            eprintln!();
+        }
+        let elapsed = started.elapsed().as_secs_f64();
+        println!(
+            "{} trials on {threads} thread(s) in {elapsed:.1} s: {:.3} trials/s",
+            mine.len(),
+            mine.len() as f64 / elapsed
+        );
+        let mut checks = results.into_inner().unwrap_or_default();
+        checks.sort_by(|a, b| a.trial.cmp(&b.trial).then(a.t.total_cmp(&b.t)));
+        let csv = format!("{out}/checks_shard{shard}of{shards}.csv");
+        write_csv(&csv, &checks)?;
+        println!("wrote {csv}");
+        checks
+    };
+    let trials = checks
+        .iter()
+        .map(|c| c.trial)
+        .collect::<std::collections::BTreeSet<_>>()
+        .len();
+    let truth_feasible = checks.iter().filter(|c| c.truth).count();
+    println!(
+        "{trials} trials with checks, {} checks ({truth_feasible} truly feasible, {} not)",
+        checks.len(),
+        checks.len() - truth_feasible
+    );
+    println!("| condition | paper FN | FN per trial [95 % CI] | FN per check [95 % CI] | FP per check [95 % CI] |");
+    println!("|---|---|---|---|---|");
+    let r = rates(&checks);
+    let pct = |v: (f64, f64, f64)| {
+        if v.0.is_nan() {
+            "—".to_string()
+        } else {
+            format!(
+                "{:.1} % [{:.1}, {:.1}]",
+                100.0 * v.0,
+                100.0 * v.1,
+                100.0 * v.2
+            )
+        }
+    };
+    for (i, rate) in r.iter().enumerate() {
+        println!(
+            "| {} | {} | {} | {} | {} |",
+            CONDITIONS[i],
+            PAPER_FN[i],
+            pct(rate.fn_trial),
+            pct(rate.fn_check),
+            pct(rate.fp_check)
+        );
+    }
+    std::fs::write(format!("{out}/table1.svg"), svg(&r))?;
+    println!("wrote {out}/table1.svg");
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wilson_intervals() {
+        let (p, lo, hi) = wilson(5, 10);
+        assert!(
+            (p - 0.5).abs() < 1e-12 && (lo - 0.2366).abs() < 1e-3 && (hi - 0.7634).abs() < 1e-3
+        );
+        let (p, lo, hi) = wilson(0, 50);
+        assert!(p == 0.0 && lo == 0.0 && hi > 0.05 && hi < 0.08);
+        assert!(wilson(0, 0).0.is_nan());
+    }
+
+    #[test]
+    fn rates_count_false_negatives_and_positives_and_csv_round_trips() {
+        let c = |trial, verdict, truth| Check {
+            trial,
+            t: 1.0,
+            verdicts: [verdict; 6],
+            truth,
+        };
+        // Trial 0: one unnecessary "infeasible"; trial 1: one dangerous "feasible".
+        let checks = vec![
+            c(0, false, true),
+            c(0, true, true),
+            c(1, true, false),
+            c(1, true, true),
+        ];
+        let r = rates(&checks);
+        assert!((r[0].fn_trial.0 - 0.5).abs() < 1e-12);
+        assert!((r[0].fn_check.0 - 1.0 / 3.0).abs() < 1e-12);
+        assert!((r[0].fp_check.0 - 1.0).abs() < 1e-12);
+        let path = std::env::temp_dir().join("table1_roundtrip.csv");
+        let path = path.to_string_lossy().to_string();
+        write_csv(&path, &checks).unwrap();
+        let back = read_csv(&path).unwrap();
+        assert_eq!(back.len(), 4);
+        assert!(!back[2].truth);
+        assert_eq!(back[0].verdicts, [false; 6]);
+    }
+
+    #[test]
+    fn one_trial_produces_checks() {
+        let checks = run_trial(0, 7, 10).unwrap();
+        assert!(checks.len() > 5, "{} checks", checks.len());
+        assert!(checks.iter().all(|c| c.trial == 0));
+    }
+}
