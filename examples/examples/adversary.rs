@@ -17,10 +17,7 @@ fn main() {
     };
     let path = arg("--scenario")
         .unwrap_or_else(|| concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/adversary.json").into());
-    let scenario = match std::fs::read_to_string(&path)
-        .map_err(|e| e.to_string())
-        .and_then(|t| Scenario::from_json(&t))
-    {
+    let scenario = match Scenario::from_file(&path) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("cannot read {path}: {e}");

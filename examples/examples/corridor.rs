@@ -17,10 +17,7 @@ fn main() {
             .cloned()
     };
     let mut scenario = match arg("--scenario") {
-        Some(path) => match std::fs::read_to_string(&path)
-            .map_err(|e| e.to_string())
-            .and_then(|t| Scenario::from_json(&t))
-        {
+        Some(path) => match Scenario::from_file(&path) {
             Ok(s) => s,
             Err(e) => {
                 eprintln!("cannot read {path}: {e}");

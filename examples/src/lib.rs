@@ -160,6 +160,12 @@ pub struct Episode {
 }
 
 impl Scenario {
+    /// Reads a scenario file (JSON).
+    pub fn from_file(path: &str) -> Result<Self, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
+        Self::from_json(&text)
+    }
+
     /// Reads a scenario from JSON text.
     pub fn from_json(text: &str) -> Result<Self, String> {
         serde_json::from_str(text).map_err(|e| format!("scenario: {e}"))

@@ -2,7 +2,7 @@
 
 use crate::CoordinatorEvent;
 use push_mechanics::Pose2;
-use push_planner::{CollisionWorld, ManipulationPlan, SIDE_COLOURS};
+use push_planner::{CollisionWorld, ManipulationPlan, SvgFrame, SIDE_COLOURS};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::io::Write;
@@ -66,30 +66,11 @@ impl RunLog {
     /// lost (red ×), disturbances (purple ◆) and replans (black ○), and a timeline of the
     /// active leaf underneath. World frame, 1 m = 200 px.
     pub fn to_svg(&self, world: &CollisionWorld) -> String {
-        let b = world.bounds();
-        let scale = 200.0;
-        let (w, h) = ((b[2] - b[0]) * scale, (b[3] - b[1]) * scale);
+        let f = SvgFrame::new(world);
+        let (w, h) = (f.width, f.height);
         let timeline = 120.0;
-        let x = |v: f64| (v - b[0]) * scale;
-        let y = |v: f64| (b[3] - v) * scale;
-        let mut s = String::new();
-        let _ = writeln!(
-            s,
-            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{:.0}" font-family="Helvetica" font-size="11">"#,
-            h + timeline
-        );
-        let _ = writeln!(
-            s,
-            r##"<rect width="{w:.1}" height="{h:.1}" fill="#fafafa" stroke="#333"/>"##
-        );
-        for o in world.obstacles() {
-            let pts: Vec<String> = o
-                .vertices()
-                .iter()
-                .map(|p| format!("{:.1},{:.1}", x(p.x), y(p.y)))
-                .collect();
-            let _ = writeln!(s, r##"<polygon points="{}" fill="#555"/>"##, pts.join(" "));
-        }
+        let (x, y) = (|v: f64| f.x(v), |v: f64| f.y(v));
+        let mut s = f.begin(world, timeline);
         let newest = self.plans.last().map(|p| p.0);
         for (version, plan) in &self.plans {
             let current = Some(*version) == newest;
@@ -100,40 +81,20 @@ impl RunLog {
             };
             for a in &plan.actions {
                 let colour = SIDE_COLOURS[a.side % SIDE_COLOURS.len()];
-                let pts: Vec<String> = a
+                let points = a
                     .trajectory
                     .samples()
                     .iter()
-                    .map(|p| format!("{:.1},{:.1}", x(p.state.x), y(p.state.y)))
-                    .collect();
-                let _ = writeln!(
-                    s,
-                    r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="4" opacity="{opacity}"{dash}><title>plan v{version}, side {}</title></polyline>"#,
-                    pts.join(" "),
-                    a.side
-                );
+                    .map(|p| (p.state.x, p.state.y));
+                let style =
+                    format!(r#"stroke="{colour}" stroke-width="4" opacity="{opacity}"{dash}"#);
+                s += &f.polyline(points, &style, &format!("plan v{version}, side {}", a.side));
             }
         }
-        let path = |f: &dyn Fn(&RunRecord) -> Pose2| -> String {
-            self.records
-                .iter()
-                .map(|r| {
-                    let p = f(r);
-                    format!("{:.1},{:.1}", x(p.x), y(p.y))
-                })
-                .collect::<Vec<_>>()
-                .join(" ")
-        };
-        let _ = writeln!(
-            s,
-            r##"<polyline points="{}" fill="none" stroke="#111" stroke-width="2"/>"##,
-            path(&|r| r.object)
-        );
-        let _ = writeln!(
-            s,
-            r##"<polyline points="{}" fill="none" stroke="#888" stroke-width="1"/>"##,
-            path(&|r| r.robot)
-        );
+        let object = self.records.iter().map(|r| (r.object.x, r.object.y));
+        s += &f.polyline(object, r##"stroke="#111" stroke-width="2""##, "object");
+        let robot = self.records.iter().map(|r| (r.robot.x, r.robot.y));
+        s += &f.polyline(robot, r##"stroke="#888" stroke-width="1""##, "robot");
         for r in &self.records {
             for e in &r.events {
                 let (px, py) = (x(r.object.x), y(r.object.y));

@@ -19,5 +19,5 @@ pub use feasibility::{
 };
 pub use grid::OccupancyGrid;
 pub use planner::{ManipulationPlan, Planner, PlannerConfig, PushAction, Target};
-pub use svg::{render_svg, SIDE_COLOURS};
+pub use svg::{render_svg, SvgFrame, SIDE_COLOURS};
 pub use world::{CollisionWorld, Footprint, AUTHORS_ARENA_RECTANGLES, MAX_PART_VERTICES};

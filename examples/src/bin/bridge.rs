@@ -11,10 +11,7 @@ fn main() {
         .position(|a| a == "--scenario")
         .and_then(|i| args.get(i + 1))
     {
-        Some(path) => match std::fs::read_to_string(path)
-            .map_err(|e| e.to_string())
-            .and_then(|t| Scenario::from_json(&t))
-        {
+        Some(path) => match Scenario::from_file(path) {
             Ok(s) => s,
             Err(e) => {
                 eprintln!("cannot read {path}: {e}");
