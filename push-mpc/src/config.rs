@@ -74,7 +74,7 @@ impl MpcConfig {
 /// Builds an [`MpcConfig`]. Defaults: the paper's task (9 cm box pushed on side 2 by a
 /// Turtlebot3 Burger, μ_c = 0.2), N = 25, T = 0.1 s, Q = diag(200, 200, 2),
 /// R = diag(1, 0.05), terminal 5·Q, 0 ≤ v ≤ 0.22 m/s, |ω| ≤ 2.84 rad/s, no rate bounds,
-/// footprints: the object's circumcircle and two circles covering the robot, 1 cm margin,
+/// footprints: the object's circumcircle and one circle round the robot, 1 cm margin,
 /// obstacles considered within 0.3 m, slack weight 1e4, at most 50 iterations and 50 ms.
 ///
 /// ```
@@ -277,15 +277,14 @@ impl MpcConfigBuilder {
         let (y0, y1) = fp
             .iter()
             .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.y), b.max(p.y)));
-        let (len, half_w) = (x1 - x0, 0.5 * (y1 - y0));
-        let radius = (0.25 * len).hypot(half_w);
-        for f in [0.25, 0.75] {
-            circles.push(FootprintCircle {
-                x: x0 + f * len,
-                y: 0.5 * (y0 + y1),
-                radius,
-            });
-        }
+        // One circle round the robot's footprint box: a second, tighter pair would cost a
+        // third more obstacle rows in every QP for 2 cm less conservatism at the corners.
+        let (half_len, half_w) = (0.5 * (x1 - x0), 0.5 * (y1 - y0));
+        circles.push(FootprintCircle {
+            x: 0.5 * (x0 + x1),
+            y: 0.5 * (y0 + y1),
+            radius: half_len.hypot(half_w),
+        });
         Ok(MpcConfig {
             horizon: c.horizon,
             sample_time: c.sample_time,

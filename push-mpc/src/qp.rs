@@ -119,11 +119,12 @@ impl Qp {
             input_sparse_dropzeros: false,
             max_iter: limits.max_iter,
             time_limit: limits.time_limit,
-            // A control step needs far less than clarabel's 1e-8 defaults.
-            tol_gap_abs: 1e-6,
-            tol_gap_rel: 1e-6,
-            tol_feas: 1e-6,
-            tol_ktratio: 1e-5,
+            // A control step needs far less than clarabel's 1e-8 defaults (1e-5: one
+            // iteration fewer, no change in the closed-loop tests).
+            tol_gap_abs: 1e-5,
+            tol_gap_rel: 1e-5,
+            tol_feas: 1e-5,
+            tol_ktratio: 1e-4,
             // Refinement roughly doubled the solve time for no change the closed loop shows.
             iterative_refinement_enable: false,
             ..DefaultSettings::default()

@@ -342,21 +342,30 @@ impl Planner {
         })
     }
 
-    fn edge_clearance(&self, a: Vector2<f64>, b: Vector2<f64>) -> f64 {
+    /// A lower bound on the clearance along the segment `a`–`b`, or `None` once it falls
+    /// below `at_least`: clearance is 1-Lipschitz, so between samples `h` apart it can drop
+    /// at most `h/2` below the smaller sampled value.
+    fn edge_clearance(&self, a: Vector2<f64>, b: Vector2<f64>, at_least: f64) -> Option<f64> {
         let d = (b - a).norm();
-        let n = (d / 0.02).ceil().max(1.0) as usize;
-        (0..=n)
-            .map(|i| {
-                self.world
-                    .point_clearance(a + (b - a) * (i as f64 / n as f64))
-            })
-            .fold(f64::INFINITY, f64::min)
+        let n = (d / 0.05).ceil().max(1.0) as usize;
+        let slack = 0.5 * d / n as f64;
+        let mut lowest = f64::INFINITY;
+        for i in 0..=n {
+            let c = self
+                .world
+                .point_clearance(a + (b - a) * (i as f64 / n as f64))
+                - slack;
+            if c < at_least {
+                return None;
+            }
+            lowest = lowest.min(c);
+        }
+        Some(lowest)
     }
 
     fn edge_cost(&self, a: Vector2<f64>, b: Vector2<f64>) -> Option<f64> {
-        let clear = self.edge_clearance(a, b);
-        (clear >= self.config.clearance)
-            .then(|| (b - a).norm() * (1.0 + self.config.clearance_weight / clear.min(1.0)))
+        let clear = self.edge_clearance(a, b, self.config.clearance)?;
+        Some((b - a).norm() * (1.0 + self.config.clearance_weight / clear.min(1.0)))
     }
 
     #[allow(clippy::type_complexity)]
@@ -489,7 +498,11 @@ impl Planner {
         let mut i = 0;
         while i + 1 < path.len() {
             let mut j = path.len() - 1;
-            while j > i + 1 && self.edge_clearance(path[i], path[j]) < self.config.clearance {
+            while j > i + 1
+                && self
+                    .edge_clearance(path[i], path[j], self.config.clearance)
+                    .is_none()
+            {
                 j -= 1;
             }
             out.push(path[j]);
