@@ -32,6 +32,7 @@ fn corridor_succeeds_for_95_percent_of_50_seeds_with_noise_and_friction_error() 
             failures.push((seed, e.reason));
         }
     }
+    eprintln!("corridor: {successes} of 50 seeds succeeded; failures: {failures:?}");
     assert!(
         successes >= 48,
         "{successes} of 50 succeeded; failures: {failures:?}"
