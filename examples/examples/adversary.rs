@@ -9,12 +9,7 @@ use push_examples::Scenario;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let arg = |name: &str| {
-        args.iter()
-            .position(|a| a == name)
-            .and_then(|i| args.get(i + 1))
-            .cloned()
-    };
+    let arg = |name: &str| push_examples::cli_arg(&args, name);
     let path = arg("--scenario")
         .unwrap_or_else(|| concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/adversary.json").into());
     let scenario = match Scenario::from_file(&path) {

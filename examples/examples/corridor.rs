@@ -10,12 +10,7 @@ use std::io::{IsTerminal, Write};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let arg = |name: &str| {
-        args.iter()
-            .position(|a| a == name)
-            .and_then(|i| args.get(i + 1))
-            .cloned()
-    };
+    let arg = |name: &str| push_examples::cli_arg(&args, name);
     let mut scenario = match arg("--scenario") {
         Some(path) => match Scenario::from_file(&path) {
             Ok(s) => s,

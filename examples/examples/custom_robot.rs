@@ -215,12 +215,7 @@ fn fake_robot(
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
-    let arg = |name: &str| {
-        args.iter()
-            .position(|a| a == name)
-            .and_then(|i| args.get(i + 1))
-            .and_then(|s| s.parse::<f64>().ok())
-    };
+    let arg = |name: &str| push_examples::cli_arg(&args, name).and_then(|s| s.parse::<f64>().ok());
     let scale = arg("--time-scale").unwrap_or(10.0).clamp(0.1, 50.0);
     let drop_link = arg("--drop-link-at");
     let scenario = Scenario::default();

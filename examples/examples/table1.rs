@@ -414,12 +414,7 @@ fn svg(r: &[Rates]) -> String {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
-    let arg = |name: &str| {
-        args.iter()
-            .position(|a| a == name)
-            .and_then(|i| args.get(i + 1))
-            .cloned()
-    };
+    let arg = |name: &str| push_examples::cli_arg(&args, name);
     let out = arg("--out").unwrap_or_else(|| "target/table1".into());
     std::fs::create_dir_all(&out)?;
     let checks: Vec<Check> = if let Some(i) = args.iter().position(|a| a == "--merge") {

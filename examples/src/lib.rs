@@ -35,6 +35,14 @@ use push_planner::{CollisionWorld, OccupancyGrid, Target, AUTHORS_ARENA_RECTANGL
 use serde::{Deserialize, Serialize};
 use std::time::Duration;
 
+/// The value after `--name` on the command line, for the examples' small CLIs.
+pub fn cli_arg(args: &[String], name: &str) -> Option<String> {
+    args.iter()
+        .position(|a| a == name)
+        .and_then(|i| args.get(i + 1))
+        .cloned()
+}
+
 /// A scenario, as read from a file (see the crate docs for the fields).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]

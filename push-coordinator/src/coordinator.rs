@@ -81,6 +81,8 @@ pub struct Blackboard {
     target: Target,
     config: CoordinatorConfig,
     world: CollisionWorld,
+    /// The world's obstacles as the MPC takes them, copied once, not every control step.
+    obstacles: Vec<ConvexPolygon>,
     planner: Planner,
     checkers: Vec<Option<FeasibilityChecker>>,
     plan: Option<ManipulationPlan>,
@@ -681,6 +683,7 @@ impl Coordinator {
             pusher,
             target: task.target,
             config,
+            obstacles: world.obstacles().cloned().collect(),
             world,
             planner,
             checkers,
@@ -898,9 +901,8 @@ impl Coordinator {
                 }
                 None => reference.nearest_index(state),
             };
-            let obstacles: Vec<ConvexPolygon> = bb.world.obstacles().cloned().collect();
             if let Some(Some(mpc)) = bb.mpc.get_mut(side) {
-                match mpc.solve(state, reference, start, &obstacles) {
+                match mpc.solve(state, reference, start, &bb.obstacles) {
                     Ok(sol) => bb.solution = Some((bb.now, sol)),
                     Err(e) => {
                         bb.solution = None;

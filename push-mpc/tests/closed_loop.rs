@@ -88,6 +88,20 @@ fn run(
     out
 }
 
+/// The tracking goal of the issue: within 5 mm and 0.02 rad over the second half.
+fn assert_converged(r: &Run) {
+    assert!(
+        r.max_late_position_error < 0.005,
+        "position error {}",
+        r.max_late_position_error
+    );
+    assert!(
+        r.max_late_heading_error < 0.02,
+        "heading error {}",
+        r.max_late_heading_error
+    );
+}
+
 fn arc_reference(radius: f64, seconds: f64) -> ReferenceTrajectory {
     let model = StickingModel::centred(0.08).unwrap();
     let n = (seconds / 0.1).round() as usize;
@@ -114,16 +128,7 @@ fn converges_onto_a_curved_reference_within_the_cone() {
         config,
         true,
     );
-    assert!(
-        r.max_late_position_error < 0.005,
-        "position error {}",
-        r.max_late_position_error
-    );
-    assert!(
-        r.max_late_heading_error < 0.02,
-        "heading error {}",
-        r.max_late_heading_error
-    );
+    assert_converged(&r);
     for u in &r.commands {
         assert!(u.v >= 0.0 && u.v <= 0.22 && u.omega.abs() <= 2.84, "{u:?}");
         assert!(cone.contains(*u), "{u:?} outside the motion cone");
@@ -140,16 +145,7 @@ fn converges_with_plant_friction_30_percent_lower() {
         ..PlantParams::default()
     };
     let r = run(&reference, (0.02, 0.02, 0.05), low, &[], config, true);
-    assert!(
-        r.max_late_position_error < 0.005,
-        "position error {}",
-        r.max_late_position_error
-    );
-    assert!(
-        r.max_late_heading_error < 0.02,
-        "heading error {}",
-        r.max_late_heading_error
-    );
+    assert_converged(&r);
     assert!(r.always_pushing && r.final_contact, "contact lost");
 }
 
