@@ -33,7 +33,8 @@ pub struct MpcConfig {
     pub(crate) activation_distance: f64,
     pub(crate) slack_weight: f64,
     pub(crate) max_iter: u32,
-    pub(crate) time_limit: f64,
+    pub(crate) deadline: Option<f64>,
+    pub(crate) max_misses: u32,
 }
 
 impl MpcConfig {
@@ -75,7 +76,10 @@ impl MpcConfig {
 /// Turtlebot3 Burger, μ_c = 0.2), N = 25, T = 0.1 s, Q = diag(200, 200, 2),
 /// R = diag(1, 0.05), terminal 5·Q, 0 ≤ v ≤ 0.22 m/s, |ω| ≤ 2.84 rad/s, no rate bounds,
 /// footprints: the object's circumcircle and one circle round the robot, 1 cm margin,
-/// obstacles considered within 0.3 m, slack weight 1e4, at most 50 iterations and 50 ms.
+/// obstacles considered within 0.3 m, slack weight 1e4, at most 50 interior-point
+/// iterations, **no wall-clock deadline** (a solve is a function of its inputs alone: the
+/// same on a loaded machine as on an idle one), at most 3 consecutive missed solves bridged
+/// by the previous solution (see [`LtvMpc::solve`](crate::LtvMpc::solve)).
 ///
 /// ```
 /// use push_mpc::MpcConfig;
@@ -105,7 +109,8 @@ struct Settings {
     activation_distance: f64,
     slack_weight: f64,
     max_iter: u32,
-    time_limit: f64,
+    deadline: Option<f64>,
+    max_misses: u32,
 }
 
 impl Default for MpcConfigBuilder {
@@ -124,7 +129,8 @@ impl Default for MpcConfigBuilder {
                 activation_distance: 0.3,
                 slack_weight: 1e4,
                 max_iter: 50,
-                time_limit: 0.05,
+                deadline: None,
+                max_misses: 3,
             },
             pushing: None,
         };
@@ -197,10 +203,24 @@ impl MpcConfigBuilder {
         self.config.slack_weight = slack_weight;
         self
     }
-    /// Solver limits: iterations and seconds.
-    pub fn solver_limits(mut self, max_iter: u32, time_limit: f64) -> Self {
+    /// Interior-point iterations per solve (≥ 1; default 50). The only solver limit in
+    /// simulation.
+    pub fn max_iterations(mut self, max_iter: u32) -> Self {
         self.config.max_iter = max_iter;
-        self.config.time_limit = time_limit;
+        self
+    }
+    /// A wall-clock deadline per solve (s), **for hardware only** (default: none). With a
+    /// deadline, a solve's result depends on the machine's load; when it is hit, the miss
+    /// policy of [`LtvMpc::solve`](crate::LtvMpc::solve) applies.
+    pub fn deadline(mut self, seconds: Option<f64>) -> Self {
+        self.config.deadline = seconds;
+        self
+    }
+    /// How many consecutive missed solves (iteration limit, deadline, numerical failure)
+    /// the previous solution, shifted in time, may bridge before `solve` fails (default 3;
+    /// 0 turns the bridging off).
+    pub fn max_consecutive_misses(mut self, k: u32) -> Self {
+        self.config.max_misses = k;
         self
     }
 
@@ -219,8 +239,8 @@ impl MpcConfigBuilder {
         }
         let positive = |v: f64| v.is_finite() && v > 0.0;
         let non_negative = |v: f64| v.is_finite() && v >= 0.0;
-        if !positive(c.sample_time) {
-            return Err(bad("sample_time", "must be positive and finite"));
+        if !positive(c.sample_time) || c.sample_time > 10.0 {
+            return Err(bad("sample_time", "must be positive, at most 10 s"));
         }
         if !c.q.iter().chain(&c.terminal).all(|&w| non_negative(w)) {
             return Err(bad(
@@ -248,15 +268,25 @@ impl MpcConfigBuilder {
                 "margin ≥ 0, activation distance and slack weight > 0",
             ));
         }
-        if c.max_iter == 0 || !positive(c.time_limit) {
-            return Err(bad(
-                "solver_limits",
-                "need at least one iteration and a positive time",
-            ));
+        if c.max_iter == 0 || c.max_iter > 10_000 {
+            return Err(bad("max_iterations", "must be in 1..=10000"));
+        }
+        if c.deadline.is_some_and(|d| !positive(d)) {
+            return Err(bad("deadline", "must be positive and finite"));
+        }
+        if c.max_misses > 100 {
+            return Err(bad("max_consecutive_misses", "must be at most 100"));
         }
         let Some((shape, side, pusher, mu)) = self.pushing else {
             return Err(bad("pushing", "no object, side and robot given"));
         };
+        // +∞ is how `without_motion_cone` says "no cone"; NaN or μ ≤ 0 is a mistake.
+        if mu.is_nan() || mu <= 0.0 {
+            return Err(bad(
+                "pushing",
+                "mu_c must be positive (or +inf: no motion cone)",
+            ));
+        }
         let s = shape.side(side)?;
         let b = pusher.contact_distance(s);
         let model = StickingModel::centred(b)?;
@@ -301,7 +331,8 @@ impl MpcConfigBuilder {
             activation_distance: c.activation_distance,
             slack_weight: c.slack_weight,
             max_iter: c.max_iter,
-            time_limit: c.time_limit,
+            deadline: c.deadline,
+            max_misses: c.max_misses,
         })
     }
 }

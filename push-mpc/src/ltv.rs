@@ -16,6 +16,20 @@ pub enum SolveStatus {
     Solved,
     /// Solved to reduced accuracy (accepted).
     AlmostSolved,
+    /// The iteration limit or the deadline was hit, and the last iterate satisfies every
+    /// constraint to 1e-4: used as it is.
+    LastIterate,
+    /// This solve missed (limit hit with an infeasible iterate, or a numerical failure):
+    /// the previous solution, shifted to this window, is returned. Its prediction is not a
+    /// fresh one: feasibility checks should treat it as "no verdict".
+    Shifted,
+}
+
+impl SolveStatus {
+    /// Whether this solution comes from a solve of this window (not [`SolveStatus::Shifted`]).
+    pub fn is_fresh(self) -> bool {
+        self != SolveStatus::Shifted
+    }
 }
 
 /// One MPC solution.
@@ -83,6 +97,28 @@ pub struct LtvMpc {
     full: Core,
     /// Without them, for windows where no obstacle is near: a smaller QP.
     free: Core,
+    /// The last fresh solution, for bridging misses: (window start, reference identity).
+    last: Option<(usize, ReferenceKey, MpcSolution)>,
+    /// Consecutive misses bridged so far.
+    misses: u32,
+}
+
+/// Enough of a reference to tell whether a kept solution was computed on it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ReferenceKey {
+    t0: f64,
+    len: usize,
+    side: usize,
+}
+
+impl ReferenceKey {
+    fn of(r: &ReferenceTrajectory) -> Self {
+        ReferenceKey {
+            t0: r.first().t,
+            len: r.len(),
+            side: r.side(),
+        }
+    }
 }
 
 /// One QP of fixed structure and its solver.
@@ -145,6 +181,8 @@ impl LtvMpc {
         Ok(LtvMpc {
             full: Core::new(config)?,
             free: Core::new(bare)?,
+            last: None,
+            misses: 0,
         })
     }
 
@@ -153,14 +191,32 @@ impl LtvMpc {
         &self.full.config
     }
 
-    /// Forgets the previous command (used by the rate bounds).
+    /// Forgets the previous command (used by the rate bounds) and the kept solution.
     pub fn reset(&mut self) {
         self.full.previous = None;
         self.free.previous = None;
+        self.last = None;
+        self.misses = 0;
+    }
+
+    /// Consecutive missed solves bridged by the previous solution so far (0 after a
+    /// fresh solve).
+    pub fn consecutive_misses(&self) -> u32 {
+        self.misses
     }
 
     /// Solves for the command at pushing state `state` (world frame), tracking `reference`
     /// from sample `start`, keeping clear of `obstacles` (world frame).
+    ///
+    /// **Miss policy.** A solve that hits its iteration limit (or its deadline, on hardware)
+    /// returns its last iterate if that satisfies the constraints to 1e-4
+    /// ([`SolveStatus::LastIterate`]). Otherwise, and on a numerical failure, the previous
+    /// fresh solution on the same reference is shifted to this window (its inputs advanced
+    /// by `start − previous start` steps, the last one held, the prediction rolled out
+    /// again from `state`; [`SolveStatus::Shifted`]), for at most
+    /// `max_consecutive_misses` calls in a row; after that, or with no usable previous
+    /// solution, `solve` fails with [`Error::Solver`]. Every outcome is a function of the
+    /// inputs and the previous calls alone (without a deadline).
     ///
     /// On `Err` the caller should stop the robot (see [`Error`]).
     pub fn solve(
@@ -193,11 +249,70 @@ impl LtvMpc {
         } else {
             self.free.solve(state, reference, start, &[])
         };
+        let key = ReferenceKey::of(reference);
+        let result = match result {
+            Ok(sol) => {
+                self.misses = 0;
+                self.last = Some((start, key, sol.clone()));
+                Ok(sol)
+            }
+            Err(e @ Error::Solver { .. }) => match self.shifted(state, start, key) {
+                Some(sol) if self.misses < self.full.config.max_misses => {
+                    self.misses += 1;
+                    Ok(sol)
+                }
+                _ => {
+                    self.misses = self.misses.saturating_add(1);
+                    Err(e)
+                }
+            },
+            Err(e) => Err(e),
+        };
         if let Ok(sol) = &result {
             self.full.previous = Some(sol.command);
             self.free.previous = Some(sol.command);
         }
         result
+    }
+
+    /// The kept solution advanced to window `start` and rolled out from `state`.
+    fn shifted(&self, state: Pose2, start: usize, key: ReferenceKey) -> Option<MpcSolution> {
+        let (at, kept_key, kept) = self.last.as_ref()?;
+        let shift = start.checked_sub(*at)?;
+        let n = kept.inputs.len();
+        if *kept_key != key || shift >= n || !state.is_finite() {
+            return None;
+        }
+        let core = &self.full;
+        let model = core.config.model;
+        let dt = core.config.sample_time;
+        let hold = kept.inputs[n - 1];
+        let inputs: Vec<Unicycle> = (0..n)
+            .map(|k| core.safe(kept.inputs.get(k + shift).copied().unwrap_or(hold)))
+            .collect();
+        let mut prediction = Vec::with_capacity(n + 1);
+        let mut s = state;
+        prediction.push(s);
+        for u in &inputs {
+            s = model.step(s, *u, dt);
+            prediction.push(s);
+        }
+        let last_ref = kept.reference[n];
+        let reference = (0..=n)
+            .map(|k| kept.reference.get(k + shift).copied().unwrap_or(last_ref))
+            .collect();
+        Some(MpcSolution {
+            command: inputs[0],
+            robot_prediction: prediction.iter().map(|p| model.robot_pose(*p)).collect(),
+            inputs,
+            prediction,
+            reference,
+            cost: f64::NAN,
+            status: SolveStatus::Shifted,
+            iterations: 0,
+            solve_time: Duration::ZERO,
+            max_slack: kept.max_slack,
+        })
     }
 
     /// [`LtvMpc::solve`] with the window chosen by time `t` (s) since the reference's start.
@@ -242,7 +357,7 @@ impl Core {
         let b = vec![0.0; layout.rows];
         let limits = Limits {
             max_iter: config.max_iter,
-            time_limit: config.time_limit,
+            deadline: config.deadline,
         };
         let qp = Qp::new(
             p_pattern,
@@ -515,9 +630,20 @@ impl Core {
             (result.objective, result.iterations, result.status);
         self.x.clear();
         self.x.extend_from_slice(result.x);
+        if self.x.iter().any(|v| !v.is_finite()) {
+            return Err(Error::Solver {
+                status: "non-finite solution".into(),
+                iterations,
+            });
+        }
         let status = match solver_status {
             SolverStatus::Solved => SolveStatus::Solved,
             SolverStatus::AlmostSolved => SolveStatus::AlmostSolved,
+            SolverStatus::MaxIterations | SolverStatus::MaxTime
+                if self.qp.violation(&self.x, &self.b, l.eq_rows) <= 1e-4 =>
+            {
+                SolveStatus::LastIterate
+            }
             other => {
                 return Err(Error::Solver {
                     status: format!("{other:?}"),
@@ -526,12 +652,6 @@ impl Core {
             }
         };
         let x = &self.x;
-        if x.iter().any(|v| !v.is_finite()) {
-            return Err(Error::Solver {
-                status: "non-finite solution".into(),
-                iterations,
-            });
-        }
         let inputs: Vec<Unicycle> = (0..l.n)
             .map(|k| {
                 let u = Unicycle::new(ur[k].v + x[l.du + 2 * k], ur[k].omega + x[l.du + 2 * k + 1]);

@@ -67,7 +67,8 @@ impl Pattern {
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Limits {
     pub max_iter: u32,
-    pub time_limit: f64,
+    /// Wall-clock seconds; `None`: no deadline (results independent of machine load).
+    pub deadline: Option<f64>,
 }
 
 /// `min ½ zᵀPz + qᵀz  s.t.  A z + s = b, s ∈ {0}^eq × R₊^ineq`, kept between solves.
@@ -118,7 +119,7 @@ impl Qp {
             presolve_enable: false,
             input_sparse_dropzeros: false,
             max_iter: limits.max_iter,
-            time_limit: limits.time_limit,
+            time_limit: limits.deadline.unwrap_or(f64::INFINITY),
             // A control step needs far less than clarabel's 1e-8 defaults (1e-5: one
             // iteration fewer, no change in the closed-loop tests).
             tol_gap_abs: 1e-5,
@@ -164,6 +165,29 @@ impl Qp {
         })
     }
 
+    /// The largest violation of `A z + s = b, s ∈ K` at `z` with the current data: equality
+    /// rows by |b − Az|, inequality rows by how far `Az` exceeds `b`.
+    pub(crate) fn violation(&self, z: &[f64], b: &[f64], equalities: usize) -> f64 {
+        let p = &self.a_pattern;
+        let mut az = vec![0.0; p.rows];
+        for (col, &zc) in z.iter().enumerate().take(p.cols) {
+            for k in p.colptr[col]..p.colptr[col + 1] {
+                az[p.rowval[k]] += self.a_csc[k] * zc;
+            }
+        }
+        az.iter()
+            .zip(b)
+            .enumerate()
+            .map(|(row, (&a, &bi))| {
+                if row < equalities {
+                    (bi - a).abs()
+                } else {
+                    (a - bi).max(0.0)
+                }
+            })
+            .fold(0.0, f64::max)
+    }
+
     /// Overwrites P's values (insertion order).
     pub(crate) fn update_p(&mut self, p_values: &[f64]) -> Result<(), Error> {
         self.p_pattern.scatter(p_values, &mut self.p_csc);
@@ -200,7 +224,7 @@ mod tests {
         let a_pattern = Pattern::new(2, 4, &entries);
         let limits = Limits {
             max_iter: 50,
-            time_limit: 1.0,
+            deadline: None,
         };
         let mut qp = Qp::new(p_pattern, &pd, &q, a_pattern, &values, &f, 2, limits).unwrap();
         let (q, f) = (q.to_vec(), f.to_vec());

@@ -230,8 +230,14 @@ fn bad_input_and_solver_failure_are_typed_errors() {
         .solve(reference.last().state, &reference, 10_000, &[])
         .unwrap();
     assert!(end.command.v.abs() < 1e-3);
-    let mut starved =
-        LtvMpc::new(MpcConfig::builder().solver_limits(1, 1e-9).build().unwrap()).unwrap();
+    let mut starved = LtvMpc::new(
+        MpcConfig::builder()
+            .max_iterations(1)
+            .max_consecutive_misses(0)
+            .build()
+            .unwrap(),
+    )
+    .unwrap();
     match starved.solve(Pose2::new(0.0, 0.05, 0.3).unwrap(), &reference, 0, &[]) {
         Err(Error::Solver { status, .. }) => assert!(status.contains("Max"), "{status}"),
         other => panic!("expected a solver error, got {other:?}"),
