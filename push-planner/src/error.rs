@@ -33,6 +33,16 @@ pub enum Error {
     /// No plan exists (or none was found within the budget).
     #[error("no plan found: {0}")]
     NoPlan(String),
+    /// An input that would need more memory or time than the documented limit.
+    #[error("{what}: {size} exceeds the limit of {limit}")]
+    TooLarge {
+        /// What would be too large.
+        what: &'static str,
+        /// How large it would be.
+        size: f64,
+        /// The limit.
+        limit: usize,
+    },
     /// A planner setting out of range.
     #[error("planner config: {field} {problem}")]
     Config {

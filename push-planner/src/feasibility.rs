@@ -29,7 +29,9 @@ impl Default for Sampling {
 
 impl CollisionWorld {
     /// The arc length of the first checked pose where `footprint` (carried by `path`'s
-    /// poses) collides, or `None` if the path is free.
+    /// poses) collides, or `None` if the path is free. A path that would need more than
+    /// [`MAX_PATH_CHECKS`] checked poses is answered `Some(0.0)` (refused as colliding:
+    /// conservative, in bounded time).
     pub fn path_collision(
         &self,
         footprint: &Footprint,
@@ -42,8 +44,11 @@ impl CollisionWorld {
             0.0
         };
         let length = path.length();
-        let n = (length / sampling.step).ceil() as usize;
-        for i in 0..=n {
+        let n = (length / sampling.step).ceil();
+        if !(n <= MAX_PATH_CHECKS as f64) {
+            return Some(0.0);
+        }
+        for i in 0..=n as usize {
             let s = (i as f64 * sampling.step).min(length);
             if self.separation(footprint, path.sample(s), margin) <= margin {
                 return Some(s);
@@ -52,6 +57,9 @@ impl CollisionWorld {
         None
     }
 }
+
+/// Most poses [`CollisionWorld::path_collision`] checks on one path.
+pub const MAX_PATH_CHECKS: usize = 1_000_000;
 
 /// Alg. 1's settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -155,16 +163,16 @@ impl FeasibilityChecker {
         side: usize,
         config: FeasibilityConfig,
     ) -> Result<Self, Error> {
-        if !(config.radius.is_finite() && config.radius > 0.0) {
+        if !(config.radius.is_finite() && config.radius > 0.0 && config.radius <= 1e3) {
             return Err(Error::BadRadius(config.radius));
         }
-        if !(config.lookahead.is_finite() && config.lookahead >= 0.0) {
+        if !(config.lookahead.is_finite() && config.lookahead >= 0.0 && config.lookahead <= 1e4) {
             return Err(Error::BadStep {
                 what: "lookahead",
                 value: config.lookahead,
             });
         }
-        if !(config.sampling.step.is_finite() && config.sampling.step > 0.0) {
+        if !(config.sampling.step.is_finite() && config.sampling.step >= 1e-4) {
             return Err(Error::BadStep {
                 what: "sampling step",
                 value: config.sampling.step,

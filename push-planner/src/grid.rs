@@ -3,6 +3,10 @@
 use crate::{CollisionWorld, Error};
 use push_mechanics::ConvexPolygon;
 
+/// Most obstacles [`OccupancyGrid::to_world`] creates; a grid that needs more (a noisy or
+/// checkerboard image) is refused with [`Error::TooLarge`] instead of filling memory.
+pub const MAX_GRID_OBSTACLES: usize = 50_000;
+
 /// A grid of occupied cells: `resolution` metres per cell, the cell `(0, 0)` of the
 /// *bottom* row at `origin` (world frame), as a ROS map's origin.
 #[derive(Debug, Clone, PartialEq)]
@@ -102,11 +106,23 @@ impl OccupancyGrid {
                 let data = bytes
                     .get(pos..pos + width * height)
                     .ok_or_else(|| Error::Map("PGM pixel data is short".into()))?;
+                if let Some(i) = data.iter().position(|&v| v as usize > max) {
+                    return Err(Error::Map(format!(
+                        "PGM pixel {i} is {} above maxval {max}",
+                        data[i]
+                    )));
+                }
                 pixels.extend(data.iter().map(|&v| scale(v as usize)));
             }
             "P2" => {
-                for _ in 0..width * height {
-                    pixels.push(scale(number(token(&mut pos)?)?.min(max)));
+                for i in 0..width * height {
+                    let v = number(token(&mut pos)?)?;
+                    if v > max {
+                        return Err(Error::Map(format!(
+                            "PGM pixel {i} is {v} above maxval {max}"
+                        )));
+                    }
+                    pixels.push(scale(v));
                 }
             }
             other => return Err(Error::Map(format!("not an 8-bit PGM (magic '{other}')"))),
@@ -129,7 +145,8 @@ impl OccupancyGrid {
     }
 
     /// The grid as a [`CollisionWorld`] bounded by the grid's extent: occupied cells merged
-    /// into rectangles (runs along rows, then equal runs stacked over rows).
+    /// into rectangles (runs along rows, then equal runs stacked over rows). Fails with
+    /// [`Error::TooLarge`] past [`MAX_GRID_OBSTACLES`] rectangles.
     pub fn to_world(&self) -> Result<CollisionWorld, Error> {
         let (r, (ox, oy)) = (self.resolution, self.origin);
         let mut world = CollisionWorld::new(
@@ -144,16 +161,26 @@ impl OccupancyGrid {
                      x1: usize,
                      y0: usize,
                      y1: usize,
-                     world: &mut CollisionWorld|
+                     world: &mut CollisionWorld,
+                     count: &mut usize|
          -> Result<(), Error> {
+            if *count >= MAX_GRID_OBSTACLES {
+                return Err(Error::TooLarge {
+                    what: "occupancy grid (obstacle rectangles)",
+                    size: (*count + 1) as f64,
+                    limit: MAX_GRID_OBSTACLES,
+                });
+            }
             let p = ConvexPolygon::rectangle(
                 ox + x0 as f64 * r,
                 oy + y0 as f64 * r,
                 ox + x1 as f64 * r,
                 oy + y1 as f64 * r,
             )?;
+            *count += 1;
             world.add_obstacle(p)
         };
+        let mut count = 0;
         for y in 0..=self.height {
             let mut runs = Vec::new();
             if y < self.height {
@@ -176,7 +203,7 @@ impl OccupancyGrid {
                     runs.remove(k);
                     still_open.push((x0, x1, y0));
                 } else {
-                    close(x0, x1, y0, y, &mut world)?;
+                    close(x0, x1, y0, y, &mut world, &mut count)?;
                 }
             }
             still_open.extend(runs.into_iter().map(|(x0, x1)| (x0, x1, y)));

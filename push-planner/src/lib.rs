@@ -7,6 +7,7 @@ mod dubins;
 mod error;
 mod feasibility;
 mod grid;
+mod kdtree;
 mod planner;
 mod svg;
 mod world;
@@ -15,9 +16,11 @@ pub use dubins::{DubinsPath, DubinsWord, Segment};
 pub use error::Error;
 pub use feasibility::{
     is_reference_feasible, Feasibility, FeasibilityChecker, FeasibilityConfig, Infeasibility,
-    Sampling,
+    Sampling, MAX_PATH_CHECKS,
 };
-pub use grid::OccupancyGrid;
-pub use planner::{ManipulationPlan, Planner, PlannerConfig, PushAction, Target};
+pub use grid::{OccupancyGrid, MAX_GRID_OBSTACLES};
+pub use planner::{
+    ManipulationPlan, Planner, PlannerConfig, PushAction, Target, MAX_REFERENCE_SAMPLES,
+};
 pub use svg::{render_svg, SvgFrame, SIDE_COLOURS};
 pub use world::{CollisionWorld, Footprint, AUTHORS_ARENA_RECTANGLES, MAX_PART_VERTICES};

@@ -1,6 +1,7 @@
 //! The two-layer planner: RRT* for a clearance-aware object path, then A* over pushing
 //! trajectories tied to the object's sides.
 
+use crate::kdtree::PointTree;
 use crate::{CollisionWorld, DubinsPath, Error, Footprint, Sampling};
 use push_mechanics::{
     contact_offset, ideal_robot_pose, normalize_angle, ObjectShape, Pose2, PusherGeometry,
@@ -89,8 +90,13 @@ pub struct PlannerConfig {
     pub heading_spread: f64,
     /// Largest heading error at a `Target::Pose` (rad).
     pub heading_tolerance: f64,
-    /// Wall-clock budget for one plan.
-    pub time_budget: Duration,
+    /// Most A* node expansions for one plan (the search's budget: a count, so that a
+    /// seeded plan is the same on any machine under any load).
+    pub max_expansions: usize,
+    /// A wall-clock deadline for one plan, **for hardware only** (default `None`). With a
+    /// deadline the result depends on the machine's speed and load; when it passes,
+    /// `plan` fails with [`Error::NoPlan`] naming it.
+    pub deadline: Option<Duration>,
     /// Seed of the RRT* sampler.
     pub seed: u64,
 }
@@ -117,7 +123,8 @@ impl Default for PlannerConfig {
             extra_headings: 4,
             heading_spread: 0.35,
             heading_tolerance: 0.05,
-            time_budget: Duration::from_secs(5),
+            max_expansions: 200_000,
+            deadline: None,
             seed: 1,
         }
     }
@@ -126,7 +133,7 @@ impl Default for PlannerConfig {
 /// The two-layer planner of the paper's framework.
 ///
 /// 1. **RRT\*** over the object's position, cost = length + a clearance term, seeded and
-///    deterministic, within an iteration and a time budget; the path is then shortcut.
+///    deterministic, within an iteration budget; the path is then shortcut.
 /// 2. **A\*** over (waypoint, side): each edge is the robot's shortest Dubins path at the
 ///    pushing radius between waypoint poses, checked for robot and object in contact; a
 ///    side change costs a repositioning, allowed only where the robot alone has room to
@@ -187,6 +194,131 @@ struct SearchNode {
     cost: f64,
 }
 
+/// Most samples one pushing reference may have (10⁶: a day of pushing at 10 Hz).
+pub const MAX_REFERENCE_SAMPLES: usize = 1_000_000;
+
+impl PlannerConfig {
+    /// Checks every setting: finite, in range, and consistent with the others.
+    pub fn validate(&self) -> Result<(), Error> {
+        let c = self;
+        let positive = |v: f64| v.is_finite() && v > 0.0;
+        let non_negative = |v: f64| v.is_finite() && v >= 0.0;
+        if !positive(c.radius) || c.radius > 1e3 {
+            return Err(Error::BadRadius(c.radius));
+        }
+        for (ok, field, problem) in [
+            (
+                positive(c.push_speed) && c.push_speed <= 10.0,
+                "push_speed",
+                "must be in (0, 10] m/s",
+            ),
+            (
+                positive(c.sample_time) && c.sample_time <= 10.0,
+                "sample_time",
+                "must be in (0, 10] s",
+            ),
+            (
+                c.push_speed * c.sample_time >= 1e-4,
+                "push_speed·sample_time",
+                "must be at least 0.1 mm (a reference sample every 0.1 mm or more)",
+            ),
+            (
+                positive(c.step) && c.step <= 1e3,
+                "step",
+                "must be in (0, 1000] m",
+            ),
+            (
+                positive(c.rewire_radius) && c.rewire_radius <= 1e4,
+                "rewire_radius",
+                "must be positive and at most 10 km",
+            ),
+            (
+                c.rewire_radius >= c.step,
+                "rewire_radius",
+                "must be at least step",
+            ),
+            (
+                non_negative(c.clearance),
+                "clearance",
+                "must be ≥ 0 and finite",
+            ),
+            (
+                non_negative(c.clearance_weight),
+                "clearance_weight",
+                "must be ≥ 0 and finite",
+            ),
+            (
+                non_negative(c.side_change_cost),
+                "side_change_cost",
+                "must be ≥ 0 and finite",
+            ),
+            (
+                positive(c.standoff),
+                "standoff",
+                "must be positive and finite",
+            ),
+            (
+                positive(c.sampling.step) && c.sampling.step >= 1e-4,
+                "sampling.step",
+                "must be finite and at least 0.1 mm",
+            ),
+            (
+                (0.0..1.0).contains(&c.goal_bias),
+                "goal_bias",
+                "must be in [0, 1)",
+            ),
+            (
+                (1..=1_000_000).contains(&c.iterations),
+                "iterations",
+                "must be in 1..=1000000",
+            ),
+            (
+                (1..=64).contains(&c.lookahead),
+                "lookahead",
+                "must be in 1..=64",
+            ),
+            (
+                (1..=100_000_000).contains(&c.max_expansions),
+                "max_expansions",
+                "must be in 1..=100000000",
+            ),
+            (
+                positive(c.heading_tolerance),
+                "heading_tolerance",
+                "must be positive and finite",
+            ),
+            (
+                non_negative(c.heading_spread) && c.extra_headings <= 16,
+                "headings",
+                "heading_spread ≥ 0 and finite, at most 16 extra headings",
+            ),
+            (
+                c.deadline.is_none_or(|d| !d.is_zero()),
+                "deadline",
+                "must be positive when given",
+            ),
+        ] {
+            if !ok {
+                return Err(Error::Config { field, problem });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Wall-clock deadline of one plan, if the caller asked for one.
+#[derive(Clone, Copy)]
+struct Deadline(Option<(Instant, Duration)>);
+
+impl Deadline {
+    fn start(limit: Option<Duration>) -> Self {
+        Deadline(limit.map(|d| (Instant::now(), d)))
+    }
+    fn passed(&self) -> bool {
+        self.0.is_some_and(|(t0, d)| t0.elapsed() > d)
+    }
+}
+
 impl Planner {
     /// A planner for `shape` pushed by `pusher` in `world`.
     pub fn new(
@@ -195,49 +327,7 @@ impl Planner {
         world: CollisionWorld,
         config: PlannerConfig,
     ) -> Result<Self, Error> {
-        let positive = |v: f64| v.is_finite() && v > 0.0;
-        if !positive(config.radius) {
-            return Err(Error::BadRadius(config.radius));
-        }
-        for (ok, field) in [
-            (positive(config.push_speed), "push_speed"),
-            (positive(config.sample_time), "sample_time"),
-            (positive(config.step), "step"),
-            (positive(config.rewire_radius), "rewire_radius"),
-            (
-                config.clearance.is_finite() && config.clearance >= 0.0,
-                "clearance",
-            ),
-            (
-                config.clearance_weight.is_finite() && config.clearance_weight >= 0.0,
-                "clearance_weight",
-            ),
-            (
-                config.side_change_cost.is_finite() && config.side_change_cost >= 0.0,
-                "side_change_cost",
-            ),
-            (positive(config.standoff), "standoff"),
-            (positive(config.sampling.step), "sampling.step"),
-            ((0.0..1.0).contains(&config.goal_bias), "goal_bias"),
-            (
-                config.iterations > 0 && config.lookahead > 0,
-                "iterations/lookahead",
-            ),
-            (positive(config.heading_tolerance), "heading_tolerance"),
-            (
-                config.heading_spread.is_finite()
-                    && config.heading_spread >= 0.0
-                    && config.extra_headings <= 16,
-                "headings",
-            ),
-        ] {
-            if !ok {
-                return Err(Error::Config {
-                    field,
-                    problem: "out of range",
-                });
-            }
-        }
+        config.validate()?;
         let mut contact = Vec::new();
         let mut side_angle = Vec::new();
         let mut models = Vec::new();
@@ -295,7 +385,7 @@ impl Planner {
     /// Plans from the object at `object` (world frame) to `target`: from the start, or
     /// again from wherever the object is after a displacement.
     pub fn plan(&self, object: Pose2, target: Target) -> Result<ManipulationPlan, Error> {
-        let began = Instant::now();
+        let began = Deadline::start(self.config.deadline);
         let object = object.validated()?;
         let goal = target.position();
         if !(goal.x.is_finite() && goal.y.is_finite()) {
@@ -373,7 +463,7 @@ impl Planner {
         &self,
         start: Vector2<f64>,
         goal: Vector2<f64>,
-        began: Instant,
+        deadline: Deadline,
     ) -> Result<(Vec<Vector2<f64>>, Vec<(Vector2<f64>, Vector2<f64>)>, usize), Error> {
         let c = &self.config;
         if self.world.point_clearance(goal) < c.clearance {
@@ -387,14 +477,16 @@ impl Planner {
         let mut parent: Vec<usize> = vec![0];
         let mut children: Vec<Vec<usize>> = vec![Vec::new()];
         let mut cost: Vec<f64> = vec![0.0];
-        let mut grid = NodeGrid::new(b, c.rewire_radius);
+        let mut grid = PointTree::default();
         grid.insert(start, 0);
         let mut iterations = 0;
         let mut near = Vec::new();
         for it in 0..c.iterations {
             iterations = it + 1;
-            if it % 64 == 0 && began.elapsed() > c.time_budget {
-                break;
+            if deadline.passed() {
+                return Err(Error::NoPlan(format!(
+                    "RRT* passed its deadline after {it} iterations"
+                )));
             }
             let sample = if rng.uniform() < c.goal_bias {
                 goal
@@ -404,7 +496,7 @@ impl Planner {
                     b[1] + rng.uniform() * (b[3] - b[1]),
                 )
             };
-            let Some(near_i) = grid.nearest(sample, &nodes) else {
+            let Some(near_i) = grid.nearest(sample) else {
                 continue;
             };
             let near_d = (nodes[near_i] - sample).norm();
@@ -422,7 +514,7 @@ impl Planner {
             let n = nodes.len() as f64;
             let radius =
                 (c.rewire_radius * (n.ln() / n).sqrt() * 3.0).clamp(c.step, c.rewire_radius);
-            grid.within(new, radius, &nodes, &mut near);
+            grid.within(new, radius, &mut near);
             let mut best: Option<(usize, f64)> = None;
             for &i in &near {
                 if let Some(e) = self.edge_cost(nodes[i], new) {
@@ -463,7 +555,7 @@ impl Planner {
         }
         // Re-evaluate the goal connection with the rewired costs.
         let mut best: Option<(usize, f64)> = None;
-        grid.within(goal, c.step, &nodes, &mut near);
+        grid.within(goal, c.step, &mut near);
         for &i in &near {
             if let Some(e) = self.edge_cost(nodes[i], goal) {
                 if best.is_none_or(|b| cost[i] + e < b.1) {
@@ -558,7 +650,7 @@ impl Planner {
         object: Pose2,
         target: Target,
         waypoints: &[Vector2<f64>],
-        began: Instant,
+        deadline: Deadline,
     ) -> Result<(Vec<PushAction>, f64, usize), Error> {
         let c = &self.config;
         let last = waypoints.len() - 1;
@@ -612,9 +704,17 @@ impl Planner {
             });
         }
         let mut found = None;
+        let mut expansions = 0usize;
         while let Some(State { cost, id, .. }) = heap.pop() {
-            if began.elapsed() > c.time_budget {
-                return Err(Error::NoPlan("A* ran out of time".into()));
+            expansions += 1;
+            if expansions > c.max_expansions {
+                return Err(Error::NoPlan(format!(
+                    "A* used its {} expansions without reaching the target",
+                    c.max_expansions
+                )));
+            }
+            if deadline.passed() {
+                return Err(Error::NoPlan("A* passed its deadline".into()));
             }
             let node = nodes[id];
             if cost > node.cost + 1e-12 {
@@ -756,7 +856,15 @@ impl Planner {
         let c = &self.config;
         let ds = c.push_speed * c.sample_time;
         let model = &self.models[side];
-        let mut samples = Vec::new();
+        let total: f64 = paths.iter().map(|p| p.length() / ds + 2.0).sum();
+        if !(total <= MAX_REFERENCE_SAMPLES as f64) {
+            return Err(Error::TooLarge {
+                what: "pushing reference (samples)",
+                size: total,
+                limit: MAX_REFERENCE_SAMPLES,
+            });
+        }
+        let mut samples = Vec::with_capacity(total as usize);
         let mut t = 0.0;
         for (n, path) in paths.iter().enumerate() {
             let length = path.length();
@@ -787,97 +895,5 @@ impl Planner {
             last.u = Unicycle::STOP;
         }
         Ok(ReferenceTrajectory::new(samples, side)?)
-    }
-}
-
-/// A uniform grid over the map for RRT*'s nearest and radius queries.
-struct NodeGrid {
-    origin: Vector2<f64>,
-    cell: f64,
-    cols: usize,
-    rows: usize,
-    cells: Vec<Vec<usize>>,
-}
-
-impl NodeGrid {
-    fn new(bounds: [f64; 4], cell: f64) -> Self {
-        let cols = (((bounds[2] - bounds[0]) / cell).ceil() as usize).clamp(1, 4096);
-        let rows = (((bounds[3] - bounds[1]) / cell).ceil() as usize).clamp(1, 4096);
-        NodeGrid {
-            origin: Vector2::new(bounds[0], bounds[1]),
-            cell: ((bounds[2] - bounds[0]) / cols as f64)
-                .max((bounds[3] - bounds[1]) / rows as f64),
-            cols,
-            rows,
-            cells: vec![Vec::new(); cols * rows],
-        }
-    }
-
-    fn cell_of(&self, p: Vector2<f64>) -> (usize, usize) {
-        let cx = ((p.x - self.origin.x) / self.cell)
-            .floor()
-            .clamp(0.0, (self.cols - 1) as f64) as usize;
-        let cy = ((p.y - self.origin.y) / self.cell)
-            .floor()
-            .clamp(0.0, (self.rows - 1) as f64) as usize;
-        (cx, cy)
-    }
-
-    fn insert(&mut self, p: Vector2<f64>, id: usize) {
-        let (cx, cy) = self.cell_of(p);
-        self.cells[cy * self.cols + cx].push(id);
-    }
-
-    /// The nearest node, searching rings of cells outwards until no closer one can exist.
-    fn nearest(&self, p: Vector2<f64>, nodes: &[Vector2<f64>]) -> Option<usize> {
-        let (cx, cy) = self.cell_of(p);
-        let mut best: Option<(usize, f64)> = None;
-        for ring in 0..self.cols.max(self.rows) {
-            let r = ring as isize;
-            for dy in -r..=r {
-                for dx in -r..=r {
-                    if dx.abs() != r && dy.abs() != r {
-                        continue;
-                    }
-                    let (x, y) = (cx as isize + dx, cy as isize + dy);
-                    if x < 0 || y < 0 || x >= self.cols as isize || y >= self.rows as isize {
-                        continue;
-                    }
-                    for &i in &self.cells[y as usize * self.cols + x as usize] {
-                        let d = (nodes[i] - p).norm();
-                        if best.is_none_or(|b| d < b.1) {
-                            best = Some((i, d));
-                        }
-                    }
-                }
-            }
-            // Every node outside the rings searched is at least `ring · cell` away.
-            if let Some((_, d)) = best {
-                if d <= ring as f64 * self.cell {
-                    break;
-                }
-            }
-        }
-        best.map(|b| b.0)
-    }
-
-    fn within(&self, p: Vector2<f64>, radius: f64, nodes: &[Vector2<f64>], out: &mut Vec<usize>) {
-        out.clear();
-        let reach = (radius / self.cell).ceil() as isize;
-        let (cx, cy) = self.cell_of(p);
-        for dy in -reach..=reach {
-            for dx in -reach..=reach {
-                let (x, y) = (cx as isize + dx, cy as isize + dy);
-                if x < 0 || y < 0 || x >= self.cols as isize || y >= self.rows as isize {
-                    continue;
-                }
-                for &i in &self.cells[y as usize * self.cols + x as usize] {
-                    if (nodes[i] - p).norm() <= radius {
-                        out.push(i);
-                    }
-                }
-            }
-        }
-        out.sort_unstable();
     }
 }

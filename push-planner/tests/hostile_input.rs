@@ -1,0 +1,250 @@
+//! Hostile settings, maps and images: each gets a typed error or an answer in bounded time
+//! and memory, and a seeded plan does not depend on the machine's load.
+
+use proptest::prelude::*;
+use push_mechanics::{ObjectShape, Pose2, PusherGeometry, Vector2};
+use push_planner::*;
+
+fn planner_in(world: CollisionWorld, config: PlannerConfig) -> Result<Planner, Error> {
+    Planner::new(
+        ObjectShape::square(0.09).unwrap(),
+        PusherGeometry::turtlebot3_burger(),
+        world,
+        config,
+    )
+}
+
+const START: Pose2 = Pose2 {
+    x: -0.35,
+    y: -0.5,
+    theta: 0.0,
+};
+
+fn config_error(config: PlannerConfig) -> bool {
+    matches!(
+        planner_in(CollisionWorld::authors_arena(), config),
+        Err(Error::Config { .. } | Error::BadRadius(_))
+    )
+}
+
+#[test]
+fn regression_rewire_radius_below_step_is_refused_not_a_panic_in_plan() {
+    assert!(config_error(PlannerConfig {
+        rewire_radius: 0.1,
+        ..PlannerConfig::default()
+    }));
+}
+
+#[test]
+fn regression_tiny_push_speed_is_refused_not_a_3_gb_reference() {
+    assert!(config_error(PlannerConfig {
+        push_speed: 1e-300,
+        ..PlannerConfig::default()
+    }));
+    assert!(config_error(PlannerConfig {
+        sample_time: 1e-300,
+        ..PlannerConfig::default()
+    }));
+}
+
+#[test]
+fn regression_huge_radius_is_refused_not_a_150_s_plan() {
+    assert!(config_error(PlannerConfig {
+        radius: 1e300,
+        ..PlannerConfig::default()
+    }));
+    let bad = FeasibilityConfig {
+        radius: 1e300,
+        ..FeasibilityConfig::default()
+    };
+    let shape = ObjectShape::square(0.09).unwrap();
+    let pusher = PusherGeometry::turtlebot3_burger();
+    assert!(FeasibilityChecker::new(&shape, &pusher, 2, bad).is_err());
+}
+
+#[test]
+fn regression_a_million_metre_arena_is_answered_with_a_typed_error() {
+    // The nearest-node search no longer grows with the map's area (it scanned rings of
+    // grid cells: 398 MB and no answer).
+    let world = CollisionWorld::new(-1e6, -1e6, 1e6, 1e6).unwrap();
+    let planner = planner_in(world, PlannerConfig::default()).unwrap();
+    match planner.plan(
+        Pose2::new(0.0, 0.0, 0.0).unwrap(),
+        Target::Position(Vector2::new(9e5, -9e5)),
+    ) {
+        Err(Error::NoPlan(reason)) => assert!(reason.contains("RRT*"), "{reason}"),
+        other => panic!("expected no plan, got {other:?}"),
+    }
+}
+
+#[test]
+fn an_empty_hundred_metre_arena_is_planned_across() {
+    let world = CollisionWorld::new(-50.0, -50.0, 50.0, 50.0).unwrap();
+    let config = PlannerConfig {
+        iterations: 20_000,
+        step: 1.0,
+        rewire_radius: 3.0,
+        ..PlannerConfig::default()
+    };
+    let plan = planner_in(world, config)
+        .unwrap()
+        .plan(
+            Pose2::new(-40.0, -40.0, 0.0).unwrap(),
+            Target::Position(Vector2::new(40.0, 40.0)),
+        )
+        .unwrap();
+    let end = plan.actions.last().unwrap().trajectory.last().state;
+    assert!((end.position() - Vector2::new(40.0, 40.0)).norm() < 0.05);
+}
+
+#[test]
+fn the_expansion_budget_is_a_count() {
+    let planner = planner_in(
+        CollisionWorld::authors_arena(),
+        PlannerConfig {
+            max_expansions: 3,
+            ..PlannerConfig::default()
+        },
+    )
+    .unwrap();
+    match planner.plan(START, Target::Position(Vector2::new(1.9, 1.0))) {
+        Err(Error::NoPlan(reason)) => assert!(reason.contains("3 expansions"), "{reason}"),
+        other => panic!("expected the budget to end A*, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_seeded_plan_is_the_same_under_load() {
+    let plan = || {
+        planner_in(CollisionWorld::authors_arena(), PlannerConfig::default())
+            .unwrap()
+            .plan(START, Target::Position(Vector2::new(1.9, 1.0)))
+            .unwrap()
+    };
+    let quiet = plan();
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let busy = std::thread::scope(|scope| {
+        for _ in 0..4 {
+            scope.spawn(|| {
+                let mut x = 1u64;
+                while !stop.load(std::sync::atomic::Ordering::Relaxed) {
+                    x = std::hint::black_box(x.wrapping_mul(6364136223846793005).wrapping_add(1));
+                }
+            });
+        }
+        let p = plan();
+        stop.store(true, std::sync::atomic::Ordering::Relaxed);
+        p
+    });
+    assert_eq!(quiet, busy);
+}
+
+#[test]
+fn regression_pgm_pixel_above_maxval_is_refused_not_wrapped() {
+    let mut p5 = b"P5 2 1 100\n".to_vec();
+    p5.extend([50u8, 200u8]);
+    assert!(matches!(
+        OccupancyGrid::from_pgm(&p5, 0.05, (0.0, 0.0), 128),
+        Err(Error::Map(m)) if m.contains("above maxval")
+    ));
+    let p2 = b"P2 2 1 100\n50 101\n";
+    assert!(OccupancyGrid::from_pgm(p2, 0.05, (0.0, 0.0), 128).is_err());
+}
+
+#[test]
+fn regression_a_checkerboard_grid_is_refused_not_millions_of_obstacles() {
+    let n = 400; // 80,000 occupied cells, none mergeable
+    let rows: Vec<Vec<bool>> = (0..n)
+        .map(|y| (0..n).map(|x| (x + y) % 2 == 0).collect())
+        .collect();
+    let grid = OccupancyGrid::from_rows(&rows, 0.05, (0.0, 0.0)).unwrap();
+    assert!(matches!(
+        grid.to_world(),
+        Err(Error::TooLarge { limit, .. }) if limit == MAX_GRID_OBSTACLES
+    ));
+}
+
+#[test]
+fn a_path_needing_too_many_checks_is_refused_as_colliding() {
+    let world = CollisionWorld::new(-1.0, -1.0, 1.0, 1.0).unwrap();
+    let robot = Footprint::robot(&PusherGeometry::turtlebot3_burger()).unwrap();
+    let path = DubinsPath::shortest(
+        Pose2::new(0.0, 0.0, 0.0).unwrap(),
+        Pose2::new(0.5, 0.0, 0.0).unwrap(),
+        0.47,
+    )
+    .unwrap();
+    let dense = Sampling {
+        step: 1e-7,
+        guaranteed_gap: false,
+    };
+    assert_eq!(world.path_collision(&robot, &path, dense), Some(0.0));
+}
+
+fn any_f64() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        prop::num::f64::ANY,
+        -1e3f64..1e3,
+        Just(0.0),
+        Just(f64::MIN_POSITIVE),
+        Just(f64::INFINITY),
+        Just(f64::NAN),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(10_000))]
+
+    /// Whatever the numbers, `PlannerConfig::validate` answers, and an accepted config
+    /// bounds what a plan can allocate.
+    #[test]
+    fn planner_config_over_the_whole_f64_range(
+        radius in any_f64(), push_speed in any_f64(), sample_time in any_f64(),
+        step in any_f64(), rewire in any_f64(), clearance in any_f64(),
+        standoff in any_f64(), sampling in any_f64(), bias in any_f64(),
+        iterations in 0usize..2_000_000, expansions in 0usize..200_000_000,
+    ) {
+        let config = PlannerConfig {
+            radius, push_speed, sample_time, step, rewire_radius: rewire, clearance, standoff,
+            sampling: Sampling { step: sampling, guaranteed_gap: true },
+            goal_bias: bias, iterations, max_expansions: expansions,
+            ..PlannerConfig::default()
+        };
+        if config.validate().is_ok() {
+            prop_assert!(push_speed * sample_time >= 1e-4);
+            prop_assert!(rewire >= step && radius <= 1e3 && sampling >= 1e-4);
+        }
+    }
+
+    /// Map bounds and grid settings over the whole f64 range: a world or a typed error.
+    #[test]
+    fn worlds_and_grids_over_the_whole_f64_range(
+        x0 in any_f64(), y0 in any_f64(), x1 in any_f64(), y1 in any_f64(),
+        resolution in any_f64(),
+    ) {
+        if let Ok(w) = CollisionWorld::new(x0, y0, x1, y1) {
+            let b = w.bounds();
+            prop_assert!(b.iter().all(|v| v.is_finite()) && b[0] < b[2] && b[1] < b[3]);
+        }
+        let rows = vec![vec![true, false], vec![false, true]];
+        if let Ok(grid) = OccupancyGrid::from_rows(&rows, resolution, (x0, y0)) {
+            // A finite origin and resolution can still overflow the extent: a typed error.
+            let _ = grid.to_world();
+        }
+    }
+
+    /// Alg. 1's settings over the whole f64 range.
+    #[test]
+    fn feasibility_config_over_the_whole_f64_range(
+        radius in any_f64(), step in any_f64(), lookahead in any_f64(),
+    ) {
+        let config = FeasibilityConfig {
+            radius, lookahead, sampling: Sampling { step, guaranteed_gap: true },
+        };
+        let shape = ObjectShape::square(0.09).unwrap();
+        let pusher = PusherGeometry::turtlebot3_burger();
+        if FeasibilityChecker::new(&shape, &pusher, 2, config).is_ok() {
+            prop_assert!(radius.is_finite() && radius > 0.0 && step >= 1e-4);
+        }
+    }
+}
