@@ -255,8 +255,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         for e in &report.events {
             if matches!(
                 e,
-                CoordinatorEvent::LocalizationLost { .. }
-                    | CoordinatorEvent::LocalizationRestored
+                CoordinatorEvent::SafetyStop { .. }
+                    | CoordinatorEvent::Resumed
                     | CoordinatorEvent::PlanReady { .. }
             ) {
                 println!("{:6.1} s  {}", now.as_secs_f64(), serde_json::to_string(e)?);

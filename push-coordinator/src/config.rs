@@ -63,8 +63,14 @@ pub struct CoordinatorConfig {
     pub convergence: ConvergenceMetric,
     /// Pusher–object friction the models assume (the plant's may differ).
     pub mu_contact: f64,
-    /// Poses older than this stop the robot (s).
+    /// Poses older than this stop the robot: 0.5 s.
     pub max_pose_age: Duration,
+    /// Poses stamped later than `now` by more than this stop the robot: 50 ms (clock
+    /// offsets between the pose source and the coordinator must stay below it).
+    pub max_pose_lead: Duration,
+    /// A step whose `now` is more than this after the last one's is a clock jump: the
+    /// robot is stopped and the gap counts as one control period of pause: 1 s.
+    pub max_clock_jump: Duration,
     /// Planner settings.
     pub planner: PlannerConfig,
     /// How the planner runs.
@@ -89,6 +95,8 @@ impl Default for CoordinatorConfig {
             convergence: ConvergenceMetric::default(),
             mu_contact: 0.2,
             max_pose_age: Duration::from_millis(500),
+            max_pose_lead: Duration::from_millis(50),
+            max_clock_jump: Duration::from_secs(1),
             planner: PlannerConfig::default(),
             planning: PlanningMode::Background,
             move_timeout: Duration::from_secs(30),
@@ -99,9 +107,31 @@ impl Default for CoordinatorConfig {
 impl CoordinatorConfig {
     pub(crate) fn validate(&self) -> Result<(), Error> {
         let bad = |what: &str| Err(Error::Config(what.to_string()));
-        if self.tick_period.is_zero() || self.control_period.is_zero() {
-            return bad("periods must be positive");
+        let hour = Duration::from_secs(3600);
+        for (d, what) in [
+            (self.tick_period, "tick_period"),
+            (self.control_period, "control_period"),
+            (self.max_pose_age, "max_pose_age"),
+            (self.max_clock_jump, "max_clock_jump"),
+            (self.move_timeout, "move_timeout"),
+        ] {
+            if d.is_zero() || d > 24 * hour {
+                return bad(&format!("{what} must be positive and at most a day"));
+            }
         }
+        if self.max_pose_lead > hour {
+            return bad("max_pose_lead must be at most an hour");
+        }
+        if self.max_clock_jump < self.tick_period.max(self.control_period) {
+            return bad("max_clock_jump must be at least the tick and control periods");
+        }
+        let c = self.convergence;
+        if !(c.tolerance.is_finite() && c.tolerance >= 0.0)
+            || !(c.heading_weight.is_finite() && c.heading_weight >= 0.0)
+        {
+            return bad("convergence tolerance and heading weight must be ≥ 0 and finite");
+        }
+        self.planner.validate()?;
         for (v, what) in [
             (self.target_tolerance, "target_tolerance"),
             (self.standoff, "standoff"),

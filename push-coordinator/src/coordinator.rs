@@ -3,7 +3,8 @@
 use crate::config::{
     target_pose, CoordinatorConfig, FeasibilityCondition, PlanningMode, PushingTask,
 };
-use crate::{Error, HardwareError, Localization, Obstacles, Robot};
+use crate::safety::{PoseGuard, SafeRobot, SafetyCause};
+use crate::{Error, Localization, Obstacles, Robot};
 use bt_core::{Action, Node, Status, Tree};
 use push_mechanics::{
     ideal_robot_pose, normalize_angle, proper_contact, ConvexPolygon, ObjectShape, Pose2,
@@ -45,18 +46,14 @@ pub enum CoordinatorEvent {
         /// Index of the finished action.
         action: usize,
     },
-    /// Poses are missing or stale: the robot was stopped.
-    LocalizationLost {
-        /// What the localization said.
-        reason: String,
+    /// The robot was stopped for safety (emitted when the cause appears or changes).
+    SafetyStop {
+        /// Why.
+        #[serde(flatten)]
+        cause: SafetyCause,
     },
-    /// Poses are back.
-    LocalizationRestored,
-    /// The MPC failed: the robot was stopped for this period.
-    ControllerError {
-        /// What failed.
-        reason: String,
-    },
+    /// The cause of the last safety stop cleared: the coordinator acts again.
+    Resumed,
 }
 
 /// What the robot is doing between ticks; the control loop turns it into commands.
@@ -174,7 +171,11 @@ impl Blackboard {
             return true;
         }
         match &self.solution {
-            Some((t, s)) if self.now.saturating_sub(*t) <= Duration::from_millis(500) => {
+            // A shifted (not fresh) solution is no verdict, as in the Table I study.
+            Some((t, s))
+                if s.status.is_fresh()
+                    && self.now.saturating_sub(*t) <= Duration::from_millis(500) =>
+            {
                 prediction_converges(&s.prediction, &s.reference, self.config.convergence)
             }
             _ => true,
@@ -603,19 +604,36 @@ pub struct StepReport {
 pub struct Coordinator {
     tree: Tree<Blackboard>,
     bb: Blackboard,
-    robot: Box<dyn Robot>,
-    localization: Box<dyn Localization>,
+    robot: SafeRobot<Box<dyn Robot>>,
+    localization: PoseGuard<Box<dyn Localization>>,
     obstacles: Box<dyn Obstacles>,
     pose_controller: PoseController,
-    next_tick: Option<Duration>,
-    next_control: Option<Duration>,
-    poses_ok: bool,
+    /// The caller's clock at the last step.
+    last_now: Option<Duration>,
+    /// Task time of the next tick and control update (see [`Coordinator::step`]).
+    next_tick: Duration,
+    next_control: Duration,
+    /// The cause of the safety stop in force, if any.
+    fault: Option<SafetyCause>,
     finished: Option<Status>,
+}
+
+/// The first multiple of `period` past `next` that is later than `now`, or `next` if that
+/// is still ahead: catching up is arithmetic, whatever the gap.
+fn next_due(next: Duration, now: Duration, period: Duration) -> Duration {
+    if now < next {
+        return next;
+    }
+    let periods = (now - next).as_nanos() / period.as_nanos() + 1;
+    let nanos = next.as_nanos() + periods * period.as_nanos();
+    let secs = u64::try_from(nanos / 1_000_000_000).unwrap_or(u64::MAX);
+    Duration::new(secs, (nanos % 1_000_000_000) as u32)
 }
 
 impl Coordinator {
     /// Prepares the task. Fails, before any motion, if the target lies in an obstacle or
-    /// outside the map, or on invalid settings.
+    /// outside the map, or on invalid settings. `robot` is wrapped in a [`SafeRobot`] and
+    /// `localization` in a [`PoseGuard`]; `obstacles` is read once, here.
     pub fn new(
         task: PushingTask,
         config: CoordinatorConfig,
@@ -659,20 +677,30 @@ impl Coordinator {
             config.planner,
         )?;
         let sides = task.shape.sides().len();
+        // Sides wider than the bumper cannot be pushed: no checker, no MPC for them. Any
+        // other error is a bad setting and is reported.
+        let pushable = |s: usize| push_mechanics::contact_offset(&task.shape, s, &pusher).is_ok();
         let checkers = (0..sides)
-            .map(|s| FeasibilityChecker::new(&task.shape, &pusher, s, config.dubins).ok())
-            .collect();
+            .map(|s| {
+                pushable(s)
+                    .then(|| FeasibilityChecker::new(&task.shape, &pusher, s, config.dubins))
+                    .transpose()
+            })
+            .collect::<Result<_, _>>()?;
         let mpc = (0..sides)
             .map(|s| {
-                MpcConfig::builder()
-                    .pushing(&task.shape, s, &pusher, config.mu_contact)
-                    .horizon(config.mpc_horizon)
-                    .sample_time(config.planner.sample_time)
-                    .build()
-                    .and_then(LtvMpc::new)
-                    .ok()
+                pushable(s)
+                    .then(|| {
+                        MpcConfig::builder()
+                            .pushing(&task.shape, s, &pusher, config.mu_contact)
+                            .horizon(config.mpc_horizon)
+                            .sample_time(config.planner.sample_time)
+                            .build()
+                            .and_then(LtvMpc::new)
+                    })
+                    .transpose()
             })
-            .collect();
+            .collect::<Result<_, _>>()?;
         let pose_controller = PoseController::new(pusher.limits())?;
         let bb = Blackboard {
             now: Duration::ZERO,
@@ -699,16 +727,22 @@ impl Coordinator {
             events: Vec::new(),
             active: "",
         };
+        let localization = PoseGuard::new(
+            localization,
+            bb.config.max_pose_age,
+            bb.config.max_pose_lead,
+        );
         Ok(Coordinator {
             tree: Tree::new(paper_tree())?,
             bb,
-            robot,
+            robot: SafeRobot::new(robot),
             localization,
             obstacles,
             pose_controller,
-            next_tick: None,
-            next_control: None,
-            poses_ok: true,
+            last_now: None,
+            next_tick: Duration::ZERO,
+            next_control: Duration::ZERO,
+            fault: None,
             finished: None,
         })
     }
@@ -762,23 +796,86 @@ impl Coordinator {
                 as usize;
         Some((reference, k.min(reference.len() - 1)))
     }
-    /// The obstacle source, e.g. to refresh the world.
+    /// The obstacle source's current obstacles (the world was built from them once).
     pub fn obstacles(&self) -> Vec<ConvexPolygon> {
         self.obstacles.obstacles()
     }
-
-    fn stop(&mut self, report: &mut StepReport) {
-        report.stopped = true;
-        if let Err(e) = self.robot.stop() {
-            report.events.push(CoordinatorEvent::ControllerError {
-                reason: format!("stop failed: {e}"),
-            });
-        }
+    /// The cause of the safety stop in force, if any.
+    pub fn safety_fault(&self) -> Option<&SafetyCause> {
+        self.fault.as_ref()
+    }
+    /// The task time (see [`Coordinator::step`]).
+    pub fn task_time(&self) -> Duration {
+        self.bb.now
     }
 
-    /// Does what is due at `now` (coordinator clock): read poses, tick the tree, run the
-    /// controller, command the robot. Stale or failing poses stop the robot at once and
-    /// pause the tree until they return.
+    /// Stops the robot for `cause`; reports it when it is of a new kind (a stale pose
+    /// growing older is one fault, not one per step).
+    fn safety_stop(&mut self, cause: SafetyCause, report: &mut StepReport) {
+        report.stopped = true;
+        let kind = std::mem::discriminant(&cause);
+        if self.fault.as_ref().map(std::mem::discriminant) != Some(kind) {
+            report.events.push(CoordinatorEvent::SafetyStop {
+                cause: cause.clone(),
+            });
+        }
+        self.fault = Some(cause);
+        self.bb.mode = match &self.bb.mode {
+            Mode::Push => Mode::Push,
+            _ => Mode::Idle,
+        };
+        // A stop that fails is retried at every step until the fault clears.
+        let _ = self.robot.stop();
+    }
+
+    /// Advances the task time for the caller's `now`; a backwards or jumping clock is a
+    /// safety stop for this step (see [`Coordinator::step`]).
+    fn advance_clock(&mut self, now: Duration) -> Result<(), SafetyCause> {
+        let Some(last) = self.last_now.replace(now) else {
+            self.bb.now = now;
+            self.next_tick = now;
+            self.next_control = now;
+            return Ok(());
+        };
+        if now < last {
+            return Err(SafetyCause::ClockWentBackwards {
+                by: (last - now).as_secs_f64(),
+            });
+        }
+        let gap = now - last;
+        if gap > self.bb.config.max_clock_jump {
+            // The gap counts as one control period of pause: moves and pushes resume
+            // where they were, on fresh poses.
+            let pause = self.bb.config.control_period;
+            self.bb.now = self.bb.now.saturating_add(pause);
+            self.next_tick = self.bb.now;
+            self.next_control = self.bb.now;
+            return Err(SafetyCause::ClockJumped {
+                by: gap.as_secs_f64(),
+            });
+        }
+        self.bb.now = self.bb.now.saturating_add(gap);
+        Ok(())
+    }
+
+    /// Does what is due at `now` (the caller's clock, the clock of the pose stamps): read
+    /// poses, tick the tree, run the controller, command the robot.
+    ///
+    /// The tree and the controller run on a **task time** that follows `now` step by step.
+    /// Every fault stops the robot in this step, is reported once as
+    /// [`CoordinatorEvent::SafetyStop`] naming its [`SafetyCause`], and clears (with
+    /// [`CoordinatorEvent::Resumed`]) at the first step without it:
+    ///
+    /// * poses missing, not finite, older than `max_pose_age` or stamped more than
+    ///   `max_pose_lead` in the future: the tree pauses until they are fit again;
+    /// * `now` earlier than the last step's: the task time stands still and the next step
+    ///   goes on from the new `now`;
+    /// * `now` more than `max_clock_jump` after the last step's (a suspended process, an
+    ///   epoch clock after a zero one): the gap counts as one control period of pause;
+    /// * `send_velocity` failing (a stop is attempted at once), or the MPC out of misses.
+    ///
+    /// Any `now` is answered in constant time. Errors are reserved for the coordinator's own
+    /// invariants; hardware faults are safety stops.
     pub fn step(&mut self, now: Duration) -> Result<StepReport, Error> {
         let mut report = StepReport {
             status: None,
@@ -789,100 +886,72 @@ impl Coordinator {
         };
         if let Some(done) = self.finished {
             report.status = Some(done);
-            self.stop(&mut report);
+            report.stopped = true;
+            let _ = self.robot.stop();
             return Ok(report);
         }
-        let poses = self.read_poses(now);
-        match poses {
-            Err(reason) => {
-                if self.poses_ok {
-                    report
-                        .events
-                        .push(CoordinatorEvent::LocalizationLost { reason });
-                }
-                self.poses_ok = false;
-                self.bb.mode = match &self.bb.mode {
-                    Mode::Push => Mode::Push,
-                    _ => Mode::Idle,
-                };
-                self.stop(&mut report);
+        if let Err(cause) = self.advance_clock(now) {
+            self.safety_stop(cause, &mut report);
+            return Ok(report);
+        }
+        match self.localization.read(now) {
+            Err(cause) => {
+                self.safety_stop(cause, &mut report);
                 return Ok(report);
             }
             Ok((robot, object)) => {
-                if !self.poses_ok {
-                    report.events.push(CoordinatorEvent::LocalizationRestored);
-                }
-                self.poses_ok = true;
                 self.bb.robot = robot;
                 self.bb.object = object;
             }
         }
-        self.bb.now = now;
-        let tick_due = self.next_tick.is_none_or(|t| now >= t);
-        if tick_due {
+        let now = self.bb.now;
+        let mut fault = None;
+        if now >= self.next_tick {
             let status = self.tree.tick(&mut self.bb);
             report.status = Some(status);
-            let period = self.bb.config.tick_period;
-            let mut next = self.next_tick.unwrap_or(now) + period;
-            while next <= now {
-                next += period;
-            }
-            self.next_tick = Some(next);
+            self.next_tick = next_due(self.next_tick, now, self.bb.config.tick_period);
             if status != Status::Running {
                 self.finished = Some(status);
                 self.bb.mode = Mode::Idle;
             }
         }
-        let control_due = self.next_control.is_none_or(|t| now >= t);
-        if control_due {
-            let command = self.control(&mut report);
-            let period = self.bb.config.control_period;
-            let mut next = self.next_control.unwrap_or(now) + period;
-            while next <= now {
-                next += period;
+        if now >= self.next_control {
+            self.next_control = next_due(self.next_control, now, self.bb.config.control_period);
+            let failed = |e: crate::HardwareError| SafetyCause::CommandFailed {
+                reason: e.to_string(),
+            };
+            let sent = match self.control() {
+                Ok(Some(u)) => self.robot.send_velocity(u).map(|()| u).map_err(failed),
+                // An ordinary stop (idle, arrived): not a safety stop.
+                Ok(None) => self.robot.stop().map(|()| Unicycle::STOP).map_err(failed),
+                Err(cause) => Err(cause),
+            };
+            match sent {
+                Ok(u) => report.command = Some(u),
+                Err(cause) => fault = Some(cause),
             }
-            self.next_control = Some(next);
-            match command {
-                Some(u) => {
-                    self.robot.send_velocity(u).map_err(Error::Robot)?;
-                    report.command = Some(u);
-                }
-                None => {
-                    // An ordinary stop (idle, arrived): not a safety stop.
-                    self.robot.stop().map_err(Error::Robot)?;
-                    report.command = Some(Unicycle::STOP);
-                }
-            }
+        } else if matches!(
+            self.fault,
+            Some(SafetyCause::CommandFailed { .. } | SafetyCause::ControllerFailed { .. })
+        ) {
+            // Those clear only at a control update that succeeds.
+            fault = self.fault.clone();
         }
         report.active = self.bb.active;
         report.events.append(&mut self.bb.events);
+        match fault {
+            Some(cause) => self.safety_stop(cause, &mut report),
+            None => {
+                if self.fault.take().is_some() {
+                    report.events.push(CoordinatorEvent::Resumed);
+                }
+            }
+        }
         Ok(report)
     }
 
-    fn read_poses(&mut self, now: Duration) -> Result<(Pose2, Pose2), String> {
-        let max = self.bb.config.max_pose_age;
-        let fresh = |s: Result<crate::Stamped<Pose2>, HardwareError>,
-                     what: &str|
-         -> Result<Pose2, String> {
-            let s = s.map_err(|e| format!("{what}: {e}"))?;
-            if !s.value.is_finite() {
-                return Err(format!("{what}: pose is not finite"));
-            }
-            if now.saturating_sub(s.stamp) > max {
-                return Err(format!(
-                    "{what}: pose is {:.3} s old",
-                    now.saturating_sub(s.stamp).as_secs_f64()
-                ));
-            }
-            Ok(s.value)
-        };
-        let r = fresh(self.localization.robot_pose(), "robot")?;
-        let o = fresh(self.localization.object_pose(), "object")?;
-        Ok((r, o))
-    }
-
-    /// The command for this control period; `None` means stop.
-    fn control(&mut self, report: &mut StepReport) -> Option<Unicycle> {
+    /// The command for this control period; `Ok(None)` means an ordinary stop.
+    fn control(&mut self) -> Result<Option<Unicycle>, SafetyCause> {
         let bb = &mut self.bb;
         // The MPC runs while pushing, and whenever a plan exists if its prediction decides
         // feasibility.
@@ -907,16 +976,15 @@ impl Coordinator {
                     Err(e) => {
                         bb.solution = None;
                         if bb.mode == Mode::Push {
-                            report.events.push(CoordinatorEvent::ControllerError {
+                            return Err(SafetyCause::ControllerFailed {
                                 reason: e.to_string(),
                             });
-                            return None;
                         }
                     }
                 }
             }
         }
-        match &mut bb.mode {
+        Ok(match &mut bb.mode {
             Mode::Idle => None,
             Mode::Push => bb.solution.as_ref().map(|(_, s)| s.command),
             Mode::Drive { goals, next, .. } => {
@@ -934,7 +1002,9 @@ impl Coordinator {
                         break;
                     }
                 }
-                let g = *goals.get(*next)?;
+                let Some(&g) = goals.get(*next) else {
+                    return Ok(None);
+                };
                 let last = *next + 1 == goals.len();
                 let target = if last {
                     g
@@ -946,6 +1016,6 @@ impl Coordinator {
                 };
                 Some(self.pose_controller.command(bb.robot, target))
             }
-        }
+        })
     }
 }

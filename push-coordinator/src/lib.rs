@@ -8,6 +8,7 @@ mod config;
 mod coordinator;
 mod error;
 mod log;
+mod safety;
 mod sim;
 mod traits;
 
@@ -15,6 +16,7 @@ pub use config::{CoordinatorConfig, FeasibilityCondition, PlanningMode, PushingT
 pub use coordinator::{paper_tree, Blackboard, Coordinator, CoordinatorEvent, StepReport};
 pub use error::{Error, HardwareError};
 pub use log::{RunLog, RunRecord};
+pub use safety::{PoseGuard, SafeRobot, SafetyCause};
 pub use sim::{Disturbance, SimConfig, SimHandles, SimWorld};
 pub use traits::{Localization, Obstacles, Robot, Stamped};
 

@@ -121,7 +121,7 @@ fn a_localization_dropout_stops_the_robot_within_one_tick_and_resumes() {
         if report
             .events
             .iter()
-            .any(|e| matches!(e, CoordinatorEvent::LocalizationRestored))
+            .any(|e| matches!(e, CoordinatorEvent::Resumed))
         {
             restored = true;
         }
@@ -174,10 +174,22 @@ fn stale_poses_count_as_lost() {
     )
     .unwrap();
     assert!(!c.step(Duration::from_millis(100)).unwrap().stopped);
-    let late = c.step(Duration::from_secs(2)).unwrap();
-    assert!(late.stopped);
-    assert!(late
-        .events
+    let mut events = vec![];
+    for k in 2..=20 {
+        let r = c.step(Duration::from_millis(100 * k)).unwrap();
+        assert_eq!(r.stopped, k > 5, "at {k}00 ms");
+        events.extend(r.events);
+    }
+    // Reported once, naming the pose and its age.
+    let stops: Vec<_> = events
         .iter()
-        .any(|e| matches!(e, CoordinatorEvent::LocalizationLost { .. })));
+        .filter(|e| matches!(e, CoordinatorEvent::SafetyStop { .. }))
+        .collect();
+    assert_eq!(stops.len(), 1, "{events:?}");
+    assert!(matches!(
+        stops[0],
+        CoordinatorEvent::SafetyStop {
+            cause: SafetyCause::PoseStale { what: "robot", .. }
+        }
+    ));
 }

@@ -1,0 +1,301 @@
+//! Safety stops that cannot be bypassed: each fault stops the robot within one control
+//! period, names its cause once, and clears when the fault does; any clock value is
+//! answered at once.
+
+use push_coordinator::*;
+use push_mechanics::Vector2;
+use push_mechanics::{ConvexPolygon, ObjectShape, PlantParams, Pose2, PusherGeometry, Unicycle};
+use push_planner::{Target, AUTHORS_ARENA_RECTANGLES};
+use std::cell::RefCell;
+use std::rc::Rc;
+use std::time::Duration;
+
+fn sim() -> SimWorld {
+    SimWorld::new(SimConfig {
+        shape: ObjectShape::square(0.09).unwrap(),
+        pusher: PusherGeometry::turtlebot3_burger(),
+        plant: PlantParams::default(),
+        bounds: [-0.75, -1.0, 2.25, 1.5],
+        obstacles: AUTHORS_ARENA_RECTANGLES
+            .iter()
+            .map(|r| ConvexPolygon::rectangle(r[0], r[1], r[2], r[3]).unwrap())
+            .collect(),
+        robot: Pose2::new(-0.55, -0.6, 0.0).unwrap(),
+        object: Pose2::new(-0.35, -0.5, 0.0).unwrap(),
+        disturbances: vec![],
+        dropouts: vec![],
+    })
+    .unwrap()
+}
+
+fn coordinator(
+    robot: Box<dyn Robot>,
+    localization: Box<dyn Localization>,
+    world: &SimWorld,
+) -> Coordinator {
+    let config = CoordinatorConfig {
+        planning: PlanningMode::Deterministic,
+        ..CoordinatorConfig::default()
+    };
+    Coordinator::new(
+        PushingTask {
+            shape: ObjectShape::square(0.09).unwrap(),
+            target: Target::Position(Vector2::new(1.9, 1.0)),
+        },
+        config,
+        robot,
+        localization,
+        world.handles().obstacles,
+    )
+    .unwrap()
+}
+
+/// Commands as the base saw them, and a switch to make `send_velocity` fail.
+#[derive(Default)]
+struct Log {
+    sent: Vec<Unicycle>,
+    stops: usize,
+    failed_sends: usize,
+    failing: bool,
+}
+
+struct Flaky(Box<dyn Robot>, Rc<RefCell<Log>>);
+
+impl Robot for Flaky {
+    fn send_velocity(&mut self, u: Unicycle) -> Result<(), HardwareError> {
+        if self.1.borrow().failing {
+            self.1.borrow_mut().failed_sends += 1;
+            return Err(HardwareError::Disconnected("CAN bus".into()));
+        }
+        self.1.borrow_mut().sent.push(u);
+        self.0.send_velocity(u)
+    }
+    fn stop(&mut self) -> Result<(), HardwareError> {
+        self.1.borrow_mut().stops += 1;
+        self.0.stop()
+    }
+    fn geometry(&self) -> &PusherGeometry {
+        self.0.geometry()
+    }
+}
+
+fn causes(events: &[CoordinatorEvent]) -> Vec<SafetyCause> {
+    events
+        .iter()
+        .filter_map(|e| match e {
+            CoordinatorEvent::SafetyStop { cause } => Some(cause.clone()),
+            _ => None,
+        })
+        .collect()
+}
+
+fn resumed(events: &[CoordinatorEvent]) -> bool {
+    events
+        .iter()
+        .any(|e| matches!(e, CoordinatorEvent::Resumed))
+}
+
+#[test]
+fn regression_a_failing_send_velocity_is_followed_by_a_stop_and_resumes() {
+    let mut world = sim();
+    let log = Rc::new(RefCell::new(Log::default()));
+    let h = world.handles();
+    let mut c = coordinator(
+        Box::new(Flaky(h.robot, log.clone())),
+        h.localization,
+        &world,
+    );
+    let mut events = vec![];
+    let mut resumed_after = false;
+    for k in 0..80 {
+        log.borrow_mut().failing = (40..50).contains(&k);
+        let (stops, failed) = (log.borrow().stops, log.borrow().failed_sends);
+        let r = c.step(Duration::from_millis(100 * k)).unwrap();
+        if log.borrow().failed_sends > failed {
+            // Stopped in the same step as the failed command.
+            assert!(r.stopped, "step {k}");
+            assert!(log.borrow().stops > stops, "step {k}: no stop attempt");
+            assert_eq!(world.command(), Unicycle::STOP);
+        }
+        resumed_after |= log.borrow().failed_sends > 0 && resumed(&r.events);
+        events.extend(r.events);
+        world.advance(0.1).unwrap();
+    }
+    assert!(log.borrow().failed_sends > 0);
+    assert!(resumed_after);
+    let c = causes(&events);
+    assert!(!c.is_empty());
+    assert!(c
+        .iter()
+        .all(|c| matches!(c, SafetyCause::CommandFailed { reason } if reason.contains("CAN bus"))));
+}
+
+/// Poses whose stamp the test sets.
+struct Stamping(Rc<RefCell<Option<Duration>>>, Box<dyn Localization>);
+
+impl Stamping {
+    fn restamp(
+        &self,
+        s: Result<Stamped<Pose2>, HardwareError>,
+    ) -> Result<Stamped<Pose2>, HardwareError> {
+        s.map(|mut p| {
+            if let Some(t) = *self.0.borrow() {
+                p.stamp = t;
+            }
+            p
+        })
+    }
+}
+
+impl Localization for Stamping {
+    fn robot_pose(&mut self) -> Result<Stamped<Pose2>, HardwareError> {
+        let s = self.1.robot_pose();
+        self.restamp(s)
+    }
+    fn object_pose(&mut self) -> Result<Stamped<Pose2>, HardwareError> {
+        let s = self.1.object_pose();
+        self.restamp(s)
+    }
+}
+
+#[test]
+fn regression_a_pose_stamped_in_the_future_stops_the_robot() {
+    // A frozen driver repeating a future stamp let the robot drive blind for 8 s.
+    let mut world = sim();
+    let stamp = Rc::new(RefCell::new(None));
+    let h = world.handles();
+    let mut c = coordinator(
+        h.robot,
+        Box::new(Stamping(stamp.clone(), h.localization)),
+        &world,
+    );
+    let mut events = vec![];
+    for k in 0..60u64 {
+        *stamp.borrow_mut() = (30..40).contains(&k).then(|| Duration::from_secs(100));
+        let r = c.step(Duration::from_millis(100 * k)).unwrap();
+        assert_eq!(r.stopped, (30..40).contains(&k), "step {k}");
+        if k == 40 {
+            assert!(resumed(&r.events));
+        }
+        events.extend(r.events);
+        world.advance(0.1).unwrap();
+    }
+    assert!(matches!(
+        causes(&events)[..],
+        [SafetyCause::PoseFromFuture { what: "robot", .. }]
+    ));
+}
+
+#[test]
+fn a_clock_that_goes_backwards_stops_the_robot_and_goes_on_from_the_new_time() {
+    let mut world = sim();
+    let h = world.handles();
+    let mut c = coordinator(h.robot, h.localization, &world);
+    for k in 0..30u64 {
+        c.step(Duration::from_millis(100 * k)).unwrap();
+        world.advance(0.1).unwrap();
+    }
+    let before = c.task_time();
+    // The host's clock restarts at 1 s; the simulator's stamps follow it from here.
+    let r = c.step(Duration::from_millis(1000)).unwrap();
+    assert!(r.stopped);
+    assert_eq!(world.command(), Unicycle::STOP);
+    assert!(matches!(
+        causes(&r.events)[..],
+        [SafetyCause::ClockWentBackwards { by }] if (by - 1.9).abs() < 1e-9
+    ));
+    assert_eq!(c.task_time(), before);
+}
+
+#[test]
+fn regression_time_jumps_are_answered_at_once_and_stop_the_robot() {
+    // The catch-up loops were O(jump / period): an epoch clock after a zero one took 114 s.
+    let world = sim();
+    let h = world.handles();
+    let mut c = coordinator(h.robot, h.localization, &world);
+    c.step(Duration::ZERO).unwrap();
+    for now in [
+        Duration::from_secs(1_700_000_000),
+        Duration::from_secs(u64::MAX / 2),
+        Duration::MAX,
+    ] {
+        let before = c.task_time();
+        let r = c.step(now).unwrap();
+        assert!(r.stopped);
+        assert!(matches!(
+            c.safety_fault(),
+            Some(SafetyCause::ClockJumped { .. })
+        ));
+        // The gap counts as one control period of pause.
+        assert_eq!(c.task_time() - before, Duration::from_millis(100));
+    }
+}
+
+#[test]
+fn a_clock_jump_pauses_the_task_and_it_resumes_on_fresh_poses() {
+    let mut world = sim();
+    let h = world.handles();
+    let stamp = Rc::new(RefCell::new(None));
+    let mut c = coordinator(
+        h.robot,
+        Box::new(Stamping(stamp.clone(), h.localization)),
+        &world,
+    );
+    let offset = Duration::from_secs(3600);
+    let mut resumed_after_jump = false;
+    for k in 0..120u64 {
+        let mut now = Duration::from_millis(100 * k);
+        if k >= 60 {
+            // An hour's suspension: the host's clock and the stamps are an hour on.
+            now += offset;
+            *stamp.borrow_mut() = Some(now);
+        }
+        let r = c.step(now).unwrap();
+        if k == 60 {
+            assert!(r.stopped);
+            assert!(matches!(
+                causes(&r.events)[..],
+                [SafetyCause::ClockJumped { .. }]
+            ));
+        }
+        if k == 61 {
+            resumed_after_jump = resumed(&r.events);
+        }
+        world.advance(0.1).unwrap();
+    }
+    assert!(resumed_after_jump);
+    assert!(c.finished().is_none(), "a pause is not a failure");
+    assert!(c.plan_version() >= 1);
+}
+
+#[test]
+fn invalid_timing_settings_are_refused() {
+    let world = sim();
+    for config in [
+        CoordinatorConfig {
+            max_clock_jump: Duration::from_millis(50),
+            ..CoordinatorConfig::default()
+        },
+        CoordinatorConfig {
+            max_pose_age: Duration::ZERO,
+            ..CoordinatorConfig::default()
+        },
+        CoordinatorConfig {
+            tick_period: Duration::from_secs(1_000_000),
+            ..CoordinatorConfig::default()
+        },
+    ] {
+        let h = world.handles();
+        let r = Coordinator::new(
+            PushingTask {
+                shape: ObjectShape::square(0.09).unwrap(),
+                target: Target::Position(Vector2::new(1.9, 1.0)),
+            },
+            config,
+            h.robot,
+            h.localization,
+            h.obstacles,
+        );
+        assert!(matches!(r, Err(Error::Config(_))));
+    }
+}
