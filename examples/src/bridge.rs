@@ -1,16 +1,26 @@
 //! The JSON-lines bridge: drive the coordinator from a simulator or robot stack that is not
 //! written in Rust.
 //!
-//! Protocol (one JSON object per line, world frame, SI units):
+//! Protocol (one JSON object per line, UTF-8, world frame, SI units):
 //!
-//! * host → bridge: `{"t": 12.3, "robot": {"x": …, "y": …, "theta": …}, "object": {…}}` —
-//!   the host's time (s, a virtual clock: it may run faster or slower than real time) and
-//!   the measured poses. The tree ticks at 5 Hz and the MPC runs at 10 Hz of that time.
-//! * bridge → host, one line per line received:
-//!   `{"t": 12.3, "v": 0.05, "omega": 0.01, "status": "running", "active": "PushAlongTrajectory!", "plan_version": 1, "events": [...]}`;
-//!   `status` is `"running"`, `"success"` or `"failure"`.
-//! * A malformed line, a non-finite number, or time going backwards is answered with
-//!   `{"error": "…", "v": 0.0, "omega": 0.0}` (stop) and the bridge keeps serving.
+//! * host → bridge: `{"t": 12.3, "robot": {"x": …, "y": …, "theta": …, "stamp": 12.28}, "object": {…}}`
+//!   — the host's time `t` (s, a virtual clock: it may run faster or slower than real
+//!   time) and the measured poses. `stamp` (optional, default `t`) is when a pose was
+//!   measured, on the host's clock: poses older than the coordinator's `max_pose_age`, or
+//!   stamped in the future, stop the robot. A pose may be `null`: no measurement this
+//!   cycle, the last one (with its stamp) stands. The tree ticks at 5 Hz and the MPC runs
+//!   at 10 Hz of that time.
+//! * bridge → host, one line per line received, always of one shape:
+//!   `{"t": 12.3, "v": 0.05, "omega": 0.01, "status": "running", "active": "PushAlongTrajectory!", "plan_version": 1, "stopped": false, "events": [...], "error": null}`;
+//!   `status` is `"running"`, `"success"` or `"failure"`; `stopped` is a safety stop (its
+//!   cause is in `events`).
+//! * A line that cannot be acted on — not UTF-8, longer than [`MAX_LINE_BYTES`] (discarded
+//!   without being held in memory), not JSON (NUL bytes, nesting deeper than 128), a
+//!   missing or **unknown field at any level** (a misspelt `"stamp"` is refused, not
+//!   ignored), a number out of range — is answered with the same shape, `v = 0`,
+//!   `omega = 0`, `stopped: true`, `t` when it could be read, and `"error"` saying why;
+//!   the bridge keeps serving. Time going backwards or jumping is the coordinator's
+//!   safety stop, reported in `events`.
 //! * End of input: a clean exit.
 
 use crate::Scenario;
@@ -21,38 +31,48 @@ use push_mechanics::{ConvexPolygon, ObjectShape, Pose2, PusherGeometry, Unicycle
 use push_planner::Target;
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
+use std::io::{BufRead, Write};
 use std::rc::Rc;
 use std::time::Duration;
+
+/// Longest input line the bridge reads (bytes, newline excluded): 64 KiB.
+pub const MAX_LINE_BYTES: usize = 64 * 1024;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Input {
     t: f64,
-    robot: Pose2,
-    object: Pose2,
+    robot: Option<PoseInput>,
+    object: Option<PoseInput>,
+}
+
+#[derive(Deserialize, Clone, Copy)]
+#[serde(deny_unknown_fields)]
+struct PoseInput {
+    x: f64,
+    y: f64,
+    theta: f64,
+    #[serde(default)]
+    stamp: Option<f64>,
 }
 
 #[derive(Serialize)]
 struct Output<'a> {
-    t: f64,
+    t: Option<f64>,
     v: f64,
     omega: f64,
     status: &'static str,
     active: &'a str,
     plan_version: u32,
+    stopped: bool,
     events: Vec<push_coordinator::CoordinatorEvent>,
-}
-
-#[derive(Serialize)]
-struct ErrorOutput {
-    error: String,
-    v: f64,
-    omega: f64,
+    error: Option<String>,
 }
 
 #[derive(Default)]
 struct Shared {
-    poses: Option<(f64, Pose2, Pose2)>,
+    robot: Option<Stamped<Pose2>>,
+    object: Option<Stamped<Pose2>>,
     command: Unicycle,
 }
 
@@ -74,26 +94,12 @@ impl Robot for BridgeRobot {
     }
 }
 
-impl BridgeLocalization {
-    fn get(&self, robot: bool) -> Result<Stamped<Pose2>, HardwareError> {
-        let (t, r, o) = self
-            .0
-            .borrow()
-            .poses
-            .ok_or_else(|| HardwareError::NoData("no poses yet".into()))?;
-        Ok(Stamped {
-            stamp: Duration::from_secs_f64(t),
-            value: if robot { r } else { o },
-        })
-    }
-}
-
 impl Localization for BridgeLocalization {
     fn robot_pose(&mut self) -> Result<Stamped<Pose2>, HardwareError> {
-        self.get(true)
+        (self.0.borrow().robot).ok_or_else(|| HardwareError::NoData("no robot pose yet".into()))
     }
     fn object_pose(&mut self) -> Result<Stamped<Pose2>, HardwareError> {
-        self.get(false)
+        (self.0.borrow().object).ok_or_else(|| HardwareError::NoData("no object pose yet".into()))
     }
 }
 
@@ -106,11 +112,17 @@ impl Obstacles for BridgeObstacles {
     }
 }
 
+/// Seconds on the host's clock as a `Duration`, or why not.
+fn host_time(what: &str, seconds: f64) -> Result<Duration, String> {
+    Duration::try_from_secs_f64(seconds).map_err(|_| {
+        format!("{what} must be finite, not negative and below 1.8e19 s, got {seconds}")
+    })
+}
+
 /// The bridge's state: answers one line at a time.
 pub struct Bridge {
     shared: Rc<RefCell<Shared>>,
     coordinator: Coordinator,
-    last_t: Option<f64>,
 }
 
 impl Bridge {
@@ -144,63 +156,165 @@ impl Bridge {
         Ok(Bridge {
             shared,
             coordinator,
-            last_t: None,
         })
     }
 
-    fn error(message: impl Into<String>) -> String {
-        serde_json::to_string(&ErrorOutput {
-            error: message.into(),
+    fn status(&self) -> &'static str {
+        match self.coordinator.finished() {
+            Some(bt_core::Status::Success) => "success",
+            Some(bt_core::Status::Failure) => "failure",
+            _ => "running",
+        }
+    }
+
+    /// The stop reply to a line that could not be acted on (`t` if it was read).
+    pub fn error_reply(&self, t: Option<f64>, message: impl Into<String>) -> String {
+        let out = Output {
+            t,
             v: 0.0,
             omega: 0.0,
+            status: self.status(),
+            active: self.coordinator.active(),
+            plan_version: self.coordinator.plan_version(),
+            stopped: true,
+            events: Vec::new(),
+            error: Some(message.into()),
+        };
+        serde_json::to_string(&out).unwrap_or_else(|_| {
+            r#"{"t":null,"v":0.0,"omega":0.0,"status":"running","active":"","plan_version":0,"stopped":true,"events":[],"error":"internal"}"#.into()
         })
-        .unwrap_or_else(|_| r#"{"error":"internal","v":0.0,"omega":0.0}"#.into())
     }
 
     /// The answer to one input line (without the newline).
     pub fn handle_line(&mut self, line: &str) -> String {
         let input: Input = match serde_json::from_str(line.trim()) {
             Ok(i) => i,
-            Err(e) => return Self::error(format!("malformed line: {e}")),
+            Err(e) => {
+                let t = serde_json::from_str::<serde_json::Value>(line.trim())
+                    .ok()
+                    .and_then(|v| v.get("t").and_then(serde_json::Value::as_f64));
+                return self.error_reply(t, format!("malformed line: {e}"));
+            }
         };
-        if !(input.t.is_finite() && input.t >= 0.0) {
-            return Self::error("t must be finite and not negative");
+        let t = input.t;
+        let now = match host_time("t", t) {
+            Ok(now) => now,
+            Err(e) => return self.error_reply(None, e),
+        };
+        let mut poses = [None, None];
+        for (slot, (what, pose)) in poses
+            .iter_mut()
+            .zip([("robot", input.robot), ("object", input.object)])
+        {
+            let Some(p) = pose else { continue };
+            let value = match Pose2::new(p.x, p.y, p.theta) {
+                Ok(v) => v,
+                Err(e) => return self.error_reply(Some(t), format!("{what}: {e}")),
+            };
+            let stamp = match host_time(&format!("{what}.stamp"), p.stamp.unwrap_or(t)) {
+                Ok(s) => s,
+                Err(e) => return self.error_reply(Some(t), e),
+            };
+            *slot = Some(Stamped { stamp, value });
         }
-        if !input.robot.is_finite() || !input.object.is_finite() {
-            return Self::error("poses must be finite");
+        {
+            let mut shared = self.shared.borrow_mut();
+            // `null`: no measurement this cycle; the last one stands (and ages).
+            if let Some(r) = poses[0] {
+                shared.robot = Some(r);
+            }
+            if let Some(o) = poses[1] {
+                shared.object = Some(o);
+            }
         }
-        if self.last_t.is_some_and(|last| input.t < last) {
-            return Self::error(format!(
-                "time went backwards: {} after {}",
-                input.t,
-                self.last_t.unwrap_or(0.0)
-            ));
-        }
-        self.last_t = Some(input.t);
-        self.shared.borrow_mut().poses = Some((input.t, input.robot, input.object));
-        let report = match self.coordinator.step(Duration::from_secs_f64(input.t)) {
+        let report = match self.coordinator.step(now) {
             Ok(r) => r,
-            Err(e) => return Self::error(format!("coordinator: {e}")),
+            Err(e) => return self.error_reply(Some(t), format!("coordinator: {e}")),
         };
-        let status = match self.coordinator.finished() {
-            Some(bt_core::Status::Success) => "success",
-            Some(bt_core::Status::Failure) => "failure",
-            _ => "running",
-        };
-        let u = if status == "running" {
+        let status = self.status();
+        let u = if status == "running" && !report.stopped {
             self.shared.borrow().command
         } else {
             Unicycle::STOP
         };
         let out = Output {
-            t: input.t,
+            t: Some(t),
             v: u.v,
             omega: u.omega,
             status,
             active: report.active,
             plan_version: self.coordinator.plan_version(),
+            stopped: report.stopped,
             events: report.events,
+            error: None,
         };
-        serde_json::to_string(&out).unwrap_or_else(|e| Self::error(e.to_string()))
+        serde_json::to_string(&out).unwrap_or_else(|e| self.error_reply(Some(t), e.to_string()))
+    }
+
+    /// Serves lines from `input` until its end, one answer line per input line on
+    /// `output`; a line over [`MAX_LINE_BYTES`] is answered with an error and skipped
+    /// without being held whole, a line that is not UTF-8 likewise. Returns when the input
+    /// ends or the output fails (the host went away).
+    pub fn serve(
+        &mut self,
+        mut input: impl BufRead,
+        mut output: impl Write,
+    ) -> std::io::Result<()> {
+        let mut line = Vec::new();
+        loop {
+            line.clear();
+            let mut too_long = false;
+            let mut ended = false;
+            loop {
+                let chunk = match input.fill_buf() {
+                    Ok(c) => c,
+                    Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+                    Err(e) => return Err(e),
+                };
+                if chunk.is_empty() {
+                    ended = true;
+                    break;
+                }
+                let (part, newline) = match chunk.iter().position(|&b| b == b'\n') {
+                    Some(i) => (&chunk[..i], true),
+                    None => (chunk, false),
+                };
+                if !too_long {
+                    if line.len() + part.len() > MAX_LINE_BYTES {
+                        too_long = true;
+                        line.clear();
+                    } else {
+                        line.extend_from_slice(part);
+                    }
+                }
+                let used = part.len() + usize::from(newline);
+                input.consume(used);
+                if newline {
+                    break;
+                }
+            }
+            if ended && line.is_empty() && !too_long {
+                return Ok(());
+            }
+            let answer = if too_long {
+                self.error_reply(None, format!("line longer than {MAX_LINE_BYTES} bytes"))
+            } else {
+                match std::str::from_utf8(&line) {
+                    Ok(text) if text.trim().is_empty() => {
+                        if ended {
+                            return Ok(());
+                        }
+                        continue;
+                    }
+                    Ok(text) => self.handle_line(text),
+                    Err(e) => self.error_reply(None, format!("line is not UTF-8: {e}")),
+                }
+            };
+            writeln!(output, "{answer}")?;
+            output.flush()?;
+            if ended {
+                return Ok(());
+            }
+        }
     }
 }

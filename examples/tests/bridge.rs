@@ -49,7 +49,7 @@ fn a_host_simulator_pushes_the_box_through_the_bridge() {
         line.clear();
         from.read_line(&mut line).unwrap();
         let answer: serde_json::Value = serde_json::from_str(&line).unwrap();
-        assert!(answer.get("error").is_none(), "{answer}");
+        assert!(answer["error"].is_null(), "{answer}");
         status = answer["status"].as_str().unwrap().to_string();
         if status != "running" {
             break;
@@ -64,7 +64,7 @@ fn a_host_simulator_pushes_the_box_through_the_bridge() {
     writeln!(to, "not json").unwrap();
     line.clear();
     from.read_line(&mut line).unwrap();
-    assert!(line.contains("\"error\"") && line.contains("\"v\":0.0"));
+    assert!(line.contains("\"error\":\"") && line.contains("\"v\":0.0"));
     drop(to);
     assert!(child.wait().unwrap().success());
     assert_eq!(status, "success");
@@ -95,10 +95,166 @@ fn bad_lines_get_an_error_and_a_stop() {
     }
 }
 
+/// The reply's keys, to compare shapes.
+fn keys(reply: &str) -> Vec<String> {
+    let v: serde_json::Value = serde_json::from_str(reply).unwrap();
+    let mut k: Vec<String> = v.as_object().unwrap().keys().cloned().collect();
+    k.sort();
+    k
+}
+
+const GOOD: &str = r#"{"t": 1.0, "robot": {"x": -0.5, "y": -0.7, "theta": 0.0}, "object": {"x": -0.35, "y": -0.5, "theta": 0.0}}"#;
+
+fn serve(input: &[u8]) -> Vec<serde_json::Value> {
+    let mut b = Bridge::new(&Scenario::default()).unwrap();
+    let mut out = Vec::new();
+    b.serve(input, &mut out).unwrap();
+    String::from_utf8(out)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
+
+#[test]
+fn error_replies_have_the_shape_of_normal_ones() {
+    let mut b = Bridge::new(&Scenario::default()).unwrap();
+    let ok = b.handle_line(GOOD);
+    let bad = b.handle_line(r#"{"t": 1.1, "robot": {"x": "a"}}"#);
+    assert_eq!(keys(&ok), keys(&bad));
+    let bad: serde_json::Value = serde_json::from_str(&bad).unwrap();
+    assert_eq!(bad["t"], 1.1);
+    assert_eq!(bad["stopped"], true);
+    assert_eq!(bad["v"], 0.0);
+}
+
+#[test]
+fn hostile_lines_are_answered_and_the_bridge_keeps_serving() {
+    let mut input = Vec::new();
+    input.extend_from_slice(b"\xff\xfe not utf-8\n");
+    // 10 MB on one line: refused without being held whole.
+    input.extend(std::iter::repeat_n(b'x', 10 << 20));
+    input.push(b'\n');
+    input.extend_from_slice(b"{\"t\": 1.0, \"robot\": null\0}\n");
+    // 100k-deep nesting is over the cap; 60k-deep is under it and too deep for the parser.
+    for depth in [100_000, 60_000] {
+        input.extend(std::iter::repeat_n(b'[', depth));
+        input.push(b'\n');
+    }
+    input.extend_from_slice(GOOD.as_bytes());
+    input.push(b'\n');
+    let replies = serve(&input);
+    assert_eq!(replies.len(), 6, "{replies:?}");
+    for (r, why) in replies[..5].iter().zip([
+        "UTF-8",
+        "longer than",
+        "malformed",
+        "longer than",
+        "malformed",
+    ]) {
+        assert!(r["error"].as_str().unwrap().contains(why), "{r}");
+        assert_eq!(r["v"], 0.0);
+        assert_eq!(r["omega"], 0.0);
+    }
+    assert!(replies[5]["error"].is_null(), "{}", replies[5]);
+    assert_eq!(replies[5]["status"], "running");
+}
+
+#[test]
+fn regression_a_huge_t_is_refused_not_a_panic() {
+    let mut b = Bridge::new(&Scenario::default()).unwrap();
+    for t in ["1e308", "1.9e19", "-0.5"] {
+        let line = GOOD.replace("\"t\": 1.0", &format!("\"t\": {t}"));
+        let r: serde_json::Value = serde_json::from_str(&b.handle_line(&line)).unwrap();
+        assert!(r["error"].as_str().unwrap().contains("below 1.8e19"), "{r}");
+    }
+    // An epoch time after a small one: answered at once, as a clock jump.
+    b.handle_line(GOOD);
+    let line = GOOD.replace("\"t\": 1.0", "\"t\": 1.7e9");
+    let r = b.handle_line(&line);
+    assert!(r.contains("clock_jumped"), "{r}");
+}
+
+#[test]
+fn unknown_fields_are_refused_at_every_level() {
+    let mut b = Bridge::new(&Scenario::default()).unwrap();
+    for line in [
+        GOOD.replace("\"t\": 1.0", "\"t\": 1.0, \"tt\": 2"),
+        GOOD.replace("\"theta\": 0.0}", "\"theta\": 0.0, \"stmp\": 1.0}"),
+    ] {
+        let r: serde_json::Value = serde_json::from_str(&b.handle_line(&line)).unwrap();
+        assert!(
+            r["error"].as_str().unwrap().contains("unknown field"),
+            "{r}"
+        );
+    }
+}
+
+#[test]
+fn stamps_and_null_poses_drive_stale_pose_detection() {
+    let mut b = Bridge::new(&Scenario::default()).unwrap();
+    let at = |t: f64, robot: &str| {
+        format!(
+            r#"{{"t": {t}, "robot": {robot}, "object": {{"x": -0.35, "y": -0.5, "theta": 0.0}}}}"#
+        )
+    };
+    let fresh = r#"{"x": -0.5, "y": -0.7, "theta": 0.0}"#;
+    let r: serde_json::Value = serde_json::from_str(&b.handle_line(&at(1.0, fresh))).unwrap();
+    assert_eq!(r["stopped"], false, "{r}");
+    // No measurement for a while: the last one ages and goes stale after 0.5 s.
+    let mut stopped_at = None;
+    for k in 1..10 {
+        let t = 1.0 + 0.1 * k as f64;
+        let r: serde_json::Value = serde_json::from_str(&b.handle_line(&at(t, "null"))).unwrap();
+        if r["stopped"] == true && stopped_at.is_none() {
+            stopped_at = Some(k);
+            assert!(r.to_string().contains("pose_stale"), "{r}");
+        }
+    }
+    assert_eq!(stopped_at, Some(6));
+    // An old stamp on a new line is just as stale.
+    let old = r#"{"x": -0.5, "y": -0.7, "theta": 0.0, "stamp": 0.2}"#;
+    let r: serde_json::Value = serde_json::from_str(&b.handle_line(&at(2.1, old))).unwrap();
+    assert_eq!(r["stopped"], true);
+    let r: serde_json::Value = serde_json::from_str(&b.handle_line(&at(2.2, fresh))).unwrap();
+    assert_eq!(r["stopped"], false, "{r}");
+}
+
+fn any_number() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        any::<f64>(),
+        -1e3f64..1e3,
+        Just(0.0),
+        Just(-0.0),
+        Just(f64::MAX)
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// Every number over the whole f64 range, `t` included: a reply of the one shape.
+    #[test]
+    fn any_numbers_get_a_reply_of_the_one_shape(
+        t in any_number(), numbers in prop::collection::vec(any_number(), 7),
+    ) {
+        let mut b = Bridge::new(&Scenario::default()).unwrap();
+        let reference = keys(&b.handle_line(GOOD));
+        // serde_json writes non-finite numbers as null: the line is then malformed.
+        let n = |v: f64| serde_json::to_string(&v).unwrap();
+        let line = format!(
+            r#"{{"t": {}, "robot": {{"x": {}, "y": {}, "theta": {}, "stamp": {}}}, "object": {{"x": {}, "y": {}, "theta": {}}}}}"#,
+            n(t), n(numbers[0]), n(numbers[1]), n(numbers[2]), n(numbers[3]), n(numbers[4]), n(numbers[5]), n(numbers[6]),
+        );
+        let reply = b.handle_line(&line);
+        prop_assert_eq!(keys(&reply), reference);
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(200))]
     #[test]
-    fn nothing_a_host_sends_crashes_the_bridge(lines in prop::collection::vec(".{0,120}", 1..6), t in 0.0f64..100.0, x in any::<f64>()) {
+    fn nothing_a_host_sends_crashes_the_bridge(lines in prop::collection::vec(".{0,120}", 1..6), t in any::<f64>(), x in any::<f64>()) {
         let mut b = Bridge::new(&Scenario::default()).unwrap();
         for l in &lines {
             let answer = b.handle_line(l);

@@ -800,6 +800,10 @@ impl Coordinator {
     pub fn obstacles(&self) -> Vec<ConvexPolygon> {
         self.obstacles.obstacles()
     }
+    /// The leaf that last ran.
+    pub fn active(&self) -> &'static str {
+        self.bb.active
+    }
     /// The cause of the safety stop in force, if any.
     pub fn safety_fault(&self) -> Option<&SafetyCause> {
         self.fault.as_ref()

@@ -2,7 +2,6 @@
 //! `push_examples::bridge`). `cargo run --release -p push-examples --bin bridge -- [--scenario FILE]`
 
 use push_examples::{bridge::Bridge, Scenario};
-use std::io::{BufRead, Write};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -28,18 +27,11 @@ fn main() {
         }
     };
     let stdin = std::io::stdin();
-    let mut out = std::io::stdout().lock();
-    for line in stdin.lock().lines() {
-        let Ok(line) = line else { break };
-        if line.trim().is_empty() {
-            continue;
-        }
-        let answer = bridge.handle_line(&line);
-        if writeln!(out, "{answer}")
-            .and_then(|()| out.flush())
-            .is_err()
-        {
-            break; // the host went away
+    if let Err(e) = bridge.serve(stdin.lock(), std::io::stdout().lock()) {
+        // A broken pipe is the host going away: a clean end, like end of input.
+        if e.kind() != std::io::ErrorKind::BrokenPipe {
+            eprintln!("bridge: {e}");
+            std::process::exit(1);
         }
     }
 }
