@@ -14,6 +14,13 @@
 //! reports no obstacle collision, proper contact is never lost for more than 0.5 s, and the
 //! object stays within 5 cm of the reference sample of the same time.
 //!
+//! **Solver failure is its own outcome.** An MPC condition whose solve fails (or returns
+//! only a shifted previous solution) gives no verdict (`S` in the CSV), and a rollout whose
+//! MPC fails gives no truth; such checks are counted and left out of that condition's
+//! rates (the tree, likewise, takes no verdict as no reason to replan). Every solve is
+//! bounded by iterations, never by wall-clock time: the CSV is the same bytes for any
+//! `--threads` and any load.
+//!
 //! Rates: a **false negative** is "infeasible" when the truth is feasible (an unnecessary
 //! replan), a **false positive** "feasible" when it is not (the dangerous error the paper does
 //! not report). Per trial (share of trials with at least one, the paper's reading) and per
@@ -32,7 +39,7 @@ use push_mechanics::{
 };
 use push_mpc::{prediction_converges, ConvergenceMetric, LtvMpc, MpcConfig};
 use push_planner::{FeasibilityChecker, FeasibilityConfig};
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
@@ -47,13 +54,27 @@ const CONDITIONS: [&str; 6] = [
 ];
 const PAPER_FN: [&str; 6] = ["40 %", "5 %", "20 %", "35 %", "—", "—"];
 
-/// One check: the trial, time, each condition's verdict and the truth.
-#[derive(Clone, Copy)]
+/// One check: the trial, time, each condition's verdict and the truth (`None`: the solver
+/// failed, no verdict).
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Check {
     trial: u64,
     t: f64,
-    verdicts: [bool; 6],
-    truth: bool,
+    verdicts: [Option<bool>; 6],
+    truth: Option<bool>,
+}
+
+/// The MPC condition's verdict from one solve: `None` when there is no fresh prediction.
+fn mpc_verdict(
+    solution: Result<push_mpc::MpcSolution, push_mpc::Error>,
+    metric: ConvergenceMetric,
+) -> Option<bool> {
+    let sol = solution.ok().filter(|s| s.status.is_fresh())?;
+    Some(prediction_converges(
+        &sol.prediction,
+        &sol.reference,
+        metric,
+    ))
 }
 
 struct Judges {
@@ -100,51 +121,42 @@ fn judge(
     robot: Pose2,
     object: Pose2,
     world: &push_planner::CollisionWorld,
-) -> [bool; 6] {
+) -> [Option<bool>; 6] {
     let dubins = j
         .checkers
         .get(reference.side())
         .and_then(|c| c.check(reference, object, world).ok())
         .is_some_and(|f| f.is_feasible());
+    let noise_aware_metric = ConvergenceMetric {
+        tolerance: 0.02,
+        ..ConvergenceMetric::default()
+    };
     let state = Pose2 {
         x: object.x,
         y: object.y,
         theta: robot.theta,
     };
-    let mut mpc = [false; 3];
-    let mut first_solution = None;
+    let mut mpc = [None; 3];
+    let mut noise_aware = None;
     for (i, m) in j.mpc.iter_mut().enumerate() {
-        if let Ok(sol) = m.solve(state, reference, k, &j.obstacles) {
-            mpc[i] = prediction_converges(
-                &sol.prediction,
-                &sol.reference,
-                ConvergenceMetric::default(),
-            );
-            if i == 0 {
-                first_solution = Some(sol);
-            }
+        // Each check is judged on its own: no kept solution from an earlier check.
+        m.reset();
+        let solution = m.solve(state, reference, k, &j.obstacles);
+        if i == 0 {
+            noise_aware = mpc_verdict(solution.clone(), noise_aware_metric);
         }
+        mpc[i] = mpc_verdict(solution, ConvergenceMetric::default());
     }
     let on_reference = reference.samples().iter().any(|s| {
         s.state.distance(state) <= 0.02
             && push_mechanics::normalize_angle(s.state.theta - state.theta).abs() <= 0.1
     });
-    let noise_aware = first_solution.is_some_and(|sol| {
-        prediction_converges(
-            &sol.prediction,
-            &sol.reference,
-            ConvergenceMetric {
-                tolerance: 0.02,
-                ..ConvergenceMetric::default()
-            },
-        )
-    });
     [
-        dubins,
+        Some(dubins),
         mpc[0],
         mpc[1],
         mpc[2],
-        on_reference || dubins,
+        Some(on_reference || dubins),
         noise_aware,
     ]
 }
@@ -156,7 +168,8 @@ fn truth(
     reference: &ReferenceTrajectory,
     k: usize,
     side: usize,
-) -> bool {
+) -> Option<bool> {
+    j.truth_mpc.reset();
     let mut p = plant.clone();
     let steps = 75.min(reference.len().saturating_sub(k).max(1));
     let mut lost = 0;
@@ -166,14 +179,18 @@ fn truth(
             y: p.object().y,
             theta: p.robot().theta,
         };
-        let Ok(sol) = j.truth_mpc.solve(state, reference, k + i, &j.obstacles) else {
-            return false;
-        };
+        // A failed solve (or a shifted one: the rollout's controller has missed) says
+        // nothing about the plan: no truth.
+        let sol = j
+            .truth_mpc
+            .solve(state, reference, k + i, &j.obstacles)
+            .ok()
+            .filter(|s| s.status.is_fresh())?;
         let Ok(out) = p.step(0.1, sol.command) else {
-            return false;
+            return Some(false);
         };
         if out.robot_collision.is_some() || out.object_collision.is_some() {
-            return false;
+            return Some(false);
         }
         let proper = proper_contact(
             p.robot(),
@@ -186,14 +203,14 @@ fn truth(
         .is_ok_and(|c| c.is_proper());
         lost = if proper { 0 } else { lost + 1 };
         if lost > 5 {
-            return false;
+            return Some(false);
         }
         let r = reference.samples()[(k + i + 1).min(reference.len() - 1)].state;
         if p.object().distance(r) > 0.05 {
-            return false;
+            return Some(false);
         }
     }
-    true
+    Some(true)
 }
 
 fn run_trial(trial: u64, seed: u64, check_every: usize) -> Result<Vec<Check>, String> {
@@ -287,75 +304,83 @@ fn read_csv(path: &str) -> Result<Vec<Check>, String> {
         if f.len() != 9 {
             return Err(format!("{path}:{}: expected 9 fields", i + 1));
         }
-        let b = |s: &str| s == "1";
+        let b = |s: &str| match s {
+            "1" => Ok(Some(true)),
+            "0" => Ok(Some(false)),
+            "S" => Ok(None),
+            other => Err(format!(
+                "{path}:{}: verdict {other} is not 1, 0 or S",
+                i + 1
+            )),
+        };
         let num = |s: &str| {
             s.parse::<f64>()
                 .map_err(|_| format!("{path}:{}: bad number {s}", i + 1))
         };
-        let mut v = [false; 6];
+        let mut v = [None; 6];
         for (k, slot) in v.iter_mut().enumerate() {
-            *slot = b(f[2 + k]);
+            *slot = b(f[2 + k])?;
         }
         out.push(Check {
-            trial: num(f[0])? as u64,
+            trial: f[0]
+                .parse()
+                .map_err(|_| format!("{path}:{}: bad trial {}", i + 1, f[0]))?,
             t: num(f[1])?,
             verdicts: v,
-            truth: b(f[8]),
+            truth: b(f[8])?,
         });
     }
     Ok(out)
 }
 
-fn write_csv(path: &str, checks: &[Check]) -> std::io::Result<()> {
-    let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
-    writeln!(
-        f,
-        "trial,t,dubins,mpc25,mpc50,mpc75,tube_dubins,mpc25_noise_aware,truth"
-    )?;
+fn csv(checks: &[Check]) -> String {
+    let code = |v: Option<bool>| match v {
+        Some(true) => "1",
+        Some(false) => "0",
+        None => "S",
+    };
+    let mut out =
+        String::from("trial,t,dubins,mpc25,mpc50,mpc75,tube_dubins,mpc25_noise_aware,truth\n");
     for c in checks {
-        let v: Vec<&str> = c
-            .verdicts
-            .iter()
-            .map(|&b| if b { "1" } else { "0" })
-            .collect();
-        writeln!(
-            f,
-            "{},{:.1},{},{}",
-            c.trial,
-            c.t,
-            v.join(","),
-            if c.truth { 1 } else { 0 }
-        )?;
+        let v: Vec<&str> = c.verdicts.iter().map(|&b| code(b)).collect();
+        out += &format!("{},{:.1},{},{}\n", c.trial, c.t, v.join(","), code(c.truth));
     }
-    f.flush()
+    out
+}
+
+fn write_csv(path: &str, checks: &[Check]) -> std::io::Result<()> {
+    std::fs::write(path, csv(checks))
 }
 
 struct Rates {
     fn_trial: (f64, f64, f64),
     fn_check: (f64, f64, f64),
     fp_check: (f64, f64, f64),
+    /// Checks with no verdict or no truth (solver failures), left out of the rates.
+    no_verdict: usize,
 }
 
 fn rates(checks: &[Check]) -> Vec<Rates> {
     let trials: std::collections::BTreeSet<u64> = checks.iter().map(|c| c.trial).collect();
     (0..6)
         .map(|i| {
-            let feasible: Vec<&Check> = checks.iter().filter(|c| c.truth).collect();
-            let infeasible: Vec<&Check> = checks.iter().filter(|c| !c.truth).collect();
-            let fn_checks = feasible.iter().filter(|c| !c.verdicts[i]).count();
-            let fp_checks = infeasible.iter().filter(|c| c.verdicts[i]).count();
+            // (verdict, truth) of the checks where both exist.
+            let judged: Vec<(u64, bool, bool)> = checks
+                .iter()
+                .filter_map(|c| Some((c.trial, c.verdicts[i]?, c.truth?)))
+                .collect();
+            let feasible = judged.iter().filter(|c| c.2).count();
+            let fn_checks = judged.iter().filter(|c| c.2 && !c.1).count();
+            let fp_checks = judged.iter().filter(|c| !c.2 && c.1).count();
             let fn_trials = trials
                 .iter()
-                .filter(|&&t| {
-                    checks
-                        .iter()
-                        .any(|c| c.trial == t && c.truth && !c.verdicts[i])
-                })
+                .filter(|&&t| judged.iter().any(|c| c.0 == t && c.2 && !c.1))
                 .count();
             Rates {
                 fn_trial: wilson(fn_trials, trials.len()),
-                fn_check: wilson(fn_checks, feasible.len()),
-                fp_check: wilson(fp_checks, infeasible.len()),
+                fn_check: wilson(fn_checks, feasible),
+                fp_check: wilson(fp_checks, judged.len() - feasible),
+                no_verdict: checks.len() - judged.len(),
             }
         })
         .collect()
@@ -412,6 +437,49 @@ fn svg(r: &[Rates]) -> String {
     s + "</svg>\n"
 }
 
+/// Runs `trials` on `threads` threads; the checks sorted by trial and time, so the result
+/// is the same for any thread count.
+fn run_trials(trials: &[u64], seed: u64, check_every: usize, threads: usize) -> Vec<Check> {
+    let next = AtomicUsize::new(0);
+    let results = Mutex::new(Vec::new());
+    let done = AtomicUsize::new(0);
+    let started = Instant::now();
+    let terminal = std::io::stderr().is_terminal();
+    std::thread::scope(|scope| {
+        for _ in 0..threads {
+            scope.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::SeqCst);
+                let Some(&trial) = trials.get(i) else { break };
+                let r = run_trial(trial, seed, check_every);
+                if let Ok(mut v) = results.lock() {
+                    match r {
+                        Ok(c) => v.extend(c),
+                        Err(e) => eprintln!("trial {trial}: {e}"),
+                    }
+                }
+                // Progress only: wall-clock time decides nothing here.
+                let n = done.fetch_add(1, Ordering::SeqCst) + 1;
+                let rate = n as f64 / started.elapsed().as_secs_f64();
+                let eta = (trials.len() - n) as f64 / rate.max(1e-9);
+                if terminal {
+                    eprint!(
+                        "\r{n}/{} trials, {rate:.2}/s, ETA {eta:.0} s   ",
+                        trials.len()
+                    );
+                } else if n.is_multiple_of(25) || n == trials.len() {
+                    eprintln!("{n}/{} trials, {rate:.2}/s, ETA {eta:.0} s", trials.len());
+                }
+            });
+        }
+    });
+    if terminal {
+        eprintln!();
+    }
+    let mut checks = results.into_inner().unwrap_or_default();
+    checks.sort_by(|a, b| a.trial.cmp(&b.trial).then(a.t.total_cmp(&b.t)));
+    checks
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let arg = |name: &str| push_examples::cli_arg(&args, name);
@@ -442,48 +510,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .filter(|&(k, n)| n > 0 && k < n)
             .unwrap_or((0, 1));
         let mine: Vec<u64> = (0..trials).filter(|t| t % shards == shard).collect();
-        let next = AtomicUsize::new(0);
-        let results = Mutex::new(Vec::new());
-        let done = AtomicUsize::new(0);
         let started = Instant::now();
-        let terminal = std::io::stderr().is_terminal();
-        std::thread::scope(|scope| {
-            for _ in 0..threads {
-                scope.spawn(|| loop {
-                    let i = next.fetch_add(1, Ordering::SeqCst);
-                    let Some(&trial) = mine.get(i) else { break };
-                    let r = run_trial(trial, seed, check_every);
-                    if let Ok(mut v) = results.lock() {
-                        match r {
-                            Ok(c) => v.extend(c),
-                            Err(e) => eprintln!("trial {trial}: {e}"),
-                        }
-                    }
-                    let n = done.fetch_add(1, Ordering::SeqCst) + 1;
-                    let rate = n as f64 / started.elapsed().as_secs_f64();
-                    let eta = (mine.len() - n) as f64 / rate.max(1e-9);
-                    if terminal {
-                        eprint!(
-                            "\r{n}/{} trials, {rate:.2}/s, ETA {eta:.0} s   ",
-                            mine.len()
-                        );
-                    } else if n.is_multiple_of(25) || n == mine.len() {
-                        eprintln!("{n}/{} trials, {rate:.2}/s, ETA {eta:.0} s", mine.len());
-                    }
-                });
-            }
-        });
-        if terminal {
-            eprintln!();
-        }
+        let checks = run_trials(&mine, seed, check_every, threads);
         let elapsed = started.elapsed().as_secs_f64();
         println!(
             "{} trials on {threads} thread(s) in {elapsed:.1} s: {:.3} trials/s",
             mine.len(),
             mine.len() as f64 / elapsed
         );
-        let mut checks = results.into_inner().unwrap_or_default();
-        checks.sort_by(|a, b| a.trial.cmp(&b.trial).then(a.t.total_cmp(&b.t)));
         let csv = format!("{out}/checks_shard{shard}of{shards}.csv");
         write_csv(&csv, &checks)?;
         println!("wrote {csv}");
@@ -494,14 +528,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .map(|c| c.trial)
         .collect::<std::collections::BTreeSet<_>>()
         .len();
-    let truth_feasible = checks.iter().filter(|c| c.truth).count();
+    let truth_feasible = checks.iter().filter(|c| c.truth == Some(true)).count();
+    let no_truth = checks.iter().filter(|c| c.truth.is_none()).count();
     println!(
-        "{trials} trials with checks, {} checks ({truth_feasible} truly feasible, {} not)",
+        "{trials} trials with checks, {} checks ({truth_feasible} truly feasible, {} not, {no_truth} without truth: the rollout's MPC failed)",
         checks.len(),
-        checks.len() - truth_feasible
+        checks.len() - truth_feasible - no_truth
     );
-    println!("| condition | paper FN | FN per trial [95 % CI] | FN per check [95 % CI] | FP per check [95 % CI] |");
-    println!("|---|---|---|---|---|");
+    println!("| condition | paper FN | FN per trial [95 % CI] | FN per check [95 % CI] | FP per check [95 % CI] | no verdict (solver) |");
+    println!("|---|---|---|---|---|---|");
     let r = rates(&checks);
     let pct = |v: (f64, f64, f64)| {
         if v.0.is_nan() {
@@ -517,12 +552,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     for (i, rate) in r.iter().enumerate() {
         println!(
-            "| {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} |",
             CONDITIONS[i],
             PAPER_FN[i],
             pct(rate.fn_trial),
             pct(rate.fn_check),
-            pct(rate.fp_check)
+            pct(rate.fp_check),
+            rate.no_verdict
         );
     }
     std::fs::write(format!("{out}/table1.svg"), svg(&r))?;
@@ -553,24 +589,41 @@ mod tests {
             verdicts: [verdict; 6],
             truth,
         };
-        // Trial 0: one unnecessary "infeasible"; trial 1: one dangerous "feasible".
+        let (yes, no) = (Some(true), Some(false));
+        // Trial 0: one unnecessary "infeasible"; trial 1: one dangerous "feasible"; trial 2:
+        // solver failures, which count as neither.
         let checks = vec![
-            c(0, false, true),
-            c(0, true, true),
-            c(1, true, false),
-            c(1, true, true),
+            c(0, no, yes),
+            c(0, yes, yes),
+            c(1, yes, no),
+            c(1, yes, yes),
+            c(2, None, yes),
+            c(2, no, None),
         ];
         let r = rates(&checks);
-        assert!((r[0].fn_trial.0 - 0.5).abs() < 1e-12);
+        assert!((r[0].fn_trial.0 - 1.0 / 3.0).abs() < 1e-12);
         assert!((r[0].fn_check.0 - 1.0 / 3.0).abs() < 1e-12);
         assert!((r[0].fp_check.0 - 1.0).abs() < 1e-12);
+        assert_eq!(r[0].no_verdict, 2);
         let path = std::env::temp_dir().join("table1_roundtrip.csv");
         let path = path.to_string_lossy().to_string();
         write_csv(&path, &checks).unwrap();
         let back = read_csv(&path).unwrap();
-        assert_eq!(back.len(), 4);
-        assert!(!back[2].truth);
-        assert_eq!(back[0].verdicts, [false; 6]);
+        assert_eq!(back, checks);
+    }
+
+    #[test]
+    fn the_csv_is_the_same_bytes_for_any_thread_count() {
+        let trials = [0, 1, 2, 3];
+        let one = csv(&run_trials(&trials, 5, 10, 1));
+        assert!(one.lines().count() > 10, "{one}");
+        for threads in [2, 8] {
+            assert_eq!(
+                csv(&run_trials(&trials, 5, 10, threads)),
+                one,
+                "{threads} threads"
+            );
+        }
     }
 
     #[test]

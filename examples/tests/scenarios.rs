@@ -109,3 +109,42 @@ fn mpc_feasibility_condition_also_completes_the_task() {
     let e = s.run(|_, _, _| {}).unwrap();
     assert!(e.success, "{}", e.reason);
 }
+
+/// Runs `f` while other threads keep every core busy.
+fn under_load<T: Send>(f: impl FnOnce() -> T + Send) -> T {
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
+    std::thread::scope(|scope| {
+        for _ in 0..cores {
+            scope.spawn(|| {
+                let mut x = 1u64;
+                while !stop.load(std::sync::atomic::Ordering::Relaxed) {
+                    x = std::hint::black_box(x.wrapping_mul(6364136223846793005).wrapping_add(1));
+                }
+            });
+        }
+        let r = f();
+        stop.store(true, std::sync::atomic::Ordering::Relaxed);
+        r
+    })
+}
+
+#[test]
+fn same_seed_same_run_log_bytes_even_while_every_core_is_busy() {
+    for text in [
+        include_str!("../scenarios/corridor.json"),
+        include_str!("../scenarios/adversary.json"),
+    ] {
+        let s = Scenario::from_json(text).unwrap();
+        let log = |s: &Scenario| {
+            let e = s.run(|_, _, _| {}).unwrap();
+            let mut bytes = Vec::new();
+            e.log.write_jsonl(&mut bytes).unwrap();
+            bytes
+        };
+        let quiet = log(&s);
+        let busy = under_load(|| log(&s));
+        assert!(quiet.len() > 1000);
+        assert!(quiet == busy, "run logs differ under load");
+    }
+}
