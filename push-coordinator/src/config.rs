@@ -126,9 +126,8 @@ impl CoordinatorConfig {
             return bad("max_clock_jump must be at least the tick and control periods");
         }
         let c = self.convergence;
-        if !(c.tolerance.is_finite() && c.tolerance >= 0.0)
-            || !(c.heading_weight.is_finite() && c.heading_weight >= 0.0)
-        {
+        let usable = |v: f64| v.is_finite() && v >= 0.0;
+        if !usable(c.tolerance) || !usable(c.heading_weight) {
             return bad("convergence tolerance and heading weight must be ≥ 0 and finite");
         }
         self.planner.validate()?;

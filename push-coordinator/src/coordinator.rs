@@ -128,6 +128,13 @@ impl Blackboard {
         }
     }
 
+    /// The reference sample tracked `elapsed` after a push started at sample `start`: by
+    /// time, so the reference keeps its timing.
+    fn tracked_index(&self, start: usize, t0: Duration) -> usize {
+        let steps = self.now.saturating_sub(t0).as_secs_f64() / self.config.planner.sample_time;
+        start.saturating_add(steps as usize)
+    }
+
     fn pushing_state(&self) -> Pose2 {
         Pose2 {
             x: self.object.x,
@@ -448,15 +455,14 @@ impl Action<Blackboard> for Push {
             return Status::Failure;
         };
         let reference = &plan.actions[bb.action].trajectory;
-        let elapsed = bb.now.saturating_sub(t0).as_secs_f64();
-        let progress = start + (elapsed / bb.config.planner.sample_time) as usize;
+        let progress = bb.tracked_index(start, t0);
         let end = reference.last().state;
         let state = bb.pushing_state();
         let near_end = state.distance(end) <= bb.config.push_done.0
             && normalize_angle(state.theta - end.theta).abs() <= bb.config.push_done.1;
         // Past the reference's end the MPC holds its final pose; give it 10 s to get there.
-        let overdue = progress > reference.len() + 100;
-        if (progress + 1 >= reference.len() && near_end) || overdue {
+        let overdue = progress > reference.len().saturating_add(100);
+        if (progress.saturating_add(1) >= reference.len() && near_end) || overdue {
             bb.events
                 .push(CoordinatorEvent::ActionDone { action: bb.action });
             bb.mode = Mode::Idle;
@@ -791,9 +797,7 @@ impl Coordinator {
             return None;
         }
         let reference = &plan.actions.get(self.bb.action)?.trajectory;
-        let k = start
-            + (self.bb.now.saturating_sub(t0).as_secs_f64() / self.bb.config.planner.sample_time)
-                as usize;
+        let k = self.bb.tracked_index(start, t0);
         Some((reference, k.min(reference.len() - 1)))
     }
     /// The obstacle source's current obstacles (the world was built from them once).
@@ -968,10 +972,7 @@ impl Coordinator {
                 theta: bb.robot.theta,
             };
             let start = match bb.push_start {
-                Some((k, t0)) => {
-                    k + (bb.now.saturating_sub(t0).as_secs_f64() / bb.config.planner.sample_time)
-                        as usize
-                }
+                Some((k, t0)) => bb.tracked_index(k, t0),
                 None => reference.nearest_index(state),
             };
             if let Some(Some(mpc)) = bb.mpc.get_mut(side) {

@@ -11,7 +11,11 @@ use std::rc::Rc;
 use std::time::Duration;
 
 fn sim() -> SimWorld {
-    SimWorld::new(SimConfig {
+    SimWorld::new(sim_config()).unwrap()
+}
+
+fn sim_config() -> SimConfig {
+    SimConfig {
         shape: ObjectShape::square(0.09).unwrap(),
         pusher: PusherGeometry::turtlebot3_burger(),
         plant: PlantParams::default(),
@@ -24,8 +28,7 @@ fn sim() -> SimWorld {
         object: Pose2::new(-0.35, -0.5, 0.0).unwrap(),
         disturbances: vec![],
         dropouts: vec![],
-    })
-    .unwrap()
+    }
 }
 
 fn coordinator(
@@ -297,5 +300,100 @@ fn invalid_timing_settings_are_refused() {
             h.obstacles,
         );
         assert!(matches!(r, Err(Error::Config(_))));
+    }
+}
+
+mod whole_range {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn any_f64() -> impl Strategy<Value = f64> {
+        prop_oneof![
+            6 => 0.01f64..3.0,
+            2 => prop::num::f64::ANY,
+            1 => Just(0.0),
+            1 => Just(f64::INFINITY),
+            1 => Just(f64::NAN),
+            1 => Just(f64::MAX),
+        ]
+    }
+
+    fn any_duration() -> impl Strategy<Value = Duration> {
+        prop_oneof![
+            6 => (1u64..2_000).prop_map(Duration::from_millis),
+            1 => Just(Duration::ZERO),
+            1 => Just(Duration::MAX),
+            1 => any::<u64>().prop_map(Duration::from_nanos),
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(10_000))]
+
+        /// The coordinator's settings over the whole range: a coordinator, or a typed error.
+        #[test]
+        fn coordinator_config(
+            tick in any_duration(), control in any_duration(), age in any_duration(),
+            lead in any_duration(), jump in any_duration(), timeout in any_duration(),
+            tolerance in any_f64(), standoff in any_f64(), mu in any_f64(),
+            horizon in prop_oneof![5 => 1usize..60, 1 => 0usize..5000],
+            radius in any_f64(), x in any_f64(), y in any_f64(),
+        ) {
+            let config = CoordinatorConfig {
+                tick_period: tick,
+                control_period: control,
+                max_pose_age: age,
+                max_pose_lead: lead,
+                max_clock_jump: jump,
+                move_timeout: timeout,
+                target_tolerance: tolerance,
+                standoff,
+                mu_contact: mu,
+                mpc_horizon: horizon,
+                dubins: push_planner::FeasibilityConfig {
+                    radius,
+                    ..push_planner::FeasibilityConfig::default()
+                },
+                planning: PlanningMode::Deterministic,
+                ..CoordinatorConfig::default()
+            };
+            let world = sim();
+            let h = world.handles();
+            let built = Coordinator::new(
+                PushingTask {
+                    shape: ObjectShape::square(0.09).unwrap(),
+                    target: Target::Position(Vector2::new(x, y)),
+                },
+                config,
+                h.robot,
+                h.localization,
+                h.obstacles,
+            );
+            if let Ok(mut c) = built {
+                prop_assert!(!tick.is_zero() && !control.is_zero() && jump >= tick.max(control));
+                // A step at any time is answered.
+                let _ = c.step(Duration::from_secs(1));
+            }
+        }
+
+        /// The simulated world's settings over the whole range.
+        #[test]
+        fn sim_world(
+            b in [any_f64(), any_f64(), any_f64(), any_f64()], at in any_f64(),
+            duration in any_f64(), from in any_f64(), to in any_f64(), dt in any_f64(),
+        ) {
+            let config = SimConfig {
+                bounds: b,
+                disturbances: vec![Disturbance::Shove { at, duration, velocity: [0.1, 0.0], omega: 0.0 }],
+                dropouts: vec![(from, to)],
+                ..sim_config()
+            };
+            if let Ok(mut world) = SimWorld::new(config) {
+                prop_assert!(b[0] < b[2] && b[1] < b[3]);
+                let _ = world.advance(dt);
+                let (r, o) = world.true_poses();
+                prop_assert!(r.is_finite() && o.is_finite());
+            }
+        }
     }
 }

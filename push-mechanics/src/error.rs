@@ -69,6 +69,16 @@ pub enum Error {
         /// The first offending sample.
         index: usize,
     },
+    /// A value beyond the largest this crate accepts for it.
+    #[error("{what} must be at most {max} in magnitude, got {value}")]
+    TooLarge {
+        /// Which quantity.
+        what: &'static str,
+        /// The value.
+        value: f64,
+        /// The largest accepted magnitude.
+        max: f64,
+    },
     /// A lower bound above its upper bound.
     #[error("{what}: lower bound {low} above upper bound {high}")]
     EmptyRange {
@@ -89,6 +99,15 @@ pub(crate) fn finite(what: &'static str, value: f64) -> Result<f64, Error> {
         Ok(value)
     } else {
         Err(Error::NotFinite { what, value })
+    }
+}
+
+pub(crate) fn at_most(what: &'static str, value: f64, max: f64) -> Result<f64, Error> {
+    finite(what, value)?;
+    if value.abs() <= max {
+        Ok(value)
+    } else {
+        Err(Error::TooLarge { what, value, max })
     }
 }
 

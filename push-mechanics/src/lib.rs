@@ -10,8 +10,8 @@ mod shape;
 
 pub use error::Error;
 pub use nalgebra::{Isometry2, Vector2};
-pub use pose::{integrate_arc, normalize_angle, Pose2, Unicycle};
-pub use shape::{ObjectShape, Side};
+pub use pose::{integrate_arc, normalize_angle, Pose2, Unicycle, MAX_COORDINATE};
+pub use shape::{ObjectShape, Side, MAX_REGULAR_SIDES};
 mod cone;
 mod contact;
 mod kinematics;

@@ -1,7 +1,7 @@
 //! A quasi-static simulation of a robot pushing a polygonal object among rigid obstacles.
 
 use crate::collide::{manifold, overlap, penetration, place, Manifold};
-use crate::error::{finite, non_negative, positive, Error};
+use crate::error::{at_most, finite, non_negative, positive, Error};
 use crate::pose::arc_chord;
 use crate::rng::SplitMix64;
 use crate::shape::convex_ccw;
@@ -56,15 +56,44 @@ impl Default for PlantParams {
 impl PlantParams {
     /// Checks every parameter.
     pub fn validated(self) -> Result<Self, Error> {
-        non_negative("plant mu_contact", self.mu_contact)?;
-        positive("plant mu_ground", self.mu_ground)?;
-        positive("object mass", self.object_mass)?;
+        // Bounds far past physical values, so that nothing derived from them overflows.
+        at_most(
+            "plant mu_contact",
+            non_negative("plant mu_contact", self.mu_contact)?,
+            1e3,
+        )?;
+        at_most(
+            "plant mu_ground",
+            positive("plant mu_ground", self.mu_ground)?,
+            1e3,
+        )?;
+        at_most(
+            "object mass",
+            positive("object mass", self.object_mass)?,
+            1e6,
+        )?;
         if let Some(c) = self.limit_surface_c {
-            positive("plant limit-surface constant", c)?;
+            at_most(
+                "plant limit-surface constant",
+                positive("plant limit-surface constant", c)?,
+                1e6,
+            )?;
         }
-        positive("max substep", self.max_substep)?;
-        non_negative("position noise", self.noise.position)?;
-        non_negative("heading noise", self.noise.heading)?;
+        at_most(
+            "max substep",
+            positive("max substep", self.max_substep)?,
+            1.0,
+        )?;
+        at_most(
+            "position noise",
+            non_negative("position noise", self.noise.position)?,
+            1.0,
+        )?;
+        at_most(
+            "heading noise",
+            non_negative("heading noise", self.noise.heading)?,
+            1.0,
+        )?;
         Ok(self)
     }
 }
@@ -358,7 +387,7 @@ impl QuasiStaticPlant {
     /// Advances `dt` seconds with the command `u` (clamped to the velocity limits and
     /// reached within the acceleration limits). Fails on `dt ≤ 0` or non-finite input.
     pub fn step(&mut self, dt: f64, u: Unicycle) -> Result<StepOutcome, Error> {
-        let dt = positive("plant step dt", dt)?;
+        let dt = at_most("plant step dt", positive("plant step dt", dt)?, 1e3)?;
         let target = self.clamp(u.validated()?);
         let n = (dt / self.params.max_substep).ceil().max(1.0);
         if n > 1e7 {

@@ -1,6 +1,6 @@
 //! Planar poses and twists, and angle normalisation.
 
-use crate::error::{finite, Error};
+use crate::error::{at_most, finite, Error};
 use nalgebra::{Isometry2, Vector2};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -46,12 +46,17 @@ pub struct Pose2 {
     pub theta: f64,
 }
 
+/// Largest position magnitude a validated pose may have (m): 10⁹, where an f64 still
+/// resolves 0.1 µm, and far past any map.
+pub const MAX_COORDINATE: f64 = 1e9;
+
 impl Pose2 {
-    /// A validated pose (finite values; the heading is normalised).
+    /// A validated pose (finite values, positions within ±[`MAX_COORDINATE`]; the heading
+    /// is normalised).
     pub fn new(x: f64, y: f64, theta: f64) -> Result<Self, Error> {
         Ok(Pose2 {
-            x: finite("pose x", x)?,
-            y: finite("pose y", y)?,
+            x: at_most("pose x", x, MAX_COORDINATE)?,
+            y: at_most("pose y", y, MAX_COORDINATE)?,
             theta: normalize_angle(finite("pose theta", theta)?),
         })
     }

@@ -52,6 +52,9 @@ pub struct ObjectShape {
     radius: f64,
 }
 
+/// Most sides [`ObjectShape::regular`] builds.
+pub const MAX_REGULAR_SIDES: usize = 4096;
+
 impl ObjectShape {
     /// From vertices in order (either orientation), recentred on their centroid. Fails on
     /// fewer than 3 vertices, non-finite values, repeated or collinear vertices, and
@@ -62,10 +65,12 @@ impl ObjectShape {
         for p in &mut v {
             *p -= centroid;
         }
-        Ok(Self::from_ccw_centred(v))
+        Self::from_ccw_centred(v)
     }
 
-    fn from_ccw_centred(vertices: Vec<Vector2<f64>>) -> Self {
+    /// Derives sides, area, limit-surface constant and circumradius; fails when a size is
+    /// so large or small that one of them is not a positive finite number.
+    fn from_ccw_centred(vertices: Vec<Vector2<f64>>) -> Result<Self, Error> {
         let n = vertices.len();
         let sides = (0..n)
             .map(|i| {
@@ -89,13 +94,26 @@ impl ObjectShape {
         let area = signed_area(&vertices);
         let c = mean_radius(&vertices);
         let radius = vertices.iter().map(|p| p.norm()).fold(0.0, f64::max);
-        ObjectShape {
+        let shape = ObjectShape {
             vertices,
             sides,
             area,
             c,
             radius,
+        };
+        positive("object area", shape.area)?;
+        positive("object limit-surface constant", shape.c)?;
+        positive("object circumradius", shape.radius)?;
+        for s in &shape.sides {
+            positive("object side length", s.length)?;
+            if !(s.normal.x.is_finite() && s.normal.y.is_finite() && s.offset.is_finite()) {
+                return Err(Error::NotFinite {
+                    what: "object side normal",
+                    value: s.length,
+                });
+            }
         }
+        Ok(shape)
     }
 
     /// A square of side `a`, axis-aligned; side 0 faces +x, then +y, −x, −y.
@@ -107,18 +125,24 @@ impl ObjectShape {
     pub fn rectangle(length_x: f64, width_y: f64) -> Result<Self, Error> {
         let hx = 0.5 * positive("rectangle length", length_x)?;
         let hy = 0.5 * positive("rectangle width", width_y)?;
-        Ok(Self::from_ccw_centred(vec![
+        Self::from_ccw_centred(vec![
             Vector2::new(hx, -hy),
             Vector2::new(hx, hy),
             Vector2::new(-hx, hy),
             Vector2::new(-hx, -hy),
-        ]))
+        ])
     }
 
     /// A regular polygon with `n ≥ 3` sides and the given circumradius; side 0 faces +x.
     pub fn regular(n: usize, circumradius: f64) -> Result<Self, Error> {
         if n < 3 {
             return Err(Error::TooFewVertices(n));
+        }
+        if n > MAX_REGULAR_SIDES {
+            return Err(Error::NotPositive {
+                what: "regular polygon side count (at most MAX_REGULAR_SIDES)",
+                value: n as f64,
+            });
         }
         let r = positive("circumradius", circumradius)?;
         let step = 2.0 * std::f64::consts::PI / n as f64;
@@ -128,7 +152,7 @@ impl ObjectShape {
                 Vector2::new(r * a.cos(), r * a.sin())
             })
             .collect();
-        Ok(Self::from_ccw_centred(vertices))
+        Self::from_ccw_centred(vertices)
     }
 
     /// Replaces the computed limit-surface constant with a measured or assumed one (m),

@@ -237,8 +237,9 @@ impl MpcConfigBuilder {
         if c.horizon > 1000 {
             return Err(bad("horizon", "must be at most 1000"));
         }
-        let positive = |v: f64| v.is_finite() && v > 0.0;
-        let non_negative = |v: f64| v.is_finite() && v >= 0.0;
+        // Bounds far past useful values, so that no QP coefficient overflows.
+        let positive = |v: f64| v.is_finite() && v > 0.0 && v <= 1e12;
+        let non_negative = |v: f64| (0.0..=1e12).contains(&v);
         if !positive(c.sample_time) || c.sample_time > 10.0 {
             return Err(bad("sample_time", "must be positive, at most 10 s"));
         }
@@ -251,8 +252,11 @@ impl MpcConfigBuilder {
         if !c.r.iter().all(|&w| positive(w)) {
             return Err(bad("weights", "input weights must be positive and finite"));
         }
-        if !positive(c.v_max) || !positive(c.omega_max) {
-            return Err(bad("input_bounds", "v_max and omega_max must be positive"));
+        if !positive(c.v_max) || !positive(c.omega_max) || c.v_max > 1e3 || c.omega_max > 1e3 {
+            return Err(bad(
+                "input_bounds",
+                "v_max and omega_max must be in (0, 1000]",
+            ));
         }
         if let Some(r) = c.rate {
             if !r.iter().all(|&w| positive(w)) {
@@ -271,8 +275,8 @@ impl MpcConfigBuilder {
         if c.max_iter == 0 || c.max_iter > 10_000 {
             return Err(bad("max_iterations", "must be in 1..=10000"));
         }
-        if c.deadline.is_some_and(|d| !positive(d)) {
-            return Err(bad("deadline", "must be positive and finite"));
+        if c.deadline.is_some_and(|d| !positive(d) || d > 3600.0) {
+            return Err(bad("deadline", "must be positive, at most an hour"));
         }
         if c.max_misses > 100 {
             return Err(bad("max_consecutive_misses", "must be at most 100"));

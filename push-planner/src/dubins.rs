@@ -309,7 +309,15 @@ impl DubinsPath {
             });
         }
         let length = self.length();
-        let n = (length / step).ceil() as usize;
+        let n = (length / step).ceil();
+        if n.is_nan() || n >= crate::MAX_PATH_CHECKS as f64 {
+            return Err(Error::TooLarge {
+                what: "Dubins path samples",
+                size: n,
+                limit: crate::MAX_PATH_CHECKS,
+            });
+        }
+        let n = n as usize;
         let mut out = Vec::with_capacity(n + 1);
         for i in 0..n {
             let s = i as f64 * step;

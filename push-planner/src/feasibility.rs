@@ -45,7 +45,7 @@ impl CollisionWorld {
         };
         let length = path.length();
         let n = (length / sampling.step).ceil();
-        if !(n <= MAX_PATH_CHECKS as f64) {
+        if n.is_nan() || n > MAX_PATH_CHECKS as f64 {
             return Some(0.0);
         }
         for i in 0..=n as usize {

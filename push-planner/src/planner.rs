@@ -857,7 +857,7 @@ impl Planner {
         let ds = c.push_speed * c.sample_time;
         let model = &self.models[side];
         let total: f64 = paths.iter().map(|p| p.length() / ds + 2.0).sum();
-        if !(total <= MAX_REFERENCE_SAMPLES as f64) {
+        if total.is_nan() || total > MAX_REFERENCE_SAMPLES as f64 {
             return Err(Error::TooLarge {
                 what: "pushing reference (samples)",
                 size: total,
