@@ -214,15 +214,18 @@ impl TickLoop {
             if after_tick(tree, ctx, status, &timing).is_break() {
                 return report;
             }
-            deadline += self.period;
+            deadline = deadline.saturating_add(self.period);
             let now = clock.now();
             if now > deadline {
                 let late = now - deadline;
                 report.overruns += 1;
                 report.worst_overrun = report.worst_overrun.max(late);
-                let skipped = (late.as_nanos() / self.period.as_nanos()) as u32;
-                report.missed_deadlines += u64::from(skipped);
-                deadline += self.period * skipped;
+                // Arithmetic, not a loop, and saturating: a clock jump of any size is
+                // answered at once.
+                let skipped = late.as_nanos() / self.period.as_nanos();
+                report.missed_deadlines = report
+                    .missed_deadlines
+                    .saturating_add(u64::try_from(skipped).unwrap_or(u64::MAX));
                 deadline = deadline.max(now);
             }
             clock.sleep_until(deadline);

@@ -306,7 +306,7 @@ impl Action<Blackboard> for ComputePlan {
     }
 
     fn on_halted(&mut self, _: &mut Blackboard) {
-        // The planner cannot be interrupted; its thread ends within its time budget and
+        // The planner cannot be interrupted; its thread ends within its iteration budget and
         // the result, arriving on a dropped channel, is discarded.
         self.pending = None;
     }

@@ -42,7 +42,8 @@ pub trait Localization {
     fn object_pose(&mut self) -> Result<Stamped<Pose2>, HardwareError>;
 }
 
-/// The known obstacles (world frame), as convex polygons. They may change between calls.
+/// The known obstacles (world frame), as convex polygons. The coordinator reads them once,
+/// when it is built: obstacles that change during a task are not yet followed.
 pub trait Obstacles {
     /// The current obstacle set.
     fn obstacles(&self) -> Vec<ConvexPolygon>;
