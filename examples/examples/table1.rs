@@ -26,13 +26,15 @@
 //! not report). Per trial (share of trials with at least one, the paper's reading) and per
 //! check, with 95 % Wilson intervals.
 //!
-//! Our conditions: **tube + Alg. 1** — feasible if the object is within 2 cm / 0.1 rad of a
+//! Our conditions: **tube + Alg. 1** (the tree's ReferenceFeasible?, the same `FeasibilityChecker`
+//! with its `ReferenceTube`) — feasible if the object is within 2 cm / 0.1 rad of a
 //! reference sample (measurement noise), else Alg. 1; **MPC 2.5 s, noise-aware** — the MPC
 //! condition with a convergence tolerance of 2 cm (3σ of the noise) instead of 1 cm.
 //!
 //! `cargo run --release -p push-examples --example table1 -- [--trials 500] [--seed 1] [--threads 2] [--shard K/N] [--out DIR] [--merge A.csv B.csv …]`
 
 use push_examples::Scenario;
+use push_mechanics::SideContact;
 use push_mechanics::{
     proper_contact, ContactTolerance, ConvexPolygon, ObjectShape, Pose2, PusherGeometry,
     ReferenceTrajectory, SplitMix64,
@@ -80,8 +82,11 @@ fn mpc_verdict(
 struct Judges {
     shape: ObjectShape,
     pusher: PusherGeometry,
-    /// Alg. 1 for each side of the box.
-    checkers: Vec<FeasibilityChecker>,
+    /// Alg. 1 for each side of the box: the paper's, and with the on-reference tube (the
+    /// tree's, from the same feasibility module).
+    checkers: Vec<Option<(FeasibilityChecker, FeasibilityChecker)>>,
+    /// The MPC condition at 2.5, 5.0 and 7.5 s, on side 2's contact model (every side of
+    /// the square box has the same one).
     mpc: [LtvMpc; 3],
     truth_mpc: LtvMpc,
     obstacles: Vec<ConvexPolygon>,
@@ -91,17 +96,40 @@ impl Judges {
     fn new(scenario: &Scenario) -> Result<Self, Box<dyn std::error::Error>> {
         let shape = ObjectShape::square(scenario.object_side)?;
         let pusher = PusherGeometry::turtlebot3_burger();
+        // The contact models, radius and tube the tree uses.
+        let contacts = SideContact::all_sides(&shape, &pusher, scenario.model_mu_contact)?;
+        let config = scenario.coordinator_config()?;
+        let radius = config.planner.pushing_radius(&contacts)?;
+        let side2 = contacts[2]
+            .clone()
+            .ok_or("side 2 does not fit on the bumper")?;
         let mpc = |n| {
             MpcConfig::builder()
-                .pushing(&shape, 2, &pusher, scenario.model_mu_contact)
+                .pushing(&side2)
                 .horizon(n)
                 .build()
                 .and_then(LtvMpc::new)
         };
+        let paper = FeasibilityConfig {
+            tube: None,
+            ..config.dubins
+        };
+        let tube = FeasibilityConfig {
+            tube: Some(config.dubins.tube.unwrap_or_default()),
+            ..config.dubins
+        };
         Ok(Judges {
-            checkers: (0..shape.sides().len())
-                .map(|side| {
-                    FeasibilityChecker::new(&shape, &pusher, side, FeasibilityConfig::default())
+            checkers: contacts
+                .iter()
+                .map(|c| {
+                    c.as_ref()
+                        .map(|c| {
+                            Ok::<_, push_planner::Error>((
+                                FeasibilityChecker::new(c, radius, paper)?,
+                                FeasibilityChecker::new(c, radius, tube)?,
+                            ))
+                        })
+                        .transpose()
                 })
                 .collect::<Result<_, _>>()?,
             mpc: [mpc(25)?, mpc(50)?, mpc(75)?],
@@ -122,11 +150,13 @@ fn judge(
     object: Pose2,
     world: &push_planner::CollisionWorld,
 ) -> [Option<bool>; 6] {
-    let dubins = j
-        .checkers
-        .get(reference.side())
-        .and_then(|c| c.check(reference, object, world).ok())
-        .is_some_and(|f| f.is_feasible());
+    let checkers = j.checkers.get(reference.side()).and_then(Option::as_ref);
+    let feasible = |c: &FeasibilityChecker| {
+        c.check(reference, object, world)
+            .is_ok_and(|f| f.is_feasible())
+    };
+    let dubins = checkers.is_some_and(|(paper, _)| feasible(paper));
+    let tube_dubins = checkers.is_some_and(|(_, tube)| feasible(tube));
     let noise_aware_metric = ConvergenceMetric {
         tolerance: 0.02,
         ..ConvergenceMetric::default()
@@ -147,16 +177,12 @@ fn judge(
         }
         mpc[i] = mpc_verdict(solution, ConvergenceMetric::default());
     }
-    let on_reference = reference.samples().iter().any(|s| {
-        s.state.distance(state) <= 0.02
-            && push_mechanics::normalize_angle(s.state.theta - state.theta).abs() <= 0.1
-    });
     [
         Some(dubins),
         mpc[0],
         mpc[1],
         mpc[2],
-        Some(on_reference || dubins),
+        Some(tube_dubins),
         noise_aware,
     ]
 }

@@ -1,13 +1,15 @@
 //! The coordinator's settings and the task.
 
 use crate::Error;
-use push_mechanics::{ContactTolerance, ObjectShape, Pose2};
-use push_mpc::ConvergenceMetric;
-use push_planner::{FeasibilityConfig, PlannerConfig, Target};
+use push_mechanics::{ContactTolerance, ObjectShape};
+use push_mpc::{ConvergenceMetric, WaypointTolerance};
+use push_planner::{FeasibilityConfig, PlannerConfig, ReferenceTube, Target};
+use serde::{Deserialize, Serialize};
 use std::time::Duration;
 
 /// Which condition decides ReferenceFeasible? (paper Sec. IV-A).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum FeasibilityCondition {
     /// Alg. 1: a collision-free Dubins path to some reference pose.
     Dubins,
@@ -18,7 +20,8 @@ pub enum FeasibilityCondition {
 }
 
 /// How ComputePlan! runs the planner.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum PlanningMode {
     /// On a worker thread; the action polls it (hardware: the tick never waits).
     Background,
@@ -36,8 +39,13 @@ pub struct PushingTask {
     pub target: Target,
 }
 
-/// Settings; defaults are the authors' (ARCHITECTURE.md).
-#[derive(Debug, Clone)]
+/// Settings; each default is the authors' value where they give one (see
+/// `docs/ARCHITECTURE.md`). Every knob is defined once: the standoff and the pushing
+/// radius are the planner's (`planner.reposition.standoff`, `planner.radius`), used by
+/// the tree's moves and by Alg. 1 alike. Serde: any field may be left out (its default
+/// applies), unknown fields are refused; durations are `{secs, nanos}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct CoordinatorConfig {
     /// Tree period: 200 ms.
     pub tick_period: Duration,
@@ -45,23 +53,33 @@ pub struct CoordinatorConfig {
     pub control_period: Duration,
     /// ObjectAtTarget? distance (m): 0.10.
     pub target_tolerance: f64,
-    /// ObjectAtTarget? heading tolerance for a pose target (rad).
+    /// ObjectAtTarget? heading tolerance for a pose target (rad): 0.2.
     pub target_heading_tolerance: f64,
     /// ProperContact? rectangle: 0.025 m, 0.1 rad.
     pub contact: ContactTolerance,
-    /// FarFromObject? and the standoff of MoveAway!/AlignWithSide! (m): 0.25.
-    pub standoff: f64,
-    /// Push done when the object is this close to the action's last pose (m, rad).
+    /// A push is done when the object is this close to the action's last pose (m, rad):
+    /// 0.01, 0.1.
     pub push_done: (f64, f64),
-    /// Which feasibility condition ReferenceFeasible? uses.
+    /// Past the reference's end the MPC holds its final pose; after this much more the
+    /// push is done whatever the distance: 10 s.
+    pub push_overrun: Duration,
+    /// AlignWithSide! is done within this of its goal (m, rad): 0.02, 0.06.
+    pub align_tolerance: (f64, f64),
+    /// When a repositioning move's waypoints count as reached.
+    pub waypoints: WaypointTolerance,
+    /// Which feasibility condition ReferenceFeasible? uses: Alg. 1.
     pub feasibility: FeasibilityCondition,
-    /// Alg. 1 settings.
+    /// Alg. 1 settings; by default with the on-reference tube (2 cm, 0.1 rad) before the
+    /// Dubins paths (a documented deviation: pure Alg. 1 failed 3 of 50 corridor runs
+    /// through false negatives near the walls).
     pub dubins: FeasibilityConfig,
-    /// MPC-prediction settings: horizon N and the distance metric.
+    /// MPC horizon N: 25 (2.5 s at the planner's 0.1 s sample time).
     pub mpc_horizon: usize,
     /// Metric of `prediction_converges`.
     pub convergence: ConvergenceMetric,
-    /// Pusher–object friction the models assume (the plant's may differ).
+    /// The MPC condition uses a prediction at most this old: 0.5 s.
+    pub max_prediction_age: Duration,
+    /// Pusher–object friction the models assume (the plant's may differ): 0.2.
     pub mu_contact: f64,
     /// Poses older than this stop the robot: 0.5 s.
     pub max_pose_age: Duration,
@@ -71,11 +89,11 @@ pub struct CoordinatorConfig {
     /// A step whose `now` is more than this after the last one's is a clock jump: the
     /// robot is stopped and the gap counts as one control period of pause: 1 s.
     pub max_clock_jump: Duration,
-    /// Planner settings.
+    /// Planner settings, with the standoff and the pushing radius.
     pub planner: PlannerConfig,
-    /// How the planner runs.
+    /// How the planner runs: on a thread.
     pub planning: PlanningMode,
-    /// Give up a repositioning move after this long.
+    /// Give up a repositioning move after this long: 30 s.
     pub move_timeout: Duration,
 }
 
@@ -87,12 +105,18 @@ impl Default for CoordinatorConfig {
             target_tolerance: 0.10,
             target_heading_tolerance: 0.2,
             contact: ContactTolerance::default(),
-            standoff: 0.25,
             push_done: (0.01, 0.1),
+            push_overrun: Duration::from_secs(10),
+            align_tolerance: (0.02, 0.06),
+            waypoints: WaypointTolerance::default(),
             feasibility: FeasibilityCondition::Dubins,
-            dubins: FeasibilityConfig::default(),
+            dubins: FeasibilityConfig {
+                tube: Some(ReferenceTube::default()),
+                ..FeasibilityConfig::default()
+            },
             mpc_horizon: 25,
             convergence: ConvergenceMetric::default(),
+            max_prediction_age: Duration::from_millis(500),
             mu_contact: 0.2,
             max_pose_age: Duration::from_millis(500),
             max_pose_lead: Duration::from_millis(50),
@@ -105,7 +129,8 @@ impl Default for CoordinatorConfig {
 }
 
 impl CoordinatorConfig {
-    pub(crate) fn validate(&self) -> Result<(), Error> {
+    /// Checks every setting (the planner's with [`PlannerConfig::validate`]).
+    pub fn validate(&self) -> Result<(), Error> {
         let bad = |what: &str| Err(Error::Config(what.to_string()));
         let hour = Duration::from_secs(3600);
         for (d, what) in [
@@ -114,13 +139,14 @@ impl CoordinatorConfig {
             (self.max_pose_age, "max_pose_age"),
             (self.max_clock_jump, "max_clock_jump"),
             (self.move_timeout, "move_timeout"),
+            (self.max_prediction_age, "max_prediction_age"),
         ] {
             if d.is_zero() || d > 24 * hour {
                 return bad(&format!("{what} must be positive and at most a day"));
             }
         }
-        if self.max_pose_lead > hour {
-            return bad("max_pose_lead must be at most an hour");
+        if self.max_pose_lead > hour || self.push_overrun > 24 * hour {
+            return bad("max_pose_lead must be at most an hour, push_overrun at most a day");
         }
         if self.max_clock_jump < self.tick_period.max(self.control_period) {
             return bad("max_clock_jump must be at least the tick and control periods");
@@ -130,12 +156,12 @@ impl CoordinatorConfig {
         if !usable(c.tolerance) || !usable(c.heading_weight) {
             return bad("convergence tolerance and heading weight must be ≥ 0 and finite");
         }
-        self.planner.validate()?;
         for (v, what) in [
             (self.target_tolerance, "target_tolerance"),
-            (self.standoff, "standoff"),
             (self.push_done.0, "push_done distance"),
             (self.push_done.1, "push_done heading"),
+            (self.align_tolerance.0, "align_tolerance distance"),
+            (self.align_tolerance.1, "align_tolerance heading"),
             (self.mu_contact, "mu_contact"),
             (self.target_heading_tolerance, "target_heading_tolerance"),
         ] {
@@ -146,19 +172,9 @@ impl CoordinatorConfig {
         if self.mpc_horizon == 0 {
             return bad("mpc_horizon must be at least 1");
         }
+        self.waypoints.validate()?;
         self.contact.validated()?;
+        self.planner.validate()?;
         Ok(())
-    }
-}
-
-/// The target's pose for distance checks (heading only meaningful for `Target::Pose`).
-pub(crate) fn target_pose(t: &Target) -> Pose2 {
-    match t {
-        Target::Pose(p) => *p,
-        Target::Position(p) => Pose2 {
-            x: p.x,
-            y: p.y,
-            theta: 0.0,
-        },
     }
 }

@@ -1,559 +1,20 @@
-//! The paper's tree (Fig. 6) over a blackboard of poses, plan and modes; the 5 Hz / 10 Hz loop.
+//! The coordinator: the paper's tree and the controller on one clock, behind the safety
+//! wrappers, against any robot stack.
 
-use crate::config::{
-    target_pose, CoordinatorConfig, FeasibilityCondition, PlanningMode, PushingTask,
-};
+use crate::blackboard::{Blackboard, Mode};
+use crate::config::{CoordinatorConfig, FeasibilityCondition, PushingTask};
+use crate::events::CoordinatorEvent;
+use crate::leaves::names;
+use crate::paper_tree::paper_tree;
 use crate::safety::{PoseGuard, SafeRobot, SafetyCause};
 use crate::{Error, Localization, Obstacles, Robot};
-use bt_core::{Action, Node, Status, Tree};
-use push_mechanics::{
-    ideal_robot_pose, normalize_angle, proper_contact, ConvexPolygon, ObjectShape, Pose2,
-    PusherGeometry, Unicycle,
-};
-use push_mpc::{prediction_converges, LtvMpc, MpcConfig, MpcSolution, PoseController};
+use bt_core::{Status, Tree};
+use push_mechanics::{ConvexPolygon, Pose2, ReferenceTrajectory, SideContact, Unicycle};
+use push_mpc::{LtvMpc, MpcConfig, MpcSolution, PoseController};
 use push_planner::{
     CollisionWorld, FeasibilityChecker, Footprint, ManipulationPlan, Planner, Target,
 };
-use serde::Serialize;
-use std::sync::mpsc;
 use std::time::Duration;
-
-/// Something the coordinator noticed, for logs and pictures.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(tag = "event", rename_all = "snake_case")]
-pub enum CoordinatorEvent {
-    /// A plan is ready.
-    PlanReady {
-        /// Its version (1 for the first).
-        version: u32,
-        /// Pushing actions.
-        actions: usize,
-    },
-    /// Planning started because there was no feasible plan.
-    Replan {
-        /// Version of the plan judged infeasible (0: none yet).
-        previous: u32,
-    },
-    /// Planning failed.
-    PlanFailed {
-        /// Why.
-        reason: String,
-    },
-    /// Proper contact was lost while pushing.
-    ContactLost,
-    /// A pushing action finished; the next one starts.
-    ActionDone {
-        /// Index of the finished action.
-        action: usize,
-    },
-    /// The robot was stopped for safety (emitted when the cause appears or changes).
-    SafetyStop {
-        /// Why.
-        #[serde(flatten)]
-        cause: SafetyCause,
-    },
-    /// The cause of the last safety stop cleared: the coordinator acts again.
-    Resumed,
-}
-
-/// What the robot is doing between ticks; the control loop turns it into commands.
-#[derive(Debug, Clone, PartialEq)]
-enum Mode {
-    Idle,
-    Drive {
-        owner: &'static str,
-        goals: Vec<Pose2>,
-        next: usize,
-    },
-    Push,
-}
-
-/// The tree's context: everything the leaves read and write.
-pub struct Blackboard {
-    now: Duration,
-    robot: Pose2,
-    object: Pose2,
-    shape: ObjectShape,
-    pusher: PusherGeometry,
-    target: Target,
-    config: CoordinatorConfig,
-    world: CollisionWorld,
-    /// The world's obstacles as the MPC takes them, copied once, not every control step.
-    obstacles: Vec<ConvexPolygon>,
-    planner: Planner,
-    checkers: Vec<Option<FeasibilityChecker>>,
-    plan: Option<ManipulationPlan>,
-    plan_exhausted: bool,
-    plan_version: u32,
-    action: usize,
-    push_start: Option<(usize, Duration)>,
-    mode: Mode,
-    mpc: Vec<Option<LtvMpc>>,
-    solution: Option<(Duration, MpcSolution)>,
-    robot_footprint: Footprint,
-    was_pushing_in_contact: bool,
-    events: Vec<CoordinatorEvent>,
-    active: &'static str,
-}
-
-impl Blackboard {
-    fn side(&self) -> Option<usize> {
-        let plan = self.plan.as_ref()?;
-        plan.actions.get(self.action).map(|a| a.side)
-    }
-
-    fn at_target(&self) -> bool {
-        let t = target_pose(&self.target);
-        let close = self.object.distance(t) <= self.config.target_tolerance;
-        match self.target {
-            Target::Pose(p) => {
-                close
-                    && normalize_angle(self.object.theta - p.theta).abs()
-                        <= self.config.target_heading_tolerance
-            }
-            Target::Position(_) => close,
-        }
-    }
-
-    /// The pushing state the object would have with the robot in ideal contact on `side`.
-    fn ideal_pushing_state(&self, side: usize) -> Pose2 {
-        let heading = push_mechanics::contact_offset(&self.shape, side, &self.pusher)
-            .map_or(self.robot.theta, |o| {
-                normalize_angle(self.object.theta - o.theta)
-            });
-        Pose2 {
-            x: self.object.x,
-            y: self.object.y,
-            theta: heading,
-        }
-    }
-
-    /// The reference sample tracked `elapsed` after a push started at sample `start`: by
-    /// time, so the reference keeps its timing.
-    fn tracked_index(&self, start: usize, t0: Duration) -> usize {
-        let steps = self.now.saturating_sub(t0).as_secs_f64() / self.config.planner.sample_time;
-        start.saturating_add(steps as usize)
-    }
-
-    fn pushing_state(&self) -> Pose2 {
-        Pose2 {
-            x: self.object.x,
-            y: self.object.y,
-            theta: self.robot.theta,
-        }
-    }
-
-    /// Alg. 1 on the current action (after the on-reference test below).
-    fn dubins_feasible(&self) -> bool {
-        let (Some(plan), Some(side)) = (&self.plan, self.side()) else {
-            return false;
-        };
-        let Some(Some(checker)) = self.checkers.get(side) else {
-            return false;
-        };
-        let reference = &plan.actions[self.action].trajectory;
-        // An object already on the reference (within 2 cm and 0.1 rad of a sample: the
-        // measurement noise) is on it, not off it. Pure Alg. 1 needs a full Dubins loop to
-        // rejoin a pose a millimetre to the side, which near walls collides: the paper's
-        // false negatives.
-        let state = self.ideal_pushing_state(side);
-        let on_reference = reference.samples().iter().any(|s| {
-            s.state.distance(state) <= 0.02
-                && normalize_angle(s.state.theta - state.theta).abs() <= 0.1
-        });
-        if on_reference {
-            return true;
-        }
-        checker
-            .check(reference, self.object, &self.world)
-            .map(|f| f.is_feasible())
-            .unwrap_or(false)
-    }
-
-    /// The MPC-prediction condition on the latest prediction (fresh within 0.5 s). Out of
-    /// contact, or with no prediction yet, it holds (the tree repositions first).
-    fn mpc_feasible(&self) -> bool {
-        // The prediction means something only for the robot pushing in contact.
-        if !self.proper_contact() {
-            return true;
-        }
-        match &self.solution {
-            // A shifted (not fresh) solution is no verdict, as in the Table I study.
-            Some((t, s))
-                if s.status.is_fresh()
-                    && self.now.saturating_sub(*t) <= Duration::from_millis(500) =>
-            {
-                prediction_converges(&s.prediction, &s.reference, self.config.convergence)
-            }
-            _ => true,
-        }
-    }
-
-    fn reference_feasible(&self) -> bool {
-        if self.plan.is_none() || self.plan_exhausted || self.side().is_none() {
-            return false;
-        }
-        match self.config.feasibility {
-            FeasibilityCondition::Dubins => self.dubins_feasible(),
-            FeasibilityCondition::MpcPrediction => self.mpc_feasible(),
-            FeasibilityCondition::Both => self.dubins_feasible() && self.mpc_feasible(),
-        }
-    }
-
-    fn proper_contact(&self) -> bool {
-        let Some(side) = self.side() else {
-            return false;
-        };
-        proper_contact(
-            self.robot,
-            self.object,
-            &self.shape,
-            side,
-            &self.pusher,
-            self.config.contact,
-        )
-        .map(|c| c.is_proper())
-        .unwrap_or(false)
-    }
-
-    /// FarFromObject?: the robot is free to move, at the standoff from the object.
-    fn far_from_object(&self) -> bool {
-        self.robot.distance(self.object) >= self.config.standoff
-    }
-
-    fn contact_pose(&self) -> Option<Pose2> {
-        ideal_robot_pose(self.object, &self.shape, self.side()?, &self.pusher).ok()
-    }
-
-    /// The aligned pose behind the side: `standoff` back from contact, or less where
-    /// obstacles leave no room for the robot to turn in place there.
-    fn standoff_pose(&self) -> Option<Pose2> {
-        let c = self.contact_pose()?;
-        let turn = self.robot_footprint.radius() + 0.01;
-        let at = |d: f64| Pose2 {
-            x: c.x - d * c.theta.cos(),
-            y: c.y - d * c.theta.sin(),
-            theta: c.theta,
-        };
-        let full = self.config.standoff;
-        [1.0, 0.8, 0.6, 0.45]
-            .iter()
-            .map(|f| at(f * full))
-            .find(|p| self.world.point_clearance(p.position()) >= turn)
-            .or(Some(at(0.45 * full)))
-    }
-}
-
-// ------------------------------------------------------------------------ leaves
-
-struct ComputePlan {
-    pending: Option<mpsc::Receiver<Result<ManipulationPlan, push_planner::Error>>>,
-}
-
-impl Action<Blackboard> for ComputePlan {
-    fn on_start(&mut self, bb: &mut Blackboard) -> Status {
-        bb.active = "ComputePlan!";
-        bb.mode = Mode::Idle;
-        bb.events.push(CoordinatorEvent::Replan {
-            previous: bb.plan_version,
-        });
-        let (tx, rx) = mpsc::channel();
-        let (planner, object, target) = (bb.planner.clone(), bb.object, bb.target);
-        match bb.config.planning {
-            PlanningMode::Deterministic => {
-                let _ = tx.send(planner.plan(object, target));
-            }
-            PlanningMode::Background => {
-                std::thread::spawn(move || {
-                    let _ = tx.send(planner.plan(object, target));
-                });
-            }
-        }
-        self.pending = Some(rx);
-        Status::Running
-    }
-
-    fn on_running(&mut self, bb: &mut Blackboard) -> Status {
-        bb.active = "ComputePlan!";
-        let Some(rx) = &self.pending else {
-            return Status::Failure;
-        };
-        match rx.try_recv() {
-            Ok(Ok(plan)) => {
-                self.pending = None;
-                bb.plan_version += 1;
-                bb.events.push(CoordinatorEvent::PlanReady {
-                    version: bb.plan_version,
-                    actions: plan.actions.len(),
-                });
-                bb.plan = Some(plan);
-                bb.plan_exhausted = false;
-                bb.action = 0;
-                bb.push_start = None;
-                bb.solution = None;
-                Status::Success
-            }
-            Ok(Err(e)) => {
-                self.pending = None;
-                bb.events.push(CoordinatorEvent::PlanFailed {
-                    reason: e.to_string(),
-                });
-                Status::Failure
-            }
-            Err(mpsc::TryRecvError::Empty) => Status::Running,
-            Err(mpsc::TryRecvError::Disconnected) => Status::Failure,
-        }
-    }
-
-    fn on_halted(&mut self, _: &mut Blackboard) {
-        // The planner cannot be interrupted; its thread ends within its iteration budget and
-        // the result, arriving on a dropped channel, is discarded.
-        self.pending = None;
-    }
-}
-
-/// A repositioning move: drive through goals computed when it starts.
-struct Move {
-    name: &'static str,
-    started: Duration,
-    goals: fn(&Blackboard) -> Option<Vec<Pose2>>,
-    done: fn(&Blackboard, &[Pose2]) -> bool,
-    planned: Vec<Pose2>,
-}
-
-impl Move {
-    fn drive(&mut self, bb: &mut Blackboard) -> bool {
-        match (self.goals)(bb) {
-            Some(goals) if !goals.is_empty() => {
-                self.planned = goals.clone();
-                bb.mode = Mode::Drive {
-                    owner: self.name,
-                    goals,
-                    next: 0,
-                };
-                true
-            }
-            _ => false,
-        }
-    }
-}
-
-impl Action<Blackboard> for Move {
-    fn on_start(&mut self, bb: &mut Blackboard) -> Status {
-        bb.active = self.name;
-        self.started = bb.now;
-        if self.drive(bb) {
-            Status::Running
-        } else {
-            Status::Failure
-        }
-    }
-    fn on_running(&mut self, bb: &mut Blackboard) -> Status {
-        bb.active = self.name;
-        if (self.done)(bb, &self.planned) {
-            bb.mode = Mode::Idle;
-            return Status::Success;
-        }
-        if bb.now.saturating_sub(self.started) > bb.config.move_timeout {
-            bb.mode = Mode::Idle;
-            return Status::Failure;
-        }
-        let exhausted = match &bb.mode {
-            Mode::Drive { goals, next, owner } => *owner != self.name || *next >= goals.len(),
-            _ => true,
-        };
-        // Arrived without the condition holding (noise, a nudged object): aim again.
-        if exhausted && !self.drive(bb) {
-            return Status::Failure;
-        }
-        Status::Running
-    }
-    fn on_halted(&mut self, bb: &mut Blackboard) {
-        // Halts come after the branch that took over has started: clear only our own mode.
-        if matches!(&bb.mode, Mode::Drive { owner, .. } if *owner == self.name) {
-            bb.mode = Mode::Idle;
-        }
-    }
-}
-
-fn move_away_goals(bb: &Blackboard) -> Option<Vec<Pose2>> {
-    let r = bb.robot;
-    let back = bb.config.standoff - r.distance(bb.object) + 0.05;
-    Some(vec![Pose2 {
-        x: r.x - back * r.theta.cos(),
-        y: r.y - back * r.theta.sin(),
-        theta: r.theta,
-    }])
-}
-
-/// Around the object at the standoff radius to the side's standoff pose, the way whose
-/// waypoints are clear of obstacles.
-fn align_goals(bb: &Blackboard) -> Option<Vec<Pose2>> {
-    let goal = bb.standoff_pose()?;
-    let o = bb.object.position();
-    let radius = (goal.position() - o).norm();
-    let from = (bb.robot.y - o.y).atan2(bb.robot.x - o.x);
-    let to = (goal.y - o.y).atan2(goal.x - o.x);
-    let sweep = normalize_angle(to - from);
-    let mut best: Option<(usize, Vec<Pose2>)> = None;
-    for total in [sweep, sweep - sweep.signum() * 2.0 * std::f64::consts::PI] {
-        let steps = (total.abs() / 0.6).ceil() as usize;
-        let mut goals = Vec::new();
-        for k in 1..steps {
-            let a = from + total * k as f64 / steps as f64;
-            let p = Pose2 {
-                x: o.x + radius * a.cos(),
-                y: o.y + radius * a.sin(),
-                theta: normalize_angle(a + total.signum() * std::f64::consts::FRAC_PI_2),
-            };
-            goals.push(p);
-        }
-        goals.push(goal);
-        let blocked = goals
-            .iter()
-            .filter(|g| bb.world.collides(&bb.robot_footprint, **g))
-            .count();
-        if best.as_ref().is_none_or(|(b, _)| blocked < *b) {
-            best = Some((blocked, goals));
-        }
-    }
-    best.map(|b| b.1)
-}
-
-fn align_done(bb: &Blackboard, planned: &[Pose2]) -> bool {
-    planned.last().is_some_and(|g| {
-        bb.robot.distance(*g) <= 0.02 && normalize_angle(bb.robot.theta - g.theta).abs() <= 0.06
-    })
-}
-
-fn contact_goals(bb: &Blackboard) -> Option<Vec<Pose2>> {
-    Some(vec![bb.contact_pose()?])
-}
-
-fn contact_done(bb: &Blackboard, _: &[Pose2]) -> bool {
-    bb.proper_contact()
-}
-
-struct Push;
-
-impl Action<Blackboard> for Push {
-    fn on_start(&mut self, bb: &mut Blackboard) -> Status {
-        bb.active = "PushAlongTrajectory!";
-        let Some(plan) = &bb.plan else {
-            return Status::Failure;
-        };
-        let reference = &plan.actions[bb.action].trajectory;
-        bb.push_start = Some((reference.nearest_index(bb.pushing_state()), bb.now));
-        bb.mode = Mode::Push;
-        bb.was_pushing_in_contact = true;
-        self.on_running(bb)
-    }
-
-    fn on_running(&mut self, bb: &mut Blackboard) -> Status {
-        bb.active = "PushAlongTrajectory!";
-        let (Some(plan), Some((start, t0))) = (&bb.plan, bb.push_start) else {
-            return Status::Failure;
-        };
-        let reference = &plan.actions[bb.action].trajectory;
-        let progress = bb.tracked_index(start, t0);
-        let end = reference.last().state;
-        let state = bb.pushing_state();
-        let near_end = state.distance(end) <= bb.config.push_done.0
-            && normalize_angle(state.theta - end.theta).abs() <= bb.config.push_done.1;
-        // Past the reference's end the MPC holds its final pose; give it 10 s to get there.
-        let overdue = progress > reference.len().saturating_add(100);
-        if (progress.saturating_add(1) >= reference.len() && near_end) || overdue {
-            bb.events
-                .push(CoordinatorEvent::ActionDone { action: bb.action });
-            bb.mode = Mode::Idle;
-            bb.push_start = None;
-            if bb.action + 1 < plan.actions.len() {
-                bb.action += 1;
-            } else {
-                bb.plan_exhausted = true;
-            }
-            bb.was_pushing_in_contact = false;
-        }
-        Status::Running
-    }
-
-    fn on_halted(&mut self, bb: &mut Blackboard) {
-        if bb.mode == Mode::Push {
-            bb.mode = Mode::Idle;
-        }
-        bb.push_start = None;
-        if bb.was_pushing_in_contact && !bb.proper_contact() && !bb.plan_exhausted {
-            bb.events.push(CoordinatorEvent::ContactLost);
-        }
-        bb.was_pushing_in_contact = false;
-    }
-}
-
-/// The tree of the paper's Fig. 6.
-pub fn paper_tree() -> Node<Blackboard> {
-    let mv = |name: &'static str,
-              goals: fn(&Blackboard) -> Option<Vec<Pose2>>,
-              done: fn(&Blackboard, &[Pose2]) -> bool| {
-        let planned = Vec::new();
-        Node::action(
-            name,
-            Move {
-                name,
-                started: Duration::ZERO,
-                goals,
-                done,
-                planned,
-            },
-        )
-    };
-    Node::reactive_fallback(
-        "ManipulationTask",
-        vec![
-            Node::condition("ObjectAtTarget?", |bb: &Blackboard| bb.at_target()),
-            Node::reactive_sequence(
-                "Manipulate",
-                vec![
-                    Node::reactive_fallback(
-                        "PlanIsFeasible",
-                        vec![
-                            Node::condition("ReferenceFeasible?", |bb: &Blackboard| {
-                                bb.reference_feasible()
-                            }),
-                            Node::action("ComputePlan!", ComputePlan { pending: None }),
-                        ],
-                    ),
-                    Node::reactive_fallback(
-                        "RobotInContact",
-                        vec![
-                            Node::condition("ProperContact?", |bb: &Blackboard| {
-                                bb.proper_contact()
-                            }),
-                            Node::sequence_with_memory(
-                                "RepositionRobot",
-                                vec![
-                                    Node::reactive_fallback(
-                                        "RobotIsFree",
-                                        vec![
-                                            Node::condition("FarFromObject?", |bb: &Blackboard| {
-                                                bb.far_from_object()
-                                            }),
-                                            mv("MoveAway!", move_away_goals, |bb, _| {
-                                                bb.far_from_object()
-                                            }),
-                                        ],
-                                    ),
-                                    mv("AlignWithSide!", align_goals, align_done),
-                                    mv("MoveInContact!", contact_goals, contact_done),
-                                ],
-                            ),
-                        ],
-                    ),
-                    Node::action("PushAlongTrajectory!", Push),
-                ],
-            ),
-        ],
-    )
-}
 
 /// What one [`Coordinator::step`] did.
 #[derive(Debug, Clone, PartialEq)]
@@ -614,6 +75,8 @@ pub struct Coordinator {
     localization: PoseGuard<Box<dyn Localization>>,
     obstacles: Box<dyn Obstacles>,
     pose_controller: PoseController,
+    /// The leaf that last ran (from the tree's running leaves).
+    active: &'static str,
     /// The caller's clock at the last step.
     last_now: Option<Duration>,
     /// Task time of the next tick and control update (see [`Coordinator::step`]).
@@ -636,10 +99,46 @@ fn next_due(next: Duration, now: Duration, period: Duration) -> Duration {
     Duration::new(secs, (nanos % 1_000_000_000) as u32)
 }
 
+/// Refuses a target the object cannot be pushed to, before any motion.
+fn check_target(target: &Target, world: &CollisionWorld, object: &Footprint) -> Result<(), Error> {
+    let p = target.position();
+    let pose = match target {
+        Target::Pose(p) => *p,
+        Target::Position(_) => Pose2 {
+            x: p.x,
+            y: p.y,
+            theta: 0.0,
+        },
+    };
+    if !pose.is_finite() {
+        return Err(Error::InvalidTask("the target is not finite".into()));
+    }
+    let b = world.bounds();
+    if !(p.x > b[0] && p.x < b[2] && p.y > b[1] && p.y < b[3]) {
+        return Err(Error::InvalidTask(format!(
+            "the target ({:.3}, {:.3}) is outside the map",
+            p.x, p.y
+        )));
+    }
+    if world.point_clearance(p) <= 0.0 {
+        return Err(Error::InvalidTask(format!(
+            "the target ({:.3}, {:.3}) lies inside an obstacle",
+            p.x, p.y
+        )));
+    }
+    if matches!(target, Target::Pose(_)) && world.collides(object, pose) {
+        return Err(Error::InvalidTask(
+            "the object at the target pose overlaps an obstacle".into(),
+        ));
+    }
+    Ok(())
+}
+
 impl Coordinator {
     /// Prepares the task. Fails, before any motion, if the target lies in an obstacle or
-    /// outside the map, or on invalid settings. `robot` is wrapped in a [`SafeRobot`] and
-    /// `localization` in a [`PoseGuard`]; `obstacles` is read once, here.
+    /// outside the map, or on invalid settings. One contact model per side is built here
+    /// and shared by the planner, Alg. 1, the MPC and the tree. `robot` is wrapped in a
+    /// [`SafeRobot`] and `localization` in a [`PoseGuard`]; `obstacles` is read once, here.
     pub fn new(
         task: PushingTask,
         config: CoordinatorConfig,
@@ -654,51 +153,24 @@ impl Coordinator {
         for o in obstacles.obstacles() {
             world.add_obstacle(o)?;
         }
-        let t = target_pose(&task.target);
-        if !t.is_finite() {
-            return Err(Error::InvalidTask("the target is not finite".into()));
-        }
-        if !(t.x > b[0] && t.x < b[2] && t.y > b[1] && t.y < b[3]) {
-            return Err(Error::InvalidTask(format!(
-                "the target ({:.3}, {:.3}) is outside the map",
-                t.x, t.y
-            )));
-        }
-        if world.point_clearance(t.position()) <= 0.0 {
-            return Err(Error::InvalidTask(format!(
-                "the target ({:.3}, {:.3}) lies inside an obstacle",
-                t.x, t.y
-            )));
-        }
-        let object_fp = Footprint::object(&task.shape)?;
-        if world.collides(&object_fp, t) && matches!(task.target, Target::Pose(_)) {
-            return Err(Error::InvalidTask(
-                "the object at the target pose overlaps an obstacle".into(),
-            ));
-        }
-        let planner = Planner::new(
-            task.shape.clone(),
-            pusher.clone(),
-            world.clone(),
-            config.planner,
-        )?;
-        let sides = task.shape.sides().len();
-        // Sides wider than the bumper cannot be pushed: no checker, no MPC for them. Any
-        // other error is a bad setting and is reported.
-        let pushable = |s: usize| push_mechanics::contact_offset(&task.shape, s, &pusher).is_ok();
-        let checkers = (0..sides)
-            .map(|s| {
-                pushable(s)
-                    .then(|| FeasibilityChecker::new(&task.shape, &pusher, s, config.dubins))
+        check_target(&task.target, &world, &Footprint::object(&task.shape)?)?;
+        let contacts = SideContact::all_sides(&task.shape, &pusher, config.mu_contact)?;
+        let planner = Planner::new(&contacts, world.clone(), config.planner)?;
+        let checkers = contacts
+            .iter()
+            .map(|c| {
+                c.as_ref()
+                    .map(|c| FeasibilityChecker::new(c, planner.radius(), config.dubins))
                     .transpose()
             })
             .collect::<Result<_, _>>()?;
-        let mpc = (0..sides)
-            .map(|s| {
-                pushable(s)
-                    .then(|| {
+        let mpc = contacts
+            .iter()
+            .map(|c| {
+                c.as_ref()
+                    .map(|c| {
                         MpcConfig::builder()
-                            .pushing(&task.shape, s, &pusher, config.mu_contact)
+                            .pushing(c)
                             .horizon(config.mpc_horizon)
                             .sample_time(config.planner.sample_time)
                             .build()
@@ -708,36 +180,30 @@ impl Coordinator {
             })
             .collect::<Result<_, _>>()?;
         let pose_controller = PoseController::new(pusher.limits())?;
+        let localization = PoseGuard::new(localization, config.max_pose_age, config.max_pose_lead);
         let bb = Blackboard {
             now: Duration::ZERO,
             robot: Pose2::default(),
             object: Pose2::default(),
             robot_footprint: Footprint::robot(&pusher)?,
-            shape: task.shape,
-            pusher,
             target: task.target,
             config,
             obstacles: world.obstacles().cloned().collect(),
             world,
             planner,
+            contacts,
             checkers,
             plan: None,
             plan_exhausted: false,
             plan_version: 0,
             action: 0,
-            push_start: None,
+            push: None,
             mode: Mode::Idle,
             mpc,
             solution: None,
             was_pushing_in_contact: false,
             events: Vec::new(),
-            active: "",
         };
-        let localization = PoseGuard::new(
-            localization,
-            bb.config.max_pose_age,
-            bb.config.max_pose_lead,
-        );
         Ok(Coordinator {
             tree: Tree::new(paper_tree())?,
             bb,
@@ -745,6 +211,7 @@ impl Coordinator {
             localization,
             obstacles,
             pose_controller,
+            active: "",
             last_now: None,
             next_tick: Duration::ZERO,
             next_control: Duration::ZERO,
@@ -769,6 +236,22 @@ impl Coordinator {
     pub fn world(&self) -> &CollisionWorld {
         &self.bb.world
     }
+    /// The planner (with the pushing radius and the repositioning model in use).
+    pub fn planner(&self) -> &Planner {
+        &self.bb.planner
+    }
+    /// The contact model of each side (`None`: not pushable), shared by every consumer.
+    pub fn contacts(&self) -> &[Option<SideContact>] {
+        &self.bb.contacts
+    }
+    /// Alg. 1 for each side.
+    pub fn checkers(&self) -> &[Option<FeasibilityChecker>] {
+        &self.bb.checkers
+    }
+    /// The MPC for each side.
+    pub fn controllers(&self) -> &[Option<LtvMpc>] {
+        &self.bb.mpc
+    }
     /// The latest MPC solution, if any.
     pub fn mpc_solution(&self) -> Option<&MpcSolution> {
         self.bb.solution.as_ref().map(|s| &s.1)
@@ -790,15 +273,11 @@ impl Coordinator {
         self.bb.action
     }
     /// While pushing: the current action's reference and the sample the MPC tracks now.
-    pub fn pushing_progress(&self) -> Option<(&push_mechanics::ReferenceTrajectory, usize)> {
-        let plan = self.bb.plan.as_ref()?;
-        let (start, t0) = self.bb.push_start?;
+    pub fn pushing_progress(&self) -> Option<(&ReferenceTrajectory, usize)> {
         if self.bb.mode != Mode::Push {
             return None;
         }
-        let reference = &plan.actions.get(self.bb.action)?.trajectory;
-        let k = self.bb.tracked_index(start, t0);
-        Some((reference, k.min(reference.len() - 1)))
+        Some((self.bb.reference()?, self.bb.tracked_index()?))
     }
     /// The obstacle source's current obstacles (the world was built from them once).
     pub fn obstacles(&self) -> Vec<ConvexPolygon> {
@@ -806,7 +285,7 @@ impl Coordinator {
     }
     /// The leaf that last ran.
     pub fn active(&self) -> &'static str {
-        self.bb.active
+        self.active
     }
     /// The cause of the safety stop in force, if any.
     pub fn safety_fault(&self) -> Option<&SafetyCause> {
@@ -815,6 +294,13 @@ impl Coordinator {
     /// The task time (see [`Coordinator::step`]).
     pub fn task_time(&self) -> Duration {
         self.bb.now
+    }
+
+    /// The running leaf's name, as the paper's constant.
+    fn running_leaf(&self) -> Option<&'static str> {
+        let id = self.tree.running_leaves().next()?;
+        let name = self.tree.name(id)?;
+        names::ALL.into_iter().find(|n| *n == name)
     }
 
     /// Stops the robot for `cause`; reports it when it is of a new kind (a stale pose
@@ -888,7 +374,7 @@ impl Coordinator {
         let mut report = StepReport {
             status: None,
             command: None,
-            active: self.bb.active,
+            active: self.active,
             events: Vec::new(),
             stopped: false,
         };
@@ -945,7 +431,10 @@ impl Coordinator {
             // Those clear only at a control update that succeeds.
             fault = self.fault.clone();
         }
-        report.active = self.bb.active;
+        if let Some(leaf) = self.running_leaf() {
+            self.active = leaf;
+        }
+        report.active = self.active;
         report.events.append(&mut self.bb.events);
         match fault {
             Some(cause) => self.safety_stop(cause, &mut report),
@@ -964,17 +453,18 @@ impl Coordinator {
         // The MPC runs while pushing, and whenever a plan exists if its prediction decides
         // feasibility.
         let wanted = bb.mode == Mode::Push || bb.config.feasibility != FeasibilityCondition::Dubins;
-        if let (true, Some(plan), Some(side)) = (wanted, &bb.plan, bb.side()) {
-            let reference = &plan.actions[bb.action].trajectory;
-            let state = Pose2 {
-                x: bb.object.x,
-                y: bb.object.y,
-                theta: bb.robot.theta,
-            };
-            let start = match bb.push_start {
-                Some((k, t0)) => bb.tracked_index(k, t0),
-                None => reference.nearest_index(state),
-            };
+        let start = match bb.push {
+            Some(_) => bb.tracked_index(),
+            None => bb
+                .reference()
+                .zip(bb.pushing_state())
+                .map(|(r, s)| r.nearest_index(s)),
+        };
+        if let (true, Some(start), Some(side), Some(state)) =
+            (wanted, start, bb.side(), bb.pushing_state())
+        {
+            let reference =
+                &bb.plan.as_ref().expect("a side implies a plan").actions[bb.action].trajectory;
             if let Some(Some(mpc)) = bb.mpc.get_mut(side) {
                 match mpc.solve(state, reference, start, &bb.obstacles) {
                     Ok(sol) => bb.solution = Some((bb.now, sol)),
@@ -993,33 +483,8 @@ impl Coordinator {
             Mode::Idle => None,
             Mode::Push => bb.solution.as_ref().map(|(_, s)| s.command),
             Mode::Drive { goals, next, .. } => {
-                while *next < goals.len() {
-                    let g = goals[*next];
-                    let last = *next + 1 == goals.len();
-                    let (pos_tol, head_tol) = if last {
-                        (0.01, 0.04)
-                    } else {
-                        (0.04, f64::INFINITY)
-                    };
-                    if self.pose_controller.arrived(bb.robot, g, pos_tol, head_tol) {
-                        *next += 1;
-                    } else {
-                        break;
-                    }
-                }
-                let Some(&g) = goals.get(*next) else {
-                    return Ok(None);
-                };
-                let last = *next + 1 == goals.len();
-                let target = if last {
-                    g
-                } else {
-                    Pose2 {
-                        theta: (g.y - bb.robot.y).atan2(g.x - bb.robot.x),
-                        ..g
-                    }
-                };
-                Some(self.pose_controller.command(bb.robot, target))
+                self.pose_controller
+                    .follow(bb.robot, goals, next, bb.config.waypoints)
             }
         })
     }

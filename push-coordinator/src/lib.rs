@@ -1,24 +1,51 @@
 //! Composes the paper's behavior tree (Fig. 6) from bt-core, push-planner and push-mpc
-//! through `Robot`, `Localization` and `Obstacles` traits; runs it at its rates; a
-//! simulated world over push-mechanics' plant; logs and pictures of a run.
+//! through `Robot`, `Localization` and `Obstacles` traits; runs it at its rates behind
+//! safety wrappers; a simulated world over push-mechanics' plant; logs and pictures of a
+//! run.
+//!
+//! Everything needed to drive the coordinator is re-exported here, so a robot stack needs
+//! this one dependency: poses and commands (`Pose2`, `Unicycle`), the robot and the object
+//! (`PusherGeometry`, `VelocityLimits`, `ObjectShape`, `ConvexPolygon`), the target
+//! (`Target`), and the settings of the layers below (`PlannerConfig`, `RepositionConfig`,
+//! `FeasibilityConfig`, `ReferenceTube`, `ContactTolerance`, `ConvergenceMetric`,
+//! `WaypointTolerance`, `PlantParams`, `PoseNoise`).
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+mod blackboard;
 mod config;
 mod coordinator;
 mod error;
+mod events;
+mod leaves;
 mod log;
+mod paper_tree;
 mod safety;
 mod sim;
 mod traits;
 
+pub use blackboard::Blackboard;
 pub use config::{CoordinatorConfig, FeasibilityCondition, PlanningMode, PushingTask};
-pub use coordinator::{paper_tree, Blackboard, Coordinator, CoordinatorEvent, StepReport};
+pub use coordinator::{Coordinator, StepReport};
 pub use error::{Error, HardwareError};
+pub use events::CoordinatorEvent;
+pub use leaves::names as leaf_names;
 pub use log::{RunLog, RunRecord};
+pub use paper_tree::paper_tree;
 pub use safety::{PoseGuard, SafeRobot, SafetyCause};
 pub use sim::{Disturbance, SimConfig, SimHandles, SimWorld};
 pub use traits::{Localization, Obstacles, Robot, Stamped};
+
+pub use bt_core::Status;
+pub use push_mechanics::{
+    ContactTolerance, ConvexPolygon, ObjectShape, PlantParams, Pose2, PoseNoise, PusherGeometry,
+    SideContact, Unicycle, Vector2, VelocityLimits,
+};
+pub use push_mpc::{ConvergenceMetric, WaypointTolerance};
+pub use push_planner::{
+    FeasibilityConfig, PlannerConfig, ReferenceTube, RepositionConfig, Target,
+    AUTHORS_ARENA_RECTANGLES,
+};
 
 /// The README's examples, compiled and run as doctests.
 #[doc = include_str!("../../README.md")]

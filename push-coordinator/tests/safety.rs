@@ -347,12 +347,12 @@ mod whole_range {
                 max_clock_jump: jump,
                 move_timeout: timeout,
                 target_tolerance: tolerance,
-                standoff,
                 mu_contact: mu,
                 mpc_horizon: horizon,
-                dubins: push_planner::FeasibilityConfig {
-                    radius,
-                    ..push_planner::FeasibilityConfig::default()
+                planner: PlannerConfig {
+                    radius: Some(radius),
+                    reposition: RepositionConfig { standoff, ..RepositionConfig::default() },
+                    ..PlannerConfig::default()
                 },
                 planning: PlanningMode::Deterministic,
                 ..CoordinatorConfig::default()

@@ -17,6 +17,7 @@ mod contact;
 mod kinematics;
 mod pusher;
 mod reference;
+mod side_contact;
 
 pub use cone::MotionCone;
 pub use contact::{
@@ -26,6 +27,7 @@ pub use contact::{
 pub use kinematics::{Discretization, StickingModel};
 pub use pusher::{PusherGeometry, VelocityLimits};
 pub use reference::{ReferenceSample, ReferenceTrajectory};
+pub use side_contact::SideContact;
 mod collide;
 mod plant;
 mod rng;

@@ -127,8 +127,12 @@ impl ReferenceTrajectory {
         }
         best.0
     }
-    /// Index of the last sample at or before time `t` (0 before the start).
+    /// Index of the last sample at or before time `t` (0 before the start). A sample
+    /// within 1 ns after `t` counts as at it: times summed in steps of the sample time
+    /// and times computed from a clock differ by rounding.
     pub fn index_at(&self, t: f64) -> usize {
-        self.samples.partition_point(|s| s.t <= t).saturating_sub(1)
+        self.samples
+            .partition_point(|s| s.t <= t + 1e-9)
+            .saturating_sub(1)
     }
 }

@@ -1,7 +1,7 @@
 //! The MPC's settings, as a validated builder.
 
 use crate::Error;
-use push_mechanics::{MotionCone, ObjectShape, PusherGeometry, StickingModel};
+use push_mechanics::{MotionCone, ObjectShape, PusherGeometry, SideContact, StickingModel};
 
 /// A circle of a footprint, in the robot frame (m): obstacle constraints keep its centre at
 /// least `radius` (plus the margin) from every obstacle.
@@ -91,7 +91,8 @@ impl MpcConfig {
 #[derive(Debug, Clone)]
 pub struct MpcConfigBuilder {
     config: Settings,
-    pushing: Option<(ObjectShape, usize, PusherGeometry, f64)>,
+    pushing: Option<SideContact>,
+    motion_cone: bool,
 }
 
 /// The builder's numbers; the model, cone and footprints are derived in `build`.
@@ -133,27 +134,24 @@ impl Default for MpcConfigBuilder {
                 max_misses: 3,
             },
             pushing: None,
+            motion_cone: true,
         };
-        let shape = ObjectShape::square(0.09);
-        if let Ok(shape) = shape {
-            builder = builder.pushing(&shape, 2, &PusherGeometry::turtlebot3_burger(), 0.2);
+        let paper = ObjectShape::square(0.09).and_then(|shape| {
+            SideContact::new(&shape, 2, &PusherGeometry::turtlebot3_burger(), 0.2)
+        });
+        if let Ok(contact) = paper {
+            builder = builder.pushing(&contact);
         }
         builder
     }
 }
 
 impl MpcConfigBuilder {
-    /// Sets the model, motion cone and footprints for pushing `side` of `shape` with `pusher`
-    /// at pusher–object friction `mu_c` (the model's friction; the plant's may differ).
-    pub fn pushing(
-        mut self,
-        shape: &ObjectShape,
-        side: usize,
-        pusher: &PusherGeometry,
-        mu_c: f64,
-    ) -> Self {
-        self.pushing = Some((shape.clone(), side, pusher.clone(), mu_c));
-        let l = pusher.limits();
+    /// Takes the sticking model, motion cone, footprints and input bounds from the contact
+    /// model of the side pushed (its μ_c is the model's friction; the plant's may differ).
+    pub fn pushing(mut self, contact: &SideContact) -> Self {
+        self.pushing = Some(contact.clone());
+        let l = contact.pusher().limits();
         self.config.v_max = l.v_max;
         self.config.omega_max = l.omega_max;
         self
@@ -192,7 +190,7 @@ impl MpcConfigBuilder {
     }
     /// Turns the motion-cone rows off (for robot motions that need not keep contact).
     pub fn without_motion_cone(mut self) -> Self {
-        self.pushing = self.pushing.map(|(s, i, p, _)| (s, i, p, f64::INFINITY));
+        self.motion_cone = false;
         self
     }
     /// Obstacle handling: clearance margin (m), the distance within which an obstacle
@@ -281,29 +279,18 @@ impl MpcConfigBuilder {
         if c.max_misses > 100 {
             return Err(bad("max_consecutive_misses", "must be at most 100"));
         }
-        let Some((shape, side, pusher, mu)) = self.pushing else {
-            return Err(bad("pushing", "no object, side and robot given"));
+        let Some(contact) = self.pushing else {
+            return Err(bad("pushing", "no side contact given"));
         };
-        // +∞ is how `without_motion_cone` says "no cone"; NaN or μ ≤ 0 is a mistake.
-        if mu.is_nan() || mu <= 0.0 {
-            return Err(bad(
-                "pushing",
-                "mu_c must be positive (or +inf: no motion cone)",
-            ));
-        }
-        let s = shape.side(side)?;
-        let b = pusher.contact_distance(s);
-        let model = StickingModel::centred(b)?;
-        let cone = if mu.is_finite() {
-            Some(MotionCone::for_side(&shape, side, &pusher, mu, 0.0)?)
-        } else {
-            None
-        };
+        let model: StickingModel = *contact.model();
+        let cone = self.motion_cone.then(|| *contact.cone());
+        let d = model.offset();
         let mut circles = vec![FootprintCircle {
-            x: b,
-            y: 0.0,
-            radius: shape.circumradius(),
+            x: d.x,
+            y: d.y,
+            radius: contact.shape().circumradius(),
         }];
+        let pusher = contact.pusher();
         let fp = pusher.footprint();
         let (x0, x1) = fp
             .iter()

@@ -3,8 +3,49 @@
 use crate::Error;
 use push_mechanics::{normalize_angle, Pose2, Unicycle, VelocityLimits};
 
+use serde::{Deserialize, Serialize};
+
 /// Closer than this to the goal position (m), only the heading is steered.
 const NEAR: f64 = 0.03;
+
+/// When a waypoint of a repositioning move counts as reached.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct WaypointTolerance {
+    /// An intermediate waypoint: within this distance (m), any heading: 0.04.
+    pub pass: f64,
+    /// The last waypoint: within this distance (m): 0.01.
+    pub arrive: f64,
+    /// The last waypoint: within this heading error (rad): 0.04.
+    pub arrive_heading: f64,
+}
+
+impl Default for WaypointTolerance {
+    fn default() -> Self {
+        WaypointTolerance {
+            pass: 0.04,
+            arrive: 0.01,
+            arrive_heading: 0.04,
+        }
+    }
+}
+
+impl WaypointTolerance {
+    /// Checks the tolerances are finite and not negative.
+    pub fn validate(&self) -> Result<(), Error> {
+        if [self.pass, self.arrive, self.arrive_heading]
+            .iter()
+            .all(|v| v.is_finite() && *v >= 0.0)
+        {
+            Ok(())
+        } else {
+            Err(Error::Config {
+                field: "waypoint tolerance",
+                problem: "must be finite and not negative".into(),
+            })
+        }
+    }
+}
 
 /// A pose-stabilising unicycle controller for repositioning moves (robot not in contact):
 /// the polar-coordinate law of Aicardi et al. / Astolfi, `v = k_ρ ρ cos α`,
@@ -93,6 +134,41 @@ impl PoseController {
         Unicycle::new(v / scale, w / scale)
     }
 
+    /// Follows `waypoints` (world frame) from `*next`: skips those already reached (an
+    /// intermediate one within `tolerance.pass`, the last within `arrive` and
+    /// `arrive_heading`), then steers to the next, facing it while passing intermediate
+    /// ones. `None` once the last is reached.
+    pub fn follow(
+        &self,
+        robot: Pose2,
+        waypoints: &[Pose2],
+        next: &mut usize,
+        tolerance: WaypointTolerance,
+    ) -> Option<Unicycle> {
+        while let Some(&g) = waypoints.get(*next) {
+            let last = *next + 1 == waypoints.len();
+            let reached = if last {
+                self.arrived(robot, g, tolerance.arrive, tolerance.arrive_heading)
+            } else {
+                robot.distance(g) <= tolerance.pass
+            };
+            if !reached {
+                break;
+            }
+            *next += 1;
+        }
+        let g = *waypoints.get(*next)?;
+        let target = if *next + 1 == waypoints.len() {
+            g
+        } else {
+            Pose2 {
+                theta: (g.y - robot.y).atan2(g.x - robot.x),
+                ..g
+            }
+        };
+        Some(self.command(robot, target))
+    }
+
     /// `true` when `robot` is within `position_tolerance` (m) and `heading_tolerance` (rad)
     /// of `goal`.
     pub fn arrived(
@@ -104,5 +180,37 @@ impl PoseController {
     ) -> bool {
         robot.distance(goal) <= position_tolerance
             && normalize_angle(goal.theta - robot.theta).abs() <= heading_tolerance
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use push_mechanics::integrate_arc;
+
+    #[test]
+    fn following_waypoints_passes_each_and_stops_at_the_last() {
+        let ctl = PoseController::new(VelocityLimits::TURTLEBOT3_BURGER).unwrap();
+        let way = [
+            Pose2::new(0.3, 0.0, 0.0).unwrap(),
+            Pose2::new(0.3, 0.3, 0.0).unwrap(),
+            Pose2::new(0.0, 0.3, 3.0).unwrap(),
+        ];
+        let (mut p, mut next, mut passed) = (Pose2::default(), 0, vec![]);
+        for _ in 0..5000 {
+            let before = next;
+            let Some(u) = ctl.follow(p, &way, &mut next, WaypointTolerance::default()) else {
+                break;
+            };
+            if next != before {
+                passed.push(p);
+            }
+            p = integrate_arc(p, u, 0.02);
+        }
+        assert_eq!(next, 3);
+        assert!(ctl.arrived(p, way[2], 0.01, 0.04));
+        // Each intermediate waypoint was passed within its tolerance, in order.
+        assert_eq!(passed.len(), 2);
+        assert!(passed[0].distance(way[0]) <= 0.04 && passed[1].distance(way[1]) <= 0.04);
     }
 }

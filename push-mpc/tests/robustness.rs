@@ -64,8 +64,13 @@ proptest! {
     ) {
         let shape = push_mechanics::ObjectShape::square(0.09).unwrap();
         let pusher = push_mechanics::PusherGeometry::turtlebot3_burger();
+        // μ_c is validated where the contact model is built.
+        let Ok(contact) = push_mechanics::SideContact::new(&shape, 2, &pusher, mu) else {
+            prop_assert!(mu.is_nan() || mu <= 0.0 || mu.is_infinite());
+            return Ok(());
+        };
         let built = MpcConfig::builder()
-            .pushing(&shape, 2, &pusher, mu)
+            .pushing(&contact)
             .horizon(horizon)
             .sample_time(dt)
             .weights([q, q, q], [r, r])
@@ -77,8 +82,7 @@ proptest! {
         if let Ok(c) = built {
             prop_assert!(c.horizon() >= 1 && c.horizon() <= 1000);
             prop_assert!(c.sample_time().is_finite() && c.sample_time() > 0.0);
-            prop_assert!(!mu.is_nan() && mu > 0.0);
-            prop_assert!(c.cone().is_some() == mu.is_finite());
+            prop_assert!(c.cone().is_some());
             prop_assert!(deadline.is_finite() && deadline > 0.0);
             let horizon = c.horizon();
             let mut mpc = LtvMpc::new(c).unwrap();

@@ -4,7 +4,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use push_mechanics::{
-    ObjectShape, Pose2, PusherGeometry, ReferenceTrajectory, StickingModel, Unicycle, Vector2,
+    ObjectShape, Pose2, PusherGeometry, ReferenceTrajectory, SideContact, Unicycle, Vector2,
 };
 use push_planner::{
     CollisionWorld, DubinsPath, Feasibility, FeasibilityChecker, FeasibilityConfig, Planner,
@@ -22,8 +22,10 @@ fn bench(c: &mut Criterion) {
     let shape = ObjectShape::square(0.09).unwrap();
     let robot = PusherGeometry::turtlebot3_burger();
     let world = CollisionWorld::authors_arena();
-    let model = StickingModel::centred(0.08).unwrap();
-    let checker = FeasibilityChecker::new(&shape, &robot, 2, FeasibilityConfig::default()).unwrap();
+    let contacts = SideContact::all_sides(&shape, &robot, 0.2).unwrap();
+    let contact = contacts[2].clone().unwrap();
+    let model = *contact.model();
+    let checker = FeasibilityChecker::new(&contact, 0.47, FeasibilityConfig::default()).unwrap();
 
     // Worst case: the reference lies beyond the lower block, every path runs into it.
     let beyond = ReferenceTrajectory::from_commands(
@@ -58,7 +60,7 @@ fn bench(c: &mut Criterion) {
         bench.iter(|| black_box(checker.check(&ahead, black_box(near), &world)))
     });
 
-    let planner = Planner::new(shape, robot, world, PlannerConfig::default()).unwrap();
+    let planner = Planner::new(&contacts, world, PlannerConfig::default()).unwrap();
     let mut group = c.benchmark_group("full_plan");
     group.sample_size(20);
     let mut seed = 0;
@@ -66,8 +68,7 @@ fn bench(c: &mut Criterion) {
         bench.iter(|| {
             seed += 1;
             let p = Planner::new(
-                ObjectShape::square(0.09).unwrap(),
-                PusherGeometry::turtlebot3_burger(),
+                &contacts,
                 planner.world().clone(),
                 PlannerConfig {
                     seed,

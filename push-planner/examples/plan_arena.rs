@@ -1,7 +1,7 @@
 //! Plans the paper's corridor task in the authors' arena and prints the plan; with
 //! `--svg FILE` also draws it. `cargo run --release -p push-planner --example plan_arena`
 
-use push_mechanics::{ObjectShape, Pose2, PusherGeometry, Vector2};
+use push_mechanics::{ObjectShape, Pose2, PusherGeometry, SideContact, Vector2};
 use push_planner::{render_svg, CollisionWorld, Planner, PlannerConfig, Target};
 use std::time::Instant;
 
@@ -18,8 +18,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ..PlannerConfig::default()
     };
     let planner = Planner::new(
-        ObjectShape::square(0.09)?,
-        PusherGeometry::turtlebot3_burger(),
+        &SideContact::all_sides(
+            &ObjectShape::square(0.09)?,
+            &PusherGeometry::turtlebot3_burger(),
+            0.2,
+        )?,
         CollisionWorld::authors_arena(),
         config,
     )?;

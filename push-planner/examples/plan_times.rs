@@ -1,7 +1,7 @@
 //! Median and p95 time of a full plan in the authors' arena over 100 seeds (criterion gives
 //! no percentiles): `cargo run --release -p push-planner --example plan_times`
 
-use push_mechanics::{ObjectShape, Pose2, PusherGeometry, Vector2};
+use push_mechanics::{ObjectShape, Pose2, PusherGeometry, SideContact, Vector2};
 use push_planner::{CollisionWorld, Planner, PlannerConfig, Target};
 use std::time::Instant;
 
@@ -11,8 +11,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut failures = 0;
     for seed in 0..100 {
         let planner = Planner::new(
-            ObjectShape::square(0.09)?,
-            PusherGeometry::turtlebot3_burger(),
+            &SideContact::all_sides(
+                &ObjectShape::square(0.09)?,
+                &PusherGeometry::turtlebot3_burger(),
+                0.2,
+            )?,
             CollisionWorld::authors_arena(),
             PlannerConfig {
                 seed,

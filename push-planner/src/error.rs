@@ -10,6 +10,15 @@ pub enum Error {
     /// A turning radius that is not positive and finite.
     #[error("turning radius must be positive and finite, got {0}")]
     BadRadius(f64),
+    /// A turning radius tighter than the contact's motion cone allows: the pushed object
+    /// would slip.
+    #[error("turning radius {radius} m is below the motion cone's R_min of {min_radius} m")]
+    RadiusBelowMotionCone {
+        /// The radius asked for (m).
+        radius: f64,
+        /// The smallest the contact allows (m).
+        min_radius: f64,
+    },
     /// A sampling step or gap that is not positive and finite.
     #[error("{what} must be positive and finite, got {value}")]
     BadStep {

@@ -1,9 +1,7 @@
 //! The paper's Alg. 1: is the current reference still reachable by a collision-free Dubins path?
 
 use crate::{CollisionWorld, DubinsPath, Error, Footprint};
-use push_mechanics::{
-    ideal_robot_pose, ObjectShape, Pose2, PusherGeometry, ReferenceTrajectory, StickingModel,
-};
+use push_mechanics::{normalize_angle, Pose2, ReferenceTrajectory, SideContact};
 use serde::{Deserialize, Serialize};
 
 /// How paths are checked: a pose every `step` metres of arc length; with
@@ -61,25 +59,50 @@ impl CollisionWorld {
 /// Most poses [`CollisionWorld::path_collision`] checks on one path.
 pub const MAX_PATH_CHECKS: usize = 1_000_000;
 
-/// Alg. 1's settings.
+/// The on-reference tube: an object within `distance` and `heading` of a reference
+/// sample (its ideal pushing state against the sample's) is on the reference, feasible
+/// without a Dubins path. Pure Alg. 1 needs a full Dubins loop to rejoin a pose a
+/// millimetre to the side, which near walls collides: the paper's false negatives.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceTube {
+    /// Position tolerance (m): 0.02, the motion-capture noise's order.
+    pub distance: f64,
+    /// Heading tolerance (rad): 0.1.
+    pub heading: f64,
+}
+
+impl Default for ReferenceTube {
+    fn default() -> Self {
+        ReferenceTube {
+            distance: 0.02,
+            heading: 0.1,
+        }
+    }
+}
+
+/// Alg. 1's settings (the turning radius is the planner's, given to
+/// [`FeasibilityChecker::new`], so the two cannot differ).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct FeasibilityConfig {
-    /// Dubins turning radius of the robot's path (m): the authors' 0.47.
-    pub radius: f64,
-    /// How each candidate path is checked.
+    /// How each candidate path is checked: every 0.1 m, no inflation (the authors').
     pub sampling: Sampling,
     /// Candidates start this far (m, along the reference) ahead of the nearest sample: a
     /// pose right beside the object needs a full Dubins loop, one a little ahead only an
-    /// S-curve. Changes the order of examination, never the verdict.
+    /// S-curve. Changes the order of examination, never the verdict: 0.25.
     pub lookahead: f64,
+    /// The on-reference tube tested before the Dubins paths (`None`: the paper's Alg. 1
+    /// alone, the default).
+    pub tube: Option<ReferenceTube>,
 }
 
 impl Default for FeasibilityConfig {
     fn default() -> Self {
         FeasibilityConfig {
-            radius: 0.47,
             sampling: Sampling::default(),
             lookahead: 0.25,
+            tube: None,
         }
     }
 }
@@ -97,6 +120,11 @@ pub enum Feasibility {
         /// Candidates examined.
         examined: usize,
     },
+    /// The object is within the [`ReferenceTube`] of sample `index`: on the reference.
+    OnReference {
+        /// The sample it is on.
+        index: usize,
+    },
     /// No sample is reachable.
     Infeasible {
         /// Why.
@@ -107,9 +135,12 @@ pub enum Feasibility {
 }
 
 impl Feasibility {
-    /// `true` for [`Feasibility::Feasible`].
+    /// `true` for [`Feasibility::Feasible`] and [`Feasibility::OnReference`].
     pub fn is_feasible(&self) -> bool {
-        matches!(self, Feasibility::Feasible { .. })
+        matches!(
+            self,
+            Feasibility::Feasible { .. } | Feasibility::OnReference { .. }
+        )
     }
 }
 
@@ -135,36 +166,40 @@ pub enum Infeasibility {
 /// ```
 /// use push_planner::{CollisionWorld, FeasibilityChecker, FeasibilityConfig};
 /// use push_mechanics::*;
-/// let shape = ObjectShape::square(0.09).unwrap();
-/// let robot = PusherGeometry::turtlebot3_burger();
+/// let contact = SideContact::new(&ObjectShape::square(0.09).unwrap(), 2,
+///     &PusherGeometry::turtlebot3_burger(), 0.2).unwrap();
 /// let world = CollisionWorld::authors_arena();
-/// let model = StickingModel::centred(0.08).unwrap();
 /// let start = Pose2::new(-0.3, 0.5, 0.0).unwrap(); // pushing state at the corridor's mouth
-/// let reference = ReferenceTrajectory::from_commands(start, &[Unicycle::new(0.05, 0.0); 200], 0.1, &model, 2).unwrap();
-/// let checker = FeasibilityChecker::new(&shape, &robot, 2, FeasibilityConfig::default()).unwrap();
+/// let reference = ReferenceTrajectory::from_commands(start, &[Unicycle::new(0.05, 0.0); 200], 0.1, contact.model(), 2).unwrap();
+/// let checker = FeasibilityChecker::new(&contact, 0.47, FeasibilityConfig::default()).unwrap();
 /// let object = Pose2::new(-0.3, 0.52, 0.05).unwrap(); // a little off
 /// assert!(checker.check(&reference, object, &world).unwrap().is_feasible());
 /// ```
 #[derive(Debug, Clone)]
 pub struct FeasibilityChecker {
-    shape: ObjectShape,
-    pusher: PusherGeometry,
-    side: usize,
+    contact: SideContact,
+    radius: f64,
     footprint: Footprint,
-    model: StickingModel,
     config: FeasibilityConfig,
 }
 
 impl FeasibilityChecker {
-    /// Prepares the check for pushing `side` of `shape` with `pusher`.
+    /// Prepares the check for pushing `contact`'s side along Dubins paths of turning
+    /// radius `radius` (m), which must respect the contact's motion cone
+    /// ([`Error::RadiusBelowMotionCone`]).
     pub fn new(
-        shape: &ObjectShape,
-        pusher: &PusherGeometry,
-        side: usize,
+        contact: &SideContact,
+        radius: f64,
         config: FeasibilityConfig,
     ) -> Result<Self, Error> {
-        if !(config.radius.is_finite() && config.radius > 0.0 && config.radius <= 1e3) {
-            return Err(Error::BadRadius(config.radius));
+        if !(radius.is_finite() && radius > 0.0 && radius <= 1e3) {
+            return Err(Error::BadRadius(radius));
+        }
+        if radius < contact.min_radius() {
+            return Err(Error::RadiusBelowMotionCone {
+                radius,
+                min_radius: contact.min_radius(),
+            });
         }
         if !(config.lookahead.is_finite() && config.lookahead >= 0.0 && config.lookahead <= 1e4) {
             return Err(Error::BadStep {
@@ -178,13 +213,22 @@ impl FeasibilityChecker {
                 value: config.sampling.step,
             });
         }
-        let s = shape.side(side)?;
+        if let Some(t) = config.tube {
+            if !(t.distance.is_finite()
+                && t.distance >= 0.0
+                && t.heading.is_finite()
+                && t.heading >= 0.0)
+            {
+                return Err(Error::BadStep {
+                    what: "reference tube",
+                    value: t.distance,
+                });
+            }
+        }
         Ok(FeasibilityChecker {
-            shape: shape.clone(),
-            pusher: pusher.clone(),
-            side,
-            footprint: Footprint::in_contact(shape, side, pusher)?,
-            model: StickingModel::centred(pusher.contact_distance(s))?,
+            footprint: Footprint::in_contact(contact)?,
+            contact: contact.clone(),
+            radius,
             config,
         })
     }
@@ -194,22 +238,40 @@ impl FeasibilityChecker {
         &self.footprint
     }
 
-    /// Alg. 1 for the object at `object` (world frame) and `reference`.
+    /// The turning radius of the checked paths (m).
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
+    /// Alg. 1 (after the tube, if configured) for the object at `object` (world frame)
+    /// and `reference`.
     pub fn check(
         &self,
         reference: &ReferenceTrajectory,
         object: Pose2,
         world: &CollisionWorld,
     ) -> Result<Feasibility, Error> {
-        let robot = ideal_robot_pose(object, &self.shape, self.side, &self.pusher)?;
+        let object = object.validated()?;
+        let samples = reference.samples();
+        if let Some(tube) = self.config.tube {
+            let state = self.contact.ideal_pushing_state(object);
+            let on = samples.iter().position(|s| {
+                s.state.distance(state) <= tube.distance
+                    && normalize_angle(s.state.theta - state.theta).abs() <= tube.heading
+            });
+            if let Some(index) = on {
+                return Ok(Feasibility::OnReference { index });
+            }
+        }
+        let robot = self.contact.robot_pose(object);
         if world.collides(&self.footprint, robot) {
             return Ok(Feasibility::Infeasible {
                 reason: Infeasibility::StartInCollision,
                 examined: 0,
             });
         }
-        let samples = reference.samples();
-        let here = self.model.object_state(robot);
+        let model = self.contact.model();
+        let here = model.object_state(robot);
         let nearest = reference.nearest_index(here);
         let mut first = nearest;
         let mut along = 0.0;
@@ -222,8 +284,8 @@ impl FeasibilityChecker {
         let mut examined = 0;
         for index in order {
             examined += 1;
-            let goal = self.model.robot_pose(samples[index].state);
-            let path = DubinsPath::shortest(robot, goal, self.config.radius)?;
+            let goal = model.robot_pose(samples[index].state);
+            let path = DubinsPath::shortest(robot, goal, self.radius)?;
             if world
                 .path_collision(&self.footprint, &path, self.config.sampling)
                 .is_none()
@@ -242,16 +304,16 @@ impl FeasibilityChecker {
     }
 }
 
-/// Alg. 1 as one call: is `reference` (for its side) reachable from the object at `object`
-/// (world frame) in `world`? See [`FeasibilityChecker`] for repeated checks.
+/// Alg. 1 as one call: is `reference` reachable from the object at `object` (world frame)
+/// in `world`, pushing `contact`'s side on paths of radius `radius`? See
+/// [`FeasibilityChecker`] for repeated checks.
 pub fn is_reference_feasible(
     reference: &ReferenceTrajectory,
     object: Pose2,
-    shape: &ObjectShape,
-    pusher: &PusherGeometry,
+    contact: &SideContact,
+    radius: f64,
     world: &CollisionWorld,
     config: FeasibilityConfig,
 ) -> Result<Feasibility, Error> {
-    FeasibilityChecker::new(shape, pusher, reference.side(), config)?
-        .check(reference, object, world)
+    FeasibilityChecker::new(contact, radius, config)?.check(reference, object, world)
 }

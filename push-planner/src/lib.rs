@@ -9,6 +9,7 @@ mod feasibility;
 mod grid;
 mod kdtree;
 mod planner;
+mod reposition;
 mod svg;
 mod world;
 
@@ -16,11 +17,12 @@ pub use dubins::{DubinsPath, DubinsWord, Segment};
 pub use error::Error;
 pub use feasibility::{
     is_reference_feasible, Feasibility, FeasibilityChecker, FeasibilityConfig, Infeasibility,
-    Sampling, MAX_PATH_CHECKS,
+    ReferenceTube, Sampling, MAX_PATH_CHECKS,
 };
 pub use grid::{OccupancyGrid, MAX_GRID_OBSTACLES};
 pub use planner::{
     ManipulationPlan, Planner, PlannerConfig, PushAction, Target, MAX_REFERENCE_SAMPLES,
 };
+pub use reposition::RepositionConfig;
 pub use svg::{render_svg, SvgFrame, SIDE_COLOURS};
 pub use world::{CollisionWorld, Footprint, AUTHORS_ARENA_RECTANGLES, MAX_PART_VERTICES};

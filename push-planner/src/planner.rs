@@ -2,11 +2,12 @@
 //! trajectories tied to the object's sides.
 
 use crate::kdtree::PointTree;
-use crate::{CollisionWorld, DubinsPath, Error, Footprint, Sampling};
+use crate::{CollisionWorld, DubinsPath, Error, Footprint, RepositionConfig, Sampling};
 use push_mechanics::{
-    contact_offset, ideal_robot_pose, normalize_angle, ObjectShape, Pose2, PusherGeometry,
-    ReferenceSample, ReferenceTrajectory, SplitMix64, StickingModel, Unicycle, Vector2,
+    normalize_angle, ObjectShape, Pose2, PusherGeometry, ReferenceSample, ReferenceTrajectory,
+    SideContact, SplitMix64, Unicycle, Vector2,
 };
+use serde::{Deserialize, Serialize};
 use std::collections::{BinaryHeap, HashMap};
 use std::time::{Duration, Instant};
 
@@ -20,10 +21,21 @@ pub enum Target {
 }
 
 impl Target {
-    fn position(&self) -> Vector2<f64> {
+    /// The target position.
+    pub fn position(&self) -> Vector2<f64> {
         match self {
             Target::Position(p) => *p,
             Target::Pose(p) => p.position(),
+        }
+    }
+
+    /// The paper's ObjectAtTarget?: the object's centre within `distance` (m) of the
+    /// target and, for a pose target, its heading within `heading` (rad).
+    pub fn reached(&self, object: Pose2, distance: f64, heading: f64) -> bool {
+        let close = (object.position() - self.position()).norm() <= distance;
+        match self {
+            Target::Position(_) => close,
+            Target::Pose(p) => close && normalize_angle(object.theta - p.theta).abs() <= heading,
         }
     }
 }
@@ -54,11 +66,19 @@ pub struct ManipulationPlan {
     pub iterations: usize,
 }
 
-/// Planner settings (SI units).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Planner settings (SI units); [`PlannerConfig::validate`] checks them, `Planner::new`
+/// refuses what it rejects. Serde: any field may be left out (its default applies),
+/// unknown fields are refused.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct PlannerConfig {
-    /// Turning radius of pushing paths (m): the authors' 0.47.
-    pub radius: f64,
+    /// Turning radius of pushing paths (m), for the planner and Alg. 1 alike. `None` (the
+    /// default): the largest R_min of the pushable sides' motion cones times
+    /// `1 + radius_margin` (the authors' 0.47 m for their box and robot). A radius below
+    /// R_min is refused ([`Error::RadiusBelowMotionCone`]).
+    pub radius: Option<f64>,
+    /// Margin over R_min when `radius` is `None`: 0.175 (0.40 m × 1.175 = 0.47 m).
+    pub radius_margin: f64,
     /// Pushing speed (m/s): 0.05.
     pub push_speed: f64,
     /// Reference sample time (s): 0.1.
@@ -77,8 +97,8 @@ pub struct PlannerConfig {
     pub clearance_weight: f64,
     /// Cost of one repositioning (side change), in metres of pushing.
     pub side_change_cost: f64,
-    /// Distance the robot backs off and approaches from (m): 0.25.
-    pub standoff: f64,
+    /// How the robot repositions between pushes (standoff 0.25 m, …).
+    pub reposition: RepositionConfig,
     /// How A* edges are checked.
     pub sampling: Sampling,
     /// How far ahead along the waypoints one A* edge may reach.
@@ -104,7 +124,8 @@ pub struct PlannerConfig {
 impl Default for PlannerConfig {
     fn default() -> Self {
         PlannerConfig {
-            radius: 0.47,
+            radius: None,
+            radius_margin: 0.175,
             push_speed: 0.05,
             sample_time: 0.1,
             iterations: 1500,
@@ -114,7 +135,7 @@ impl Default for PlannerConfig {
             clearance: 0.12,
             clearance_weight: 0.05,
             side_change_cost: 1.0,
-            standoff: 0.25,
+            reposition: RepositionConfig::default(),
             sampling: Sampling {
                 step: 0.05,
                 guaranteed_gap: true,
@@ -139,26 +160,26 @@ impl Default for PlannerConfig {
 ///    side change costs a repositioning, allowed only where the robot alone has room to
 ///    back off by the standoff, go round the object and approach the new side.
 ///
-/// ```no_run
+/// ```
 /// use push_planner::{CollisionWorld, Planner, PlannerConfig, Target};
 /// use push_mechanics::*;
-/// let planner = Planner::new(ObjectShape::square(0.09).unwrap(), PusherGeometry::turtlebot3_burger(),
-///     CollisionWorld::authors_arena(), PlannerConfig::default()).unwrap();
+/// let contacts = SideContact::all_sides(&ObjectShape::square(0.09).unwrap(),
+///     &PusherGeometry::turtlebot3_burger(), 0.2).unwrap();
+/// let planner = Planner::new(&contacts, CollisionWorld::authors_arena(), PlannerConfig::default()).unwrap();
+/// assert!((planner.radius() - 0.47).abs() < 1e-9);
 /// let plan = planner.plan(Pose2::new(-0.35, -0.5, 0.0).unwrap(), Target::Position(Vector2::new(1.9, 1.0))).unwrap();
 /// assert!(!plan.actions.is_empty());
 /// ```
 #[derive(Debug, Clone)]
 pub struct Planner {
-    shape: ObjectShape,
-    pusher: PusherGeometry,
+    contacts: Vec<Option<SideContact>>,
     world: CollisionWorld,
     config: PlannerConfig,
-    contact: Vec<Footprint>,
+    radius: f64,
+    /// Robot + object in contact, per side (`None`: not pushable).
+    footprints: Vec<Option<Footprint>>,
     robot: Footprint,
     object: Footprint,
-    /// Robot heading minus object heading when pushing each side.
-    side_angle: Vec<f64>,
-    models: Vec<StickingModel>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -203,9 +224,12 @@ impl PlannerConfig {
         let c = self;
         let positive = |v: f64| v.is_finite() && v > 0.0;
         let non_negative = |v: f64| v.is_finite() && v >= 0.0;
-        if !positive(c.radius) || c.radius > 1e3 {
-            return Err(Error::BadRadius(c.radius));
+        if let Some(r) = c.radius {
+            if !positive(r) || r > 1e3 {
+                return Err(Error::BadRadius(r));
+            }
         }
+        c.reposition.validate()?;
         for (ok, field, problem) in [
             (
                 positive(c.push_speed) && c.push_speed <= 10.0,
@@ -253,9 +277,9 @@ impl PlannerConfig {
                 "must be ≥ 0 and finite",
             ),
             (
-                positive(c.standoff),
-                "standoff",
-                "must be positive and finite",
+                non_negative(c.radius_margin) && c.radius_margin <= 10.0,
+                "radius_margin",
+                "must be in [0, 10]",
             ),
             (
                 positive(c.sampling.step) && c.sampling.step >= 1e-4,
@@ -304,6 +328,25 @@ impl PlannerConfig {
         }
         Ok(())
     }
+
+    /// The pushing radius for these contact models (see [`PlannerConfig::radius`]).
+    pub fn pushing_radius(&self, contacts: &[Option<SideContact>]) -> Result<f64, Error> {
+        let min_radius = contacts
+            .iter()
+            .flatten()
+            .map(SideContact::min_radius)
+            .fold(0.0, f64::max);
+        let radius = self
+            .radius
+            .unwrap_or(min_radius * (1.0 + self.radius_margin));
+        if !(radius.is_finite() && radius > 0.0 && radius <= 1e3) {
+            return Err(Error::BadRadius(radius));
+        }
+        if radius < min_radius {
+            return Err(Error::RadiusBelowMotionCone { radius, min_radius });
+        }
+        Ok(radius)
+    }
 }
 
 /// Wall-clock deadline of one plan, if the caller asked for one.
@@ -320,53 +363,60 @@ impl Deadline {
 }
 
 impl Planner {
-    /// A planner for `shape` pushed by `pusher` in `world`.
+    /// A planner for the object and robot of `contacts` (one per side of the object,
+    /// `None` for sides that cannot be pushed, as [`SideContact::all_sides`] gives) in
+    /// `world`.
     pub fn new(
-        shape: ObjectShape,
-        pusher: PusherGeometry,
+        contacts: &[Option<SideContact>],
         world: CollisionWorld,
         config: PlannerConfig,
     ) -> Result<Self, Error> {
         config.validate()?;
-        let mut contact = Vec::new();
-        let mut side_angle = Vec::new();
-        let mut models = Vec::new();
-        for side in 0..shape.sides().len() {
-            // Sides wider than the bumper cannot be pushed in full contact: left out.
-            match contact_offset(&shape, side, &pusher) {
-                Ok(o) => {
-                    contact.push(Footprint::in_contact(&shape, side, &pusher)?);
-                    side_angle.push(-o.theta);
-                    models.push(
-                        StickingModel::new(o.x, o.y)
-                            .or_else(|_| StickingModel::centred(o.x.abs().max(1e-6)))?,
-                    );
-                }
-                Err(push_mechanics::Error::SideWiderThanBumper { .. }) => {
-                    contact.push(Footprint::robot(&pusher)?);
-                    side_angle.push(f64::NAN);
-                    models.push(StickingModel::centred(1.0)?);
-                }
-                Err(e) => return Err(e.into()),
-            }
-        }
-        if side_angle.iter().all(|a| a.is_nan()) {
+        let Some(any) = contacts.iter().flatten().next() else {
             return Err(Error::Config {
-                field: "shape",
+                field: "contacts",
                 problem: "no side fits on the bumper",
             });
+        };
+        let (shape, pusher): (&ObjectShape, &PusherGeometry) = (any.shape(), any.pusher());
+        if contacts.len() != shape.sides().len()
+            || contacts.iter().enumerate().any(|(i, c)| {
+                c.as_ref()
+                    .is_some_and(|c| c.side() != i || c.shape() != shape || c.pusher() != pusher)
+            })
+        {
+            return Err(Error::Config {
+                field: "contacts",
+                problem: "must be one per side, in order, of one object and one robot",
+            });
         }
+        let radius = config.pushing_radius(contacts)?;
+        let footprints = contacts
+            .iter()
+            .map(|c| c.as_ref().map(Footprint::in_contact).transpose())
+            .collect::<Result<_, _>>()?;
         Ok(Planner {
-            robot: Footprint::robot(&pusher)?,
-            object: Footprint::object(&shape)?,
-            shape,
-            pusher,
+            robot: Footprint::robot(pusher)?,
+            object: Footprint::object(shape)?,
+            contacts: contacts.to_vec(),
             world,
             config,
-            contact,
-            side_angle,
-            models,
+            radius,
+            footprints,
         })
+    }
+
+    /// The pushing radius in use (m): [`PlannerConfig::pushing_radius`].
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+    /// The contact models, one per side.
+    pub fn contacts(&self) -> &[Option<SideContact>] {
+        &self.contacts
+    }
+    /// The robot's footprint alone (robot frame).
+    pub fn robot_footprint(&self) -> &Footprint {
+        &self.robot
     }
 
     /// The collision world.
@@ -379,7 +429,12 @@ impl Planner {
     }
     /// The robot+object footprint in contact on `side` (robot frame).
     pub fn contact_footprint(&self, side: usize) -> Option<&Footprint> {
-        self.contact.get(side)
+        self.footprints.get(side)?.as_ref()
+    }
+
+    fn contact(&self, side: usize) -> &SideContact {
+        // Search nodes carry only pushable sides.
+        self.contacts[side].as_ref().expect("a pushable side")
     }
 
     /// Plans from the object at `object` (world frame) to `target`: from the start, or
@@ -613,8 +668,7 @@ impl Planner {
     }
 
     fn robot_at(&self, object_position: Vector2<f64>, heading: f64, side: usize) -> Pose2 {
-        let model = &self.models[side];
-        model.robot_pose(Pose2 {
+        self.contact(side).model().robot_pose(Pose2 {
             x: object_position.x,
             y: object_position.y,
             theta: normalize_angle(heading),
@@ -622,26 +676,12 @@ impl Planner {
     }
 
     /// Can the robot alone reach full contact with side `to` of the object at `object`?
-    /// It must fit at the contact pose and on a straight approach to it from the standoff,
-    /// or, in tight places, from half of it or from 8 cm.
+    /// The tree's AlignWithSide! drives to the same approach pose.
     fn can_reposition(&self, object: Pose2, to: usize) -> bool {
-        let Ok(contact) = ideal_robot_pose(object, &self.shape, to, &self.pusher) else {
-            return false;
-        };
-        let (s, c) = contact.theta.sin_cos();
-        let clear = |d: f64| {
-            (0..=5).all(|k| {
-                let back = d * k as f64 / 5.0;
-                let p = Pose2 {
-                    x: contact.x - c * back,
-                    y: contact.y - s * back,
-                    theta: contact.theta,
-                };
-                !self.world.collides(&self.robot, p)
-            })
-        };
-        let standoff = self.config.standoff;
-        [standoff, 0.5 * standoff, 0.08].into_iter().any(clear)
+        self.config
+            .reposition
+            .approach_pose(self.contact(to), object, &self.world, &self.robot)
+            .is_some()
     }
 
     #[allow(clippy::type_complexity)]
@@ -665,9 +705,10 @@ impl Planner {
             };
             (b.y - a.y).atan2(b.x - a.x)
         };
-        let sides: Vec<usize> = (0..self.side_angle.len())
-            .filter(|&s| !self.side_angle[s].is_nan())
+        let sides: Vec<usize> = (0..self.contacts.len())
+            .filter(|&s| self.contacts[s].is_some())
             .collect();
+        let side_angle = |s: usize| self.contact(s).heading_offset();
         let mut nodes: Vec<SearchNode> = Vec::new();
         let mut heap = BinaryHeap::new();
         let mut best: HashMap<(usize, usize, i64), f64> = HashMap::new();
@@ -683,7 +724,7 @@ impl Planner {
             }
         };
         for &s in &sides {
-            let heading = object.theta + self.side_angle[s];
+            let heading = object.theta + side_angle(s);
             if !self.can_reposition(object, s) {
                 continue;
             }
@@ -737,13 +778,13 @@ impl Planner {
                 for extra in 0..candidates {
                     let end_heading = match (j == last, target) {
                         (true, Target::Pose(_)) if extra > 0 => continue,
-                        (true, Target::Pose(p)) => p.theta + self.side_angle[node.side],
+                        (true, Target::Pose(p)) => p.theta + side_angle(node.side),
                         _ if extra == c.extra_headings + 1 => chord,
                         _ if extra == c.extra_headings + 2 => node.heading,
                         _ => direction(j) + offset(extra),
                     };
                     let end_pose = self.robot_at(waypoints[j], end_heading, node.side);
-                    let Ok(path) = DubinsPath::shortest(start_pose, end_pose, c.radius) else {
+                    let Ok(path) = DubinsPath::shortest(start_pose, end_pose, self.radius) else {
                         continue;
                     };
                     let total = cost + path.length();
@@ -753,7 +794,13 @@ impl Planner {
                     }
                     if self
                         .world
-                        .path_collision(&self.contact[node.side], &path, c.sampling)
+                        .path_collision(
+                            self.footprints[node.side]
+                                .as_ref()
+                                .expect("a pushable side"),
+                            &path,
+                            c.sampling,
+                        )
                         .is_some()
                     {
                         continue;
@@ -777,7 +824,7 @@ impl Planner {
             }
             // Change sides here: the object keeps its orientation, the robot repositions.
             if node.path.is_some() {
-                let object_heading = node.heading - self.side_angle[node.side];
+                let object_heading = node.heading - side_angle(node.side);
                 let here = waypoints[node.waypoint];
                 let object_pose = Pose2 {
                     x: here.x,
@@ -788,7 +835,7 @@ impl Planner {
                     if s == node.side {
                         continue;
                     }
-                    let heading = object_heading + self.side_angle[s];
+                    let heading = object_heading + side_angle(s);
                     let total = cost + c.side_change_cost;
                     let k = key(node.waypoint, s, heading);
                     if best.get(&k).is_some_and(|&b| b <= total) {
@@ -855,7 +902,7 @@ impl Planner {
     fn timed(&self, paths: &[DubinsPath], side: usize) -> Result<ReferenceTrajectory, Error> {
         let c = &self.config;
         let ds = c.push_speed * c.sample_time;
-        let model = &self.models[side];
+        let model = self.contact(side).model();
         let total: f64 = paths.iter().map(|p| p.length() / ds + 2.0).sum();
         if total.is_nan() || total > MAX_REFERENCE_SAMPLES as f64 {
             return Err(Error::TooLarge {

@@ -4,7 +4,7 @@ use crate::Error;
 use parry2d_f64::math::{Pose as ParryPose, Vector as ParryVector};
 use parry2d_f64::shape::ConvexPolygon as ParryPolygon;
 use push_mechanics::{
-    contact_offset, separation, ConvexPolygon, ObjectShape, Pose2, PusherGeometry, Vector2,
+    separation, ConvexPolygon, ObjectShape, Pose2, PusherGeometry, SideContact, Vector2,
 };
 
 fn to_parry(v: &Vector2<f64>) -> ParryVector {
@@ -84,13 +84,10 @@ impl Footprint {
         Self::new(&[ConvexPolygon::new(&v)?])
     }
 
-    /// Robot and object in full-side contact on `side`, in the robot frame.
-    pub fn in_contact(
-        shape: &ObjectShape,
-        side: usize,
-        pusher: &PusherGeometry,
-    ) -> Result<Self, Error> {
-        let o = contact_offset(shape, side, pusher)?;
+    /// Robot and object in full-side contact on `contact`'s side, in the robot frame.
+    pub fn in_contact(contact: &SideContact) -> Result<Self, Error> {
+        let (shape, pusher) = (contact.shape(), contact.pusher());
+        let o = contact.contact_offset();
         let (s, c) = o.theta.sin_cos();
         let object: Vec<[f64; 2]> = shape
             .vertices()

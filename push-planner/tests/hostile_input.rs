@@ -2,16 +2,27 @@
 //! and memory, and a seeded plan does not depend on the machine's load.
 
 use proptest::prelude::*;
-use push_mechanics::{ObjectShape, Pose2, PusherGeometry, Vector2};
+use push_mechanics::{ObjectShape, Pose2, PusherGeometry, SideContact, Vector2};
 use push_planner::*;
 
-fn planner_in(world: CollisionWorld, config: PlannerConfig) -> Result<Planner, Error> {
-    Planner::new(
-        ObjectShape::square(0.09).unwrap(),
-        PusherGeometry::turtlebot3_burger(),
-        world,
-        config,
+fn contact() -> SideContact {
+    SideContact::new(
+        &ObjectShape::square(0.09).unwrap(),
+        2,
+        &PusherGeometry::turtlebot3_burger(),
+        0.2,
     )
+    .unwrap()
+}
+
+fn planner_in(world: CollisionWorld, config: PlannerConfig) -> Result<Planner, Error> {
+    let contacts = SideContact::all_sides(
+        &ObjectShape::square(0.09).unwrap(),
+        &PusherGeometry::turtlebot3_burger(),
+        0.2,
+    )
+    .unwrap();
+    Planner::new(&contacts, world, config)
 }
 
 const START: Pose2 = Pose2 {
@@ -50,16 +61,10 @@ fn regression_tiny_push_speed_is_refused_not_a_3_gb_reference() {
 #[test]
 fn regression_huge_radius_is_refused_not_a_150_s_plan() {
     assert!(config_error(PlannerConfig {
-        radius: 1e300,
+        radius: Some(1e300),
         ..PlannerConfig::default()
     }));
-    let bad = FeasibilityConfig {
-        radius: 1e300,
-        ..FeasibilityConfig::default()
-    };
-    let shape = ObjectShape::square(0.09).unwrap();
-    let pusher = PusherGeometry::turtlebot3_burger();
-    assert!(FeasibilityChecker::new(&shape, &pusher, 2, bad).is_err());
+    assert!(FeasibilityChecker::new(&contact(), 1e300, FeasibilityConfig::default()).is_err());
 }
 
 #[test]
@@ -205,7 +210,8 @@ proptest! {
         iterations in 0usize..2_000_000, expansions in 0usize..200_000_000,
     ) {
         let config = PlannerConfig {
-            radius, push_speed, sample_time, step, rewire_radius: rewire, clearance, standoff,
+            radius: Some(radius), push_speed, sample_time, step, rewire_radius: rewire, clearance,
+            reposition: RepositionConfig { standoff, ..RepositionConfig::default() },
             sampling: Sampling { step: sampling, guaranteed_gap: true },
             goal_bias: bias, iterations, max_expansions: expansions,
             ..PlannerConfig::default()
@@ -239,12 +245,10 @@ proptest! {
         radius in any_f64(), step in any_f64(), lookahead in any_f64(),
     ) {
         let config = FeasibilityConfig {
-            radius, lookahead, sampling: Sampling { step, guaranteed_gap: true },
+            lookahead, sampling: Sampling { step, guaranteed_gap: true }, tube: None,
         };
-        let shape = ObjectShape::square(0.09).unwrap();
-        let pusher = PusherGeometry::turtlebot3_burger();
-        if FeasibilityChecker::new(&shape, &pusher, 2, config).is_ok() {
-            prop_assert!(radius.is_finite() && radius > 0.0 && step >= 1e-4);
+        if FeasibilityChecker::new(&contact(), radius, config).is_ok() {
+            prop_assert!(radius.is_finite() && radius >= 0.40 && step >= 1e-4);
         }
     }
 }

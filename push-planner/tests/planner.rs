@@ -7,14 +7,17 @@ use push_mechanics::{
 };
 use push_planner::*;
 
-fn planner(config: PlannerConfig) -> Planner {
-    Planner::new(
-        ObjectShape::square(0.09).unwrap(),
-        PusherGeometry::turtlebot3_burger(),
-        CollisionWorld::authors_arena(),
-        config,
+fn contacts() -> Vec<Option<push_mechanics::SideContact>> {
+    push_mechanics::SideContact::all_sides(
+        &ObjectShape::square(0.09).unwrap(),
+        &PusherGeometry::turtlebot3_burger(),
+        0.2,
     )
     .unwrap()
+}
+
+fn planner(config: PlannerConfig) -> Planner {
+    Planner::new(&contacts(), CollisionWorld::authors_arena(), config).unwrap()
 }
 
 const START: Pose2 = Pose2 {
@@ -174,24 +177,32 @@ fn bad_starts_and_targets_are_typed_errors() {
             .add_obstacle(push_mechanics::ConvexPolygon::rectangle(r[0], r[1], r[2], r[3]).unwrap())
             .unwrap();
     }
-    let boxed = Planner::new(
-        ObjectShape::square(0.09).unwrap(),
-        PusherGeometry::turtlebot3_burger(),
-        world,
-        PlannerConfig::default(),
-    )
-    .unwrap();
+    let boxed = Planner::new(&contacts(), world, PlannerConfig::default()).unwrap();
     assert!(matches!(boxed.plan(START, target()), Err(Error::NoPlan(_))));
     assert!(Planner::new(
-        ObjectShape::square(0.09).unwrap(),
-        PusherGeometry::turtlebot3_burger(),
+        &contacts(),
         CollisionWorld::authors_arena(),
         PlannerConfig {
-            radius: -1.0,
+            radius: Some(-1.0),
             ..PlannerConfig::default()
         }
     )
     .is_err());
+    // Below the motion cone's R_min (0.40 m): refused, naming both radii.
+    match Planner::new(
+        &contacts(),
+        CollisionWorld::authors_arena(),
+        PlannerConfig {
+            radius: Some(0.3),
+            ..PlannerConfig::default()
+        },
+    ) {
+        Err(Error::RadiusBelowMotionCone { radius, min_radius }) => {
+            assert_eq!(radius, 0.3);
+            assert!((min_radius - 0.40).abs() < 1e-9);
+        }
+        other => panic!("expected a radius error, got {other:?}"),
+    }
 }
 
 #[test]
@@ -243,7 +254,8 @@ proptest! {
         let world = CollisionWorld::authors_arena();
         let reference = reference_from(Pose2::new(x, y, th).unwrap(), omega, 200);
         let config = FeasibilityConfig { sampling: Sampling { step: 0.02, guaranteed_gap: false }, ..FeasibilityConfig::default() };
-        let checker = FeasibilityChecker::new(&shape, &robot, 2, config).unwrap();
+        let contact = push_mechanics::SideContact::new(&shape, 2, &robot, 0.2).unwrap();
+        let checker = FeasibilityChecker::new(&contact, 0.47, config).unwrap();
         let object = Pose2::new(x + dx, y + dy, th + dth).unwrap();
         let verdict = checker.check(&reference, object, &world).unwrap();
         // Brute force: every pose, the same predicate.
@@ -265,7 +277,7 @@ proptest! {
     #[test]
     fn guaranteed_gap_misses_nothing(x in -0.6f64..2.1, y in -0.9f64..1.4, th in -3.1f64..3.1, gx in -0.6f64..2.1, gy in -0.9f64..1.4, gth in -3.1f64..3.1) {
         let world = CollisionWorld::authors_arena();
-        let footprint = Footprint::in_contact(&ObjectShape::square(0.09).unwrap(), 2, &PusherGeometry::turtlebot3_burger()).unwrap();
+        let footprint = Footprint::in_contact(contacts()[2].as_ref().unwrap()).unwrap();
         let path = DubinsPath::shortest(Pose2::new(x, y, th).unwrap(), Pose2::new(gx, gy, gth).unwrap(), 0.47).unwrap();
         let coarse = world.path_collision(&footprint, &path, Sampling { step: 0.1, guaranteed_gap: true });
         if coarse.is_none() {
@@ -279,7 +291,7 @@ proptest! {
     #[test]
     fn sat_agrees_with_parry(x in -0.8f64..2.3, y in -1.05f64..1.55, th in -3.1f64..3.1) {
         let world = CollisionWorld::authors_arena();
-        let footprint = Footprint::in_contact(&ObjectShape::square(0.09).unwrap(), 2, &PusherGeometry::turtlebot3_burger()).unwrap();
+        let footprint = Footprint::in_contact(contacts()[2].as_ref().unwrap()).unwrap();
         let pose = Pose2::new(x, y, th).unwrap();
         let exact = world.clearance(&footprint, pose);
         prop_assume!(exact > 1e-6 || world.separation(&footprint, pose, 0.0) < -1e-6);

@@ -1,0 +1,165 @@
+//! The tree's context: the measured poses, the plan and the modes the leaves read and
+//! write, and the paper's conditions as one-line calls into the domain crates.
+
+use crate::config::{CoordinatorConfig, FeasibilityCondition};
+use crate::events::CoordinatorEvent;
+use push_mechanics::{proper_contact, ConvexPolygon, Pose2, ReferenceTrajectory, SideContact};
+use push_mpc::{prediction_converges, LtvMpc, MpcSolution};
+use push_planner::{
+    CollisionWorld, FeasibilityChecker, Footprint, ManipulationPlan, Planner, Target,
+};
+use std::time::Duration;
+
+/// What the robot is doing between ticks; the control loop turns it into commands.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum Mode {
+    Idle,
+    /// A repositioning move owned by the leaf `owner`, through `goals` from `next`.
+    Drive {
+        owner: &'static str,
+        goals: Vec<Pose2>,
+        next: usize,
+    },
+    Push,
+}
+
+/// Where the current push is along its reference: the sample it started from and when.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct PushProgress {
+    pub start: usize,
+    pub since: Duration,
+}
+
+/// The tree's context: everything the leaves read and write. All poses in the world frame.
+pub struct Blackboard {
+    pub(crate) now: Duration,
+    pub(crate) robot: Pose2,
+    pub(crate) object: Pose2,
+    pub(crate) target: Target,
+    pub(crate) config: CoordinatorConfig,
+    pub(crate) world: CollisionWorld,
+    /// The world's obstacles as the MPC takes them, copied once, not every control step.
+    pub(crate) obstacles: Vec<ConvexPolygon>,
+    pub(crate) planner: Planner,
+    /// Per side: the contact model, Alg. 1 and the MPC (`None`: side not pushable).
+    pub(crate) contacts: Vec<Option<SideContact>>,
+    pub(crate) checkers: Vec<Option<FeasibilityChecker>>,
+    pub(crate) mpc: Vec<Option<LtvMpc>>,
+    pub(crate) robot_footprint: Footprint,
+    pub(crate) plan: Option<ManipulationPlan>,
+    pub(crate) plan_exhausted: bool,
+    pub(crate) plan_version: u32,
+    pub(crate) action: usize,
+    pub(crate) push: Option<PushProgress>,
+    pub(crate) mode: Mode,
+    pub(crate) solution: Option<(Duration, MpcSolution)>,
+    pub(crate) was_pushing_in_contact: bool,
+    pub(crate) events: Vec<CoordinatorEvent>,
+}
+
+impl Blackboard {
+    /// The side the current action pushes.
+    pub(crate) fn side(&self) -> Option<usize> {
+        let plan = self.plan.as_ref()?;
+        plan.actions.get(self.action).map(|a| a.side)
+    }
+
+    /// The current action's contact model.
+    pub(crate) fn contact(&self) -> Option<&SideContact> {
+        self.contacts.get(self.side()?)?.as_ref()
+    }
+
+    /// The current action's reference.
+    pub(crate) fn reference(&self) -> Option<&ReferenceTrajectory> {
+        Some(&self.plan.as_ref()?.actions.get(self.action)?.trajectory)
+    }
+
+    /// The reference sample the MPC tracks now: by time since the push started, so the
+    /// reference keeps its timing.
+    pub(crate) fn tracked_index(&self) -> Option<usize> {
+        let (reference, p) = (self.reference()?, self.push?);
+        let t0 = reference.samples().get(p.start)?.t;
+        Some(reference.index_at(t0 + self.now.saturating_sub(p.since).as_secs_f64()))
+    }
+
+    /// ObjectAtTarget?
+    pub(crate) fn at_target(&self) -> bool {
+        self.target.reached(
+            self.object,
+            self.config.target_tolerance,
+            self.config.target_heading_tolerance,
+        )
+    }
+
+    /// Alg. 1 (with the tube, if configured) on the current action.
+    fn dubins_feasible(&self) -> bool {
+        let (Some(reference), Some(side)) = (self.reference(), self.side()) else {
+            return false;
+        };
+        let Some(Some(checker)) = self.checkers.get(side) else {
+            return false;
+        };
+        checker
+            .check(reference, self.object, &self.world)
+            .is_ok_and(|f| f.is_feasible())
+    }
+
+    /// The MPC-prediction condition on the latest fresh prediction. Out of contact, or
+    /// with no fresh prediction, it holds: no verdict is no reason to replan (the Table I
+    /// study takes a missing verdict the same way).
+    fn mpc_feasible(&self) -> bool {
+        if !self.proper_contact() {
+            return true;
+        }
+        match &self.solution {
+            Some((t, s))
+                if s.status.is_fresh()
+                    && self.now.saturating_sub(*t) <= self.config.max_prediction_age =>
+            {
+                prediction_converges(&s.prediction, &s.reference, self.config.convergence)
+            }
+            _ => true,
+        }
+    }
+
+    /// ReferenceFeasible?
+    pub(crate) fn reference_feasible(&self) -> bool {
+        if self.plan.is_none() || self.plan_exhausted || self.side().is_none() {
+            return false;
+        }
+        match self.config.feasibility {
+            FeasibilityCondition::Dubins => self.dubins_feasible(),
+            FeasibilityCondition::MpcPrediction => self.mpc_feasible(),
+            FeasibilityCondition::Both => self.dubins_feasible() && self.mpc_feasible(),
+        }
+    }
+
+    /// ProperContact? (Fig. 5) on the current action's side.
+    pub(crate) fn proper_contact(&self) -> bool {
+        let Some(c) = self.contact() else {
+            return false;
+        };
+        proper_contact(
+            self.robot,
+            self.object,
+            c.shape(),
+            c.side(),
+            c.pusher(),
+            self.config.contact,
+        )
+        .is_ok_and(|c| c.is_proper())
+    }
+
+    /// FarFromObject?
+    pub(crate) fn far_from_object(&self) -> bool {
+        self.config
+            .planner
+            .reposition
+            .far_from_object(self.robot, self.object)
+    }
+
+    /// The pushing state (object centre, robot heading) from the measured poses.
+    pub(crate) fn pushing_state(&self) -> Option<Pose2> {
+        Some(self.contact()?.pushing_state(self.robot, self.object))
+    }
+}

@@ -1,0 +1,294 @@
+//! The paper's action leaves as small adapters: each reads the blackboard, calls a domain
+//! function (the planner, the repositioning model, the contact model) and sets the mode the
+//! control loop carries out.
+
+use crate::blackboard::{Blackboard, Mode, PushProgress};
+use crate::config::PlanningMode;
+use crate::events::CoordinatorEvent;
+use bt_core::{Action, Status};
+use push_mechanics::{normalize_angle, Pose2};
+use push_planner::ManipulationPlan;
+use std::sync::mpsc;
+use std::time::Duration;
+
+/// The leaves' names, as in the paper's Fig. 6.
+pub mod names {
+    /// ObjectAtTarget?
+    pub const OBJECT_AT_TARGET: &str = "ObjectAtTarget?";
+    /// ReferenceFeasible?
+    pub const REFERENCE_FEASIBLE: &str = "ReferenceFeasible?";
+    /// ComputePlan!
+    pub const COMPUTE_PLAN: &str = "ComputePlan!";
+    /// ProperContact?
+    pub const PROPER_CONTACT: &str = "ProperContact?";
+    /// FarFromObject?
+    pub const FAR_FROM_OBJECT: &str = "FarFromObject?";
+    /// MoveAway!
+    pub const MOVE_AWAY: &str = "MoveAway!";
+    /// AlignWithSide!
+    pub const ALIGN_WITH_SIDE: &str = "AlignWithSide!";
+    /// MoveInContact!
+    pub const MOVE_IN_CONTACT: &str = "MoveInContact!";
+    /// PushAlongTrajectory!
+    pub const PUSH: &str = "PushAlongTrajectory!";
+    /// Every leaf, in the tree's order.
+    pub const ALL: [&str; 9] = [
+        OBJECT_AT_TARGET,
+        REFERENCE_FEASIBLE,
+        COMPUTE_PLAN,
+        PROPER_CONTACT,
+        FAR_FROM_OBJECT,
+        MOVE_AWAY,
+        ALIGN_WITH_SIDE,
+        MOVE_IN_CONTACT,
+        PUSH,
+    ];
+}
+
+/// ComputePlan!: the planner from the object's current pose, inline or on a thread.
+pub(crate) struct ComputePlan {
+    pub pending: Option<mpsc::Receiver<Result<ManipulationPlan, push_planner::Error>>>,
+}
+
+impl Action<Blackboard> for ComputePlan {
+    fn on_start(&mut self, bb: &mut Blackboard) -> Status {
+        bb.mode = Mode::Idle;
+        bb.events.push(CoordinatorEvent::Replan {
+            previous: bb.plan_version,
+        });
+        let (tx, rx) = mpsc::channel();
+        let (planner, object, target) = (bb.planner.clone(), bb.object, bb.target);
+        match bb.config.planning {
+            PlanningMode::Deterministic => {
+                let _ = tx.send(planner.plan(object, target));
+            }
+            PlanningMode::Background => {
+                std::thread::spawn(move || {
+                    let _ = tx.send(planner.plan(object, target));
+                });
+            }
+        }
+        self.pending = Some(rx);
+        Status::Running
+    }
+
+    fn on_running(&mut self, bb: &mut Blackboard) -> Status {
+        let Some(rx) = &self.pending else {
+            return Status::Failure;
+        };
+        match rx.try_recv() {
+            Ok(Ok(plan)) => {
+                self.pending = None;
+                bb.plan_version += 1;
+                bb.events.push(CoordinatorEvent::PlanReady {
+                    version: bb.plan_version,
+                    actions: plan.actions.len(),
+                });
+                bb.plan = Some(plan);
+                bb.plan_exhausted = false;
+                bb.action = 0;
+                bb.push = None;
+                bb.solution = None;
+                Status::Success
+            }
+            Ok(Err(e)) => {
+                self.pending = None;
+                bb.events.push(CoordinatorEvent::PlanFailed {
+                    reason: e.to_string(),
+                });
+                Status::Failure
+            }
+            Err(mpsc::TryRecvError::Empty) => Status::Running,
+            Err(mpsc::TryRecvError::Disconnected) => Status::Failure,
+        }
+    }
+
+    fn on_halted(&mut self, _: &mut Blackboard) {
+        // The planner cannot be interrupted; its thread ends within its iteration budget and
+        // the result, arriving on a dropped channel, is discarded.
+        self.pending = None;
+    }
+}
+
+/// Where a repositioning move goes, from the blackboard (`None`: nowhere to go).
+pub(crate) type Goals = fn(&Blackboard) -> Option<Vec<Pose2>>;
+/// Whether a move is done, given the goals it drove to.
+pub(crate) type Done = fn(&Blackboard, &[Pose2]) -> bool;
+
+/// A repositioning move: drive through goals computed when it starts, aiming again if it
+/// arrives without its condition holding (noise, a nudged object).
+pub(crate) struct Move {
+    pub name: &'static str,
+    pub started: Duration,
+    pub goals: Goals,
+    pub done: Done,
+    pub planned: Vec<Pose2>,
+}
+
+impl Move {
+    pub(crate) fn new(name: &'static str, goals: Goals, done: Done) -> Self {
+        Move {
+            name,
+            started: Duration::ZERO,
+            goals,
+            done,
+            planned: Vec::new(),
+        }
+    }
+
+    fn drive(&mut self, bb: &mut Blackboard) -> bool {
+        match (self.goals)(bb) {
+            Some(goals) if !goals.is_empty() => {
+                self.planned = goals.clone();
+                bb.mode = Mode::Drive {
+                    owner: self.name,
+                    goals,
+                    next: 0,
+                };
+                true
+            }
+            _ => false,
+        }
+    }
+}
+
+impl Action<Blackboard> for Move {
+    fn on_start(&mut self, bb: &mut Blackboard) -> Status {
+        self.started = bb.now;
+        if self.drive(bb) {
+            Status::Running
+        } else {
+            Status::Failure
+        }
+    }
+    fn on_running(&mut self, bb: &mut Blackboard) -> Status {
+        if (self.done)(bb, &self.planned) {
+            bb.mode = Mode::Idle;
+            return Status::Success;
+        }
+        if bb.now.saturating_sub(self.started) > bb.config.move_timeout {
+            bb.mode = Mode::Idle;
+            return Status::Failure;
+        }
+        let exhausted = match &bb.mode {
+            Mode::Drive { goals, next, owner } => *owner != self.name || *next >= goals.len(),
+            _ => true,
+        };
+        if exhausted && !self.drive(bb) {
+            return Status::Failure;
+        }
+        Status::Running
+    }
+    fn on_halted(&mut self, bb: &mut Blackboard) {
+        // Halts come after the branch that took over has started: clear only our own mode.
+        if matches!(&bb.mode, Mode::Drive { owner, .. } if *owner == self.name) {
+            bb.mode = Mode::Idle;
+        }
+    }
+}
+
+/// MoveAway!: straight back past the standoff.
+pub(crate) fn move_away_goals(bb: &Blackboard) -> Option<Vec<Pose2>> {
+    let r = &bb.config.planner.reposition;
+    Some(vec![r.move_away_goal(bb.robot, bb.object)])
+}
+
+/// The approach pose behind the current side (the planner promised one exists where it
+/// planned the side change); where none is free now, the shortest approach is taken.
+fn approach_pose(bb: &Blackboard) -> Option<Pose2> {
+    let r = &bb.config.planner.reposition;
+    let contact = bb.contact()?;
+    Some(
+        r.approach_pose(contact, bb.object, &bb.world, &bb.robot_footprint)
+            .unwrap_or_else(|| r.shortest_approach(contact, bb.object)),
+    )
+}
+
+/// AlignWithSide!: round the object to the approach pose.
+pub(crate) fn align_goals(bb: &Blackboard) -> Option<Vec<Pose2>> {
+    let goal = approach_pose(bb)?;
+    Some(bb.config.planner.reposition.way_round(
+        bb.robot,
+        bb.object,
+        goal,
+        &bb.world,
+        &bb.robot_footprint,
+    ))
+}
+
+pub(crate) fn align_done(bb: &Blackboard, planned: &[Pose2]) -> bool {
+    let (distance, heading) = bb.config.align_tolerance;
+    planned.last().is_some_and(|g| {
+        bb.robot.distance(*g) <= distance
+            && normalize_angle(bb.robot.theta - g.theta).abs() <= heading
+    })
+}
+
+/// MoveInContact!: to the ideal contact pose.
+pub(crate) fn contact_goals(bb: &Blackboard) -> Option<Vec<Pose2>> {
+    Some(vec![bb.contact()?.robot_pose(bb.object)])
+}
+
+pub(crate) fn contact_done(bb: &Blackboard, _: &[Pose2]) -> bool {
+    bb.proper_contact()
+}
+
+/// PushAlongTrajectory!: the MPC tracks the current action's reference from the sample
+/// nearest the object, by time; the action is done near its last pose, or once the
+/// reference's time is overrun by `push_overrun`.
+pub(crate) struct Push;
+
+impl Action<Blackboard> for Push {
+    fn on_start(&mut self, bb: &mut Blackboard) -> Status {
+        let (Some(reference), Some(state)) = (bb.reference(), bb.pushing_state()) else {
+            return Status::Failure;
+        };
+        bb.push = Some(PushProgress {
+            start: reference.nearest_index(state),
+            since: bb.now,
+        });
+        bb.mode = Mode::Push;
+        bb.was_pushing_in_contact = true;
+        self.on_running(bb)
+    }
+
+    fn on_running(&mut self, bb: &mut Blackboard) -> Status {
+        let (Some(reference), Some(p), Some(state)) = (bb.reference(), bb.push, bb.pushing_state())
+        else {
+            return Status::Failure;
+        };
+        let end = reference.last();
+        let elapsed = bb.now.saturating_sub(p.since).as_secs_f64();
+        let remaining = end.t - reference.samples()[p.start].t - elapsed;
+        let (distance, heading) = bb.config.push_done;
+        let near_end = state.distance(end.state) <= distance
+            && normalize_angle(state.theta - end.state.theta).abs() <= heading;
+        let at_end = bb.tracked_index().is_some_and(|k| k + 1 >= reference.len());
+        let overdue = -remaining > bb.config.push_overrun.as_secs_f64();
+        if (at_end && near_end) || overdue {
+            bb.events
+                .push(CoordinatorEvent::ActionDone { action: bb.action });
+            bb.mode = Mode::Idle;
+            bb.push = None;
+            let actions = bb.plan.as_ref().map_or(0, |p| p.actions.len());
+            if bb.action + 1 < actions {
+                bb.action += 1;
+            } else {
+                bb.plan_exhausted = true;
+            }
+            bb.was_pushing_in_contact = false;
+        }
+        Status::Running
+    }
+
+    fn on_halted(&mut self, bb: &mut Blackboard) {
+        if bb.mode == Mode::Push {
+            bb.mode = Mode::Idle;
+        }
+        bb.push = None;
+        if bb.was_pushing_in_contact && !bb.proper_contact() && !bb.plan_exhausted {
+            bb.events.push(CoordinatorEvent::ContactLost);
+        }
+        bb.was_pushing_in_contact = false;
+    }
+}

@@ -1,0 +1,274 @@
+//! Repositioning: the robot alone moves away from the object, goes round it and approaches
+//! a side (the paper's RepositionRobot sequence). One model serves the planner's promise
+//! that a side change is possible and the tree's moves that carry it out.
+
+use crate::{CollisionWorld, Error, Footprint};
+use push_mechanics::{normalize_angle, Pose2, SideContact};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// How the robot repositions (SI units).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RepositionConfig {
+    /// Distance behind the contact pose the robot backs off to and approaches from (m):
+    /// 0.25, the authors'. FarFromObject? holds at this distance from the object.
+    pub standoff: f64,
+    /// Where obstacles leave no room at the full standoff, these shares of it are tried in
+    /// turn: 1.0, 0.8, 0.6, 0.45, 0.32 (the last 8 cm at the authors' standoff).
+    pub approach_shares: [f64; 5],
+    /// At the approach pose the robot should turn in place: its footprint radius plus this
+    /// clear of obstacles (m): 0.01.
+    pub turn_margin: f64,
+    /// MoveAway! backs off until this much beyond the standoff (m): 0.05.
+    pub back_off_margin: f64,
+    /// Going round the object, a waypoint every this many radians of the circle: 0.6.
+    pub arc_step: f64,
+}
+
+impl Default for RepositionConfig {
+    fn default() -> Self {
+        RepositionConfig {
+            standoff: 0.25,
+            approach_shares: [1.0, 0.8, 0.6, 0.45, 0.32],
+            turn_margin: 0.01,
+            back_off_margin: 0.05,
+            arc_step: 0.6,
+        }
+    }
+}
+
+impl RepositionConfig {
+    /// Checks every setting.
+    pub fn validate(&self) -> Result<(), Error> {
+        let positive = |v: f64| v.is_finite() && v > 0.0 && v <= 1e3;
+        let bad = |field, problem| Err(Error::Config { field, problem });
+        if !positive(self.standoff) {
+            return bad("reposition.standoff", "must be in (0, 1000] m");
+        }
+        if !self
+            .approach_shares
+            .iter()
+            .all(|&s| s.is_finite() && s > 0.0 && s <= 1.0)
+        {
+            return bad("reposition.approach_shares", "must be in (0, 1]");
+        }
+        if !(self.turn_margin.is_finite() && (0.0..=1e3).contains(&self.turn_margin)) {
+            return bad("reposition.turn_margin", "must be in [0, 1000] m");
+        }
+        if !(self.back_off_margin.is_finite() && (0.0..=1e3).contains(&self.back_off_margin)) {
+            return bad("reposition.back_off_margin", "must be in [0, 1000] m");
+        }
+        if !(self.arc_step.is_finite() && self.arc_step >= 0.01 && self.arc_step <= PI) {
+            return bad("reposition.arc_step", "must be in [0.01, π] rad");
+        }
+        Ok(())
+    }
+
+    /// FarFromObject?: the robot is at least the standoff from the object.
+    pub fn far_from_object(&self, robot: Pose2, object: Pose2) -> bool {
+        robot.distance(object) >= self.standoff
+    }
+
+    /// MoveAway!'s goal: straight back along the robot's heading until past the standoff.
+    pub fn move_away_goal(&self, robot: Pose2, object: Pose2) -> Pose2 {
+        let back = self.standoff - robot.distance(object) + self.back_off_margin;
+        Pose2 {
+            x: robot.x - back * robot.theta.cos(),
+            y: robot.y - back * robot.theta.sin(),
+            theta: robot.theta,
+        }
+    }
+
+    /// The aligned pose behind `contact`'s side of the object at `object` from which the
+    /// robot (footprint `robot`) drives straight into contact: the first share of the
+    /// standoff whose straight approach is free and that leaves room to turn in place,
+    /// else the first whose approach is free; `None` if no approach is free.
+    pub fn approach_pose(
+        &self,
+        contact: &SideContact,
+        object: Pose2,
+        world: &CollisionWorld,
+        robot: &Footprint,
+    ) -> Option<Pose2> {
+        let at_contact = contact.robot_pose(object);
+        let (s, c) = at_contact.theta.sin_cos();
+        let back = |d: f64| Pose2 {
+            x: at_contact.x - c * d,
+            y: at_contact.y - s * d,
+            theta: at_contact.theta,
+        };
+        let free = |d: f64| (0..=5).all(|k| !world.collides(robot, back(d * k as f64 / 5.0)));
+        let turn = robot.radius() + self.turn_margin;
+        let distances = self.approach_shares.map(|share| share * self.standoff);
+        let roomy = distances
+            .iter()
+            .find(|&&d| world.point_clearance(back(d).position()) >= turn && free(d));
+        roomy
+            .or_else(|| distances.iter().find(|&&d| free(d)))
+            .map(|&d| back(d))
+    }
+
+    /// The approach at the smallest share of the standoff, free or not: where
+    /// [`RepositionConfig::approach_pose`] finds none (the object moved since the plan).
+    pub fn shortest_approach(&self, contact: &SideContact, object: Pose2) -> Pose2 {
+        let at = contact.robot_pose(object);
+        let share = self.approach_shares.iter().copied().fold(1.0, f64::min);
+        let d = share * self.standoff;
+        Pose2 {
+            x: at.x - d * at.theta.cos(),
+            y: at.y - d * at.theta.sin(),
+            theta: at.theta,
+        }
+    }
+
+    /// AlignWithSide!'s waypoints: round the object at `goal`'s distance from it, the way
+    /// (clockwise or not) with fewer waypoints in collision, ending at `goal`.
+    pub fn way_round(
+        &self,
+        robot: Pose2,
+        object: Pose2,
+        goal: Pose2,
+        world: &CollisionWorld,
+        footprint: &Footprint,
+    ) -> Vec<Pose2> {
+        let o = object.position();
+        let radius = (goal.position() - o).norm();
+        let from = (robot.y - o.y).atan2(robot.x - o.x);
+        let to = (goal.y - o.y).atan2(goal.x - o.x);
+        let sweep = normalize_angle(to - from);
+        let mut best: Option<(usize, Vec<Pose2>)> = None;
+        for total in [sweep, sweep - sweep.signum() * 2.0 * PI] {
+            // At most 2π / arc_step ≤ 629 waypoints (arc_step ≥ 0.01).
+            let steps = (total.abs() / self.arc_step).ceil() as usize;
+            let mut goals: Vec<Pose2> = (1..steps)
+                .map(|k| {
+                    let a = from + total * k as f64 / steps as f64;
+                    Pose2 {
+                        x: o.x + radius * a.cos(),
+                        y: o.y + radius * a.sin(),
+                        theta: normalize_angle(a + total.signum() * FRAC_PI_2),
+                    }
+                })
+                .collect();
+            goals.push(goal);
+            let blocked = goals
+                .iter()
+                .filter(|g| world.collides(footprint, **g))
+                .count();
+            if best.as_ref().is_none_or(|(b, _)| blocked < *b) {
+                best = Some((blocked, goals));
+            }
+        }
+        best.map(|b| b.1).unwrap_or_else(|| vec![goal])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use push_mechanics::{ObjectShape, PusherGeometry};
+
+    fn contact() -> SideContact {
+        SideContact::new(
+            &ObjectShape::square(0.09).unwrap(),
+            2,
+            &PusherGeometry::turtlebot3_burger(),
+            0.2,
+        )
+        .unwrap()
+    }
+
+    fn robot() -> Footprint {
+        Footprint::robot(&PusherGeometry::turtlebot3_burger()).unwrap()
+    }
+
+    #[test]
+    fn in_the_open_the_approach_is_the_full_standoff_behind_contact() {
+        let world = CollisionWorld::new(-5.0, -5.0, 5.0, 5.0).unwrap();
+        let config = RepositionConfig::default();
+        let object = Pose2::new(0.0, 0.0, 0.0).unwrap();
+        let p = config
+            .approach_pose(&contact(), object, &world, &robot())
+            .unwrap();
+        let at = contact().robot_pose(object);
+        assert!((at.distance(p) - 0.25).abs() < 1e-12);
+        assert_eq!(p.theta, at.theta);
+    }
+
+    #[test]
+    fn near_a_wall_the_approach_shortens_and_with_no_room_there_is_none() {
+        let config = RepositionConfig::default();
+        let object = Pose2::new(0.0, 0.0, 0.0).unwrap();
+        // Contact pose at x = −0.08 facing +x; the footprint reaches 0.105 m behind the
+        // axle, its radius is 0.138 m. A wall up to x = −0.42: 0.25 and 0.20 m back do not
+        // fit or leave no room to turn, 0.15 m does. A wall up to −0.25: not even 8 cm fit.
+        let at = contact().robot_pose(object);
+        for (wall, expected) in [(-0.42, Some(0.6 * 0.25)), (-0.25, None)] {
+            let mut world = CollisionWorld::new(-5.0, -5.0, 5.0, 5.0).unwrap();
+            world
+                .add_obstacle(
+                    push_mechanics::ConvexPolygon::rectangle(-1.0, -1.0, wall, 1.0).unwrap(),
+                )
+                .unwrap();
+            let p = config.approach_pose(&contact(), object, &world, &robot());
+            match expected {
+                Some(d) => assert!((at.distance(p.unwrap()) - d).abs() < 1e-12, "{p:?}"),
+                None => assert!(p.is_none(), "{p:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn move_away_backs_off_past_the_standoff() {
+        let config = RepositionConfig::default();
+        let object = Pose2::new(0.0, 0.0, 0.0).unwrap();
+        let robot = Pose2::new(-0.08, 0.0, 0.0).unwrap();
+        assert!(!config.far_from_object(robot, object));
+        let g = config.move_away_goal(robot, object);
+        assert!(config.far_from_object(g, object));
+        assert!((g.x + 0.30).abs() < 1e-12 && g.y == 0.0);
+    }
+
+    #[test]
+    fn the_way_round_takes_the_free_side() {
+        let config = RepositionConfig::default();
+        let object = Pose2::new(0.0, 0.0, 0.0).unwrap();
+        let mut world = CollisionWorld::new(-5.0, -5.0, 5.0, 5.0).unwrap();
+        // A wall below the object: going round must pass above it.
+        world
+            .add_obstacle(push_mechanics::ConvexPolygon::rectangle(-1.0, -1.0, 1.0, -0.2).unwrap())
+            .unwrap();
+        let robot = Pose2::new(0.33, 0.0, 0.0).unwrap();
+        let goal = Pose2::new(-0.33, 0.0, 0.0).unwrap();
+        let way = config.way_round(robot, object, goal, &world, &robot_fp());
+        assert_eq!(*way.last().unwrap(), goal);
+        assert!(way.iter().all(|p| p.y >= -1e-9), "{way:?}");
+        assert!(way.len() > 3);
+    }
+
+    fn robot_fp() -> Footprint {
+        robot()
+    }
+
+    #[test]
+    fn settings_are_validated() {
+        assert!(RepositionConfig::default().validate().is_ok());
+        for bad in [
+            RepositionConfig {
+                standoff: f64::NAN,
+                ..Default::default()
+            },
+            RepositionConfig {
+                approach_shares: [1.0, 0.0, 0.5, 0.5, 0.5],
+                ..Default::default()
+            },
+            RepositionConfig {
+                arc_step: 0.0,
+                ..Default::default()
+            },
+        ] {
+            assert!(bad.validate().is_err());
+        }
+    }
+}
