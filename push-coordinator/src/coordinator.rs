@@ -7,13 +7,12 @@ use crate::events::CoordinatorEvent;
 use crate::leaves::names;
 use crate::paper_tree::paper_tree;
 use crate::safety::{PoseGuard, SafeRobot, SafetyCause};
+use crate::task_clock::TaskClock;
 use crate::{Error, Localization, Obstacles, Robot};
 use bt_core::{Status, Tree};
 use push_mechanics::{ConvexPolygon, Pose2, ReferenceTrajectory, SideContact, Unicycle};
 use push_mpc::{LtvMpc, MpcConfig, MpcSolution, PoseController};
-use push_planner::{
-    CollisionWorld, FeasibilityChecker, Footprint, ManipulationPlan, Planner, Target,
-};
+use push_planner::{CollisionWorld, FeasibilityChecker, Footprint, ManipulationPlan, Planner};
 use std::time::Duration;
 
 /// What one [`Coordinator::step`] did.
@@ -77,61 +76,10 @@ pub struct Coordinator {
     pose_controller: PoseController,
     /// The leaf that last ran (from the tree's running leaves).
     active: &'static str,
-    /// The caller's clock at the last step.
-    last_now: Option<Duration>,
-    /// Task time of the next tick and control update (see [`Coordinator::step`]).
-    next_tick: Duration,
-    next_control: Duration,
+    clock: TaskClock,
     /// The cause of the safety stop in force, if any.
     fault: Option<SafetyCause>,
     finished: Option<Status>,
-}
-
-/// The first multiple of `period` past `next` that is later than `now`, or `next` if that
-/// is still ahead: catching up is arithmetic, whatever the gap.
-fn next_due(next: Duration, now: Duration, period: Duration) -> Duration {
-    if now < next {
-        return next;
-    }
-    let periods = (now - next).as_nanos() / period.as_nanos() + 1;
-    let nanos = next.as_nanos() + periods * period.as_nanos();
-    let secs = u64::try_from(nanos / 1_000_000_000).unwrap_or(u64::MAX);
-    Duration::new(secs, (nanos % 1_000_000_000) as u32)
-}
-
-/// Refuses a target the object cannot be pushed to, before any motion.
-fn check_target(target: &Target, world: &CollisionWorld, object: &Footprint) -> Result<(), Error> {
-    let p = target.position();
-    let pose = match target {
-        Target::Pose(p) => *p,
-        Target::Position(_) => Pose2 {
-            x: p.x,
-            y: p.y,
-            theta: 0.0,
-        },
-    };
-    if !pose.is_finite() {
-        return Err(Error::InvalidTask("the target is not finite".into()));
-    }
-    let b = world.bounds();
-    if !(p.x > b[0] && p.x < b[2] && p.y > b[1] && p.y < b[3]) {
-        return Err(Error::InvalidTask(format!(
-            "the target ({:.3}, {:.3}) is outside the map",
-            p.x, p.y
-        )));
-    }
-    if world.point_clearance(p) <= 0.0 {
-        return Err(Error::InvalidTask(format!(
-            "the target ({:.3}, {:.3}) lies inside an obstacle",
-            p.x, p.y
-        )));
-    }
-    if matches!(target, Target::Pose(_)) && world.collides(object, pose) {
-        return Err(Error::InvalidTask(
-            "the object at the target pose overlaps an obstacle".into(),
-        ));
-    }
-    Ok(())
 }
 
 impl Coordinator {
@@ -153,9 +101,11 @@ impl Coordinator {
         for o in obstacles.obstacles() {
             world.add_obstacle(o)?;
         }
-        check_target(&task.target, &world, &Footprint::object(&task.shape)?)?;
         let contacts = SideContact::all_sides(&task.shape, &pusher, config.mu_contact)?;
         let planner = Planner::new(&contacts, world.clone(), config.planner)?;
+        planner
+            .check_target(task.target)
+            .map_err(|e| Error::InvalidTask(e.to_string()))?;
         let checkers = contacts
             .iter()
             .map(|c| {
@@ -181,6 +131,11 @@ impl Coordinator {
             .collect::<Result<_, _>>()?;
         let pose_controller = PoseController::new(pusher.limits())?;
         let localization = PoseGuard::new(localization, config.max_pose_age, config.max_pose_lead);
+        let clock = TaskClock::new(
+            config.tick_period,
+            config.control_period,
+            config.max_clock_jump,
+        );
         let bb = Blackboard {
             now: Duration::ZERO,
             robot: Pose2::default(),
@@ -212,9 +167,7 @@ impl Coordinator {
             obstacles,
             pose_controller,
             active: "",
-            last_now: None,
-            next_tick: Duration::ZERO,
-            next_control: Duration::ZERO,
+            clock,
             fault: None,
             finished: None,
         })
@@ -322,36 +275,6 @@ impl Coordinator {
         let _ = self.robot.stop();
     }
 
-    /// Advances the task time for the caller's `now`; a backwards or jumping clock is a
-    /// safety stop for this step (see [`Coordinator::step`]).
-    fn advance_clock(&mut self, now: Duration) -> Result<(), SafetyCause> {
-        let Some(last) = self.last_now.replace(now) else {
-            self.bb.now = now;
-            self.next_tick = now;
-            self.next_control = now;
-            return Ok(());
-        };
-        if now < last {
-            return Err(SafetyCause::ClockWentBackwards {
-                by: (last - now).as_secs_f64(),
-            });
-        }
-        let gap = now - last;
-        if gap > self.bb.config.max_clock_jump {
-            // The gap counts as one control period of pause: moves and pushes resume
-            // where they were, on fresh poses.
-            let pause = self.bb.config.control_period;
-            self.bb.now = self.bb.now.saturating_add(pause);
-            self.next_tick = self.bb.now;
-            self.next_control = self.bb.now;
-            return Err(SafetyCause::ClockJumped {
-                by: gap.as_secs_f64(),
-            });
-        }
-        self.bb.now = self.bb.now.saturating_add(gap);
-        Ok(())
-    }
-
     /// Does what is due at `now` (the caller's clock, the clock of the pose stamps): read
     /// poses, tick the tree, run the controller, command the robot.
     ///
@@ -384,7 +307,9 @@ impl Coordinator {
             let _ = self.robot.stop();
             return Ok(report);
         }
-        if let Err(cause) = self.advance_clock(now) {
+        let advanced = self.clock.advance(now);
+        self.bb.now = self.clock.now();
+        if let Err(cause) = advanced {
             self.safety_stop(cause, &mut report);
             return Ok(report);
         }
@@ -398,19 +323,16 @@ impl Coordinator {
                 self.bb.object = object;
             }
         }
-        let now = self.bb.now;
         let mut fault = None;
-        if now >= self.next_tick {
+        if self.clock.tick_due() {
             let status = self.tree.tick(&mut self.bb);
             report.status = Some(status);
-            self.next_tick = next_due(self.next_tick, now, self.bb.config.tick_period);
             if status != Status::Running {
                 self.finished = Some(status);
                 self.bb.mode = Mode::Idle;
             }
         }
-        if now >= self.next_control {
-            self.next_control = next_due(self.next_control, now, self.bb.config.control_period);
+        if self.clock.control_due() {
             let failed = |e: crate::HardwareError| SafetyCause::CommandFailed {
                 reason: e.to_string(),
             };

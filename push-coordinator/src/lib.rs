@@ -22,6 +22,7 @@ mod log;
 mod paper_tree;
 mod safety;
 mod sim;
+mod task_clock;
 mod traits;
 
 pub use blackboard::Blackboard;

@@ -437,18 +437,34 @@ impl Planner {
         self.contacts[side].as_ref().expect("a pushable side")
     }
 
+    /// Refuses a target the object cannot be pushed to: not finite, outside the map, in an
+    /// obstacle, or (a pose) with the object there overlapping one.
+    pub fn check_target(&self, target: Target) -> Result<(), Error> {
+        let goal = target.position();
+        if !(goal.x.is_finite() && goal.y.is_finite()) {
+            return Err(Error::TargetInvalid("is not finite"));
+        }
+        let b = self.world.bounds();
+        if !(goal.x > b[0] && goal.x < b[2] && goal.y > b[1] && goal.y < b[3]) {
+            return Err(Error::TargetInvalid("is outside the map"));
+        }
+        if self.world.point_clearance(goal) <= 0.0 {
+            return Err(Error::TargetInvalid("lies inside an obstacle"));
+        }
+        if let Target::Pose(p) = target {
+            let p = p.validated()?;
+            if self.world.collides(&self.object, p) {
+                return Err(Error::TargetInvalid("pose overlaps an obstacle"));
+            }
+        }
+        Ok(())
+    }
+
     /// Plans from the object at `object` (world frame) to `target`: from the start, or
     /// again from wherever the object is after a displacement.
     pub fn plan(&self, object: Pose2, target: Target) -> Result<ManipulationPlan, Error> {
         let began = Deadline::start(self.config.deadline);
         let object = object.validated()?;
-        let goal = target.position();
-        if !(goal.x.is_finite() && goal.y.is_finite()) {
-            return Err(Error::TargetInvalid("is not finite"));
-        }
-        if let Target::Pose(p) = target {
-            p.validated()?;
-        }
         let b = self.world.bounds();
         let inside = |p: Vector2<f64>| p.x > b[0] && p.x < b[2] && p.y > b[1] && p.y < b[3];
         if !inside(object.position()) {
@@ -457,23 +473,8 @@ impl Planner {
         if self.world.collides(&self.object, object) {
             return Err(Error::StartInvalid("overlaps an obstacle"));
         }
-        if !inside(goal) {
-            return Err(Error::TargetInvalid("is outside the map"));
-        }
-        let target_pose = Pose2 {
-            x: goal.x,
-            y: goal.y,
-            theta: match target {
-                Target::Pose(p) => p.theta,
-                Target::Position(_) => object.theta,
-            },
-        };
-        if self.world.point_clearance(goal) <= 0.0 {
-            return Err(Error::TargetInvalid("lies inside an obstacle"));
-        }
-        if matches!(target, Target::Pose(_)) && self.world.collides(&self.object, target_pose) {
-            return Err(Error::TargetInvalid("pose overlaps an obstacle"));
-        }
+        self.check_target(target)?;
+        let goal = target.position();
         let (path, tree, iterations) = self.rrt_star(object.position(), goal, began)?;
         let waypoints = self.shortcut(&path);
         let (actions, length, side_changes) = self.search(object, target, &waypoints, began)?;

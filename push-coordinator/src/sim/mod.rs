@@ -1,6 +1,15 @@
-//! A simulated robot stack over push-mechanics' quasi-static plant.
+//! A simulated robot stack over push-mechanics' quasi-static plant. Each backend (robot,
+//! localization, obstacles) sits in its own file with its own tests.
 
-use crate::{HardwareError, Localization, Obstacles, Robot, Stamped};
+mod localization;
+mod obstacles;
+mod robot;
+
+use localization::SimLocalization;
+use obstacles::SimObstacles;
+use robot::SimRobot;
+
+use crate::{Localization, Obstacles, Robot};
 use push_mechanics::{
     ConvexPolygon, ObjectShape, PlantParams, Pose2, PusherGeometry, QuasiStaticPlant, Unicycle,
     Vector2,
@@ -8,7 +17,6 @@ use push_mechanics::{
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
 use std::rc::Rc;
-use std::time::Duration;
 
 /// An external action on the object (the paper's "malicious actor"), at plant time `at` (s).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -67,15 +75,15 @@ pub struct SimConfig {
     pub dropouts: Vec<(f64, f64)>,
 }
 
-struct Inner {
-    plant: QuasiStaticPlant,
-    command: Unicycle,
-    pending: Vec<Disturbance>,
-    dropouts: Vec<(f64, f64)>,
-    measured: Option<(Pose2, Pose2, f64)>,
-    collisions: usize,
-    collision_log: Vec<(f64, Pose2, Pose2, bool)>,
-    applied: Vec<(f64, Disturbance)>,
+pub(crate) struct Inner {
+    pub(crate) plant: QuasiStaticPlant,
+    pub(crate) command: Unicycle,
+    pub(crate) pending: Vec<Disturbance>,
+    pub(crate) dropouts: Vec<(f64, f64)>,
+    pub(crate) measured: Option<(Pose2, Pose2, f64)>,
+    pub(crate) collisions: usize,
+    pub(crate) collision_log: Vec<(f64, Pose2, Pose2, bool)>,
+    pub(crate) applied: Vec<(f64, Disturbance)>,
 }
 
 impl Inner {
@@ -287,77 +295,66 @@ impl SimWorld {
     }
 }
 
-struct SimRobot {
-    inner: Rc<RefCell<Inner>>,
-    pusher: PusherGeometry,
-}
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
 
-impl Robot for SimRobot {
-    fn send_velocity(&mut self, command: Unicycle) -> Result<(), HardwareError> {
-        let command = command
-            .validated()
-            .map_err(|e| HardwareError::Other(e.to_string()))?;
-        self.inner.borrow_mut().command = command;
-        Ok(())
+    pub(crate) fn world_with_dropout(from: f64, to: f64) -> SimWorld {
+        SimWorld::new(config(from, to)).unwrap()
     }
-    fn stop(&mut self) -> Result<(), HardwareError> {
-        self.inner.borrow_mut().command = Unicycle::STOP;
-        Ok(())
-    }
-    fn geometry(&self) -> &PusherGeometry {
-        &self.pusher
-    }
-}
 
-struct SimLocalization {
-    inner: Rc<RefCell<Inner>>,
-}
-
-impl SimLocalization {
-    fn measure(&mut self) -> Result<(Pose2, Pose2, f64), HardwareError> {
-        let mut inner = self.inner.borrow_mut();
-        let t = inner.plant.time();
-        if inner.dropouts.iter().any(|&(a, b)| t >= a && t < b) {
-            return Err(HardwareError::NoData("motion capture dropout".into()));
+    fn config(from: f64, to: f64) -> SimConfig {
+        SimConfig {
+            shape: ObjectShape::square(0.09).unwrap(),
+            pusher: PusherGeometry::turtlebot3_burger(),
+            plant: PlantParams {
+                noise: push_mechanics::PoseNoise {
+                    position: 0.002,
+                    heading: 0.02,
+                },
+                ..PlantParams::default()
+            },
+            bounds: [-0.75, -1.0, 2.25, 1.5],
+            obstacles: push_planner::AUTHORS_ARENA_RECTANGLES
+                .iter()
+                .map(|r| ConvexPolygon::rectangle(r[0], r[1], r[2], r[3]).unwrap())
+                .collect(),
+            robot: Pose2::new(-0.5, -0.7, 0.0).unwrap(),
+            object: Pose2::new(-0.35, -0.5, 0.0).unwrap(),
+            disturbances: vec![],
+            dropouts: vec![(from, to)],
         }
-        // One noisy measurement per plant state, shared by both calls.
-        if inner.measured.is_none() {
-            let (r, o) = inner.plant.measure();
-            inner.measured = Some((r, o, t));
-        }
-        inner
-            .measured
-            .ok_or_else(|| HardwareError::NoData("no measurement".into()))
     }
-}
 
-impl Localization for SimLocalization {
-    fn robot_pose(&mut self) -> Result<Stamped<Pose2>, HardwareError> {
-        let (r, _, t) = self.measure()?;
-        Ok(Stamped {
-            stamp: Duration::from_secs_f64(t),
-            value: r,
-        })
+    pub(crate) fn world() -> SimWorld {
+        world_with_dropout(100.0, 101.0)
     }
-    fn object_pose(&mut self) -> Result<Stamped<Pose2>, HardwareError> {
-        let (_, o, t) = self.measure()?;
-        Ok(Stamped {
-            stamp: Duration::from_secs_f64(t),
-            value: o,
-        })
-    }
-}
 
-struct SimObstacles {
-    bounds: [f64; 4],
-    obstacles: Vec<ConvexPolygon>,
-}
-
-impl Obstacles for SimObstacles {
-    fn obstacles(&self) -> Vec<ConvexPolygon> {
-        self.obstacles.clone()
-    }
-    fn bounds(&self) -> [f64; 4] {
-        self.bounds
+    #[test]
+    fn disturbances_fall_due_in_time_order() {
+        let mut config = config(100.0, 101.0);
+        config.disturbances = vec![
+            Disturbance::Displace {
+                at: 0.25,
+                pose: Pose2::new(0.0, -0.5, 0.0).unwrap(),
+            },
+            Disturbance::Shove {
+                at: 0.05,
+                duration: 0.1,
+                velocity: [0.1, 0.0],
+                omega: 0.0,
+            },
+        ];
+        let mut w = SimWorld::new(config).unwrap();
+        assert_eq!(w.advance(0.1).unwrap().len(), 1);
+        assert!(w.advance(0.1).unwrap().is_empty());
+        let applied = w.advance(0.1).unwrap();
+        assert!(matches!(applied[..], [Disturbance::Displace { .. }]));
+        assert!(
+            w.true_poses()
+                .1
+                .distance(Pose2::new(0.0, -0.5, 0.0).unwrap())
+                < 1e-9
+        );
     }
 }

@@ -1,0 +1,50 @@
+//! The simulated robot: commands go to the plant, held until the next one.
+
+use super::Inner;
+use crate::{HardwareError, Robot};
+use push_mechanics::{PusherGeometry, Unicycle};
+use std::cell::RefCell;
+use std::rc::Rc;
+
+/// The plant's robot behind the [`Robot`] trait.
+pub(crate) struct SimRobot {
+    pub(crate) inner: Rc<RefCell<Inner>>,
+    pub(crate) pusher: PusherGeometry,
+}
+
+impl Robot for SimRobot {
+    fn send_velocity(&mut self, command: Unicycle) -> Result<(), HardwareError> {
+        let command = command
+            .validated()
+            .map_err(|e| HardwareError::Other(e.to_string()))?;
+        self.inner.borrow_mut().command = command;
+        Ok(())
+    }
+    fn stop(&mut self) -> Result<(), HardwareError> {
+        self.inner.borrow_mut().command = Unicycle::STOP;
+        Ok(())
+    }
+    fn geometry(&self) -> &PusherGeometry {
+        &self.pusher
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::sim::tests::world;
+    use crate::Robot;
+    use push_mechanics::Unicycle;
+
+    #[test]
+    fn commands_reach_the_plant_and_bad_ones_are_refused() {
+        let w = world();
+        let mut robot = w.handles().robot;
+        robot.send_velocity(Unicycle::new(0.1, 0.2)).unwrap();
+        assert_eq!(w.command(), Unicycle::new(0.1, 0.2));
+        assert!(robot.send_velocity(Unicycle::new(f64::NAN, 0.0)).is_err());
+        assert_eq!(w.command(), Unicycle::new(0.1, 0.2));
+        robot.stop().unwrap();
+        assert_eq!(w.command(), Unicycle::STOP);
+        assert_eq!(robot.geometry().bumper_x(), 0.035);
+    }
+}
