@@ -59,7 +59,9 @@ impl SideContact {
         })
     }
 
-    /// The contact model of every side that fits on the bumper (`None` for the others).
+    /// The contact model of every side that can be pushed stably: `None` for a side wider
+    /// than the bumper, or whose contact segment does not have the object's centre in
+    /// front of it (no motion cone: any push turns the object).
     pub fn all_sides(
         shape: &ObjectShape,
         pusher: &PusherGeometry,
@@ -69,7 +71,7 @@ impl SideContact {
             .map(
                 |side| match SideContact::new(shape, side, pusher, mu_contact) {
                     Ok(c) => Ok(Some(c)),
-                    Err(Error::SideWiderThanBumper { .. }) => Ok(None),
+                    Err(Error::SideWiderThanBumper { .. } | Error::EmptyRange { .. }) => Ok(None),
                     Err(e) => Err(e),
                 },
             )

@@ -2,6 +2,7 @@
 
 use crate::Error;
 use push_mechanics::{MotionCone, ObjectShape, PusherGeometry, SideContact, StickingModel};
+use serde::{Deserialize, Serialize};
 
 /// A circle of a footprint, in the robot frame (m): obstacle constraints keep its centre at
 /// least `radius` (plus the margin) from every obstacle.
@@ -90,49 +91,73 @@ impl MpcConfig {
 /// ```
 #[derive(Debug, Clone)]
 pub struct MpcConfigBuilder {
-    config: Settings,
+    config: MpcSettings,
     pushing: Option<SideContact>,
     motion_cone: bool,
 }
 
-/// The builder's numbers; the model, cone and footprints are derived in `build`.
-#[derive(Debug, Clone)]
-struct Settings {
-    horizon: usize,
-    sample_time: f64,
-    q: [f64; 3],
-    r: [f64; 2],
-    terminal: [f64; 3],
-    v_max: f64,
-    omega_max: f64,
-    rate: Option<[f64; 2]>,
-    obstacle_margin: f64,
-    activation_distance: f64,
-    slack_weight: f64,
-    max_iter: u32,
-    deadline: Option<f64>,
-    max_misses: u32,
+/// The MPC's numbers, as a file holds them (serde: missing fields take their defaults,
+/// unknown ones are refused); the model, cone and footprints come from the contact model
+/// given to [`MpcConfigBuilder::pushing`]. Defaults and meaning per field are those of the
+/// builder's methods.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MpcSettings {
+    /// Horizon N: 25.
+    pub horizon: usize,
+    /// Sample time T (s): 0.1.
+    pub sample_time: f64,
+    /// Stage weights on (x, y, θ) errors: 200, 200, 2.
+    pub q: [f64; 3],
+    /// Weights on (v, ω) deviations: 1, 0.05.
+    pub r: [f64; 2],
+    /// Terminal weights: 1000, 1000, 10.
+    pub terminal: [f64; 3],
+    /// Largest forward speed (m/s): the robot's (0.22).
+    pub v_max: f64,
+    /// Largest turn rate (rad/s): the robot's (2.84).
+    pub omega_max: f64,
+    /// Rate bounds on (v, ω) per step: none.
+    pub rate: Option<[f64; 2]>,
+    /// Obstacle clearance margin (m): 0.01.
+    pub obstacle_margin: f64,
+    /// Obstacles nearer than this constrain a step (m): 0.3.
+    pub activation_distance: f64,
+    /// Exact-penalty weight of the obstacle slacks: 1e4.
+    pub slack_weight: f64,
+    /// Interior-point iterations per solve: 50.
+    pub max_iter: u32,
+    /// Wall-clock deadline per solve (s), hardware only: none.
+    pub deadline: Option<f64>,
+    /// Consecutive misses bridged by the shifted previous solution: 3.
+    pub max_misses: u32,
+}
+
+impl Default for MpcSettings {
+    fn default() -> Self {
+        MpcSettings {
+            horizon: 25,
+            sample_time: 0.1,
+            q: [200.0, 200.0, 2.0],
+            r: [1.0, 0.05],
+            terminal: [1000.0, 1000.0, 10.0],
+            v_max: 0.22,
+            omega_max: 2.84,
+            rate: None,
+            obstacle_margin: 0.01,
+            activation_distance: 0.3,
+            slack_weight: 1e4,
+            max_iter: 50,
+            deadline: None,
+            max_misses: 3,
+        }
+    }
 }
 
 impl Default for MpcConfigBuilder {
     fn default() -> Self {
         let mut builder = MpcConfigBuilder {
-            config: Settings {
-                horizon: 25,
-                sample_time: 0.1,
-                q: [200.0, 200.0, 2.0],
-                r: [1.0, 0.05],
-                terminal: [1000.0, 1000.0, 10.0],
-                v_max: 0.22,
-                omega_max: 2.84,
-                rate: None,
-                obstacle_margin: 0.01,
-                activation_distance: 0.3,
-                slack_weight: 1e4,
-                max_iter: 50,
-                deadline: None,
-                max_misses: 3,
-            },
+            config: MpcSettings::default(),
             pushing: None,
             motion_cone: true,
         };
@@ -147,6 +172,17 @@ impl Default for MpcConfigBuilder {
 }
 
 impl MpcConfigBuilder {
+    /// Replaces every number with `settings` (e.g. read from a file); call before
+    /// [`MpcConfigBuilder::pushing`] to keep `v_max` and `omega_max` from the file.
+    pub fn settings(mut self, settings: MpcSettings) -> Self {
+        self.config = settings;
+        self
+    }
+    /// The numbers as they stand.
+    pub fn current_settings(&self) -> &MpcSettings {
+        &self.config
+    }
+
     /// Takes the sticking model, motion cone, footprints and input bounds from the contact
     /// model of the side pushed (its μ_c is the model's friction; the plant's may differ).
     pub fn pushing(mut self, contact: &SideContact) -> Self {

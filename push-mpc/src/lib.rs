@@ -11,7 +11,7 @@ mod ltv;
 mod qp;
 mod robot;
 
-pub use config::{FootprintCircle, MpcConfig, MpcConfigBuilder};
+pub use config::{FootprintCircle, MpcConfig, MpcConfigBuilder, MpcSettings};
 pub use error::Error;
 pub use feasibility::{prediction_converges, ConvergenceMetric};
 pub use ltv::{LtvMpc, MpcSolution, SolveStatus};

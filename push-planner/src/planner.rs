@@ -864,9 +864,11 @@ impl Planner {
             }
         }
         let Some(end) = found else {
-            return Err(Error::NoPlan(
-                "no sequence of pushes reaches the target".into(),
-            ));
+            return Err(Error::NoPlan(format!(
+                "no sequence of pushes at turning radius {:.3} m (motion-cone R_min {:.3} m) reaches the target",
+                self.radius,
+                self.contacts.iter().flatten().map(SideContact::min_radius).fold(0.0, f64::max)
+            )));
         };
         // Walk back: (side, path) segments in order.
         let mut segments: Vec<(usize, DubinsPath)> = Vec::new();
