@@ -28,8 +28,7 @@ use push_coordinator::{
 };
 use push_examples::Scenario;
 use push_mechanics::{
-    ConvexPolygon, ObjectShape, PlantParams, Pose2, PusherGeometry, QuasiStaticPlant, Unicycle,
-    Vector2,
+    ConvexPolygon, PlantParams, Pose2, PusherGeometry, QuasiStaticPlant, Unicycle, Vector2,
 };
 use push_planner::Target;
 use serde::{Deserialize, Serialize};
@@ -158,7 +157,7 @@ fn fake_robot(
         Ok(o) => o,
         Err(_) => return,
     };
-    let Ok(shape) = ObjectShape::square(scenario.object_side) else {
+    let (Ok(shape), Ok(pusher)) = (scenario.shape(), scenario.pusher_geometry()) else {
         return;
     };
     let params = PlantParams {
@@ -166,13 +165,9 @@ fn fake_robot(
         seed: scenario.seed,
         ..PlantParams::default()
     };
-    let Ok(mut plant) = QuasiStaticPlant::new(
-        shape,
-        PusherGeometry::turtlebot3_burger(),
-        params,
-        scenario.robot,
-        scenario.object,
-    ) else {
+    let Ok(mut plant) =
+        QuasiStaticPlant::new(shape, pusher, params, scenario.robot, scenario.object)
+    else {
         return;
     };
     for o in &obstacles {
@@ -234,16 +229,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     let (obstacles, bounds) = scenario.obstacle_polygons()?;
     let task = PushingTask {
-        shape: ObjectShape::square(scenario.object_side)?,
+        shape: scenario.shape()?,
         target: Target::Position(Vector2::new(scenario.target.x, scenario.target.y)),
     };
     let mut coordinator = Coordinator::new(
         task,
-        CoordinatorConfig::default(),
+        // On (scaled) real time: planning on a thread, as on hardware.
+        CoordinatorConfig {
+            planning: push_coordinator::PlanningMode::Background,
+            ..scenario.coordinator_config()?
+        },
         Box::new(UdpRobot {
             socket: commands,
             base: base_addr,
-            geometry: PusherGeometry::turtlebot3_burger(),
+            geometry: scenario.pusher_geometry()?,
         }),
         Box::new(UdpLocalization::spawn(poses, clock)),
         Box::new(Map(obstacles, bounds)),

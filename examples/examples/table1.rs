@@ -94,8 +94,8 @@ struct Judges {
 
 impl Judges {
     fn new(scenario: &Scenario) -> Result<Self, Box<dyn std::error::Error>> {
-        let shape = ObjectShape::square(scenario.object_side)?;
-        let pusher = PusherGeometry::turtlebot3_burger();
+        let shape = scenario.shape()?;
+        let pusher = scenario.pusher_geometry()?;
         // The contact models, radius and tube the tree uses.
         let contacts = SideContact::all_sides(&shape, &pusher, scenario.model_mu_contact)?;
         let config = scenario.coordinator_config()?;

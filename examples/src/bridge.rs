@@ -22,12 +22,16 @@
 //!   the bridge keeps serving. Time going backwards or jumping is the coordinator's
 //!   safety stop, reported in `events`.
 //! * End of input: a clean exit.
+//!
+//! The scenario gives the arena, the object, the robot's geometry and the coordinator's
+//! settings; its start poses, plant friction, noise and disturbances are the host's
+//! business (the host simulates or is the world).
 
 use crate::Scenario;
 use push_coordinator::{
     Coordinator, HardwareError, Localization, Obstacles, PushingTask, Robot, Stamped,
 };
-use push_mechanics::{ConvexPolygon, ObjectShape, Pose2, PusherGeometry, Unicycle, Vector2};
+use push_mechanics::{ConvexPolygon, Pose2, PusherGeometry, Unicycle, Vector2};
 use push_planner::Target;
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
@@ -131,7 +135,8 @@ impl Bridge {
     pub fn new(scenario: &Scenario) -> Result<Self, String> {
         let shared = Rc::new(RefCell::new(Shared::default()));
         let (obstacles, bounds) = scenario.obstacle_polygons()?;
-        let shape = ObjectShape::square(scenario.object_side).map_err(|e| e.to_string())?;
+        let shape = scenario.shape().map_err(|e| e.to_string())?;
+        let pusher = scenario.pusher_geometry().map_err(|e| e.to_string())?;
         let target = match scenario.target.theta {
             Some(theta) => Target::Pose(
                 Pose2::new(scenario.target.x, scenario.target.y, theta)
@@ -145,10 +150,7 @@ impl Bridge {
         let coordinator = Coordinator::new(
             PushingTask { shape, target },
             config,
-            Box::new(BridgeRobot(
-                shared.clone(),
-                PusherGeometry::turtlebot3_burger(),
-            )),
+            Box::new(BridgeRobot(shared.clone(), pusher)),
             Box::new(BridgeLocalization(shared.clone())),
             Box::new(BridgeObstacles(obstacles, bounds)),
         )
@@ -157,6 +159,11 @@ impl Bridge {
             shared,
             coordinator,
         })
+    }
+
+    /// The coordinator behind the bridge.
+    pub fn coordinator(&self) -> &Coordinator {
+        &self.coordinator
     }
 
     fn status(&self) -> &'static str {

@@ -9,6 +9,9 @@
 //! | `obstacles` | convex polygons, each a list of `[x, y]` (m) | the authors' walls and blocks |
 //! | `grid` | optional occupancy grid instead: `{ "rows": ["#..", …] (top row first, `#` occupied), "resolution": m, "origin": [x, y] }` | — |
 //! | `object_side` | side of the square box (m) | 0.09 |
+//! | `object_vertices` | another (convex) object instead: `[[x, y], …]` in its frame (m) | — |
+//! | `pusher` | another robot: `{ "bumper_x": m, "bumper_width": m, "footprint": [[x, y], …], "limits": { "v_max", "omega_max", "accel_max", "alpha_max" } }` (robot frame: axle centre, x forward) | the TurtleBot3 Burger |
+//! | `coordinator` | any of the coordinator's settings (`CoordinatorConfig`, fields as its docs; the seed, `model_mu_contact` and `feasibility` below override theirs) | its defaults |
 //! | `object` / `robot` | start poses `{x, y, theta}` | (−0.35, −0.5, 0) / (−0.5, −0.7, 0) (the authors' (−0.65, −0.6) overlaps the 5 cm wall) |
 //! | `target` | `{x, y}` or `{x, y, theta}` | (1.9, 1.0) |
 //! | `model_mu_contact` | pusher–object friction the planner and MPC assume | 0.2 |
@@ -30,6 +33,7 @@ use push_coordinator::{
 };
 use push_mechanics::{
     ConvexPolygon, ObjectShape, PlantParams, Pose2, PoseNoise, PusherGeometry, Vector2,
+    VelocityLimits,
 };
 use push_planner::{CollisionWorld, OccupancyGrid, Target, AUTHORS_ARENA_RECTANGLES};
 use serde::{Deserialize, Serialize};
@@ -55,6 +59,12 @@ pub struct Scenario {
     pub grid: Option<GridSpec>,
     /// Box side (m).
     pub object_side: f64,
+    /// Another object, by its vertices (its frame, m).
+    pub object_vertices: Option<Vec<[f64; 2]>>,
+    /// Another robot.
+    pub pusher: Option<PusherSpec>,
+    /// The coordinator's settings.
+    pub coordinator: CoordinatorConfig,
     /// Object start.
     pub object: Pose2,
     /// Robot start.
@@ -79,6 +89,20 @@ pub struct Scenario {
     pub dropouts: Vec<(f64, f64)>,
     /// Time limit (s).
     pub time_limit: f64,
+}
+
+/// A robot in a scenario file (robot frame: axle centre, x forward; SI units).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PusherSpec {
+    /// Axle centre to bumper face (m).
+    pub bumper_x: f64,
+    /// Bumper width (m).
+    pub bumper_width: f64,
+    /// Convex footprint, not reaching past the bumper.
+    pub footprint: Vec<[f64; 2]>,
+    /// Velocity and acceleration limits.
+    pub limits: VelocityLimits,
 }
 
 /// An occupancy grid in a scenario file.
@@ -115,6 +139,9 @@ impl Default for Scenario {
                 .collect(),
             grid: None,
             object_side: 0.09,
+            object_vertices: None,
+            pusher: None,
+            coordinator: CoordinatorConfig::default(),
             object: Pose2 {
                 x: -0.35,
                 y: -0.5,
@@ -179,6 +206,22 @@ impl Scenario {
         serde_json::from_str(text).map_err(|e| format!("scenario: {e}"))
     }
 
+    /// The object: `object_vertices` if given, else the square box.
+    pub fn shape(&self) -> Result<ObjectShape, push_mechanics::Error> {
+        match &self.object_vertices {
+            Some(v) => ObjectShape::from_vertices(v),
+            None => ObjectShape::square(self.object_side),
+        }
+    }
+
+    /// The robot: `pusher` if given, else the TurtleBot3 Burger.
+    pub fn pusher_geometry(&self) -> Result<PusherGeometry, push_mechanics::Error> {
+        match &self.pusher {
+            Some(p) => PusherGeometry::new(p.bumper_x, p.bumper_width, &p.footprint, p.limits),
+            None => Ok(PusherGeometry::turtlebot3_burger()),
+        }
+    }
+
     /// The obstacles as polygons (from the grid if one is given).
     pub fn obstacle_polygons(&self) -> Result<(Vec<ConvexPolygon>, [f64; 4]), String> {
         if let Some(g) = &self.grid {
@@ -202,10 +245,16 @@ impl Scenario {
 
     /// The coordinator's settings for this scenario (deterministic planning).
     pub fn coordinator_config(&self) -> Result<CoordinatorConfig, String> {
+        if !(self.time_limit.is_finite() && self.time_limit > 0.0 && self.time_limit <= 1e7) {
+            return Err(format!(
+                "time_limit must be in (0, 1e7] s, got {}",
+                self.time_limit
+            ));
+        }
         let mut c = CoordinatorConfig {
             mu_contact: self.model_mu_contact,
             planning: PlanningMode::Deterministic,
-            ..CoordinatorConfig::default()
+            ..self.coordinator.clone()
         };
         c.planner.seed = self.seed;
         c.feasibility = match self.feasibility.as_str() {
@@ -229,8 +278,8 @@ impl Scenario {
         mut progress: impl FnMut(f64, &str, f64),
         mut hook: impl FnMut(f64, &Coordinator, &SimWorld),
     ) -> Result<Episode, Error> {
-        let shape = ObjectShape::square(self.object_side)?;
-        let pusher = PusherGeometry::turtlebot3_burger();
+        let shape = self.shape()?;
+        let pusher = self.pusher_geometry()?;
         let (obstacles, bounds) = self.obstacle_polygons().map_err(Error::InvalidTask)?;
         let plant = PlantParams {
             mu_contact: self.plant_mu_contact,

@@ -148,3 +148,40 @@ fn same_seed_same_run_log_bytes_even_while_every_core_is_busy() {
         assert!(quiet == busy, "run logs differ under load");
     }
 }
+
+#[test]
+fn a_scenario_file_describes_another_robot_box_and_settings_for_every_consumer() {
+    let text = r#"{
+        "object_vertices": [[-0.04, -0.05], [0.04, -0.05], [0.04, 0.05], [-0.04, 0.05]],
+        "pusher": {
+            "bumper_x": 0.05, "bumper_width": 0.2,
+            "footprint": [[-0.1, -0.1], [0.05, -0.1], [0.05, 0.1], [-0.1, 0.1]],
+            "limits": {"v_max": 0.2, "omega_max": 2.0, "accel_max": 1.0, "alpha_max": 5.0}
+        },
+        "coordinator": {"target_tolerance": 0.12, "planner": {"reposition": {"standoff": 0.3}}},
+        "time_limit": 150
+    }"#;
+    let s = Scenario::from_json(text).unwrap();
+    let mut seen = None;
+    let e = s
+        .run_with(|_, _, _| {}, |_, c, _| {
+            seen.get_or_insert_with(|| {
+                let contact = c.contacts().iter().flatten().next().unwrap();
+                (
+                    contact.pusher().bumper_width(),
+                    contact.shape().vertices().len(),
+                    c.planner().config().reposition.standoff,
+                )
+            });
+        })
+        .unwrap();
+    assert_eq!(seen, Some((0.2, 4, 0.3)));
+    assert_eq!(e.collisions, 0);
+    // The bridge takes the same robot, object and settings.
+    let bridge = push_examples::bridge::Bridge::new(&s).unwrap();
+    let c = bridge.coordinator();
+    let contact = c.contacts().iter().flatten().next().unwrap();
+    assert_eq!(contact.pusher().bumper_width(), 0.2);
+    assert_eq!(c.planner().config().reposition.standoff, 0.3);
+    assert!(Scenario::from_json(r#"{"pusher": {"bumper_x": 0.05}}"#).is_err());
+}
