@@ -146,7 +146,7 @@ impl CollisionWorld {
         })
     }
 
-    /// The authors' arena (ARCHITECTURE.md): 3.0 × 2.5 m from (−0.75, −1.0), 5 cm walls
+    /// The authors' arena (docs/ARCHITECTURE.md, V-A): 3.0 × 2.5 m from (−0.75, −1.0), 5 cm walls
     /// around, and two blocks at x ∈ [0.25, 1.25] leaving a 0.5 m corridor at
     /// y ∈ [0.25, 0.75].
     pub fn authors_arena() -> Self {
