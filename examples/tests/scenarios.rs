@@ -164,16 +164,19 @@ fn a_scenario_file_describes_another_robot_box_and_settings_for_every_consumer()
     let s = Scenario::from_json(text).unwrap();
     let mut seen = None;
     let e = s
-        .run_with(|_, _, _| {}, |_, c, _| {
-            seen.get_or_insert_with(|| {
-                let contact = c.contacts().iter().flatten().next().unwrap();
-                (
-                    contact.pusher().bumper_width(),
-                    contact.shape().vertices().len(),
-                    c.planner().config().reposition.standoff,
-                )
-            });
-        })
+        .run_with(
+            |_, _, _| {},
+            |_, c, _| {
+                seen.get_or_insert_with(|| {
+                    let contact = c.contacts().iter().flatten().next().unwrap();
+                    (
+                        contact.pusher().bumper_width(),
+                        contact.shape().vertices().len(),
+                        c.planner().config().reposition.standoff,
+                    )
+                });
+            },
+        )
         .unwrap();
     assert_eq!(seen, Some((0.2, 4, 0.3)));
     assert_eq!(e.collisions, 0);

@@ -249,6 +249,12 @@ impl Coordinator {
         self.bb.now
     }
 
+    /// The blackboard, for the leaves' unit tests.
+    #[cfg(test)]
+    pub(crate) fn blackboard_mut(&mut self) -> &mut Blackboard {
+        &mut self.bb
+    }
+
     /// The running leaf's name, as the paper's constant.
     fn running_leaf(&self) -> Option<&'static str> {
         let id = self.tree.running_leaves().next()?;

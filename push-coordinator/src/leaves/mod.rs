@@ -292,3 +292,6 @@ impl Action<Blackboard> for Push {
         bb.was_pushing_in_contact = false;
     }
 }
+
+#[cfg(test)]
+mod tests;

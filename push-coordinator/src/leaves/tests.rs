@@ -1,0 +1,215 @@
+//! Unit tests of each leaf and condition, on a real blackboard.
+
+use super::*;
+use crate::sim::tests::world;
+use crate::{Coordinator, CoordinatorConfig, PushingTask};
+use push_mechanics::{ObjectShape, Vector2};
+use push_planner::Target;
+
+/// A coordinator on the simulated arena (its blackboard is what the leaves see), with
+/// the robot and the object where the test puts them.
+fn coordinator(target: Target) -> Coordinator {
+    let w = world();
+    let h = w.handles();
+    Coordinator::new(
+        PushingTask {
+            shape: ObjectShape::square(0.09).unwrap(),
+            target,
+        },
+        CoordinatorConfig {
+            planning: PlanningMode::Deterministic,
+            ..CoordinatorConfig::default()
+        },
+        h.robot,
+        h.localization,
+        h.obstacles,
+    )
+    .unwrap()
+}
+
+fn corridor() -> Coordinator {
+    coordinator(Target::Position(Vector2::new(1.9, 1.0)))
+}
+
+fn place(bb: &mut Blackboard, robot: Pose2, object: Pose2) {
+    bb.robot = robot;
+    bb.object = object;
+}
+
+const OBJECT: Pose2 = Pose2 {
+    x: -0.35,
+    y: -0.5,
+    theta: 0.0,
+};
+
+/// A blackboard with a plan, the robot in ideal contact on the first action's side.
+fn planned(c: &mut Coordinator) -> &mut Blackboard {
+    let bb = c.blackboard_mut();
+    place(bb, Pose2::new(-0.6, -0.7, 0.0).unwrap(), OBJECT);
+    let mut plan = ComputePlan { pending: None };
+    assert_eq!(plan.on_start(bb), Status::Running);
+    assert_eq!(plan.on_running(bb), Status::Success);
+    let robot = bb.contact().unwrap().robot_pose(OBJECT);
+    bb.robot = robot;
+    bb
+}
+
+#[test]
+fn compute_plan_delivers_a_versioned_plan_or_fails_with_a_reason() {
+    let mut c = corridor();
+    let bb = planned(&mut c);
+    assert_eq!(bb.plan_version, 1);
+    assert!(matches!(
+        bb.events[..],
+        [
+            CoordinatorEvent::Replan { previous: 0 },
+            CoordinatorEvent::PlanReady { version: 1, .. }
+        ]
+    ));
+    // From inside the lower block's shadow to a target in a closed pocket: no plan.
+    bb.events.clear();
+    bb.object = Pose2::new(2.5, 0.0, 0.0).unwrap(); // outside the map
+    let mut plan = ComputePlan { pending: None };
+    plan.on_start(bb);
+    assert_eq!(plan.on_running(bb), Status::Failure);
+    assert!(
+        matches!(&bb.events[1], CoordinatorEvent::PlanFailed { reason } if reason.contains("outside"))
+    );
+    assert_eq!(bb.plan_version, 1, "the old plan stays");
+}
+
+#[test]
+fn the_conditions_read_the_blackboard() {
+    let mut c = corridor();
+    let bb = planned(&mut c);
+    assert!(bb.proper_contact() && !bb.far_from_object());
+    assert!(bb.reference_feasible(), "on the reference at its start");
+    assert!(!bb.at_target());
+    bb.plan_exhausted = true;
+    assert!(!bb.reference_feasible(), "an exhausted plan is no plan");
+    bb.object = Pose2::new(1.85, 0.95, 2.0).unwrap();
+    assert!(bb.at_target() && !bb.proper_contact());
+    bb.robot = Pose2::new(1.0, 0.0, 0.0).unwrap();
+    assert!(bb.far_from_object());
+}
+
+#[test]
+fn move_away_drives_back_past_the_standoff_and_owns_its_mode() {
+    let mut c = corridor();
+    let bb = planned(&mut c);
+    let mut away = Move::new(names::MOVE_AWAY, move_away_goals, |bb, _| {
+        bb.far_from_object()
+    });
+    assert_eq!(away.on_start(bb), Status::Running);
+    let Mode::Drive { owner, goals, .. } = bb.mode.clone() else {
+        panic!("not driving: {:?}", bb.mode);
+    };
+    assert_eq!(owner, names::MOVE_AWAY);
+    let reposition = bb.config.planner.reposition;
+    assert!(reposition.far_from_object(goals[0], bb.object));
+    // Another move's mode is not cleared by this one's halt.
+    bb.mode = Mode::Drive {
+        owner: names::ALIGN_WITH_SIDE,
+        goals: goals.clone(),
+        next: 0,
+    };
+    away.on_halted(bb);
+    assert!(matches!(
+        bb.mode,
+        Mode::Drive {
+            owner: names::ALIGN_WITH_SIDE,
+            ..
+        }
+    ));
+    // Arrived: success, idle.
+    bb.robot = goals[0];
+    assert_eq!(away.on_running(bb), Status::Success);
+    assert_eq!(bb.mode, Mode::Idle);
+}
+
+#[test]
+fn a_move_that_takes_too_long_fails() {
+    let mut c = corridor();
+    let bb = planned(&mut c);
+    let mut away = Move::new(names::MOVE_AWAY, move_away_goals, |bb, _| {
+        bb.far_from_object()
+    });
+    away.on_start(bb);
+    bb.now += bb.config.move_timeout + Duration::from_millis(1);
+    assert_eq!(away.on_running(bb), Status::Failure);
+    assert_eq!(bb.mode, Mode::Idle);
+}
+
+#[test]
+fn align_goes_round_to_the_approach_pose_and_move_in_ends_in_proper_contact() {
+    let mut c = corridor();
+    let bb = planned(&mut c);
+    let contact_pose = bb.contact().unwrap().robot_pose(bb.object);
+    // The robot in front of the object, across from the side to push.
+    bb.robot = Pose2::new(bb.object.x + 0.35, bb.object.y, std::f64::consts::PI).unwrap();
+    let goals = align_goals(bb).unwrap();
+    let last = *goals.last().unwrap();
+    let reposition = bb.config.planner.reposition;
+    let approach = reposition
+        .approach_pose(
+            bb.contact().unwrap(),
+            bb.object,
+            &bb.world,
+            &bb.robot_footprint,
+        )
+        .unwrap();
+    assert_eq!(last, approach);
+    assert!(goals.len() > 2, "goes round: {goals:?}");
+    assert!(!align_done(bb, &goals));
+    bb.robot = last;
+    assert!(align_done(bb, &goals));
+    assert_eq!(contact_goals(bb).unwrap(), vec![contact_pose]);
+    bb.robot = contact_pose;
+    assert!(contact_done(bb, &[]));
+}
+
+#[test]
+fn push_tracks_by_time_finishes_actions_and_reports_lost_contact() {
+    let mut c = corridor();
+    let bb = planned(&mut c);
+    bb.now = Duration::from_secs(1000);
+    let mut push = Push;
+    assert_eq!(push.on_start(bb), Status::Running);
+    assert_eq!(bb.mode, Mode::Push);
+    let start = bb.push.unwrap().start;
+    bb.now += Duration::from_secs(2);
+    let steps = (2.0 / bb.config.planner.sample_time).round() as usize;
+    assert_eq!(bb.tracked_index(), Some(start + steps));
+    // At the last action's end: done, the plan exhausted.
+    let actions = bb.plan.as_ref().unwrap().actions.len();
+    bb.action = actions - 1;
+    let end = bb.reference().unwrap().last().state;
+    bb.robot = bb.contact().unwrap().model().robot_pose(end);
+    bb.object = Pose2 {
+        theta: normalize_angle(end.theta - bb.contact().unwrap().heading_offset()),
+        ..end
+    };
+    bb.push = Some(PushProgress {
+        start: 0,
+        since: bb.now - Duration::from_secs_f64(bb.reference().unwrap().duration() + 0.1),
+    });
+    bb.events.clear();
+    assert_eq!(push.on_running(bb), Status::Running);
+    assert!(matches!(
+        bb.events[..],
+        [CoordinatorEvent::ActionDone { .. }]
+    ));
+    assert!(bb.plan_exhausted && bb.mode == Mode::Idle);
+    // Halted while pushing with the object knocked away: contact lost.
+    bb.plan_exhausted = false;
+    bb.action = 0;
+    let robot = bb.contact().unwrap().robot_pose(OBJECT);
+    place(bb, robot, OBJECT);
+    push.on_start(bb);
+    assert!(bb.was_pushing_in_contact);
+    bb.object.x += 0.2;
+    bb.events.clear();
+    push.on_halted(bb);
+    assert!(matches!(bb.events[..], [CoordinatorEvent::ContactLost]));
+    assert_eq!(bb.mode, Mode::Idle);
+}
