@@ -26,6 +26,44 @@ impl OccupancyGrid {
         resolution: f64,
         origin: (f64, f64),
     ) -> Result<Self, Error> {
+        let height = rows.len();
+        let width = rows.first().map_or(0, Vec::len);
+        if rows.iter().any(|r| r.len() != width) {
+            return Err(Error::Map("rows have different lengths".into()));
+        }
+        let occupied = rows.iter().rev().flat_map(|r| r.iter().copied()).collect();
+        Self::from_cells(width, height, resolution, origin, occupied)
+    }
+
+    /// From a PGM image (`P2` text or `P5` binary, 8-bit): a pixel darker than
+    /// `occupied_below` (0–255) is occupied, as ROS map_server reads a map with
+    /// `negate: 0` (occupied when `(255 − v)/255 > occupied_thresh`). For a map_server
+    /// YAML, see [`OccupancyGrid::from_ros_yaml`].
+    pub fn from_pgm(
+        bytes: &[u8],
+        resolution: f64,
+        origin: (f64, f64),
+        occupied_below: u8,
+    ) -> Result<Self, Error> {
+        let (width, height, pixels) = read_pgm(bytes)?;
+        let mut occupied = vec![false; width * height];
+        for (row, line) in pixels.chunks(width).enumerate() {
+            let y = height - 1 - row;
+            for (x, &v) in line.iter().enumerate() {
+                occupied[y * width + x] = v < occupied_below;
+            }
+        }
+        Self::from_cells(width, height, resolution, origin, occupied)
+    }
+
+    /// From cells in rows from the bottom up (`occupied[y * width + x]`).
+    pub(crate) fn from_cells(
+        width: usize,
+        height: usize,
+        resolution: f64,
+        origin: (f64, f64),
+        occupied: Vec<bool>,
+    ) -> Result<Self, Error> {
         if !(resolution.is_finite() && resolution > 0.0) {
             return Err(Error::Map(format!(
                 "resolution must be positive, got {resolution}"
@@ -34,15 +72,11 @@ impl OccupancyGrid {
         if !(origin.0.is_finite() && origin.1.is_finite()) {
             return Err(Error::Map("origin must be finite".into()));
         }
-        let height = rows.len();
-        let width = rows.first().map_or(0, Vec::len);
-        if width == 0 || height == 0 {
-            return Err(Error::Map("the grid is empty".into()));
+        if width == 0 || height == 0 || occupied.len() != width.saturating_mul(height) {
+            return Err(Error::Map(
+                "the grid is empty or its cells do not fill it".into(),
+            ));
         }
-        if rows.iter().any(|r| r.len() != width) {
-            return Err(Error::Map("rows have different lengths".into()));
-        }
-        let occupied = rows.iter().rev().flat_map(|r| r.iter().copied()).collect();
         Ok(OccupancyGrid {
             width,
             height,
@@ -50,88 +84,6 @@ impl OccupancyGrid {
             origin,
             occupied,
         })
-    }
-
-    /// From a PGM image (`P2` text or `P5` binary, 8-bit): a pixel darker than
-    /// `occupied_below` (0–255) is occupied, as ROS map_server reads a map with
-    /// `negate: 0` (occupied when `(255 − v)/255 > occupied_thresh`).
-    pub fn from_pgm(
-        bytes: &[u8],
-        resolution: f64,
-        origin: (f64, f64),
-        occupied_below: u8,
-    ) -> Result<Self, Error> {
-        let mut pos = 0;
-        let token = |pos: &mut usize| -> Result<String, Error> {
-            loop {
-                while *pos < bytes.len() && bytes[*pos].is_ascii_whitespace() {
-                    *pos += 1;
-                }
-                if *pos < bytes.len() && bytes[*pos] == b'#' {
-                    while *pos < bytes.len() && bytes[*pos] != b'\n' {
-                        *pos += 1;
-                    }
-                    continue;
-                }
-                break;
-            }
-            let start = *pos;
-            while *pos < bytes.len() && !bytes[*pos].is_ascii_whitespace() {
-                *pos += 1;
-            }
-            if start == *pos {
-                return Err(Error::Map("PGM header ended early".into()));
-            }
-            Ok(String::from_utf8_lossy(&bytes[start..*pos]).into_owned())
-        };
-        let magic = token(&mut pos)?;
-        let number = |s: String| {
-            s.parse::<usize>()
-                .map_err(|_| Error::Map(format!("PGM: '{s}' is not a number")))
-        };
-        let width = number(token(&mut pos)?)?;
-        let height = number(token(&mut pos)?)?;
-        let max = number(token(&mut pos)?)?;
-        if width == 0 || height == 0 || width.saturating_mul(height) > 100_000_000 {
-            return Err(Error::Map(format!("PGM size {width}×{height} is unusable")));
-        }
-        if max == 0 || max > 255 {
-            return Err(Error::Map(format!("PGM maxval {max} is not 1..=255")));
-        }
-        let scale = |v: usize| (v * 255 / max) as u8;
-        let mut pixels = Vec::with_capacity(width * height);
-        match magic.as_str() {
-            "P5" => {
-                pos += 1; // the single whitespace after maxval
-                let data = bytes
-                    .get(pos..pos + width * height)
-                    .ok_or_else(|| Error::Map("PGM pixel data is short".into()))?;
-                if let Some(i) = data.iter().position(|&v| v as usize > max) {
-                    return Err(Error::Map(format!(
-                        "PGM pixel {i} is {} above maxval {max}",
-                        data[i]
-                    )));
-                }
-                pixels.extend(data.iter().map(|&v| scale(v as usize)));
-            }
-            "P2" => {
-                for i in 0..width * height {
-                    let v = number(token(&mut pos)?)?;
-                    if v > max {
-                        return Err(Error::Map(format!(
-                            "PGM pixel {i} is {v} above maxval {max}"
-                        )));
-                    }
-                    pixels.push(scale(v));
-                }
-            }
-            other => return Err(Error::Map(format!("not an 8-bit PGM (magic '{other}')"))),
-        }
-        let rows: Vec<Vec<bool>> = pixels
-            .chunks(width)
-            .map(|r| r.iter().map(|&v| v < occupied_below).collect())
-            .collect();
-        Self::from_rows(&rows, resolution, origin)
     }
 
     /// Size in cells (width, height).
@@ -234,4 +186,76 @@ impl OccupancyGrid {
             occupied: rows.iter().rev().flat_map(|r| r.iter().copied()).collect(),
         }
     }
+}
+
+/// Reads an 8-bit PGM (`P2` or `P5`): width, height and the pixels scaled to 0–255, top
+/// row first.
+pub(crate) fn read_pgm(bytes: &[u8]) -> Result<(usize, usize, Vec<u8>), Error> {
+    let mut pos = 0;
+    let token = |pos: &mut usize| -> Result<String, Error> {
+        loop {
+            while *pos < bytes.len() && bytes[*pos].is_ascii_whitespace() {
+                *pos += 1;
+            }
+            if *pos < bytes.len() && bytes[*pos] == b'#' {
+                while *pos < bytes.len() && bytes[*pos] != b'\n' {
+                    *pos += 1;
+                }
+                continue;
+            }
+            break;
+        }
+        let start = *pos;
+        while *pos < bytes.len() && !bytes[*pos].is_ascii_whitespace() {
+            *pos += 1;
+        }
+        if start == *pos {
+            return Err(Error::Map("PGM header ended early".into()));
+        }
+        Ok(String::from_utf8_lossy(&bytes[start..*pos]).into_owned())
+    };
+    let magic = token(&mut pos)?;
+    let number = |s: String| {
+        s.parse::<usize>()
+            .map_err(|_| Error::Map(format!("PGM: '{s}' is not a number")))
+    };
+    let width = number(token(&mut pos)?)?;
+    let height = number(token(&mut pos)?)?;
+    let max = number(token(&mut pos)?)?;
+    if width == 0 || height == 0 || width.saturating_mul(height) > 100_000_000 {
+        return Err(Error::Map(format!("PGM size {width}×{height} is unusable")));
+    }
+    if max == 0 || max > 255 {
+        return Err(Error::Map(format!("PGM maxval {max} is not 1..=255")));
+    }
+    let scale = |v: usize| (v * 255 / max) as u8;
+    let mut pixels = Vec::with_capacity(width * height);
+    match magic.as_str() {
+        "P5" => {
+            pos += 1; // the single whitespace after maxval
+            let data = bytes
+                .get(pos..pos + width * height)
+                .ok_or_else(|| Error::Map("PGM pixel data is short".into()))?;
+            if let Some(i) = data.iter().position(|&v| v as usize > max) {
+                return Err(Error::Map(format!(
+                    "PGM pixel {i} is {} above maxval {max}",
+                    data[i]
+                )));
+            }
+            pixels.extend(data.iter().map(|&v| scale(v as usize)));
+        }
+        "P2" => {
+            for i in 0..width * height {
+                let v = number(token(&mut pos)?)?;
+                if v > max {
+                    return Err(Error::Map(format!(
+                        "PGM pixel {i} is {v} above maxval {max}"
+                    )));
+                }
+                pixels.push(scale(v));
+            }
+        }
+        other => return Err(Error::Map(format!("not an 8-bit PGM (magic '{other}')"))),
+    }
+    Ok((width, height, pixels))
 }

@@ -8,8 +8,10 @@ mod error;
 mod feasibility;
 mod grid;
 mod kdtree;
+mod obstacle_grid;
 mod planner;
 mod reposition;
+mod ros_map;
 mod svg;
 mod world;
 
@@ -24,5 +26,8 @@ pub use planner::{
     ManipulationPlan, Planner, PlannerConfig, PushAction, Target, MAX_REFERENCE_SAMPLES,
 };
 pub use reposition::RepositionConfig;
+pub use ros_map::{MapMode, MapOptions, RosMapMeta, MAX_MAP_PIXELS};
 pub use svg::{render_svg, SvgFrame, SIDE_COLOURS};
-pub use world::{CollisionWorld, Footprint, AUTHORS_ARENA_RECTANGLES, MAX_PART_VERTICES};
+pub use world::{
+    CollisionWorld, Footprint, AUTHORS_ARENA_RECTANGLES, LINEAR_SCAN_LIMIT, MAX_PART_VERTICES,
+};

@@ -496,10 +496,12 @@ impl Planner {
         let n = (d / 0.05).ceil().max(1.0) as usize;
         let slack = 0.5 * d / n as f64;
         let mut lowest = f64::INFINITY;
+        // The cost saturates at 1 m of clearance: no need to look farther.
+        let cap = at_least.max(1.0) + slack;
         for i in 0..=n {
             let c = self
                 .world
-                .point_clearance(a + (b - a) * (i as f64 / n as f64))
+                .point_clearance_within(a + (b - a) * (i as f64 / n as f64), cap)
                 - slack;
             if c < at_least {
                 return None;
@@ -522,7 +524,7 @@ impl Planner {
         deadline: Deadline,
     ) -> Result<(Vec<Vector2<f64>>, Vec<(Vector2<f64>, Vector2<f64>)>, usize), Error> {
         let c = &self.config;
-        if self.world.point_clearance(goal) < c.clearance {
+        if self.world.point_clearance_within(goal, c.clearance) < c.clearance {
             return Err(Error::TargetInvalid(
                 "has less clearance than the planner keeps",
             ));
@@ -564,7 +566,7 @@ impl Planner {
             } else {
                 sample
             };
-            if self.world.point_clearance(new) < c.clearance {
+            if self.world.point_clearance_within(new, c.clearance) < c.clearance {
                 continue;
             }
             let n = nodes.len() as f64;

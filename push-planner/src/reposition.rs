@@ -103,7 +103,7 @@ impl RepositionConfig {
         let distances = self.approach_shares.map(|share| share * self.standoff);
         let roomy = distances
             .iter()
-            .find(|&&d| world.point_clearance(back(d).position()) >= turn && free(d));
+            .find(|&&d| world.point_clearance_within(back(d).position(), turn) >= turn && free(d));
         roomy
             .or_else(|| distances.iter().find(|&&d| free(d)))
             .map(|&d| back(d))

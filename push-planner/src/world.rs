@@ -1,11 +1,17 @@
 //! The collision world: convex obstacles in a bounded map, footprints, and their queries.
 
+use crate::obstacle_grid::ObstacleGrid;
 use crate::Error;
 use parry2d_f64::math::{Pose as ParryPose, Vector as ParryVector};
 use parry2d_f64::shape::ConvexPolygon as ParryPolygon;
 use push_mechanics::{
     separation, ConvexPolygon, ObjectShape, Pose2, PusherGeometry, SideContact, Vector2,
 };
+use std::sync::Arc;
+
+/// Up to this many obstacles a query scans them all (faster than the grid for a
+/// hand-written arena: measured in BENCHMARKS.md); beyond, it asks the obstacle grid.
+pub const LINEAR_SCAN_LIMIT: usize = 32;
 
 fn to_parry(v: &Vector2<f64>) -> ParryVector {
     ParryVector::new(v.x, v.y)
@@ -110,6 +116,9 @@ impl Footprint {
 /// Point tests and the hot path of path checking use separating axes on the placed
 /// polygons behind an AABB cull (about 20 ns a pair, against parry's 160 ns for the same
 /// intersection test); exact distances ([`CollisionWorld::clearance`]) use parry2d-f64.
+/// Past [`LINEAR_SCAN_LIMIT`] obstacles, queries visit only those listed in a bucket grid
+/// near the query, so their cost follows what is near, not what exists. Clones share the
+/// obstacles (a clone per plan costs nothing).
 ///
 /// ```
 /// use push_planner::{CollisionWorld, Footprint};
@@ -122,7 +131,9 @@ impl Footprint {
 #[derive(Debug, Clone)]
 pub struct CollisionWorld {
     bounds: [f64; 4],
-    obstacles: Vec<Obstacle>,
+    obstacles: Arc<Vec<Obstacle>>,
+    /// Built once the obstacles pass [`LINEAR_SCAN_LIMIT`].
+    grid: Option<Arc<ObstacleGrid>>,
 }
 
 impl CollisionWorld {
@@ -142,7 +153,8 @@ impl CollisionWorld {
         }
         Ok(CollisionWorld {
             bounds: [x0, y0, x1, y1],
-            obstacles: Vec::new(),
+            obstacles: Arc::new(Vec::new()),
+            grid: None,
         })
     }
 
@@ -152,7 +164,8 @@ impl CollisionWorld {
     pub fn authors_arena() -> Self {
         let mut w = CollisionWorld {
             bounds: [-0.75, -1.0, 2.25, 1.5],
-            obstacles: Vec::new(),
+            obstacles: Arc::new(Vec::new()),
+            grid: None,
         };
         for r in AUTHORS_ARENA_RECTANGLES {
             if let Ok(p) = ConvexPolygon::rectangle(r[0], r[1], r[2], r[3]) {
@@ -171,12 +184,48 @@ impl CollisionWorld {
             .fold([f64::MAX, f64::MAX, f64::MIN, f64::MIN], |a, p| {
                 [a[0].min(p.x), a[1].min(p.y), a[2].max(p.x), a[3].max(p.y)]
             });
-        self.obstacles.push(Obstacle {
+        let id = u32::try_from(self.obstacles.len()).map_err(|_| Error::TooLarge {
+            what: "obstacles in one world",
+            size: self.obstacles.len() as f64,
+            limit: u32::MAX as usize,
+        })?;
+        Arc::make_mut(&mut self.obstacles).push(Obstacle {
             polygon,
             shape,
             aabb,
         });
+        match &mut self.grid {
+            Some(grid) => Arc::make_mut(grid).insert(id, aabb),
+            None if self.obstacles.len() > LINEAR_SCAN_LIMIT => {
+                let mut grid = ObstacleGrid::new(self.bounds);
+                for (i, o) in self.obstacles.iter().enumerate() {
+                    grid.insert(i as u32, o.aabb);
+                }
+                self.grid = Some(Arc::new(grid));
+            }
+            None => {}
+        }
         Ok(())
+    }
+
+    /// How many obstacles there are.
+    pub fn obstacle_count(&self) -> usize {
+        self.obstacles.len()
+    }
+
+    /// Calls `visit` with the obstacles that may lie within `aabb` (all of them below the
+    /// grid's threshold; possibly some twice), until it returns `false`.
+    fn near_box(&self, aabb: [f64; 4], mut visit: impl FnMut(&Obstacle) -> bool) {
+        match &self.grid {
+            Some(grid) => grid.visit_box(aabb, |id| visit(&self.obstacles[id as usize])),
+            None => {
+                for o in self.obstacles.iter() {
+                    if !visit(o) {
+                        return;
+                    }
+                }
+            }
+        }
     }
 
     /// The map bounds `[x0, y0, x1, y1]`.
@@ -192,21 +241,41 @@ impl CollisionWorld {
     /// `true` if `p` (world frame) is inside the bounds and no obstacle.
     pub fn point_free(&self, p: Vector2<f64>) -> bool {
         let b = self.bounds;
-        p.x > b[0]
-            && p.x < b[2]
-            && p.y > b[1]
-            && p.y < b[3]
-            && self.obstacles.iter().all(|o| o.polygon.distance(p) > 0.0)
+        if !(p.x > b[0] && p.x < b[2] && p.y > b[1] && p.y < b[3]) {
+            return false;
+        }
+        let mut free = true;
+        self.near_box([p.x, p.y, p.x, p.y], |o| {
+            free = o.polygon.distance(p) > 0.0;
+            free
+        });
+        free
     }
 
     /// Distance from `p` to the nearest obstacle or map edge (m); negative inside one.
     pub fn point_clearance(&self, p: Vector2<f64>) -> f64 {
+        self.point_clearance_within(p, f64::INFINITY)
+    }
+
+    /// [`CollisionWorld::point_clearance`], or `cap` if that is smaller: a query that
+    /// needs only to know whether the clearance reaches `cap` looks no farther.
+    pub fn point_clearance_within(&self, p: Vector2<f64>, cap: f64) -> f64 {
         let b = self.bounds;
-        let edge = (p.x - b[0]).min(b[2] - p.x).min(p.y - b[1]).min(b[3] - p.y);
-        self.obstacles
-            .iter()
-            .map(|o| o.polygon.distance(p))
-            .fold(edge, f64::min)
+        let edge = (p.x - b[0])
+            .min(b[2] - p.x)
+            .min(p.y - b[1])
+            .min(b[3] - p.y)
+            .min(cap);
+        match &self.grid {
+            Some(grid) => grid.nearest_within([p.x, p.y], edge, |id| {
+                self.obstacles[id as usize].polygon.distance(p)
+            }),
+            None => self
+                .obstacles
+                .iter()
+                .map(|o| o.polygon.distance(p))
+                .fold(edge, f64::min),
+        }
     }
 
     /// `true` if `footprint` at `pose` (world frame) overlaps an obstacle or leaves the map.
@@ -243,18 +312,20 @@ impl CollisionWorld {
                 return worst;
             }
             let body = &placed[..n];
-            for o in &self.obstacles {
+            let m = margin.max(0.0);
+            let near = [aabb[0] - m, aabb[1] - m, aabb[2] + m, aabb[3] + m];
+            self.near_box(near, |o| {
                 let gap = (o.aabb[0] - aabb[2])
                     .max(aabb[0] - o.aabb[2])
                     .max(o.aabb[1] - aabb[3])
                     .max(aabb[1] - o.aabb[3]);
-                if gap > margin {
-                    continue; // AABBs farther apart than the margin
+                if gap <= margin {
+                    worst = worst.min(separation(body, o.polygon.vertices()));
                 }
-                worst = worst.min(separation(body, o.polygon.vertices()));
-                if worst <= margin {
-                    return worst;
-                }
+                worst > margin
+            });
+            if worst <= margin {
+                return worst;
             }
         }
         worst
@@ -279,7 +350,7 @@ impl CollisionWorld {
                         .max(0.0),
                 );
             }
-            for o in &self.obstacles {
+            for o in self.obstacles.iter() {
                 let d = parry2d_f64::query::distance(&p, &part.shape, &id, &o.shape)
                     .map(|d| d.distance)
                     .unwrap_or(0.0);

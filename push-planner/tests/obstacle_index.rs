@@ -1,0 +1,46 @@
+//! The obstacle grid behind a large world answers exactly as a scan of every obstacle.
+
+use proptest::prelude::*;
+use push_mechanics::{ConvexPolygon, ObjectShape, Pose2, PusherGeometry, SideContact, Vector2};
+use push_planner::*;
+
+fn world(rects: &[(f64, f64, f64, f64)]) -> (CollisionWorld, Vec<ConvexPolygon>) {
+    let mut w = CollisionWorld::new(0.0, 0.0, 20.0, 10.0).unwrap();
+    let mut polys = vec![];
+    for &(x, y, a, b) in rects {
+        let p = ConvexPolygon::rectangle(x, y, x + a, y + b).unwrap();
+        w.add_obstacle(p.clone()).unwrap();
+        polys.push(p);
+    }
+    (w, polys)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn grid_queries_equal_a_full_scan(
+        rects in prop::collection::vec((0.0f64..19.0, 0.0f64..9.0, 0.02f64..1.5, 0.02f64..1.5), 40..300),
+        probes in prop::collection::vec((0.0f64..20.0, 0.0f64..10.0, -3.1f64..3.1), 50),
+    ) {
+        let (w, polys) = world(&rects);
+        prop_assert!(w.obstacle_count() > LINEAR_SCAN_LIMIT);
+        let contact = SideContact::new(
+            &ObjectShape::square(0.09).unwrap(), 2, &PusherGeometry::turtlebot3_burger(), 0.2,
+        ).unwrap();
+        let footprint = Footprint::in_contact(&contact).unwrap();
+        for &(x, y, th) in &probes {
+            let p = Vector2::new(x, y);
+            let edge = x.min(20.0 - x).min(y).min(10.0 - y);
+            let scan = polys.iter().map(|q| q.distance(p)).fold(edge, f64::min);
+            prop_assert!((w.point_clearance(p) - scan).abs() < 1e-12);
+            prop_assert!((w.point_clearance_within(p, 0.3) - scan.min(0.3)).abs() < 1e-12);
+            prop_assert_eq!(w.point_free(p), scan > 0.0 || (edge > 0.0 && polys.iter().all(|q| q.distance(p) > 0.0)));
+            // Collision against parry's exact distance over every obstacle.
+            let pose = Pose2::new(x, y, th).unwrap();
+            let exact = w.clearance(&footprint, pose);
+            prop_assume!(exact > 1e-6 || w.separation(&footprint, pose, 0.0) < -1e-6);
+            prop_assert_eq!(w.collides(&footprint, pose), exact <= 1e-6);
+        }
+    }
+}
