@@ -7,6 +7,7 @@
 //! |---|---|---|
 //! | `bounds` | map `[x0, y0, x1, y1]` (m, world frame) | the authors' arena |
 //! | `obstacles` | convex polygons, each a list of `[x, y]` (m) | the authors' walls and blocks |
+//! | `map` | a ROS `map_server` YAML (path relative to the scenario file): with it, the bounds and obstacles come from the map (unknown cells occupied) | — |
 //! | `grid` | optional occupancy grid instead: `{ "rows": ["#..", …] (top row first, `#` occupied), "resolution": m, "origin": [x, y] }` | — |
 //! | `object_side` | side of the square box (m) | 0.09 |
 //! | `object_vertices` | another (convex) object instead: `[[x, y], …]` in its frame (m) | — |
@@ -55,8 +56,14 @@ pub struct Scenario {
     pub bounds: [f64; 4],
     /// Obstacles (world frame).
     pub obstacles: Vec<Vec<[f64; 2]>>,
+    /// Optional ROS map file (relative to the scenario file's folder).
+    pub map: Option<String>,
     /// Optional occupancy grid.
     pub grid: Option<GridSpec>,
+    /// The folder `map` is relative to (the scenario file's; the working folder if the
+    /// scenario came from text).
+    #[serde(skip)]
+    pub base_dir: Option<std::path::PathBuf>,
     /// Box side (m).
     pub object_side: f64,
     /// Another object, by its vertices (its frame, m).
@@ -137,7 +144,9 @@ impl Default for Scenario {
                 .iter()
                 .map(|r| vec![[r[0], r[1]], [r[2], r[1]], [r[2], r[3]], [r[0], r[3]]])
                 .collect(),
+            map: None,
             grid: None,
+            base_dir: None,
             object_side: 0.09,
             object_vertices: None,
             pusher: None,
@@ -198,7 +207,9 @@ impl Scenario {
     /// Reads a scenario file (JSON).
     pub fn from_file(path: &str) -> Result<Self, String> {
         let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
-        Self::from_json(&text)
+        let mut s = Self::from_json(&text).map_err(|e| format!("{path}: {e}"))?;
+        s.base_dir = std::path::Path::new(path).parent().map(|p| p.to_path_buf());
+        Ok(s)
     }
 
     /// Reads a scenario from JSON text.
@@ -224,6 +235,16 @@ impl Scenario {
 
     /// The obstacles as polygons (from the grid if one is given).
     pub fn obstacle_polygons(&self) -> Result<(Vec<ConvexPolygon>, [f64; 4]), String> {
+        if let Some(map) = &self.map {
+            let path = match &self.base_dir {
+                Some(dir) => dir.join(map),
+                None => std::path::PathBuf::from(map),
+            };
+            let grid = OccupancyGrid::from_ros_yaml(&path, push_planner::MapOptions::default())
+                .map_err(|e| format!("field `map`: {e}"))?;
+            let world = grid.to_world().map_err(|e| format!("field `map`: {e}"))?;
+            return Ok((world.obstacles().cloned().collect(), world.bounds()));
+        }
         if let Some(g) = &self.grid {
             let rows: Vec<Vec<bool>> = g
                 .rows

@@ -3,7 +3,7 @@
 
 use crate::config::{CoordinatorConfig, FeasibilityCondition};
 use crate::events::CoordinatorEvent;
-use push_mechanics::{proper_contact, ConvexPolygon, Pose2, ReferenceTrajectory, SideContact};
+use push_mechanics::{proper_contact, Pose2, ReferenceTrajectory, SideContact};
 use push_mpc::{prediction_converges, LtvMpc, MpcSolution};
 use push_planner::{
     CollisionWorld, FeasibilityChecker, Footprint, ManipulationPlan, Planner, Target,
@@ -38,8 +38,6 @@ pub struct Blackboard {
     pub(crate) target: Target,
     pub(crate) config: CoordinatorConfig,
     pub(crate) world: CollisionWorld,
-    /// The world's obstacles as the MPC takes them, copied once, not every control step.
-    pub(crate) obstacles: Vec<ConvexPolygon>,
     pub(crate) planner: Planner,
     /// Per side: the contact model, Alg. 1 and the MPC (`None`: side not pushable).
     pub(crate) contacts: Vec<Option<SideContact>>,

@@ -143,7 +143,6 @@ impl Coordinator {
             robot_footprint: Footprint::robot(&pusher)?,
             target: task.target,
             config,
-            obstacles: world.obstacles().cloned().collect(),
             world,
             planner,
             contacts,
@@ -394,7 +393,23 @@ impl Coordinator {
             let reference =
                 &bb.plan.as_ref().expect("a side implies a plan").actions[bb.action].trajectory;
             if let Some(Some(mpc)) = bb.mpc.get_mut(side) {
-                match mpc.solve(state, reference, start, &bb.obstacles) {
+                // Only the obstacles that can constrain this window (a map may hold thousands).
+                let samples = reference.samples();
+                let last = samples.len() - 1;
+                let window = samples[start.min(last)..=(start + mpc.config().horizon()).min(last)]
+                    .iter()
+                    .map(|s| s.state)
+                    .chain([state]);
+                let aabb = window.fold([f64::MAX, f64::MAX, f64::MIN, f64::MIN], |a, p| {
+                    [a[0].min(p.x), a[1].min(p.y), a[2].max(p.x), a[3].max(p.y)]
+                });
+                let obstacles: Vec<ConvexPolygon> = bb
+                    .world
+                    .obstacles_near(aabb, mpc.obstacle_reach())
+                    .into_iter()
+                    .cloned()
+                    .collect();
+                match mpc.solve(state, reference, start, &obstacles) {
                     Ok(sol) => bb.solution = Some((bb.now, sol)),
                     Err(e) => {
                         bb.solution = None;

@@ -191,6 +191,20 @@ impl LtvMpc {
         &self.full.config
     }
 
+    /// How far from the reference window's positions (and the state's) an obstacle can
+    /// still constrain a solve (m): the activation distance plus the footprint circles'
+    /// reach from the object's centre. Obstacles farther away may be left out of the
+    /// `obstacles` given to [`LtvMpc::solve`] without changing its result.
+    pub fn obstacle_reach(&self) -> f64 {
+        let c = &self.full.config;
+        let reach = c
+            .circles
+            .iter()
+            .map(|k| (k.x - c.model.offset().x).hypot(k.y - c.model.offset().y) + k.radius)
+            .fold(0.0, f64::max);
+        c.activation_distance + reach
+    }
+
     /// Forgets the previous command (used by the rate bounds) and the kept solution.
     pub fn reset(&mut self) {
         self.full.previous = None;
@@ -226,19 +240,10 @@ impl LtvMpc {
         start: usize,
         obstacles: &[ConvexPolygon],
     ) -> Result<MpcSolution, Error> {
-        // Footprint circles stay within this of the object's centre.
         let c = &self.full.config;
-        let reach = c
-            .circles
-            .iter()
-            .map(|k| (k.x - c.model.offset().x).hypot(k.y - c.model.offset().y) + k.radius)
-            .fold(0.0, f64::max);
+        let reach = self.obstacle_reach();
         let samples = reference.samples();
-        let near = |p: Vector2<f64>| {
-            obstacles
-                .iter()
-                .any(|o| o.distance(p) < c.activation_distance + reach)
-        };
+        let near = |p: Vector2<f64>| obstacles.iter().any(|o| o.distance(p) < reach);
         let window = samples
             .iter()
             .skip(start.min(samples.len() - 1))

@@ -1,13 +1,16 @@
 //! A bucket grid over the obstacles' bounding boxes, so that a query visits the obstacles
 //! near it, not all of them.
 //!
-//! The cells are square, at least [`MIN_CELL`] wide and at most [`MAX_CELLS`] in number
-//! whatever the map's size, so memory is bounded by the map and the obstacle count. An
+//! The cells are square, sized for a few obstacles each (between [`MIN_CELL`] and
+//! [`MAX_CELL`] for the obstacle density, wider only to stay within [`MAX_CELLS`] whatever
+//! the map's size), so memory is bounded by the map and the obstacle count. An
 //! obstacle is listed in every cell its bounding box overlaps; a query may meet it more
 //! than once, which is harmless for the minima and the overlap tests that use it.
 
-/// Smallest cell side (m): about a footprint's size, so a query spans a few cells.
-pub const MIN_CELL: f64 = 0.25;
+/// Smallest cell side (m), for dense clutter.
+pub const MIN_CELL: f64 = 0.05;
+/// Largest cell side (m) the density asks for: about a footprint's size.
+pub const MAX_CELL: f64 = 0.25;
 /// Most cells of one grid.
 pub const MAX_CELLS: usize = 1 << 16;
 
@@ -21,10 +24,14 @@ pub(crate) struct ObstacleGrid {
 }
 
 impl ObstacleGrid {
-    /// An empty grid over `bounds` `[x0, y0, x1, y1]` (finite, ordered).
-    pub(crate) fn new(bounds: [f64; 4]) -> Self {
+    /// An empty grid over `bounds` `[x0, y0, x1, y1]` (finite, ordered) for about
+    /// `obstacles` obstacles: about four per cell if they were spread evenly.
+    pub(crate) fn new(bounds: [f64; 4], obstacles: usize) -> Self {
         let (w, h) = (bounds[2] - bounds[0], bounds[3] - bounds[1]);
-        let cell = MIN_CELL.max((w * h / MAX_CELLS as f64).sqrt());
+        let for_density = (4.0 * w * h / obstacles.max(1) as f64).sqrt();
+        let cell = for_density
+            .clamp(MIN_CELL, MAX_CELL)
+            .max((w * h / MAX_CELLS as f64).sqrt());
         // Rounding can add a row or column: keep within the cap by widening the cell.
         let mut cell = cell;
         let (mut cols, mut rows);
@@ -141,7 +148,7 @@ mod tests {
             [-1e6, -1e6, 1e6, 1e6],
             [0.0, 0.0, 1e9, 1e-3],
         ] {
-            let g = ObstacleGrid::new(bounds);
+            let g = ObstacleGrid::new(bounds, 100);
             assert!(g.cols * g.rows <= MAX_CELLS && g.cell >= MIN_CELL);
             assert!(g.cols as f64 * g.cell >= bounds[2] - bounds[0] - 1e-9);
             assert!(g.rows as f64 * g.cell >= bounds[3] - bounds[1] - 1e-9);
@@ -150,7 +157,7 @@ mod tests {
 
     #[test]
     fn nearest_within_finds_the_nearest_or_the_cap() {
-        let mut g = ObstacleGrid::new([0.0, 0.0, 10.0, 10.0]);
+        let mut g = ObstacleGrid::new([0.0, 0.0, 10.0, 10.0], 2);
         // Point obstacles at (1, 1) and (7, 7).
         let pts = [[1.0, 1.0], [7.0, 7.0]];
         for (i, q) in pts.iter().enumerate() {

@@ -132,8 +132,11 @@ impl Footprint {
 pub struct CollisionWorld {
     bounds: [f64; 4],
     obstacles: Arc<Vec<Obstacle>>,
-    /// Built once the obstacles pass [`LINEAR_SCAN_LIMIT`].
+    /// Built once the obstacles pass [`LINEAR_SCAN_LIMIT`], rebuilt (cells resized for the
+    /// density) each time their number doubles.
     grid: Option<Arc<ObstacleGrid>>,
+    /// The obstacle count the grid was last built for.
+    grid_built_for: usize,
 }
 
 impl CollisionWorld {
@@ -155,6 +158,7 @@ impl CollisionWorld {
             bounds: [x0, y0, x1, y1],
             obstacles: Arc::new(Vec::new()),
             grid: None,
+            grid_built_for: 0,
         })
     }
 
@@ -166,6 +170,7 @@ impl CollisionWorld {
             bounds: [-0.75, -1.0, 2.25, 1.5],
             obstacles: Arc::new(Vec::new()),
             grid: None,
+            grid_built_for: 0,
         };
         for r in AUTHORS_ARENA_RECTANGLES {
             if let Ok(p) = ConvexPolygon::rectangle(r[0], r[1], r[2], r[3]) {
@@ -194,18 +199,56 @@ impl CollisionWorld {
             shape,
             aabb,
         });
+        let n = self.obstacles.len();
         match &mut self.grid {
-            Some(grid) => Arc::make_mut(grid).insert(id, aabb),
-            None if self.obstacles.len() > LINEAR_SCAN_LIMIT => {
-                let mut grid = ObstacleGrid::new(self.bounds);
+            Some(grid) if n < 2 * self.grid_built_for => Arc::make_mut(grid).insert(id, aabb),
+            _ if n > LINEAR_SCAN_LIMIT => {
+                // Amortised O(1) per obstacle: a rebuild at every doubling.
+                let mut grid = ObstacleGrid::new(self.bounds, n);
                 for (i, o) in self.obstacles.iter().enumerate() {
                     grid.insert(i as u32, o.aabb);
                 }
                 self.grid = Some(Arc::new(grid));
+                self.grid_built_for = n;
             }
-            None => {}
+            _ => {}
         }
         Ok(())
+    }
+
+    /// The obstacles whose bounding boxes come within `margin` of the box `aabb`
+    /// `[x0, y0, x1, y1]`, each once, in the order they were added.
+    pub fn obstacles_near(&self, aabb: [f64; 4], margin: f64) -> Vec<&ConvexPolygon> {
+        let m = margin.max(0.0);
+        let near = |o: &Obstacle| {
+            (o.aabb[0] - aabb[2])
+                .max(aabb[0] - o.aabb[2])
+                .max(o.aabb[1] - aabb[3])
+                .max(aabb[1] - o.aabb[3])
+                <= m
+        };
+        match &self.grid {
+            None => self
+                .obstacles
+                .iter()
+                .filter(|o| near(o))
+                .map(|o| &o.polygon)
+                .collect(),
+            Some(grid) => {
+                let mut ids = Vec::new();
+                grid.visit_box([aabb[0] - m, aabb[1] - m, aabb[2] + m, aabb[3] + m], |id| {
+                    ids.push(id);
+                    true
+                });
+                ids.sort_unstable();
+                ids.dedup();
+                ids.into_iter()
+                    .map(|id| &self.obstacles[id as usize])
+                    .filter(|o| near(o))
+                    .map(|o| &o.polygon)
+                    .collect()
+            }
+        }
     }
 
     /// How many obstacles there are.

@@ -1,0 +1,111 @@
+//! A long push across a real map: Nav2's `depot` (a ROS `map_server` map, 30 × 15 m at
+//! 5 cm, `examples/maps/`), from the open hall to the aisle below the shelves, ≥ 10 m.
+//! First plans `--plans N` seeds and prints the plan-time percentiles, then simulates one
+//! episode (noise, the seed's friction) and writes its log and picture over the map.
+//!
+//! `cargo run --release -p push-examples --example depot -- [--plans 20] [--seed N] [--out DIR]`
+
+use push_coordinator::SideContact;
+use push_examples::Scenario;
+use push_mechanics::{ObjectShape, Pose2, PusherGeometry, Vector2};
+use push_planner::{CollisionWorld, Planner, Target};
+use std::time::Instant;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().collect();
+    let arg = |name: &str| push_examples::cli_arg(&args, name);
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/depot.json");
+    let mut scenario = Scenario::from_file(path)?;
+    if let Some(seed) = arg("--seed").and_then(|s| s.parse().ok()) {
+        scenario.seed = seed;
+    }
+    let plans: u64 = arg("--plans").and_then(|s| s.parse().ok()).unwrap_or(20);
+    let out = arg("--out").unwrap_or_else(|| "target/depot".into());
+
+    let loaded = Instant::now();
+    let (obstacles, b) = scenario.obstacle_polygons()?;
+    let mut world = CollisionWorld::new(b[0], b[1], b[2], b[3])?;
+    for o in obstacles {
+        world.add_obstacle(o)?;
+    }
+    println!(
+        "map: {:.1} × {:.1} m, {} obstacle rectangles, loaded in {:.0} ms",
+        b[2] - b[0],
+        b[3] - b[1],
+        world.obstacle_count(),
+        loaded.elapsed().as_secs_f64() * 1e3
+    );
+    let contacts = SideContact::all_sides(
+        &ObjectShape::square(scenario.object_side)?,
+        &PusherGeometry::turtlebot3_burger(),
+        scenario.model_mu_contact,
+    )?;
+    let config = scenario.coordinator_config()?.planner;
+    let target = Target::Position(Vector2::new(scenario.target.x, scenario.target.y));
+    let start = Pose2::new(scenario.object.x, scenario.object.y, scenario.object.theta)?;
+    let mut times = Vec::new();
+    let mut lengths = Vec::new();
+    let mut failures = Vec::new();
+    for seed in 0..plans {
+        let planner = Planner::new(
+            &contacts,
+            world.clone(),
+            push_planner::PlannerConfig { seed, ..config },
+        )?;
+        let t = Instant::now();
+        match planner.plan(start, target) {
+            Ok(p) => lengths.push(p.length),
+            Err(e) => failures.push((seed, e.to_string())),
+        }
+        times.push(t.elapsed().as_secs_f64() * 1e3);
+    }
+    if !times.is_empty() {
+        times.sort_by(f64::total_cmp);
+        let pct = |q: f64| times[((times.len() - 1) as f64 * q).round() as usize];
+        let median_length = {
+            let mut l = lengths.clone();
+            l.sort_by(f64::total_cmp);
+            l.get(l.len() / 2).copied().unwrap_or(f64::NAN)
+        };
+        println!(
+            "{plans} plans: median {:.1} ms, p95 {:.1} ms, max {:.1} ms; {} failed; median push {:.1} m",
+            pct(0.5),
+            pct(0.95),
+            pct(1.0),
+            failures.len(),
+            median_length
+        );
+        for (seed, why) in &failures {
+            println!("  seed {seed}: {why}");
+        }
+    }
+
+    let started = Instant::now();
+    let episode = scenario.run(|t, active, d| {
+        if (t as u64).is_multiple_of(30) && t.fract() < 0.05 {
+            println!("t = {t:6.1} s  {active:<22} {d:6.2} m to target");
+        }
+    })?;
+    std::fs::create_dir_all(&out)?;
+    let mut f = std::fs::File::create(format!("{out}/run.jsonl"))?;
+    episode.log.write_jsonl(&mut f)?;
+    std::fs::write(format!("{out}/run.svg"), episode.log.to_svg(&episode.world))?;
+    let wall = started.elapsed().as_secs_f64();
+    println!(
+        "{}: {} after {:.1} s simulated ({:.1} s wall), {} plan(s), {} collisions; {out}/run.svg",
+        if episode.success {
+            "success"
+        } else {
+            "failure"
+        },
+        episode.reason,
+        episode.time,
+        wall,
+        episode.log.plans.len(),
+        episode.collisions
+    );
+    if !episode.success {
+        std::process::exit(1);
+    }
+    Ok(())
+}
