@@ -3,6 +3,7 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+mod clearance_field;
 mod dubins;
 mod error;
 mod feasibility;

@@ -501,7 +501,7 @@ impl Planner {
         for i in 0..=n {
             let c = self
                 .world
-                .point_clearance_within(a + (b - a) * (i as f64 / n as f64), cap)
+                .point_clearance_bound(a + (b - a) * (i as f64 / n as f64), cap)
                 - slack;
             if c < at_least {
                 return None;
@@ -566,7 +566,7 @@ impl Planner {
             } else {
                 sample
             };
-            if self.world.point_clearance_within(new, c.clearance) < c.clearance {
+            if self.world.point_clearance_bound(new, c.clearance) < c.clearance {
                 continue;
             }
             let n = nodes.len() as f64;

@@ -1,5 +1,6 @@
 //! The collision world: convex obstacles in a bounded map, footprints, and their queries.
 
+use crate::clearance_field::ClearanceField;
 use crate::obstacle_grid::ObstacleGrid;
 use crate::Error;
 use parry2d_f64::math::{Pose as ParryPose, Vector as ParryVector};
@@ -7,7 +8,7 @@ use parry2d_f64::shape::ConvexPolygon as ParryPolygon;
 use push_mechanics::{
     separation, ConvexPolygon, ObjectShape, Pose2, PusherGeometry, SideContact, Vector2,
 };
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 /// Up to this many obstacles a query scans them all (faster than the grid for a
 /// hand-written arena: measured in BENCHMARKS.md); beyond, it asks the obstacle grid.
@@ -137,6 +138,8 @@ pub struct CollisionWorld {
     grid: Option<Arc<ObstacleGrid>>,
     /// The obstacle count the grid was last built for.
     grid_built_for: usize,
+    /// With the grid: the clearance field, built at the first bound asked for.
+    field: Arc<OnceLock<ClearanceField>>,
 }
 
 impl CollisionWorld {
@@ -159,6 +162,7 @@ impl CollisionWorld {
             obstacles: Arc::new(Vec::new()),
             grid: None,
             grid_built_for: 0,
+            field: Arc::new(OnceLock::new()),
         })
     }
 
@@ -171,6 +175,7 @@ impl CollisionWorld {
             obstacles: Arc::new(Vec::new()),
             grid: None,
             grid_built_for: 0,
+            field: Arc::new(OnceLock::new()),
         };
         for r in AUTHORS_ARENA_RECTANGLES {
             if let Ok(p) = ConvexPolygon::rectangle(r[0], r[1], r[2], r[3]) {
@@ -200,6 +205,7 @@ impl CollisionWorld {
             aabb,
         });
         let n = self.obstacles.len();
+        self.field = Arc::new(OnceLock::new());
         match &mut self.grid {
             Some(grid) if n < 2 * self.grid_built_for => Arc::make_mut(grid).insert(id, aabb),
             _ if n > LINEAR_SCAN_LIMIT => {
@@ -319,6 +325,25 @@ impl CollisionWorld {
                 .map(|o| o.polygon.distance(p))
                 .fold(edge, f64::min),
         }
+    }
+
+    /// A lower bound on [`CollisionWorld::point_clearance_within`]`(p, cap)`, never above
+    /// it, in O(1) for a world past [`LINEAR_SCAN_LIMIT`] obstacles (a clearance field at
+    /// 2.5 cm or coarser, conservative by at most about two cells), exact for smaller ones.
+    /// For searches that only need to know a clearance is at least some value.
+    pub fn point_clearance_bound(&self, p: Vector2<f64>, cap: f64) -> f64 {
+        if self.grid.is_none() {
+            return self.point_clearance_within(p, cap);
+        }
+        let field = self.field.get_or_init(|| {
+            ClearanceField::new(
+                self.bounds,
+                self.obstacles.iter().map(|o| (&o.polygon, o.aabb)),
+            )
+        });
+        let b = self.bounds;
+        let edge = (p.x - b[0]).min(b[2] - p.x).min(p.y - b[1]).min(b[3] - p.y);
+        field.lower_bound(p).min(edge).min(cap)
     }
 
     /// `true` if `footprint` at `pose` (world frame) overlaps an obstacle or leaves the map.

@@ -44,3 +44,26 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// The clearance bound never exceeds the exact clearance, and is within a few
+    /// centimetres of it.
+    #[test]
+    fn the_clearance_bound_is_a_tight_lower_bound(
+        rects in prop::collection::vec((0.0f64..19.0, 0.0f64..9.0, 0.02f64..1.5, 0.02f64..1.5), 40..200),
+        probes in prop::collection::vec((0.0f64..20.0, 0.0f64..10.0), 100),
+    ) {
+        let (w, _) = world(&rects);
+        for &(x, y) in &probes {
+            let p = Vector2::new(x, y);
+            let exact = w.point_clearance_within(p, 1.0);
+            let bound = w.point_clearance_bound(p, 1.0);
+            prop_assert!(bound <= exact.max(0.0) + 1e-9, "{bound} > {exact}");
+            if exact > 0.0 {
+                prop_assert!(exact - bound <= 0.075, "{exact} vs {bound}");
+            }
+        }
+    }
+}
