@@ -109,7 +109,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let depot = OccupancyGrid::from_ros_yaml(dir, MapOptions::default())?.to_world()?;
     let load = ms(t);
     let config = PlannerConfig {
-        iterations: 3000,
+        iterations: 4000,
         step: 0.4,
         rewire_radius: 1.2,
         goal_bias: 0.1,

@@ -138,7 +138,7 @@ pub struct CollisionWorld {
     grid: Option<Arc<ObstacleGrid>>,
     /// The obstacle count the grid was last built for.
     grid_built_for: usize,
-    /// With the grid: the clearance field, built at the first bound asked for.
+    /// The clearance field, built at the first bound asked for.
     field: Arc<OnceLock<ClearanceField>>,
 }
 
@@ -328,11 +328,13 @@ impl CollisionWorld {
     }
 
     /// A lower bound on [`CollisionWorld::point_clearance_within`]`(p, cap)`, never above
-    /// it, in O(1) for a world past [`LINEAR_SCAN_LIMIT`] obstacles (a clearance field at
-    /// 2.5 cm or coarser, conservative by at most about two cells), exact for smaller ones.
-    /// For searches that only need to know a clearance is at least some value.
+    /// it, in O(1): a clearance field at 2.5 cm (coarser only past 4 M cells), built at the
+    /// first call, conservative by at most about two cells (measured: ≤ 7.5 cm, typically
+    /// under 3.5 cm). For searches that only need to know a clearance is at least some
+    /// value; even on the authors' six-obstacle arena it makes a plan 2–3× faster than
+    /// exact queries (BENCHMARKS.md).
     pub fn point_clearance_bound(&self, p: Vector2<f64>, cap: f64) -> f64 {
-        if self.grid.is_none() {
+        if self.obstacles.is_empty() {
             return self.point_clearance_within(p, cap);
         }
         let field = self.field.get_or_init(|| {
