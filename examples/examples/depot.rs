@@ -1,9 +1,11 @@
 //! A long push across a real map: Nav2's `depot` (a ROS `map_server` map, 30 × 15 m at
 //! 5 cm, `examples/maps/`), from the open hall to the aisle below the shelves, ≥ 10 m.
-//! First plans `--plans N` seeds and prints the plan-time percentiles, then simulates one
-//! episode (noise, the seed's friction) and writes its log and picture over the map.
+//! First plans `--plans N` seeds and prints the plan-time percentiles; with `--episodes N`
+//! simulates N seeded episodes (noise σ 2 mm / 0.02 rad, plant friction within ±30 % of the
+//! model's) and prints how many succeed on the true pose and how many obstacle contacts the
+//! plant refused; then simulates one episode and writes its log and picture.
 //!
-//! `cargo run --release -p push-examples --example depot -- [--plans 20] [--seed N] [--out DIR]`
+//! `cargo run --release -p push-examples --example depot -- [--plans 20] [--episodes 0] [--seed N] [--out DIR]`
 
 use push_coordinator::SideContact;
 use push_examples::Scenario;
@@ -76,6 +78,38 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             median_length
         );
         for (seed, why) in &failures {
+            println!("  seed {seed}: {why}");
+        }
+    }
+
+    let episodes: u64 = arg("--episodes").and_then(|s| s.parse().ok()).unwrap_or(0);
+    if episodes > 0 {
+        let (mut successes, mut contacts, mut failures) = (0, 0, Vec::new());
+        let started = Instant::now();
+        for seed in 0..episodes {
+            let mut rng = push_mechanics::SplitMix64::new(1000 + seed);
+            let s = Scenario {
+                seed,
+                plant_mu_contact: 0.2 * (0.7 + 0.6 * rng.uniform()),
+                plant_mu_ground: 0.35 * (0.7 + 0.6 * rng.uniform()),
+                ..scenario.clone()
+            };
+            let e = s.run(|_, _, _| {})?;
+            // Success on the true pose: the plant's object within the target tolerance.
+            let goal = Vector2::new(s.target.x, s.target.y);
+            let truly = e.success
+                && (e.final_object.position() - goal).norm() <= s.coordinator.target_tolerance;
+            successes += usize::from(truly);
+            contacts += e.collisions;
+            if !truly {
+                failures.push((seed, e.reason.clone()));
+            }
+        }
+        println!(
+            "{episodes} episodes: {successes} succeeded on the true pose, {contacts} obstacle contacts refused; {:.1} s wall",
+            started.elapsed().as_secs_f64()
+        );
+        for (seed, why) in failures {
             println!("  seed {seed}: {why}");
         }
     }

@@ -201,6 +201,8 @@ pub struct Episode {
     pub log: RunLog,
     /// The collision world (for pictures).
     pub world: CollisionWorld,
+    /// The object's true pose at the end (world frame), not the measured one.
+    pub final_object: Pose2,
 }
 
 impl Scenario {
@@ -390,6 +392,7 @@ impl Scenario {
                     collision_log: sim.collision_log(),
                     log,
                     world: coordinator.world().clone(),
+                    final_object: sim.true_poses().1,
                 });
             }
             if t > self.time_limit {
@@ -401,6 +404,7 @@ impl Scenario {
                     collision_log: sim.collision_log(),
                     log,
                     world: coordinator.world().clone(),
+                    final_object: sim.true_poses().1,
                 });
             }
             for d in sim.advance(dt)? {

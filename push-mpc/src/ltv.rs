@@ -97,10 +97,20 @@ pub struct LtvMpc {
     full: Core,
     /// Without them, for windows where no obstacle is near: a smaller QP.
     free: Core,
-    /// The last fresh solution, for bridging misses: (window start, reference identity).
-    last: Option<(usize, ReferenceKey, MpcSolution)>,
+    /// The last fresh solution's inputs and reference window, for bridging misses.
+    last: Option<Kept>,
     /// Consecutive misses bridged so far.
     misses: u32,
+}
+
+/// What a miss needs of the last fresh solution; its buffers are reused solve to solve.
+#[derive(Debug, Clone)]
+struct Kept {
+    start: usize,
+    key: ReferenceKey,
+    inputs: Vec<Unicycle>,
+    reference: Vec<Pose2>,
+    max_slack: f64,
 }
 
 /// Enough of a reference to tell whether a kept solution was computed on it.
@@ -258,7 +268,22 @@ impl LtvMpc {
         let result = match result {
             Ok(sol) => {
                 self.misses = 0;
-                self.last = Some((start, key, sol.clone()));
+                match &mut self.last {
+                    Some(k) => {
+                        k.inputs.clone_from(&sol.inputs);
+                        k.reference.clone_from(&sol.reference);
+                        (k.start, k.key, k.max_slack) = (start, key, sol.max_slack);
+                    }
+                    None => {
+                        self.last = Some(Kept {
+                            start,
+                            key,
+                            inputs: sol.inputs.clone(),
+                            reference: sol.reference.clone(),
+                            max_slack: sol.max_slack,
+                        })
+                    }
+                }
                 Ok(sol)
             }
             Err(e @ Error::Solver { .. }) => match self.shifted(state, start, key) {
@@ -282,10 +307,10 @@ impl LtvMpc {
 
     /// The kept solution advanced to window `start` and rolled out from `state`.
     fn shifted(&self, state: Pose2, start: usize, key: ReferenceKey) -> Option<MpcSolution> {
-        let (at, kept_key, kept) = self.last.as_ref()?;
-        let shift = start.checked_sub(*at)?;
+        let kept = self.last.as_ref()?;
+        let shift = start.checked_sub(kept.start)?;
         let n = kept.inputs.len();
-        if *kept_key != key || shift >= n || !state.is_finite() {
+        if kept.key != key || shift >= n || !state.is_finite() {
             return None;
         }
         let core = &self.full;
