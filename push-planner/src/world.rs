@@ -382,30 +382,36 @@ impl CollisionWorld {
                 return worst;
             }
             let body = &placed[..n];
-            let mut test = |o: &Obstacle| {
-                let gap = (o.aabb[0] - aabb[2])
+            // AABBs farther apart than the margin need no exact test.
+            let gap = |o: &Obstacle| {
+                (o.aabb[0] - aabb[2])
                     .max(aabb[0] - o.aabb[2])
                     .max(o.aabb[1] - aabb[3])
-                    .max(aabb[1] - o.aabb[3]);
-                // AABBs farther apart than the margin need no exact test.
-                if gap <= margin {
-                    worst = worst.min(separation(body, o.polygon.vertices()));
-                }
-                worst > margin
+                    .max(aabb[1] - o.aabb[3])
             };
             match &self.grid {
                 // The hot path of small worlds: a plain loop.
                 None => {
                     for o in self.obstacles.iter() {
-                        if !test(o) {
-                            break;
+                        if gap(o) > margin {
+                            continue;
+                        }
+                        worst = worst.min(separation(body, o.polygon.vertices()));
+                        if worst <= margin {
+                            return worst;
                         }
                     }
                 }
                 Some(grid) => {
                     let m = margin.max(0.0);
                     let near = [aabb[0] - m, aabb[1] - m, aabb[2] + m, aabb[3] + m];
-                    grid.visit_box(near, |id| test(&self.obstacles[id as usize]));
+                    grid.visit_box(near, |id| {
+                        let o = &self.obstacles[id as usize];
+                        if gap(o) <= margin {
+                            worst = worst.min(separation(body, o.polygon.vertices()));
+                        }
+                        worst > margin
+                    });
                 }
             }
             if worst <= margin {
