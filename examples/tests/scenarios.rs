@@ -27,6 +27,10 @@ fn corridor_succeeds_for_95_percent_of_50_seeds_with_noise_and_friction_error() 
             e.collisions
         );
         if e.success {
+            // Success holds on the true pose, not just on a noisy measurement.
+            let goal = push_mechanics::Vector2::new(s.target.x, s.target.y);
+            let error = (e.final_object.position() - goal).norm();
+            assert!(error <= 0.10, "seed {seed}: true error {error:.4} m");
             successes += 1;
         } else {
             failures.push((seed, e.reason));

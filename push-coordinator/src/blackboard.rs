@@ -35,6 +35,8 @@ pub struct Blackboard {
     pub(crate) now: Duration,
     pub(crate) robot: Pose2,
     pub(crate) object: Pose2,
+    /// The last `target_window` object measurements, for ObjectAtTarget?.
+    pub(crate) recent_objects: std::collections::VecDeque<Pose2>,
     pub(crate) target: Target,
     pub(crate) config: CoordinatorConfig,
     pub(crate) world: CollisionWorld,
@@ -80,11 +82,38 @@ impl Blackboard {
         Some(reference.index_at(t0 + self.now.saturating_sub(p.since).as_secs_f64()))
     }
 
-    /// ObjectAtTarget?
+    /// Records a measurement of the object for ObjectAtTarget?'s window.
+    pub(crate) fn measured_object(&mut self, object: Pose2) {
+        self.object = object;
+        if self.recent_objects.len() == self.config.target_window {
+            self.recent_objects.pop_front();
+        }
+        self.recent_objects.push_back(object);
+    }
+
+    /// ObjectAtTarget?: the mean of the last `target_window` measurements within the
+    /// tolerance less `target_margin` (while pushing, the mean trails the object: on the
+    /// safe side).
     pub(crate) fn at_target(&self) -> bool {
+        let n = self.recent_objects.len();
+        if n < self.config.target_window {
+            return false;
+        }
+        let (mut x, mut y, mut s, mut c) = (0.0, 0.0, 0.0, 0.0);
+        for p in &self.recent_objects {
+            x += p.x;
+            y += p.y;
+            s += p.theta.sin();
+            c += p.theta.cos();
+        }
+        let mean = Pose2 {
+            x: x / n as f64,
+            y: y / n as f64,
+            theta: s.atan2(c),
+        };
         self.target.reached(
-            self.object,
-            self.config.target_tolerance,
+            mean,
+            self.config.target_tolerance - self.config.target_margin,
             self.config.target_heading_tolerance,
         )
     }

@@ -55,6 +55,13 @@ pub struct CoordinatorConfig {
     pub target_tolerance: f64,
     /// ObjectAtTarget? heading tolerance for a pose target (rad): 0.2.
     pub target_heading_tolerance: f64,
+    /// ObjectAtTarget? judges the mean of the last `target_window` object measurements
+    /// (the steps' poses): 5. One noisy sample under the tolerance is no success.
+    pub target_window: usize,
+    /// …against the tolerance less this margin (m): 0.005, five standard deviations of the
+    /// mean of five motion-capture samples at σ = 2 mm, so that the true pose is within
+    /// the tolerance.
+    pub target_margin: f64,
     /// ProperContact? rectangle: 0.025 m, 0.1 rad.
     pub contact: ContactTolerance,
     /// A push is done when the object is this close to the action's last pose (m, rad):
@@ -104,6 +111,8 @@ impl Default for CoordinatorConfig {
             control_period: Duration::from_millis(100),
             target_tolerance: 0.10,
             target_heading_tolerance: 0.2,
+            target_window: 5,
+            target_margin: 0.005,
             contact: ContactTolerance::default(),
             push_done: (0.01, 0.1),
             push_overrun: Duration::from_secs(10),
@@ -168,6 +177,15 @@ impl CoordinatorConfig {
             if !(v.is_finite() && v > 0.0) {
                 return bad(&format!("{what} must be positive and finite"));
             }
+        }
+        if !(1..=1000).contains(&self.target_window) {
+            return bad("target_window must be in 1..=1000");
+        }
+        if !(self.target_margin.is_finite()
+            && self.target_margin >= 0.0
+            && self.target_margin < self.target_tolerance)
+        {
+            return bad("target_margin must be ≥ 0 and below target_tolerance");
         }
         if self.mpc_horizon == 0 {
             return bad("mpc_horizon must be at least 1");

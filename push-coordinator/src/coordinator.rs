@@ -140,6 +140,7 @@ impl Coordinator {
             now: Duration::ZERO,
             robot: Pose2::default(),
             object: Pose2::default(),
+            recent_objects: std::collections::VecDeque::new(),
             robot_footprint: Footprint::robot(&pusher)?,
             target: task.target,
             config,
@@ -325,7 +326,7 @@ impl Coordinator {
             }
             Ok((robot, object)) => {
                 self.bb.robot = robot;
-                self.bb.object = object;
+                self.bb.measured_object(object);
             }
         }
         let mut fault = None;

@@ -87,8 +87,20 @@ fn the_conditions_read_the_blackboard() {
     assert!(!bb.at_target());
     bb.plan_exhausted = true;
     assert!(!bb.reference_feasible(), "an exhausted plan is no plan");
-    bb.object = Pose2::new(1.85, 0.95, 2.0).unwrap();
+    // One measurement at the target is not success: the mean of the last five is judged.
+    let at = Pose2::new(1.85, 0.95, 2.0).unwrap();
+    bb.measured_object(at);
+    assert!(!bb.at_target());
+    for _ in 0..4 {
+        bb.measured_object(at);
+    }
     assert!(bb.at_target() && !bb.proper_contact());
+    // 9.8 cm away is within the tolerance (10 cm) but not its margin (5 mm).
+    let near = Pose2::new(1.9 - 0.098, 1.0, 0.0).unwrap();
+    for _ in 0..5 {
+        bb.measured_object(near);
+    }
+    assert!(!bb.at_target());
     bb.robot = Pose2::new(1.0, 0.0, 0.0).unwrap();
     assert!(bb.far_from_object());
 }
