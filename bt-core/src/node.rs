@@ -80,8 +80,8 @@ pub enum SuccessThreshold {
 ///
 /// | py_trees 2.6 | BehaviorTree.CPP v4 | this |
 /// |---|---|---|
-/// | `SuccessOnAll(synchronise=False)` | — | [`ParallelPolicy::success_on_all(false)`] |
-/// | `SuccessOnAll(synchronise=True)` | `Parallel` with `success_count=-1` | [`ParallelPolicy::success_on_all(true)`] |
+/// | `SuccessOnAll(synchronise=False)` | — | [`ParallelPolicy::success_on_all`]`(false)` |
+/// | `SuccessOnAll(synchronise=True)` | `Parallel` with `success_count=-1` | [`ParallelPolicy::success_on_all`]`(true)` |
 /// | `SuccessOnOne()` | — (its `Parallel` skips completed children) | [`ParallelPolicy::success_on_one()`] |
 /// | — | `Parallel success_count=M failure_count=K` | [`ParallelPolicy::thresholds(M, K)`] |
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
