@@ -38,6 +38,15 @@ impl Default for RepositionConfig {
     }
 }
 
+/// `pose` moved `d` metres straight back along its heading.
+fn backed_off(pose: Pose2, d: f64) -> Pose2 {
+    Pose2 {
+        x: pose.x - d * pose.theta.cos(),
+        y: pose.y - d * pose.theta.sin(),
+        theta: pose.theta,
+    }
+}
+
 impl RepositionConfig {
     /// Checks every setting.
     pub fn validate(&self) -> Result<(), Error> {
@@ -72,12 +81,10 @@ impl RepositionConfig {
 
     /// MoveAway!'s goal: straight back along the robot's heading until past the standoff.
     pub fn move_away_goal(&self, robot: Pose2, object: Pose2) -> Pose2 {
-        let back = self.standoff - robot.distance(object) + self.back_off_margin;
-        Pose2 {
-            x: robot.x - back * robot.theta.cos(),
-            y: robot.y - back * robot.theta.sin(),
-            theta: robot.theta,
-        }
+        backed_off(
+            robot,
+            self.standoff - robot.distance(object) + self.back_off_margin,
+        )
     }
 
     /// The aligned pose behind `contact`'s side of the object at `object` from which the
@@ -92,12 +99,7 @@ impl RepositionConfig {
         robot: &Footprint,
     ) -> Option<Pose2> {
         let at_contact = contact.robot_pose(object);
-        let (s, c) = at_contact.theta.sin_cos();
-        let back = |d: f64| Pose2 {
-            x: at_contact.x - c * d,
-            y: at_contact.y - s * d,
-            theta: at_contact.theta,
-        };
+        let back = |d: f64| backed_off(at_contact, d);
         let free = |d: f64| (0..=5).all(|k| !world.collides(robot, back(d * k as f64 / 5.0)));
         let turn = robot.radius() + self.turn_margin;
         let distances = self.approach_shares.map(|share| share * self.standoff);
@@ -112,14 +114,8 @@ impl RepositionConfig {
     /// The approach at the smallest share of the standoff, free or not: where
     /// [`RepositionConfig::approach_pose`] finds none (the object moved since the plan).
     pub fn shortest_approach(&self, contact: &SideContact, object: Pose2) -> Pose2 {
-        let at = contact.robot_pose(object);
         let share = self.approach_shares.iter().copied().fold(1.0, f64::min);
-        let d = share * self.standoff;
-        Pose2 {
-            x: at.x - d * at.theta.cos(),
-            y: at.y - d * at.theta.sin(),
-            theta: at.theta,
-        }
+        backed_off(contact.robot_pose(object), share * self.standoff)
     }
 
     /// AlignWithSide!'s waypoints: round the object at `goal`'s distance from it, the way
