@@ -388,11 +388,12 @@ impl Coordinator {
                 .zip(bb.pushing_state())
                 .map(|(r, s)| r.nearest_index(s)),
         };
-        if let (true, Some(start), Some(side), Some(state)) =
-            (wanted, start, bb.side(), bb.pushing_state())
+        // Field access (not `bb.reference()`) keeps the plan's borrow apart from the MPC's.
+        let action = bb.plan.as_ref().and_then(|p| p.actions.get(bb.action));
+        if let (true, Some(start), Some(action), Some(state)) =
+            (wanted, start, action, bb.pushing_state())
         {
-            let reference =
-                &bb.plan.as_ref().expect("a side implies a plan").actions[bb.action].trajectory;
+            let (reference, side) = (&action.trajectory, action.side);
             if let Some(Some(mpc)) = bb.mpc.get_mut(side) {
                 // Only the obstacles that can constrain this window (a map may hold thousands).
                 let samples = reference.samples();

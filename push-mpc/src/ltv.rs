@@ -52,7 +52,7 @@ pub struct MpcSolution {
     pub status: SolveStatus,
     /// Interior-point iterations.
     pub iterations: u32,
-    /// Time for linearisation, data update and solve.
+    /// Time for linearisation, data update and solve (reported only: nothing decides on it).
     pub solve_time: Duration,
     /// Largest obstacle-constraint slack used (m): 0 when every footprint keeps its margin.
     pub max_slack: f64,
@@ -101,6 +101,25 @@ pub struct LtvMpc {
     last: Option<Kept>,
     /// Consecutive misses bridged so far.
     misses: u32,
+}
+
+/// The sticking model rolled out from `state` under `inputs`: pushing states and robot
+/// poses, one more than the inputs.
+fn rollout(
+    model: &push_mechanics::StickingModel,
+    state: Pose2,
+    inputs: &[Unicycle],
+    dt: f64,
+) -> (Vec<Pose2>, Vec<Pose2>) {
+    let mut prediction = Vec::with_capacity(inputs.len() + 1);
+    let mut s = state;
+    prediction.push(s);
+    for u in inputs {
+        s = model.step(s, *u, dt);
+        prediction.push(s);
+    }
+    let robot = prediction.iter().map(|p| model.robot_pose(*p)).collect();
+    (prediction, robot)
 }
 
 /// What a miss needs of the last fresh solution; its buffers are reused solve to solve.
@@ -320,20 +339,14 @@ impl LtvMpc {
         let inputs: Vec<Unicycle> = (0..n)
             .map(|k| core.safe(kept.inputs.get(k + shift).copied().unwrap_or(hold)))
             .collect();
-        let mut prediction = Vec::with_capacity(n + 1);
-        let mut s = state;
-        prediction.push(s);
-        for u in &inputs {
-            s = model.step(s, *u, dt);
-            prediction.push(s);
-        }
+        let (prediction, robot_prediction) = rollout(&model, state, &inputs, dt);
         let last_ref = kept.reference[n];
         let reference = (0..=n)
             .map(|k| kept.reference.get(k + shift).copied().unwrap_or(last_ref))
             .collect();
         Some(MpcSolution {
             command: inputs[0],
-            robot_prediction: prediction.iter().map(|p| model.robot_pose(*p)).collect(),
+            robot_prediction,
             inputs,
             prediction,
             reference,
@@ -689,14 +702,7 @@ impl Core {
             })
             .collect();
         let max_slack = x[l.slack..].iter().fold(0.0f64, |m, &v| m.max(v));
-        let mut prediction = Vec::with_capacity(l.n + 1);
-        let mut s = state;
-        prediction.push(s);
-        for u in &inputs {
-            s = model.step(s, *u, dt);
-            prediction.push(s);
-        }
-        let robot_prediction = prediction.iter().map(|p| model.robot_pose(*p)).collect();
+        let (prediction, robot_prediction) = rollout(&model, state, &inputs, dt);
         let command = inputs[0];
         Ok(MpcSolution {
             command,

@@ -432,9 +432,18 @@ impl Planner {
         self.footprints.get(side)?.as_ref()
     }
 
+    /// The contact model and footprint of a pushable side. Unreachable for others: the
+    /// search creates nodes only for the sides `search` filtered as pushable, and `new`
+    /// builds a footprint for exactly the sides that have a contact model.
+    fn pushable(&self, side: usize) -> (&SideContact, &Footprint) {
+        match (&self.contacts[side], &self.footprints[side]) {
+            (Some(c), Some(f)) => (c, f),
+            _ => unreachable!("side {side} is not pushable"),
+        }
+    }
+
     fn contact(&self, side: usize) -> &SideContact {
-        // Search nodes carry only pushable sides.
-        self.contacts[side].as_ref().expect("a pushable side")
+        self.pushable(side).0
     }
 
     /// Refuses a target the object cannot be pushed to: not finite, outside the map, in an
@@ -797,13 +806,7 @@ impl Planner {
                     }
                     if self
                         .world
-                        .path_collision(
-                            self.footprints[node.side]
-                                .as_ref()
-                                .expect("a pushable side"),
-                            &path,
-                            c.sampling,
-                        )
+                        .path_collision(self.pushable(node.side).1, &path, c.sampling)
                         .is_some()
                     {
                         continue;

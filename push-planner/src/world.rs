@@ -27,6 +27,15 @@ fn parry_polygon(vertices: &[Vector2<f64>]) -> Result<ParryPolygon, Error> {
     )
 }
 
+/// How far apart two boxes `[x0, y0, x1, y1]` are along the worse axis (negative when
+/// they overlap): a lower bound on the distance between anything inside them.
+fn aabb_gap(a: [f64; 4], b: [f64; 4]) -> f64 {
+    (a[0] - b[2])
+        .max(b[0] - a[2])
+        .max(a[1] - b[3])
+        .max(b[1] - a[3])
+}
+
 #[derive(Debug, Clone)]
 struct Obstacle {
     polygon: ConvexPolygon,
@@ -226,13 +235,7 @@ impl CollisionWorld {
     /// `[x0, y0, x1, y1]`, each once, in the order they were added.
     pub fn obstacles_near(&self, aabb: [f64; 4], margin: f64) -> Vec<&ConvexPolygon> {
         let m = margin.max(0.0);
-        let near = |o: &Obstacle| {
-            (o.aabb[0] - aabb[2])
-                .max(aabb[0] - o.aabb[2])
-                .max(o.aabb[1] - aabb[3])
-                .max(aabb[1] - o.aabb[3])
-                <= m
-        };
+        let near = |o: &Obstacle| aabb_gap(o.aabb, aabb) <= m;
         match &self.grid {
             None => self
                 .obstacles
@@ -309,12 +312,7 @@ impl CollisionWorld {
     /// [`CollisionWorld::point_clearance`], or `cap` if that is smaller: a query that
     /// needs only to know whether the clearance reaches `cap` looks no farther.
     pub fn point_clearance_within(&self, p: Vector2<f64>, cap: f64) -> f64 {
-        let b = self.bounds;
-        let edge = (p.x - b[0])
-            .min(b[2] - p.x)
-            .min(p.y - b[1])
-            .min(b[3] - p.y)
-            .min(cap);
+        let edge = self.edge_distance(p).min(cap);
         match &self.grid {
             Some(grid) => grid.nearest_within([p.x, p.y], edge, |id| {
                 self.obstacles[id as usize].polygon.distance(p)
@@ -343,9 +341,13 @@ impl CollisionWorld {
                 self.obstacles.iter().map(|o| (&o.polygon, o.aabb)),
             )
         });
+        field.lower_bound(p).min(self.edge_distance(p)).min(cap)
+    }
+
+    /// Distance from `p` to the nearest map edge (m); negative outside the map.
+    fn edge_distance(&self, p: Vector2<f64>) -> f64 {
         let b = self.bounds;
-        let edge = (p.x - b[0]).min(b[2] - p.x).min(p.y - b[1]).min(b[3] - p.y);
-        field.lower_bound(p).min(edge).min(cap)
+        (p.x - b[0]).min(b[2] - p.x).min(p.y - b[1]).min(b[3] - p.y)
     }
 
     /// `true` if `footprint` at `pose` (world frame) overlaps an obstacle or leaves the map.
@@ -383,12 +385,7 @@ impl CollisionWorld {
             }
             let body = &placed[..n];
             // AABBs farther apart than the margin need no exact test.
-            let gap = |o: &Obstacle| {
-                (o.aabb[0] - aabb[2])
-                    .max(aabb[0] - o.aabb[2])
-                    .max(o.aabb[1] - aabb[3])
-                    .max(aabb[1] - o.aabb[3])
-            };
+            let gap = |o: &Obstacle| aabb_gap(o.aabb, aabb);
             match &self.grid {
                 // The hot path of small worlds: a plain loop.
                 None => {
