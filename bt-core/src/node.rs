@@ -181,11 +181,11 @@ impl NodeType {
     }
 }
 
-pub(crate) type ConditionFn<C> = Box<dyn Fn(&C) -> bool>;
+pub(crate) type ConditionFn<C> = Box<dyn Fn(&C) -> bool + Send>;
 
 pub(crate) enum Body<C> {
     Condition(ConditionFn<C>),
-    Action(Box<dyn Action<C>>),
+    Action(Box<dyn Action<C> + Send>),
     Sequence(bool, Vec<Node<C>>),
     Fallback(bool, Vec<Node<C>>),
     Parallel(ParallelPolicy, Vec<Node<C>>),
@@ -269,7 +269,7 @@ impl<C> Node<C> {
     }
 
     /// A condition leaf: `Success` when `f` is true, else `Failure`.
-    pub fn condition(name: impl Into<String>, f: impl Fn(&C) -> bool + 'static) -> Self {
+    pub fn condition(name: impl Into<String>, f: impl Fn(&C) -> bool + Send + 'static) -> Self {
         Node::new(name, Body::Condition(Box::new(f)))
     }
 
@@ -278,17 +278,20 @@ impl<C> Node<C> {
     }
 
     /// An action leaf with a life cycle (see [`Action`]).
-    pub fn action(name: impl Into<String>, action: impl Action<C> + 'static) -> Self {
+    pub fn action(name: impl Into<String>, action: impl Action<C> + Send + 'static) -> Self {
         Node::new(name, Body::Action(Box::new(action)))
     }
 
     /// An action leaf from a boxed [`Action`].
-    pub fn boxed_action(name: impl Into<String>, action: Box<dyn Action<C>>) -> Self {
+    pub fn boxed_action(name: impl Into<String>, action: Box<dyn Action<C> + Send>) -> Self {
         Node::new(name, Body::Action(action))
     }
 
     /// An action leaf from a closure called on every tick (nothing to cancel on halt).
-    pub fn action_fn(name: impl Into<String>, f: impl FnMut(&mut C) -> Status + 'static) -> Self {
+    pub fn action_fn(
+        name: impl Into<String>,
+        f: impl FnMut(&mut C) -> Status + Send + 'static,
+    ) -> Self {
         Node::new(name, Body::Action(Box::new(FnAction(f))))
     }
 
@@ -377,7 +380,7 @@ impl<C> Node<C> {
     pub fn guard(
         name: impl Into<String>,
         condition_name: impl Into<String>,
-        condition: impl Fn(&C) -> bool + 'static,
+        condition: impl Fn(&C) -> bool + Send + 'static,
         child: Node<C>,
     ) -> Self {
         Node::new(

@@ -32,7 +32,7 @@ struct Slot<C> {
 
 enum Exec<C> {
     Condition(ConditionFn<C>),
-    Action(Box<dyn Action<C>>),
+    Action(Box<dyn Action<C> + Send>),
     Sequence {
         memory: bool,
         current: u32,
@@ -102,7 +102,7 @@ pub struct Tree<C> {
     slots: Vec<Slot<C>>,
     meta: Vec<Meta>,
     child_ids: Vec<NodeId>,
-    clock: Box<dyn Clock>,
+    clock: Box<dyn Clock + Send>,
     tick_count: u64,
 }
 
@@ -126,7 +126,7 @@ impl<C> Tree<C> {
 
     /// Replaces the clock used by timing nodes (a [`VirtualClock`](crate::VirtualClock) in
     /// simulation, monotonic time on hardware).
-    pub fn with_clock(mut self, clock: impl Clock + 'static) -> Self {
+    pub fn with_clock(mut self, clock: impl Clock + Send + 'static) -> Self {
         self.clock = Box::new(clock);
         self
     }

@@ -172,8 +172,8 @@ impl<C> Tree<C> {
     }
 }
 
-type ConditionFactory<C> = Box<dyn Fn() -> ConditionFn<C>>;
-type ActionFactory<C> = Box<dyn Fn() -> Box<dyn Action<C>>>;
+type ConditionFactory<C> = Box<dyn Fn() -> ConditionFn<C> + Send>;
+type ActionFactory<C> = Box<dyn Fn() -> Box<dyn Action<C> + Send> + Send>;
 
 /// Maps leaf type IDs to builders, so BehaviorTree.CPP XML can be loaded into a tree over
 /// your context type `C`. Built-in control nodes and decorators need no registration.
@@ -231,7 +231,7 @@ impl<C: 'static> Registry<C> {
     pub fn register_condition(
         &mut self,
         id: impl Into<String>,
-        f: impl Fn(&C) -> bool + Clone + 'static,
+        f: impl Fn(&C) -> bool + Clone + Send + 'static,
     ) -> &mut Self {
         self.conditions
             .insert(id.into(), Box::new(move || Box::new(f.clone())));
@@ -239,10 +239,10 @@ impl<C: 'static> Registry<C> {
     }
 
     /// Registers an action leaf under `id`; `factory` makes a fresh action per node.
-    pub fn register_action<A: Action<C> + 'static>(
+    pub fn register_action<A: Action<C> + Send + 'static>(
         &mut self,
         id: impl Into<String>,
-        factory: impl Fn() -> A + 'static,
+        factory: impl Fn() -> A + Send + 'static,
     ) -> &mut Self {
         self.actions
             .insert(id.into(), Box::new(move || Box::new(factory())));
@@ -253,7 +253,7 @@ impl<C: 'static> Registry<C> {
     pub fn register_action_fn(
         &mut self,
         id: impl Into<String>,
-        f: impl FnMut(&mut C) -> Status + Clone + 'static,
+        f: impl FnMut(&mut C) -> Status + Clone + Send + 'static,
     ) -> &mut Self {
         self.actions.insert(
             id.into(),

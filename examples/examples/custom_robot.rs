@@ -83,8 +83,8 @@ impl Robot for UdpRobot {
     fn stop(&mut self) -> Result<(), HardwareError> {
         self.send_velocity(Unicycle::STOP)
     }
-    fn geometry(&self) -> &PusherGeometry {
-        &self.geometry
+    fn geometry(&self) -> PusherGeometry {
+        self.geometry.clone()
     }
 }
 

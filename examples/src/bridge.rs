@@ -34,9 +34,8 @@ use push_coordinator::{
 use push_mechanics::{ConvexPolygon, Pose2, PusherGeometry, Unicycle, Vector2};
 use push_planner::Target;
 use serde::{Deserialize, Serialize};
-use std::cell::RefCell;
 use std::io::{BufRead, Write};
-use std::rc::Rc;
+use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 use std::time::Duration;
 
 /// Longest input line the bridge reads (bytes, newline excluded): 64 KiB.
@@ -80,30 +79,36 @@ struct Shared {
     command: Unicycle,
 }
 
-struct BridgeRobot(Rc<RefCell<Shared>>, PusherGeometry);
-struct BridgeLocalization(Rc<RefCell<Shared>>);
+/// The bridge's state, shared with the coordinator's handles; every update is one
+/// assignment, so a poisoned lock is taken over.
+fn lock(shared: &Mutex<Shared>) -> MutexGuard<'_, Shared> {
+    shared.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+struct BridgeRobot(Arc<Mutex<Shared>>, PusherGeometry);
+struct BridgeLocalization(Arc<Mutex<Shared>>);
 struct BridgeObstacles(Vec<ConvexPolygon>, [f64; 4]);
 
 impl Robot for BridgeRobot {
     fn send_velocity(&mut self, command: Unicycle) -> Result<(), HardwareError> {
-        self.0.borrow_mut().command = command;
+        lock(&self.0).command = command;
         Ok(())
     }
     fn stop(&mut self) -> Result<(), HardwareError> {
-        self.0.borrow_mut().command = Unicycle::STOP;
+        lock(&self.0).command = Unicycle::STOP;
         Ok(())
     }
-    fn geometry(&self) -> &PusherGeometry {
-        &self.1
+    fn geometry(&self) -> PusherGeometry {
+        self.1.clone()
     }
 }
 
 impl Localization for BridgeLocalization {
     fn robot_pose(&mut self) -> Result<Stamped<Pose2>, HardwareError> {
-        (self.0.borrow().robot).ok_or_else(|| HardwareError::NoData("no robot pose yet".into()))
+        (lock(&self.0).robot).ok_or_else(|| HardwareError::NoData("no robot pose yet".into()))
     }
     fn object_pose(&mut self) -> Result<Stamped<Pose2>, HardwareError> {
-        (self.0.borrow().object).ok_or_else(|| HardwareError::NoData("no object pose yet".into()))
+        (lock(&self.0).object).ok_or_else(|| HardwareError::NoData("no object pose yet".into()))
     }
 }
 
@@ -125,7 +130,7 @@ fn host_time(what: &str, seconds: f64) -> Result<Duration, String> {
 
 /// The bridge's state: answers one line at a time.
 pub struct Bridge {
-    shared: Rc<RefCell<Shared>>,
+    shared: Arc<Mutex<Shared>>,
     coordinator: Coordinator,
 }
 
@@ -133,7 +138,7 @@ impl Bridge {
     /// A bridge for the scenario's arena, object and target (its plant settings are the
     /// host's business).
     pub fn new(scenario: &Scenario) -> Result<Self, String> {
-        let shared = Rc::new(RefCell::new(Shared::default()));
+        let shared = Arc::new(Mutex::new(Shared::default()));
         let (obstacles, bounds) = scenario.obstacle_polygons()?;
         let shape = scenario.shape().map_err(|e| e.to_string())?;
         let pusher = scenario.pusher_geometry().map_err(|e| e.to_string())?;
@@ -225,7 +230,7 @@ impl Bridge {
             *slot = Some(Stamped { stamp, value });
         }
         {
-            let mut shared = self.shared.borrow_mut();
+            let mut shared = lock(&self.shared);
             // `null`: no measurement this cycle; the last one stands (and ages).
             if let Some(r) = poses[0] {
                 shared.robot = Some(r);
@@ -240,7 +245,7 @@ impl Bridge {
         };
         let status = self.status();
         let u = if status == "running" && !report.stopped {
-            self.shared.borrow().command
+            lock(&self.shared).command
         } else {
             Unicycle::STOP
         };

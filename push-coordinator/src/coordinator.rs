@@ -95,7 +95,7 @@ impl Coordinator {
         obstacles: Box<dyn Obstacles>,
     ) -> Result<Self, Error> {
         config.validate()?;
-        let pusher = robot.geometry().clone();
+        let pusher = robot.geometry();
         let b = obstacles.bounds();
         let mut world = CollisionWorld::new(b[0], b[1], b[2], b[3])?;
         for o in obstacles.obstacles() {

@@ -8,7 +8,13 @@
 //! (`PusherGeometry`, `VelocityLimits`, `ObjectShape`, `ConvexPolygon`), the target
 //! (`Target`), and the settings of the layers below (`PlannerConfig`, `RepositionConfig`,
 //! `FeasibilityConfig`, `ReferenceTube`, `ContactTolerance`, `ConvergenceMetric`,
-//! `WaypointTolerance`, `PlantParams`, `PoseNoise`).
+//! `WaypointTolerance`, `PlantParams`, `PoseNoise`), and the plant `SimWorld` runs on
+//! (`QuasiStaticPlant`) for a simulated base of your own.
+//!
+//! `Robot`, `Localization` and `Obstacles` are `Send`, and so is the `Coordinator`: run it
+//! on its own thread and keep a handle on your base through an `Arc<Mutex<_>>` (each trait
+//! is implemented for it). `examples/downstream/` in the repository is such a robot stack,
+//! a crate of its own that depends on this one alone.
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
@@ -40,7 +46,7 @@ pub use traits::{Localization, Obstacles, Robot, Stamped};
 pub use bt_core::Status;
 pub use push_mechanics::{
     ContactTolerance, ConvexPolygon, ObjectShape, PlantParams, Pose2, PoseNoise, PusherGeometry,
-    SideContact, Unicycle, Vector2, VelocityLimits,
+    QuasiStaticPlant, SideContact, Unicycle, Vector2, VelocityLimits,
 };
 pub use push_mpc::{ConvergenceMetric, WaypointTolerance};
 pub use push_planner::{

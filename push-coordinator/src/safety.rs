@@ -15,7 +15,7 @@
 //! impl Robot for Base {
 //!     fn send_velocity(&mut self, u: Unicycle) -> Result<(), HardwareError> { self.1.push(u); Ok(()) }
 //!     fn stop(&mut self) -> Result<(), HardwareError> { self.send_velocity(Unicycle::STOP) }
-//!     fn geometry(&self) -> &PusherGeometry { &self.0 }
+//!     fn geometry(&self) -> PusherGeometry { self.0.clone() }
 //! }
 //! let mut base = SafeRobot::new(Base(PusherGeometry::turtlebot3_burger(), vec![]));
 //! base.send_velocity(Unicycle::new(5.0, 0.0)).unwrap(); // clamped to 0.22 m/s
@@ -117,12 +117,15 @@ impl std::fmt::Display for SafetyCause {
 #[derive(Debug)]
 pub struct SafeRobot<R> {
     inner: R,
+    /// Read once: a robot's bumper and limits do not change during a task.
+    geometry: PusherGeometry,
 }
 
 impl<R: Robot> SafeRobot<R> {
     /// Wraps `inner`.
     pub fn new(inner: R) -> Self {
-        SafeRobot { inner }
+        let geometry = inner.geometry();
+        SafeRobot { inner, geometry }
     }
     /// The wrapped robot.
     pub fn inner(&self) -> &R {
@@ -147,7 +150,7 @@ impl<R: Robot> Robot for SafeRobot<R> {
             let e = HardwareError::Other(format!("refused a non-finite command {command:?}"));
             return Err(self.stop_after(e));
         }
-        let l = self.inner.geometry().limits();
+        let l = self.geometry.limits();
         let safe = Unicycle::new(
             command.v.clamp(-l.v_max, l.v_max),
             command.omega.clamp(-l.omega_max, l.omega_max),
@@ -160,8 +163,8 @@ impl<R: Robot> Robot for SafeRobot<R> {
     fn stop(&mut self) -> Result<(), HardwareError> {
         self.inner.stop()
     }
-    fn geometry(&self) -> &PusherGeometry {
-        self.inner.geometry()
+    fn geometry(&self) -> PusherGeometry {
+        self.geometry.clone()
     }
 }
 
@@ -228,27 +231,6 @@ impl<L: Localization> PoseGuard<L> {
     }
 }
 
-impl<R: Robot + ?Sized> Robot for Box<R> {
-    fn send_velocity(&mut self, command: Unicycle) -> Result<(), HardwareError> {
-        (**self).send_velocity(command)
-    }
-    fn stop(&mut self) -> Result<(), HardwareError> {
-        (**self).stop()
-    }
-    fn geometry(&self) -> &PusherGeometry {
-        (**self).geometry()
-    }
-}
-
-impl<L: Localization + ?Sized> Localization for Box<L> {
-    fn robot_pose(&mut self) -> Result<Stamped<Pose2>, HardwareError> {
-        (**self).robot_pose()
-    }
-    fn object_pose(&mut self) -> Result<Stamped<Pose2>, HardwareError> {
-        (**self).object_pose()
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -289,8 +271,8 @@ mod tests {
             }
             Ok(())
         }
-        fn geometry(&self) -> &PusherGeometry {
-            &self.geometry
+        fn geometry(&self) -> PusherGeometry {
+            self.geometry.clone()
         }
     }
 

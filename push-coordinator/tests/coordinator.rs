@@ -193,3 +193,35 @@ fn stale_poses_count_as_lost() {
         }
     ));
 }
+
+#[test]
+fn the_coordinator_and_its_world_move_between_threads() {
+    fn assert_send<T: Send>() {}
+    assert_send::<Coordinator>();
+    assert_send::<SimWorld>();
+    let world = sim(vec![]);
+    let c = coordinator(&world, Target::Position(Vector2::new(1.9, 1.0))).unwrap();
+    // Both built here, stepped on another thread, handed back and stepped here again.
+    let (mut c, mut world) = std::thread::spawn(move || {
+        let (mut c, mut world) = (c, world);
+        for k in 0..20 {
+            c.step(Duration::from_millis(100 * k)).unwrap();
+            world.advance(0.1).unwrap();
+        }
+        (c, world)
+    })
+    .join()
+    .unwrap();
+    let before = world.true_poses().0;
+    for k in 20..40 {
+        c.step(Duration::from_millis(100 * k)).unwrap();
+        world.advance(0.1).unwrap();
+    }
+    assert_eq!(c.plan_version(), 1);
+    assert!(c.finished().is_none());
+    assert_ne!(
+        world.true_poses().0,
+        before,
+        "the robot drives on after the move"
+    );
+}

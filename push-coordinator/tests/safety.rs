@@ -6,8 +6,7 @@ use push_coordinator::*;
 use push_mechanics::Vector2;
 use push_mechanics::{ConvexPolygon, ObjectShape, PlantParams, Pose2, PusherGeometry, Unicycle};
 use push_planner::{Target, AUTHORS_ARENA_RECTANGLES};
-use std::cell::RefCell;
-use std::rc::Rc;
+use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 fn sim() -> SimWorld {
@@ -62,22 +61,22 @@ struct Log {
     failing: bool,
 }
 
-struct Flaky(Box<dyn Robot>, Rc<RefCell<Log>>);
+struct Flaky(Box<dyn Robot>, Arc<Mutex<Log>>);
 
 impl Robot for Flaky {
     fn send_velocity(&mut self, u: Unicycle) -> Result<(), HardwareError> {
-        if self.1.borrow().failing {
-            self.1.borrow_mut().failed_sends += 1;
+        if self.1.lock().unwrap().failing {
+            self.1.lock().unwrap().failed_sends += 1;
             return Err(HardwareError::Disconnected("CAN bus".into()));
         }
-        self.1.borrow_mut().sent.push(u);
+        self.1.lock().unwrap().sent.push(u);
         self.0.send_velocity(u)
     }
     fn stop(&mut self) -> Result<(), HardwareError> {
-        self.1.borrow_mut().stops += 1;
+        self.1.lock().unwrap().stops += 1;
         self.0.stop()
     }
-    fn geometry(&self) -> &PusherGeometry {
+    fn geometry(&self) -> PusherGeometry {
         self.0.geometry()
     }
 }
@@ -101,7 +100,7 @@ fn resumed(events: &[CoordinatorEvent]) -> bool {
 #[test]
 fn regression_a_failing_send_velocity_is_followed_by_a_stop_and_resumes() {
     let mut world = sim();
-    let log = Rc::new(RefCell::new(Log::default()));
+    let log = Arc::new(Mutex::new(Log::default()));
     let h = world.handles();
     let mut c = coordinator(
         Box::new(Flaky(h.robot, log.clone())),
@@ -111,20 +110,26 @@ fn regression_a_failing_send_velocity_is_followed_by_a_stop_and_resumes() {
     let mut events = vec![];
     let mut resumed_after = false;
     for k in 0..80 {
-        log.borrow_mut().failing = (40..50).contains(&k);
-        let (stops, failed) = (log.borrow().stops, log.borrow().failed_sends);
+        log.lock().unwrap().failing = (40..50).contains(&k);
+        let (stops, failed) = {
+            let log = log.lock().unwrap();
+            (log.stops, log.failed_sends)
+        };
         let r = c.step(Duration::from_millis(100 * k)).unwrap();
-        if log.borrow().failed_sends > failed {
+        if log.lock().unwrap().failed_sends > failed {
             // Stopped in the same step as the failed command.
             assert!(r.stopped, "step {k}");
-            assert!(log.borrow().stops > stops, "step {k}: no stop attempt");
+            assert!(
+                log.lock().unwrap().stops > stops,
+                "step {k}: no stop attempt"
+            );
             assert_eq!(world.command(), Unicycle::STOP);
         }
-        resumed_after |= log.borrow().failed_sends > 0 && resumed(&r.events);
+        resumed_after |= log.lock().unwrap().failed_sends > 0 && resumed(&r.events);
         events.extend(r.events);
         world.advance(0.1).unwrap();
     }
-    assert!(log.borrow().failed_sends > 0);
+    assert!(log.lock().unwrap().failed_sends > 0);
     assert!(resumed_after);
     let c = causes(&events);
     assert!(!c.is_empty());
@@ -134,7 +139,7 @@ fn regression_a_failing_send_velocity_is_followed_by_a_stop_and_resumes() {
 }
 
 /// Poses whose stamp the test sets.
-struct Stamping(Rc<RefCell<Option<Duration>>>, Box<dyn Localization>);
+struct Stamping(Arc<Mutex<Option<Duration>>>, Box<dyn Localization>);
 
 impl Stamping {
     fn restamp(
@@ -142,7 +147,7 @@ impl Stamping {
         s: Result<Stamped<Pose2>, HardwareError>,
     ) -> Result<Stamped<Pose2>, HardwareError> {
         s.map(|mut p| {
-            if let Some(t) = *self.0.borrow() {
+            if let Some(t) = *self.0.lock().unwrap() {
                 p.stamp = t;
             }
             p
@@ -165,7 +170,7 @@ impl Localization for Stamping {
 fn regression_a_pose_stamped_in_the_future_stops_the_robot() {
     // A frozen driver repeating a future stamp let the robot drive blind for 8 s.
     let mut world = sim();
-    let stamp = Rc::new(RefCell::new(None));
+    let stamp = Arc::new(Mutex::new(None));
     let h = world.handles();
     let mut c = coordinator(
         h.robot,
@@ -174,7 +179,7 @@ fn regression_a_pose_stamped_in_the_future_stops_the_robot() {
     );
     let mut events = vec![];
     for k in 0..60u64 {
-        *stamp.borrow_mut() = (30..40).contains(&k).then(|| Duration::from_secs(100));
+        *stamp.lock().unwrap() = (30..40).contains(&k).then(|| Duration::from_secs(100));
         let r = c.step(Duration::from_millis(100 * k)).unwrap();
         assert_eq!(r.stopped, (30..40).contains(&k), "step {k}");
         if k == 40 {
@@ -238,7 +243,7 @@ fn regression_time_jumps_are_answered_at_once_and_stop_the_robot() {
 fn a_clock_jump_pauses_the_task_and_it_resumes_on_fresh_poses() {
     let mut world = sim();
     let h = world.handles();
-    let stamp = Rc::new(RefCell::new(None));
+    let stamp = Arc::new(Mutex::new(None));
     let mut c = coordinator(
         h.robot,
         Box::new(Stamping(stamp.clone(), h.localization)),
@@ -251,7 +256,7 @@ fn a_clock_jump_pauses_the_task_and_it_resumes_on_fresh_poses() {
         if k >= 60 {
             // An hour's suspension: the host's clock and the stamps are an hour on.
             now += offset;
-            *stamp.borrow_mut() = Some(now);
+            *stamp.lock().unwrap() = Some(now);
         }
         let r = c.step(now).unwrap();
         if k == 60 {

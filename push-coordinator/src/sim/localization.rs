@@ -1,21 +1,20 @@
 //! Simulated motion capture: noisy poses of the plant, stamped with its time, with
 //! scheduled dropouts.
 
-use super::Inner;
+use super::{lock, Inner};
 use crate::{HardwareError, Localization, Stamped};
 use push_mechanics::Pose2;
-use std::cell::RefCell;
-use std::rc::Rc;
+use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 /// The plant's poses behind the [`Localization`] trait.
 pub(crate) struct SimLocalization {
-    pub(crate) inner: Rc<RefCell<Inner>>,
+    pub(crate) inner: Arc<Mutex<Inner>>,
 }
 
 impl SimLocalization {
     fn measure(&mut self) -> Result<(Pose2, Pose2, f64), HardwareError> {
-        let mut inner = self.inner.borrow_mut();
+        let mut inner = lock(&self.inner);
         let t = inner.plant.time();
         if inner.dropouts.iter().any(|&(a, b)| t >= a && t < b) {
             return Err(HardwareError::NoData("motion capture dropout".into()));

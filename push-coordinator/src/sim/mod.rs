@@ -15,8 +15,7 @@ use push_mechanics::{
     Vector2,
 };
 use serde::{Deserialize, Serialize};
-use std::cell::RefCell;
-use std::rc::Rc;
+use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 
 /// An external action on the object (the paper's "malicious actor"), at plant time `at` (s).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -98,11 +97,18 @@ impl Inner {
     }
 }
 
+/// The world's state, shared by the world and its handles. A panic elsewhere cannot
+/// corrupt it (every update is one assignment or one plant step), so a poisoned lock is
+/// taken over rather than turned into a second panic.
+fn lock(inner: &Mutex<Inner>) -> MutexGuard<'_, Inner> {
+    inner.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
 /// The simulated world: advance it with [`SimWorld::advance`], give its [`SimHandles`] to
 /// a [`Coordinator`](crate::Coordinator). One virtual clock (the plant's) drives all, so a
 /// run is deterministic for a seed.
 pub struct SimWorld {
-    inner: Rc<RefCell<Inner>>,
+    inner: Arc<Mutex<Inner>>,
     pusher: PusherGeometry,
     bounds: [f64; 4],
     obstacles: Vec<ConvexPolygon>,
@@ -183,7 +189,7 @@ impl SimWorld {
         let mut pending = config.disturbances;
         pending.sort_by(|a, b| a.time().total_cmp(&b.time()));
         Ok(SimWorld {
-            inner: Rc::new(RefCell::new(Inner {
+            inner: Arc::new(Mutex::new(Inner {
                 plant,
                 command: Unicycle::STOP,
                 pending,
@@ -219,7 +225,7 @@ impl SimWorld {
     /// Advances the plant `dt` seconds under the last command, applying disturbances that
     /// fall due. Returns those applied.
     pub fn advance(&mut self, dt: f64) -> Result<Vec<Disturbance>, push_mechanics::Error> {
-        let mut inner = self.inner.borrow_mut();
+        let mut inner = lock(&self.inner);
         let end = inner.plant.time() + dt;
         let mut applied = Vec::new();
         while let Some(d) = inner.pending.first().copied().filter(|d| d.time() < end) {
@@ -265,33 +271,33 @@ impl SimWorld {
 
     /// Plant time (s).
     pub fn time(&self) -> f64 {
-        self.inner.borrow().plant.time()
+        lock(&self.inner).plant.time()
     }
     /// A copy of the plant in its current (true) state, e.g. to roll a what-if forward.
     pub fn plant(&self) -> QuasiStaticPlant {
-        self.inner.borrow().plant.clone()
+        lock(&self.inner).plant.clone()
     }
     /// True robot and object poses (world frame).
     pub fn true_poses(&self) -> (Pose2, Pose2) {
-        let i = self.inner.borrow();
+        let i = lock(&self.inner);
         (i.plant.robot(), i.plant.object())
     }
     /// Steps in which the robot or the object would have hit an obstacle.
     pub fn collisions(&self) -> usize {
-        self.inner.borrow().collisions
+        lock(&self.inner).collisions
     }
     /// Each refused move: time, robot and object poses, and whether the robot (or the
     /// object) would have hit.
     pub fn collision_log(&self) -> Vec<(f64, Pose2, Pose2, bool)> {
-        self.inner.borrow().collision_log.clone()
+        lock(&self.inner).collision_log.clone()
     }
     /// The command the robot is executing.
     pub fn command(&self) -> Unicycle {
-        self.inner.borrow().command
+        lock(&self.inner).command
     }
     /// Disturbances applied so far, with their times.
     pub fn applied_disturbances(&self) -> Vec<(f64, Disturbance)> {
-        self.inner.borrow().applied.clone()
+        lock(&self.inner).applied.clone()
     }
 }
 

@@ -1,14 +1,13 @@
 //! The simulated robot: commands go to the plant, held until the next one.
 
-use super::Inner;
+use super::{lock, Inner};
 use crate::{HardwareError, Robot};
 use push_mechanics::{PusherGeometry, Unicycle};
-use std::cell::RefCell;
-use std::rc::Rc;
+use std::sync::{Arc, Mutex};
 
 /// The plant's robot behind the [`Robot`] trait.
 pub(crate) struct SimRobot {
-    pub(crate) inner: Rc<RefCell<Inner>>,
+    pub(crate) inner: Arc<Mutex<Inner>>,
     pub(crate) pusher: PusherGeometry,
 }
 
@@ -17,15 +16,15 @@ impl Robot for SimRobot {
         let command = command
             .validated()
             .map_err(|e| HardwareError::Other(e.to_string()))?;
-        self.inner.borrow_mut().command = command;
+        lock(&self.inner).command = command;
         Ok(())
     }
     fn stop(&mut self) -> Result<(), HardwareError> {
-        self.inner.borrow_mut().command = Unicycle::STOP;
+        lock(&self.inner).command = Unicycle::STOP;
         Ok(())
     }
-    fn geometry(&self) -> &PusherGeometry {
-        &self.pusher
+    fn geometry(&self) -> PusherGeometry {
+        self.pusher.clone()
     }
 }
 
