@@ -379,7 +379,7 @@ impl Scenario {
                         .iter()
                         .rev()
                         .find_map(|(_, e)| match e {
-                            CoordinatorEvent::PlanFailed { reason } => Some(reason.clone()),
+                            CoordinatorEvent::PlanFailed { reason, .. } => Some(reason.clone()),
                             _ => None,
                         })
                         .unwrap_or_else(|| "the tree failed".into())

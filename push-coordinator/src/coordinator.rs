@@ -84,7 +84,8 @@ pub struct Coordinator {
 
 impl Coordinator {
     /// Prepares the task. Fails, before any motion, if the target lies in an obstacle or
-    /// outside the map, or on invalid settings. One contact model per side is built here
+    /// outside the map (`Error::Planner(TargetInvalid(..))`, naming the obstacle), or on
+    /// invalid settings. One contact model per side is built here
     /// and shared by the planner, Alg. 1, the MPC and the tree. `robot` is wrapped in a
     /// [`SafeRobot`] and `localization` in a [`PoseGuard`]; `obstacles` is read once, here.
     pub fn new(
@@ -103,9 +104,7 @@ impl Coordinator {
         }
         let contacts = SideContact::all_sides(&task.shape, &pusher, config.mu_contact)?;
         let planner = Planner::new(&contacts, world.clone(), config.planner)?;
-        planner
-            .check_target(task.target)
-            .map_err(|e| Error::InvalidTask(e.to_string()))?;
+        planner.check_target(task.target)?;
         let checkers = contacts
             .iter()
             .map(|c| {

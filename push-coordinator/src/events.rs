@@ -21,8 +21,11 @@ pub enum CoordinatorEvent {
     },
     /// Planning failed.
     PlanFailed {
-        /// Why.
+        /// Why, in words.
         reason: String,
+        /// Why, as the planner's typed error: which layer failed and how far it got
+        /// (serialised as `{"kind", "message", "detail"}`).
+        error: push_planner::Error,
     },
     /// Proper contact was lost while pushing.
     ContactLost,

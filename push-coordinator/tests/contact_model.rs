@@ -2,7 +2,7 @@
 //! tree's moves) sees the same, for an off-centre contact and for a wide-bumper base.
 
 use push_coordinator::*;
-use push_planner::Error as PlanError;
+use push_planner::{Error as PlanError, NoPlan};
 use std::time::Duration;
 
 fn build(shape: ObjectShape, pusher: PusherGeometry, robot: Pose2, object: Pose2) -> Coordinator {
@@ -118,11 +118,11 @@ fn a_30_cm_bumper_gets_its_own_radius_and_a_plan_or_an_error_naming_it() {
         Target::Position(Vector2::new(1.9, 1.0)),
     ) {
         Ok(plan) => assert!(!plan.actions.is_empty()),
-        Err(PlanError::NoPlan(reason)) => {
-            assert!(
-                reason.contains(&format!("{:.3}", c.planner().radius())),
-                "{reason}"
-            )
+        Err(PlanError::NoPlan(NoPlan::NoSideSequence {
+            radius, min_radius, ..
+        })) => {
+            assert_eq!(radius, c.planner().radius());
+            assert!((min_radius - 0.975).abs() < 1e-9, "{min_radius}");
         }
         Err(e) => panic!("unexpected error: {e}"),
     }

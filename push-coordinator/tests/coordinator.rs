@@ -87,12 +87,16 @@ fn the_tree_is_fig_6() {
 #[test]
 fn a_target_in_an_obstacle_is_refused_before_any_motion() {
     let world = sim(vec![]);
+    use push_planner::{Blocker, Error as PlanError, Placement};
     for (x, y) in [(0.75, 0.0), (5.0, 0.0)] {
         match coordinator(&world, Target::Position(Vector2::new(x, y))) {
-            Err(Error::InvalidTask(reason)) => assert!(
-                reason.contains("obstacle") || reason.contains("outside"),
-                "{reason}"
-            ),
+            Err(Error::Planner(PlanError::TargetInvalid(Placement::InCollision {
+                blocker: Blocker::Obstacle { index: 4 },
+                ..
+            }))) => assert_eq!(x, 0.75),
+            Err(Error::Planner(PlanError::TargetInvalid(Placement::OutsideMap { .. }))) => {
+                assert_eq!(x, 5.0)
+            }
             Err(e) => panic!("unexpected error {e}"),
             Ok(_) => panic!("accepted a target at ({x}, {y})"),
         }

@@ -1,6 +1,6 @@
 //! Occupancy grids (PGM images or plain 2-D arrays) turned into convex obstacles.
 
-use crate::{CollisionWorld, Error};
+use crate::{CollisionWorld, Error, MapError};
 use push_mechanics::ConvexPolygon;
 
 /// Most obstacles [`OccupancyGrid::to_world`] creates; a grid that needs more (a noisy or
@@ -29,7 +29,7 @@ impl OccupancyGrid {
         let height = rows.len();
         let width = rows.first().map_or(0, Vec::len);
         if rows.iter().any(|r| r.len() != width) {
-            return Err(Error::Map("rows have different lengths".into()));
+            return Err(grid_error("rows have different lengths"));
         }
         let occupied = rows.iter().rev().flat_map(|r| r.iter().copied()).collect();
         Self::from_cells(width, height, resolution, origin, occupied)
@@ -65,17 +65,15 @@ impl OccupancyGrid {
         occupied: Vec<bool>,
     ) -> Result<Self, Error> {
         if !(resolution.is_finite() && resolution > 0.0) {
-            return Err(Error::Map(format!(
+            return Err(grid_error(format!(
                 "resolution must be positive, got {resolution}"
             )));
         }
         if !(origin.0.is_finite() && origin.1.is_finite()) {
-            return Err(Error::Map("origin must be finite".into()));
+            return Err(grid_error("origin must be finite"));
         }
         if width == 0 || height == 0 || occupied.len() != width.saturating_mul(height) {
-            return Err(Error::Map(
-                "the grid is empty or its cells do not fill it".into(),
-            ));
+            return Err(grid_error("the grid is empty or its cells do not fill it"));
         }
         Ok(OccupancyGrid {
             width,
@@ -210,23 +208,23 @@ pub(crate) fn read_pgm(bytes: &[u8]) -> Result<(usize, usize, Vec<u8>), Error> {
             *pos += 1;
         }
         if start == *pos {
-            return Err(Error::Map("PGM header ended early".into()));
+            return Err(pgm_error("PGM header ended early"));
         }
         Ok(String::from_utf8_lossy(&bytes[start..*pos]).into_owned())
     };
     let magic = token(&mut pos)?;
     let number = |s: String| {
         s.parse::<usize>()
-            .map_err(|_| Error::Map(format!("PGM: '{s}' is not a number")))
+            .map_err(|_| pgm_error(format!("PGM: '{s}' is not a number")))
     };
     let width = number(token(&mut pos)?)?;
     let height = number(token(&mut pos)?)?;
     let max = number(token(&mut pos)?)?;
     if width == 0 || height == 0 || width.saturating_mul(height) > 100_000_000 {
-        return Err(Error::Map(format!("PGM size {width}×{height} is unusable")));
+        return Err(pgm_error(format!("PGM size {width}×{height} is unusable")));
     }
     if max == 0 || max > 255 {
-        return Err(Error::Map(format!("PGM maxval {max} is not 1..=255")));
+        return Err(pgm_error(format!("PGM maxval {max} is not 1..=255")));
     }
     let scale = |v: usize| (v * 255 / max) as u8;
     let mut pixels = Vec::with_capacity(width * height);
@@ -235,9 +233,9 @@ pub(crate) fn read_pgm(bytes: &[u8]) -> Result<(usize, usize, Vec<u8>), Error> {
             pos += 1; // the single whitespace after maxval
             let data = bytes
                 .get(pos..pos + width * height)
-                .ok_or_else(|| Error::Map("PGM pixel data is short".into()))?;
+                .ok_or_else(|| pgm_error("PGM pixel data is short"))?;
             if let Some(i) = data.iter().position(|&v| v as usize > max) {
-                return Err(Error::Map(format!(
+                return Err(pgm_error(format!(
                     "PGM pixel {i} is {} above maxval {max}",
                     data[i]
                 )));
@@ -248,14 +246,25 @@ pub(crate) fn read_pgm(bytes: &[u8]) -> Result<(usize, usize, Vec<u8>), Error> {
             for i in 0..width * height {
                 let v = number(token(&mut pos)?)?;
                 if v > max {
-                    return Err(Error::Map(format!(
+                    return Err(pgm_error(format!(
                         "PGM pixel {i} is {v} above maxval {max}"
                     )));
                 }
                 pixels.push(scale(v));
             }
         }
-        other => return Err(Error::Map(format!("not an 8-bit PGM (magic '{other}')"))),
+        other => return Err(pgm_error(format!("not an 8-bit PGM (magic '{other}')"))),
     }
     Ok((width, height, pixels))
+}
+
+fn grid_error(reason: impl Into<String>) -> Error {
+    Error::Map(MapError::Grid(reason.into()))
+}
+
+fn pgm_error(reason: impl Into<String>) -> Error {
+    Error::Map(MapError::Image {
+        path: None,
+        reason: reason.into(),
+    })
 }

@@ -17,7 +17,7 @@ mod svg;
 mod world;
 
 pub use dubins::{DubinsPath, DubinsWord, Segment};
-pub use error::Error;
+pub use error::{Error, MapError, NoPlan, Placement};
 pub use feasibility::{
     is_reference_feasible, Feasibility, FeasibilityChecker, FeasibilityConfig, Infeasibility,
     ReferenceTube, Sampling, MAX_PATH_CHECKS,
@@ -30,5 +30,6 @@ pub use reposition::RepositionConfig;
 pub use ros_map::{MapMode, MapOptions, RosMapMeta, MAX_MAP_PIXELS};
 pub use svg::{render_svg, SvgFrame, SIDE_COLOURS};
 pub use world::{
-    CollisionWorld, Footprint, AUTHORS_ARENA_RECTANGLES, LINEAR_SCAN_LIMIT, MAX_PART_VERTICES,
+    Blocker, CollisionWorld, Footprint, AUTHORS_ARENA_RECTANGLES, LINEAR_SCAN_LIMIT,
+    MAX_PART_VERTICES,
 };

@@ -2,7 +2,10 @@
 //! trajectories tied to the object's sides.
 
 use crate::kdtree::PointTree;
-use crate::{CollisionWorld, DubinsPath, Error, Footprint, RepositionConfig, Sampling};
+use crate::{
+    Blocker, CollisionWorld, DubinsPath, Error, Footprint, NoPlan, Placement, RepositionConfig,
+    Sampling,
+};
 use push_mechanics::{
     normalize_angle, ObjectShape, Pose2, PusherGeometry, ReferenceSample, ReferenceTrajectory,
     SideContact, SplitMix64, Unicycle, Vector2,
@@ -451,19 +454,29 @@ impl Planner {
     pub fn check_target(&self, target: Target) -> Result<(), Error> {
         let goal = target.position();
         if !(goal.x.is_finite() && goal.y.is_finite()) {
-            return Err(Error::TargetInvalid("is not finite"));
+            return Err(Error::TargetInvalid(Placement::NotFinite));
         }
         let b = self.world.bounds();
+        let position = [goal.x, goal.y];
         if !(goal.x > b[0] && goal.x < b[2] && goal.y > b[1] && goal.y < b[3]) {
-            return Err(Error::TargetInvalid("is outside the map"));
+            return Err(Error::TargetInvalid(Placement::OutsideMap {
+                position,
+                bounds: b,
+            }));
         }
-        if self.world.point_clearance(goal) <= 0.0 {
-            return Err(Error::TargetInvalid("lies inside an obstacle"));
+        if let Some(blocker) = self.world.what_contains(goal) {
+            return Err(Error::TargetInvalid(Placement::InCollision {
+                position,
+                blocker,
+            }));
         }
         if let Target::Pose(p) = target {
             let p = p.validated()?;
-            if self.world.collides(&self.object, p) {
-                return Err(Error::TargetInvalid("pose overlaps an obstacle"));
+            if let Some(blocker) = self.world.what_collides(&self.object, p) {
+                return Err(Error::TargetInvalid(Placement::InCollision {
+                    position,
+                    blocker,
+                }));
             }
         }
         Ok(())
@@ -476,11 +489,22 @@ impl Planner {
         let object = object.validated()?;
         let b = self.world.bounds();
         let inside = |p: Vector2<f64>| p.x > b[0] && p.x < b[2] && p.y > b[1] && p.y < b[3];
+        let position = [object.x, object.y];
         if !inside(object.position()) {
-            return Err(Error::StartInvalid("is outside the map"));
+            return Err(Error::StartInvalid(Placement::OutsideMap {
+                position,
+                bounds: b,
+            }));
         }
         if self.world.collides(&self.object, object) {
-            return Err(Error::StartInvalid("overlaps an obstacle"));
+            let blocker = self
+                .world
+                .what_collides(&self.object, object)
+                .unwrap_or(Blocker::MapEdge);
+            return Err(Error::StartInvalid(Placement::InCollision {
+                position,
+                blocker,
+            }));
         }
         self.check_target(target)?;
         let goal = target.position();
@@ -533,10 +557,13 @@ impl Planner {
         deadline: Deadline,
     ) -> Result<(Vec<Vector2<f64>>, Vec<(Vector2<f64>, Vector2<f64>)>, usize), Error> {
         let c = &self.config;
-        if self.world.point_clearance_within(goal, c.clearance) < c.clearance {
-            return Err(Error::TargetInvalid(
-                "has less clearance than the planner keeps",
-            ));
+        let clearance = self.world.point_clearance_within(goal, c.clearance);
+        if clearance < c.clearance {
+            return Err(Error::TargetInvalid(Placement::TooLittleClearance {
+                position: [goal.x, goal.y],
+                clearance,
+                required: c.clearance,
+            }));
         }
         let mut rng = SplitMix64::new(c.seed);
         let b = self.world.bounds();
@@ -551,9 +578,10 @@ impl Planner {
         for it in 0..c.iterations {
             iterations = it + 1;
             if deadline.passed() {
-                return Err(Error::NoPlan(format!(
-                    "RRT* passed its deadline after {it} iterations"
-                )));
+                return Err(Error::NoPlan(NoPlan::PathDeadline {
+                    iterations: it,
+                    nodes: nodes.len(),
+                }));
             }
             let sample = if rng.uniform() < c.goal_bias {
                 goal
@@ -631,9 +659,14 @@ impl Planner {
             }
         }
         let Some((last, _)) = best else {
-            return Err(Error::NoPlan(format!(
-                "RRT* did not reach the target in {iterations} iterations"
-            )));
+            let best_distance = grid
+                .nearest(goal)
+                .map_or(f64::INFINITY, |i| (nodes[i] - goal).norm());
+            return Err(Error::NoPlan(NoPlan::PathBudget {
+                iterations,
+                nodes: nodes.len(),
+                best_distance,
+            }));
         };
         let mut path = vec![goal];
         let mut k = last;
@@ -756,23 +789,30 @@ impl Planner {
                 id,
             });
         }
+        if heap.is_empty() {
+            return Err(Error::NoPlan(NoPlan::NoStartingSide));
+        }
         let mut found = None;
         let mut expansions = 0usize;
+        let mut furthest = 0usize;
         while let Some(State { cost, id, .. }) = heap.pop() {
             expansions += 1;
             if expansions > c.max_expansions {
-                return Err(Error::NoPlan(format!(
-                    "A* used its {} expansions without reaching the target",
-                    c.max_expansions
-                )));
+                return Err(Error::NoPlan(NoPlan::SearchBudget {
+                    expansions: c.max_expansions,
+                    reached_waypoint: furthest,
+                    waypoints: waypoints.len(),
+                    reached: [waypoints[furthest].x, waypoints[furthest].y],
+                }));
             }
             if deadline.passed() {
-                return Err(Error::NoPlan("A* passed its deadline".into()));
+                return Err(Error::NoPlan(NoPlan::SearchDeadline { expansions }));
             }
             let node = nodes[id];
             if cost > node.cost + 1e-12 {
                 continue;
             }
+            furthest = furthest.max(node.waypoint);
             if node.waypoint == last {
                 found = Some(id);
                 break;
@@ -869,11 +909,18 @@ impl Planner {
             }
         }
         let Some(end) = found else {
-            return Err(Error::NoPlan(format!(
-                "no sequence of pushes at turning radius {:.3} m (motion-cone R_min {:.3} m) reaches the target",
-                self.radius,
-                self.contacts.iter().flatten().map(SideContact::min_radius).fold(0.0, f64::max)
-            )));
+            return Err(Error::NoPlan(NoPlan::NoSideSequence {
+                radius: self.radius,
+                min_radius: self
+                    .contacts
+                    .iter()
+                    .flatten()
+                    .map(SideContact::min_radius)
+                    .fold(0.0, f64::max),
+                reached_waypoint: furthest,
+                waypoints: waypoints.len(),
+                reached: [waypoints[furthest].x, waypoints[furthest].y],
+            }));
         };
         // Walk back: (side, path) segments in order.
         let mut segments: Vec<(usize, DubinsPath)> = Vec::new();

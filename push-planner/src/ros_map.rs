@@ -28,7 +28,7 @@
 //! assert_eq!(world.bounds(), [1.0, 2.0, 1.3, 2.2]);
 //! ```
 
-use crate::{Error, OccupancyGrid};
+use crate::{Error, MapError, OccupancyGrid};
 use std::path::{Path, PathBuf};
 
 /// How pixel values become occupancy (`mode:` in the YAML).
@@ -76,8 +76,37 @@ pub struct RosMapMeta {
     pub mode: MapMode,
 }
 
-fn map_error(file: &Path, what: impl std::fmt::Display) -> Error {
-    Error::Map(format!("{}: {what}", file.display()))
+fn meta_error(file: &Path, line: Option<usize>, what: impl std::fmt::Display) -> Error {
+    Error::Map(MapError::Metadata {
+        path: file.display().to_string(),
+        line,
+        reason: what.to_string(),
+    })
+}
+
+fn image_error(file: &Path, what: impl std::fmt::Display) -> Error {
+    Error::Map(MapError::Image {
+        path: Some(file.display().to_string()),
+        reason: what.to_string(),
+    })
+}
+
+/// A PGM error, with the image file it came from.
+fn with_path(e: Error, file: &Path) -> Error {
+    match e {
+        Error::Map(MapError::Image { path: None, reason }) => Error::Map(MapError::Image {
+            path: Some(file.display().to_string()),
+            reason,
+        }),
+        other => other,
+    }
+}
+
+fn io_error(file: &Path, e: std::io::Error) -> Error {
+    Error::Map(MapError::Io {
+        path: file.display().to_string(),
+        reason: e.to_string(),
+    })
 }
 
 impl RosMapMeta {
@@ -90,13 +119,14 @@ impl RosMapMeta {
                 continue;
             }
             let Some((key, value)) = line.split_once(':') else {
-                return Err(map_error(file, format!("line {}: not `key: value`", i + 1)));
+                return Err(meta_error(file, Some(i + 1), "not `key: value`"));
             };
             let (key, value) = (key.trim(), value.trim().trim_matches(['"', '\'']));
             if fields.iter().any(|f| f.0 == key) {
-                return Err(map_error(
+                return Err(meta_error(
                     file,
-                    format!("line {}: `{key}` given twice", i + 1),
+                    Some(i + 1),
+                    format!("`{key}` given twice"),
                 ));
             }
             fields.push((key.to_string(), value.to_string(), i + 1));
@@ -109,13 +139,15 @@ impl RosMapMeta {
                         .ok()
                         .filter(|x| x.is_finite())
                         .ok_or_else(|| {
-                            map_error(
+                            meta_error(
                                 file,
-                                format!("line {line}: field `{key}`: `{v}` is not a finite number"),
+                                Some(*line),
+                                format!("field `{key}`: `{v}` is not a finite number"),
                             )
                         })
                 }
-                None => default.ok_or_else(|| map_error(file, format!("field `{key}` is missing"))),
+                None => default
+                    .ok_or_else(|| meta_error(file, None, format!("field `{key}` is missing"))),
             }
         };
         for (key, _, line) in &fields {
@@ -129,34 +161,33 @@ impl RosMapMeta {
                 "mode",
             ];
             if !known.contains(&key.as_str()) {
-                return Err(map_error(
+                return Err(meta_error(
                     file,
-                    format!("line {line}: unknown field `{key}`"),
+                    Some(*line),
+                    format!("unknown field `{key}`"),
                 ));
             }
         }
         let image = get("image")
             .map(|f| PathBuf::from(&f.1))
             .filter(|p| !p.as_os_str().is_empty())
-            .ok_or_else(|| map_error(file, "field `image` is missing"))?;
+            .ok_or_else(|| meta_error(file, None, "field `image` is missing"))?;
         let resolution = number("resolution", None)?;
         if !(resolution > 0.0 && resolution <= 100.0) {
-            return Err(map_error(
+            return Err(meta_error(
                 file,
+                None,
                 format!("field `resolution`: {resolution} is not in (0, 100] m"),
             ));
         }
         let origin = match get("origin") {
-            None => return Err(map_error(file, "field `origin` is missing")),
+            None => return Err(meta_error(file, None, "field `origin` is missing")),
             Some((_, v, line)) => {
                 let inner = v
                     .strip_prefix('[')
                     .and_then(|v| v.strip_suffix(']'))
                     .ok_or_else(|| {
-                        map_error(
-                            file,
-                            format!("line {line}: field `origin`: not `[x, y, yaw]`"),
-                        )
+                        meta_error(file, Some(*line), "field `origin`: not `[x, y, yaw]`")
                     })?;
                 let parts: Vec<f64> = inner
                     .split(',')
@@ -164,16 +195,18 @@ impl RosMapMeta {
                     .collect::<Option<_>>()
                     .filter(|p: &Vec<f64>| p.len() == 3)
                     .ok_or_else(|| {
-                        map_error(
+                        meta_error(
                             file,
-                            format!("line {line}: field `origin`: not three finite numbers"),
+                            Some(*line),
+                            "field `origin`: not three finite numbers",
                         )
                     })?;
                 if parts[2] != 0.0 {
-                    return Err(map_error(
+                    return Err(meta_error(
                         file,
+                        Some(*line),
                         format!(
-                            "line {line}: field `origin`: a rotated map (yaw {}) is not supported",
+                            "field `origin`: a rotated map (yaw {}) is not supported",
                             parts[2]
                         ),
                     ));
@@ -185,9 +218,10 @@ impl RosMapMeta {
             None | Some(("0" | "false", _)) => false,
             Some(("1" | "true", _)) => true,
             Some((v, line)) => {
-                return Err(map_error(
+                return Err(meta_error(
                     file,
-                    format!("line {line}: field `negate`: `{v}` is not 0 or 1"),
+                    Some(line),
+                    format!("field `negate`: `{v}` is not 0 or 1"),
                 ))
             }
         };
@@ -197,8 +231,9 @@ impl RosMapMeta {
             || !(0.0..=1.0).contains(&free_thresh)
             || free_thresh > occupied_thresh
         {
-            return Err(map_error(
+            return Err(meta_error(
                 file,
+                None,
                 format!("fields `free_thresh` {free_thresh} and `occupied_thresh` {occupied_thresh}: need 0 ≤ free ≤ occupied ≤ 1"),
             ));
         }
@@ -207,9 +242,10 @@ impl RosMapMeta {
             Some(("scale", _)) => MapMode::Scale,
             Some(("raw", _)) => MapMode::Raw,
             Some((v, line)) => {
-                return Err(map_error(
+                return Err(meta_error(
                     file,
-                    format!("line {line}: field `mode`: `{v}` is not trinary, scale or raw"),
+                    Some(line),
+                    format!("field `mode`: `{v}` is not trinary, scale or raw"),
                 ))
             }
         };
@@ -259,18 +295,18 @@ type Pixels = (usize, usize, Vec<u8>, Option<Vec<u8>>);
 fn read_png(bytes: &[u8], file: &Path) -> Result<Pixels, Error> {
     let mut decoder = png::Decoder::new(std::io::Cursor::new(bytes));
     decoder.set_transformations(png::Transformations::EXPAND | png::Transformations::STRIP_16);
-    let mut reader = decoder.read_info().map_err(|e| map_error(file, e))?;
+    let mut reader = decoder.read_info().map_err(|e| image_error(file, e))?;
     let (w, h) = (reader.info().width as usize, reader.info().height as usize);
     if w == 0 || h == 0 || w.saturating_mul(h) > MAX_MAP_PIXELS {
-        return Err(map_error(file, format!("image size {w}×{h} is unusable")));
+        return Err(image_error(file, format!("image size {w}×{h} is unusable")));
     }
     let size = reader
         .output_buffer_size()
-        .ok_or_else(|| map_error(file, "image too large"))?;
+        .ok_or_else(|| image_error(file, "image too large"))?;
     let mut buf = vec![0; size];
     let frame = reader
         .next_frame(&mut buf)
-        .map_err(|e| map_error(file, e))?;
+        .map_err(|e| image_error(file, e))?;
     let channels = frame.color_type.samples();
     let data = &buf[..frame.buffer_size()];
     let (mut lum, mut alpha) = (Vec::with_capacity(w * h), None::<Vec<u8>>);
@@ -290,7 +326,7 @@ fn read_png(bytes: &[u8], file: &Path) -> Result<Pixels, Error> {
         }
     }
     if lum.len() != w * h {
-        return Err(map_error(file, "PNG pixel data is short"));
+        return Err(image_error(file, "PNG pixel data is short"));
     }
     Ok((w, h, lum, alpha))
 }
@@ -300,13 +336,13 @@ impl OccupancyGrid {
     /// (relative to the YAML's folder). Errors name the file and the field.
     pub fn from_ros_yaml(path: impl AsRef<Path>, options: MapOptions) -> Result<Self, Error> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| map_error(path, e))?;
+        let text = std::fs::read_to_string(path).map_err(|e| io_error(path, e))?;
         let meta = RosMapMeta::parse(&text, path)?;
         let image = match path.parent() {
             Some(dir) => dir.join(&meta.image),
             None => meta.image.clone(),
         };
-        let bytes = std::fs::read(&image).map_err(|e| map_error(&image, e))?;
+        let bytes = std::fs::read(&image).map_err(|e| io_error(&image, e))?;
         Self::from_ros_image(&meta, &bytes, &image, options)
     }
 
@@ -321,10 +357,10 @@ impl OccupancyGrid {
         let (w, h, lum, alpha) = if bytes.starts_with(b"\x89PNG") {
             read_png(bytes, file)?
         } else if bytes.starts_with(b"P5") || bytes.starts_with(b"P2") {
-            let (w, h, pixels) = crate::grid::read_pgm(bytes).map_err(|e| map_error(file, e))?;
+            let (w, h, pixels) = crate::grid::read_pgm(bytes).map_err(|e| with_path(e, file))?;
             (w, h, pixels, None)
         } else {
-            return Err(map_error(file, "not a PGM (P2, P5) or PNG image"));
+            return Err(image_error(file, "not a PGM (P2, P5) or PNG image"));
         };
         // Image rows run top first; the grid's from the bottom (the origin's row).
         let mut occupied = vec![false; w * h];

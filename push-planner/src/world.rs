@@ -418,6 +418,51 @@ impl CollisionWorld {
         worst
     }
 
+    /// What `footprint` at `pose` hits, for diagnostics: the first obstacle it overlaps
+    /// (its index in the order obstacles were added), or the map's edge; `None` if it is
+    /// free. Linear in the obstacles; [`CollisionWorld::collides`] is the fast test.
+    pub fn what_collides(&self, footprint: &Footprint, pose: Pose2) -> Option<Blocker> {
+        let (s, c) = pose.theta.sin_cos();
+        let b = self.bounds;
+        let mut hit = None;
+        for part in &footprint.parts {
+            let body: Vec<Vector2<f64>> = part
+                .local
+                .iter()
+                .map(|p| Vector2::new(pose.x + c * p.x - s * p.y, pose.y + s * p.x + c * p.y))
+                .collect();
+            if let Some(i) = self
+                .obstacles
+                .iter()
+                .position(|o| separation(&body, o.polygon.vertices()) <= 0.0)
+            {
+                hit = Some(hit.map_or(i, |h: usize| h.min(i)));
+            }
+            if hit.is_none()
+                && body
+                    .iter()
+                    .any(|p| !(p.x > b[0] && p.x < b[2] && p.y > b[1] && p.y < b[3]))
+            {
+                return Some(Blocker::MapEdge);
+            }
+        }
+        hit.map(|index| Blocker::Obstacle { index })
+    }
+
+    /// What the point `p` lies in, for diagnostics: an obstacle (the first by index), the
+    /// outside of the map, or `None` if it is free.
+    pub fn what_contains(&self, p: Vector2<f64>) -> Option<Blocker> {
+        let b = self.bounds;
+        if let Some(index) = self
+            .obstacles
+            .iter()
+            .position(|o| o.polygon.distance(p) <= 0.0)
+        {
+            return Some(Blocker::Obstacle { index });
+        }
+        (!(p.x > b[0] && p.x < b[2] && p.y > b[1] && p.y < b[3])).then_some(Blocker::MapEdge)
+    }
+
     /// Exact distance from `footprint` at `pose` to the nearest obstacle or map edge (m),
     /// by parry2d-f64; 0 when touching or overlapping.
     pub fn clearance(&self, footprint: &Footprint, pose: Pose2) -> f64 {
@@ -457,3 +502,24 @@ pub const AUTHORS_ARENA_RECTANGLES: [[f64; 4]; 6] = [
     [0.25, -0.95, 1.25, 0.25],
     [0.25, 0.75, 1.25, 1.45],
 ];
+/// What a footprint or point runs into (see [`CollisionWorld::what_collides`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Blocker {
+    /// An obstacle, by its index in the order obstacles were added to the world.
+    Obstacle {
+        /// Index of the obstacle.
+        index: usize,
+    },
+    /// The map's boundary.
+    MapEdge,
+}
+
+impl std::fmt::Display for Blocker {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Blocker::Obstacle { index } => write!(f, "obstacle {index}"),
+            Blocker::MapEdge => write!(f, "the map's edge"),
+        }
+    }
+}

@@ -77,7 +77,14 @@ fn regression_a_million_metre_arena_is_answered_with_a_typed_error() {
         Pose2::new(0.0, 0.0, 0.0).unwrap(),
         Target::Position(Vector2::new(9e5, -9e5)),
     ) {
-        Err(Error::NoPlan(reason)) => assert!(reason.contains("RRT*"), "{reason}"),
+        Err(Error::NoPlan(NoPlan::PathBudget {
+            iterations,
+            nodes,
+            best_distance,
+        })) => {
+            assert_eq!(iterations, PlannerConfig::default().iterations);
+            assert!(nodes > 1 && best_distance > 0.0 && best_distance < 9e5 * 2f64.sqrt());
+        }
         other => panic!("expected no plan, got {other:?}"),
     }
 }
@@ -113,7 +120,9 @@ fn the_expansion_budget_is_a_count() {
     )
     .unwrap();
     match planner.plan(START, Target::Position(Vector2::new(1.9, 1.0))) {
-        Err(Error::NoPlan(reason)) => assert!(reason.contains("3 expansions"), "{reason}"),
+        Err(Error::NoPlan(reason @ NoPlan::SearchBudget { expansions: 3, .. })) => {
+            assert!(reason.to_string().contains("3 expansions"), "{reason}")
+        }
         other => panic!("expected the budget to end A*, got {other:?}"),
     }
 }
@@ -150,7 +159,7 @@ fn regression_pgm_pixel_above_maxval_is_refused_not_wrapped() {
     p5.extend([50u8, 200u8]);
     assert!(matches!(
         OccupancyGrid::from_pgm(&p5, 0.05, (0.0, 0.0), 128),
-        Err(Error::Map(m)) if m.contains("above maxval")
+        Err(Error::Map(MapError::Image { path: None, reason })) if reason.contains("above maxval")
     ));
     let p2 = b"P2 2 1 100\n50 101\n";
     assert!(OccupancyGrid::from_pgm(p2, 0.05, (0.0, 0.0), 128).is_err());

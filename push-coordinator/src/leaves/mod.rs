@@ -95,6 +95,7 @@ impl Action<Blackboard> for ComputePlan {
                 self.pending = None;
                 bb.events.push(CoordinatorEvent::PlanFailed {
                     reason: e.to_string(),
+                    error: e,
                 });
                 Status::Failure
             }

@@ -72,9 +72,10 @@ fn compute_plan_delivers_a_versioned_plan_or_fails_with_a_reason() {
     let mut plan = ComputePlan { pending: None };
     plan.on_start(bb);
     assert_eq!(plan.on_running(bb), Status::Failure);
-    assert!(
-        matches!(&bb.events[1], CoordinatorEvent::PlanFailed { reason } if reason.contains("outside"))
-    );
+    assert!(matches!(&bb.events[1], CoordinatorEvent::PlanFailed {
+            reason,
+            error: push_planner::Error::StartInvalid(push_planner::Placement::OutsideMap { .. }),
+        } if reason.contains("outside")));
     assert_eq!(bb.plan_version, 1, "the old plan stays");
 }
 
