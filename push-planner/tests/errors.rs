@@ -100,13 +100,13 @@ fn a_start_too_close_to_a_wall_grows_no_tree() {
 
 #[test]
 fn an_a_star_budget_reports_the_furthest_waypoint() {
-    let err = planner(PlannerConfig {
+    let Err(err) = planner(PlannerConfig {
         max_expansions: 8,
         ..PlannerConfig::default()
     })
-    .plan(Pose2::new(-0.35, -0.5, 0.0).unwrap(), TARGET)
-    .err()
-    .expect("planned within the budget");
+    .plan(Pose2::new(-0.35, -0.5, 0.0).unwrap(), TARGET) else {
+        panic!("planned within the budget")
+    };
     match err {
         Error::NoPlan(NoPlan::SearchBudget {
             expansions,
