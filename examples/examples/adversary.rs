@@ -3,23 +3,21 @@
 //! later displaces it so that the plan becomes infeasible (the tree replans). Prints the
 //! events in order, writes the log and the picture, exits 0 on success.
 //!
-//! `cargo run --release -p push-examples --example adversary -- [--scenario FILE] [--out DIR]`
+//! `cargo run --release -p push-examples --example adversary -- [--scenario FILE] [--seed N] [--out DIR]`
 
-use push_examples::Scenario;
+use clap::Parser;
+use push_examples::cli::AdversaryCli;
 
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let arg = |name: &str| push_examples::cli_arg(&args, name);
-    let path = arg("--scenario")
-        .unwrap_or_else(|| concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/adversary.json").into());
-    let scenario = match Scenario::from_file(&path) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("cannot read {path}: {e}");
+    let cli = AdversaryCli::parse();
+    let scenario = cli
+        .scenario
+        .load(Some("adversary.json"))
+        .unwrap_or_else(|e| {
+            eprintln!("cannot read the scenario: {e}");
             std::process::exit(2);
-        }
-    };
-    let out = arg("--out").unwrap_or_else(|| "target/adversary".into());
+        });
+    let out = cli.out.dir("adversary");
     let episode = match scenario.run(|_, _, _| {}) {
         Ok(e) => e,
         Err(e) => {

@@ -5,26 +5,17 @@
 //!
 //! `cargo run --release -p push-examples --example corridor -- [--scenario FILE] [--seed N] [--out DIR]`
 
-use push_examples::Scenario;
+use clap::Parser;
+use push_examples::cli::CorridorCli;
 use std::io::{IsTerminal, Write};
 
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let arg = |name: &str| push_examples::cli_arg(&args, name);
-    let mut scenario = match arg("--scenario") {
-        Some(path) => match Scenario::from_file(&path) {
-            Ok(s) => s,
-            Err(e) => {
-                eprintln!("cannot read {path}: {e}");
-                std::process::exit(2);
-            }
-        },
-        None => Scenario::default(),
-    };
-    if let Some(seed) = arg("--seed").and_then(|s| s.parse().ok()) {
-        scenario.seed = seed;
-    }
-    let out = arg("--out").unwrap_or_else(|| "target/corridor".into());
+    let cli = CorridorCli::parse();
+    let scenario = cli.scenario.load(None).unwrap_or_else(|e| {
+        eprintln!("cannot read the scenario: {e}");
+        std::process::exit(2);
+    });
+    let out = cli.out.dir("corridor");
     let terminal = std::io::stdout().is_terminal();
     let started = std::time::Instant::now();
     let episode = scenario.run(|t, active, distance| {

@@ -22,10 +22,12 @@
 //! (`--drop-link-at T` silences the robot's pose datagrams for 1 s of task time at T, to
 //! show the safety stop.)
 
+use clap::Parser;
 use push_coordinator::{
     Coordinator, CoordinatorConfig, CoordinatorEvent, HardwareError, Localization, Obstacles,
     PushingTask, Robot, Stamped,
 };
+use push_examples::cli::CustomRobotCli;
 use push_examples::Scenario;
 use push_mechanics::{
     ConvexPolygon, PlantParams, Pose2, PusherGeometry, QuasiStaticPlant, Unicycle, Vector2,
@@ -209,10 +211,8 @@ fn fake_robot(
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().collect();
-    let arg = |name: &str| push_examples::cli_arg(&args, name).and_then(|s| s.parse::<f64>().ok());
-    let scale = arg("--time-scale").unwrap_or(10.0).clamp(0.1, 50.0);
-    let drop_link = arg("--drop-link-at");
+    let cli = CustomRobotCli::parse();
+    let (scale, drop_link) = (cli.time_scale, cli.drop_link_at);
     let scenario = Scenario::default();
     let clock = Clock {
         start: Instant::now(),

@@ -5,24 +5,21 @@
 //! model's) and prints how many succeed on the true pose and how many obstacle contacts the
 //! plant refused; then simulates one episode and writes its log and picture.
 //!
-//! `cargo run --release -p push-examples --example depot -- [--plans 20] [--episodes 0] [--seed N] [--out DIR]`
+//! `cargo run --release -p push-examples --example depot -- [--scenario FILE] [--plans 20] [--episodes 0] [--seed N] [--out DIR]`
 
+use clap::Parser;
 use push_coordinator::SideContact;
+use push_examples::cli::DepotCli;
 use push_examples::Scenario;
 use push_mechanics::{ObjectShape, Pose2, PusherGeometry, Vector2};
 use push_planner::{CollisionWorld, Planner, Target};
 use std::time::Instant;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().collect();
-    let arg = |name: &str| push_examples::cli_arg(&args, name);
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/depot.json");
-    let mut scenario = Scenario::from_file(path)?;
-    if let Some(seed) = arg("--seed").and_then(|s| s.parse().ok()) {
-        scenario.seed = seed;
-    }
-    let plans: u64 = arg("--plans").and_then(|s| s.parse().ok()).unwrap_or(20);
-    let out = arg("--out").unwrap_or_else(|| "target/depot".into());
+    let cli = DepotCli::parse();
+    let scenario = cli.scenario.load(Some("depot.json"))?;
+    let plans = cli.plans;
+    let out = cli.out.dir("depot");
 
     let loaded = Instant::now();
     let (obstacles, b) = scenario.obstacle_polygons()?;
@@ -82,7 +79,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
 
-    let episodes: u64 = arg("--episodes").and_then(|s| s.parse().ok()).unwrap_or(0);
+    let episodes = cli.episodes;
     if episodes > 0 {
         let (mut successes, mut contacts, mut failures) = (0, 0, Vec::new());
         let started = Instant::now();

@@ -33,6 +33,8 @@
 //!
 //! `cargo run --release -p push-examples --example table1 -- [--trials 500] [--seed 1] [--threads 2] [--shard K/N] [--out DIR] [--merge A.csv B.csv …]`
 
+use clap::Parser;
+use push_examples::cli::Table1Cli;
 use push_examples::Scenario;
 use push_mechanics::SideContact;
 use push_mechanics::{
@@ -507,34 +509,19 @@ fn run_trials(trials: &[u64], seed: u64, check_every: usize, threads: usize) -> 
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().collect();
-    let arg = |name: &str| push_examples::cli_arg(&args, name);
-    let out = arg("--out").unwrap_or_else(|| "target/table1".into());
+    let cli = Table1Cli::parse();
+    let out = cli.out.dir("table1");
     std::fs::create_dir_all(&out)?;
-    let checks: Vec<Check> = if let Some(i) = args.iter().position(|a| a == "--merge") {
+    let checks: Vec<Check> = if !cli.merge.is_empty() {
         let mut all = Vec::new();
-        for path in args[i + 1..].iter().take_while(|a| !a.starts_with("--")) {
-            all.extend(read_csv(path)?);
+        for path in &cli.merge {
+            all.extend(read_csv(&path.display().to_string())?);
         }
         all
     } else {
-        let trials: u64 = arg("--trials").and_then(|s| s.parse().ok()).unwrap_or(500);
-        let seed: u64 = arg("--seed").and_then(|s| s.parse().ok()).unwrap_or(1);
-        let threads: usize = arg("--threads")
-            .and_then(|s| s.parse().ok())
-            .unwrap_or(2)
-            .max(1);
-        let check_every: usize = arg("--check-every")
-            .and_then(|s| s.parse().ok())
-            .unwrap_or(10)
-            .max(1);
-        let (shard, shards) = arg("--shard")
-            .and_then(|s| {
-                s.split_once('/')
-                    .and_then(|(a, b)| Some((a.parse::<u64>().ok()?, b.parse::<u64>().ok()?)))
-            })
-            .filter(|&(k, n)| n > 0 && k < n)
-            .unwrap_or((0, 1));
+        let (trials, seed) = (cli.trials, cli.seed);
+        let (threads, check_every) = (cli.threads as usize, cli.check_every as usize);
+        let (shard, shards) = cli.shard;
         let mine: Vec<u64> = (0..trials).filter(|t| t % shards == shard).collect();
         let started = Instant::now();
         let checks = run_trials(&mine, seed, check_every, threads);

@@ -27,6 +27,7 @@
 #![deny(missing_docs)]
 
 pub mod bridge;
+pub mod cli;
 
 use push_coordinator::{
     Coordinator, CoordinatorConfig, CoordinatorEvent, Disturbance, Error, FeasibilityCondition,
@@ -39,14 +40,6 @@ use push_mechanics::{
 use push_planner::{CollisionWorld, OccupancyGrid, Target, AUTHORS_ARENA_RECTANGLES};
 use serde::{Deserialize, Serialize};
 use std::time::Duration;
-
-/// The value after `--name` on the command line, for the examples' small CLIs.
-pub fn cli_arg(args: &[String], name: &str) -> Option<String> {
-    args.iter()
-        .position(|a| a == name)
-        .and_then(|i| args.get(i + 1))
-        .cloned()
-}
 
 /// A scenario, as read from a file (see the crate docs for the fields).
 #[derive(Debug, Clone, Serialize, Deserialize)]

@@ -265,3 +265,30 @@ proptest! {
         prop_assert!(serde_json::from_str::<serde_json::Value>(&answer).is_ok());
     }
 }
+
+#[test]
+fn the_bridge_command_line_has_help_and_refuses_unknown_flags() {
+    let run = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_bridge"))
+            .args(args)
+            .stdin(Stdio::null())
+            .output()
+            .unwrap()
+    };
+    let help = run(&["--help"]);
+    assert!(help.status.success());
+    let text = String::from_utf8_lossy(&help.stdout);
+    assert!(
+        text.contains("--scenario <FILE>") && text.contains("--seed <N>"),
+        "{text}"
+    );
+    let bad = run(&["--senario", "x.json"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&bad.stderr).contains("--scenario"),
+        "a suggestion"
+    );
+    let missing = run(&["--scenario", "/nonexistent.json"]);
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("/nonexistent.json"));
+}

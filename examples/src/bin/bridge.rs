@@ -1,24 +1,15 @@
 //! Drives the pushing coordinator over JSON lines on stdin/stdout (protocol:
-//! `push_examples::bridge`). `cargo run --release -p push-examples --bin bridge -- [--scenario FILE]`
+//! `push_examples::bridge`). `cargo run --release -p push-examples --bin bridge -- [--scenario FILE] [--seed N]`
 
-use push_examples::{bridge::Bridge, Scenario};
+use clap::Parser;
+use push_examples::{bridge::Bridge, cli::BridgeCli};
 
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let scenario = match args
-        .iter()
-        .position(|a| a == "--scenario")
-        .and_then(|i| args.get(i + 1))
-    {
-        Some(path) => match Scenario::from_file(path) {
-            Ok(s) => s,
-            Err(e) => {
-                eprintln!("cannot read {path}: {e}");
-                std::process::exit(2);
-            }
-        },
-        None => Scenario::default(),
-    };
+    let cli = BridgeCli::parse();
+    let scenario = cli.scenario.load(None).unwrap_or_else(|e| {
+        eprintln!("cannot read the scenario: {e}");
+        std::process::exit(2);
+    });
     let mut bridge = match Bridge::new(&scenario) {
         Ok(b) => b,
         Err(e) => {

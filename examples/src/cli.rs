@@ -1,0 +1,280 @@
+//! The command lines of the examples and the bridge (clap, derive): `--help` on each, typed
+//! values, an error and exit code 2 for anything unknown or malformed, and the same flag
+//! for the same thing everywhere (`--scenario FILE`, `--seed N`, `--out DIR`).
+
+use crate::Scenario;
+use clap::{Args, Parser};
+use std::path::PathBuf;
+
+/// Which scenario to run, shared by every example.
+#[derive(Debug, Clone, Args)]
+pub struct ScenarioArgs {
+    /// Scenario file (JSON; fields in push-examples' crate docs) [default: the example's own]
+    #[arg(long, value_name = "FILE")]
+    pub scenario: Option<PathBuf>,
+    /// Seed of the motion-capture noise and the planner, overriding the scenario's
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
+}
+
+impl ScenarioArgs {
+    /// The scenario: `--scenario`, else `default` (a file in `examples/scenarios/`), else
+    /// the built-in corridor task; `--seed` applied.
+    pub fn load(&self, default: Option<&str>) -> Result<Scenario, String> {
+        let path = self
+            .scenario
+            .as_ref()
+            .map(|p| p.display().to_string())
+            .or_else(|| default.map(|d| format!("{}/scenarios/{d}", env!("CARGO_MANIFEST_DIR"))));
+        let mut scenario = match path {
+            Some(path) => Scenario::from_file(&path)?,
+            None => Scenario::default(),
+        };
+        if let Some(seed) = self.seed {
+            scenario.seed = seed;
+        }
+        Ok(scenario)
+    }
+}
+
+/// Where an example writes its run log and pictures.
+#[derive(Debug, Clone, Args)]
+pub struct OutArgs {
+    /// Folder for the run log and pictures [default: target/<example>]
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+impl OutArgs {
+    /// `--out`, else `target/<example>`.
+    pub fn dir(&self, example: &str) -> String {
+        match &self.out {
+            Some(dir) => dir.display().to_string(),
+            None => format!("target/{example}"),
+        }
+    }
+}
+
+/// `corridor`: the paper's first task in simulation.
+#[derive(Debug, Parser)]
+#[command(
+    name = "corridor",
+    about = "Push the 9 cm box through the 0.5 m corridor of the authors' arena, in simulation",
+    long_about = "Push the 9 cm box through the 0.5 m corridor of the authors' arena, in \
+simulation. Prints progress, writes the run log (JSON lines) and an SVG picture; exits 0 on \
+success, 1 with the reason on failure, 2 on a bad command line or scenario."
+)]
+pub struct CorridorCli {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub scenario: ScenarioArgs,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub out: OutArgs,
+}
+
+/// `adversary`: the paper's Fig. 8 in simulation.
+#[derive(Debug, Parser)]
+#[command(
+    name = "adversary",
+    about = "Fig. 8 in simulation: the object is displaced mid-push (realign), then again (replan)"
+)]
+pub struct AdversaryCli {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub scenario: ScenarioArgs,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub out: OutArgs,
+}
+
+/// `depot`: long pushes across Nav2's depot map.
+#[derive(Debug, Parser)]
+#[command(
+    name = "depot",
+    about = "Long pushes across a real ROS map (Nav2's depot): plan times, seeded episodes, one picture"
+)]
+pub struct DepotCli {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub scenario: ScenarioArgs,
+    /// Seeds to plan, for the plan-time percentiles
+    #[arg(long, value_name = "N", default_value_t = 20)]
+    pub plans: u64,
+    /// Seeded episodes to simulate (success on the true pose, obstacle contacts)
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub episodes: u64,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub out: OutArgs,
+}
+
+/// `custom_robot`: a robot reached over UDP on loopback.
+#[derive(Debug, Parser)]
+#[command(
+    name = "custom_robot",
+    about = "Bring your own hardware: the coordinator drives a fake robot over UDP on loopback"
+)]
+pub struct CustomRobotCli {
+    /// How much faster than real time the fake robot and the coordinator's clock run
+    #[arg(long, value_name = "X", default_value_t = 10.0, value_parser = time_scale)]
+    pub time_scale: f64,
+    /// Silence the robot's pose datagrams for 1 s of task time from this time (s), to show
+    /// the safety stop
+    #[arg(long, value_name = "T", value_parser = non_negative)]
+    pub drop_link_at: Option<f64>,
+}
+
+/// `table1`: the Table I feasibility study.
+#[derive(Debug, Parser)]
+#[command(
+    name = "table1",
+    about = "Table I: false negatives and positives of the feasibility conditions over seeded trials"
+)]
+pub struct Table1Cli {
+    /// Trials to run (split over the shards)
+    #[arg(long, value_name = "N", default_value_t = 500)]
+    pub trials: u64,
+    /// First seed; trial k uses seed + k
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub seed: u64,
+    /// Worker threads (the output does not depend on it)
+    #[arg(long, value_name = "N", default_value_t = 2, value_parser = clap::value_parser!(u64).range(1..=256))]
+    pub threads: u64,
+    /// Check the conditions every N ticks of the tree
+    #[arg(long, value_name = "N", default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..))]
+    pub check_every: u64,
+    /// Run only shard K of N (trials k with k mod N = K), e.g. `--shard 0/4`
+    #[arg(long, value_name = "K/N", default_value = "0/1", value_parser = shard)]
+    pub shard: (u64, u64),
+    /// Merge the checks of these CSV files (from shards) instead of running trials
+    #[arg(long, value_name = "CSV", num_args = 1.., conflicts_with_all = ["trials", "shard"])]
+    pub merge: Vec<PathBuf>,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub out: OutArgs,
+}
+
+/// `bridge`: the coordinator over JSON lines on stdin / stdout.
+#[derive(Debug, Parser)]
+#[command(
+    name = "bridge",
+    about = "Drive the pushing coordinator from another process over JSON lines on stdin / stdout \
+(protocol: push_examples::bridge)"
+)]
+pub struct BridgeCli {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub scenario: ScenarioArgs,
+}
+
+fn time_scale(s: &str) -> Result<f64, String> {
+    let x: f64 = s.parse().map_err(|e| format!("{e}"))?;
+    if (0.1..=50.0).contains(&x) {
+        Ok(x)
+    } else {
+        Err(format!("{x} is not within 0.1..=50"))
+    }
+}
+
+fn non_negative(s: &str) -> Result<f64, String> {
+    let x: f64 = s.parse().map_err(|e| format!("{e}"))?;
+    if x.is_finite() && x >= 0.0 {
+        Ok(x)
+    } else {
+        Err(format!("{x} is not a finite time ≥ 0"))
+    }
+}
+
+fn shard(s: &str) -> Result<(u64, u64), String> {
+    let bad = || format!("'{s}' is not K/N with 0 ≤ K < N");
+    let (k, n) = s.split_once('/').ok_or_else(bad)?;
+    let (k, n) = (
+        k.parse::<u64>().map_err(|_| bad())?,
+        n.parse::<u64>().map_err(|_| bad())?,
+    );
+    if k < n {
+        Ok((k, n))
+    } else {
+        Err(bad())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::error::ErrorKind;
+    use clap::CommandFactory;
+
+    #[test]
+    fn every_command_line_is_consistent() {
+        for cmd in [
+            CorridorCli::command(),
+            AdversaryCli::command(),
+            DepotCli::command(),
+            CustomRobotCli::command(),
+            Table1Cli::command(),
+            BridgeCli::command(),
+        ] {
+            cmd.debug_assert();
+        }
+    }
+
+    #[test]
+    fn help_is_help_and_unknown_or_malformed_flags_are_errors() {
+        let kind = |args: &[&str]| CorridorCli::try_parse_from(args).unwrap_err().kind();
+        assert_eq!(kind(&["corridor", "--help"]), ErrorKind::DisplayHelp);
+        assert_eq!(
+            kind(&["corridor", "--sed", "3"]),
+            ErrorKind::UnknownArgument
+        );
+        assert_eq!(
+            kind(&["corridor", "--seed", "abc"]),
+            ErrorKind::ValueValidation
+        );
+        let ok = CorridorCli::try_parse_from(["corridor", "--seed", "7", "--out", "x"]).unwrap();
+        assert_eq!(ok.scenario.seed, Some(7));
+        assert_eq!(ok.out.dir("corridor"), "x");
+        let default = CorridorCli::try_parse_from(["corridor"]).unwrap();
+        assert_eq!(default.out.dir("corridor"), "target/corridor");
+    }
+
+    #[test]
+    fn table1_values_are_checked() {
+        let parse = |args: &[&str]| Table1Cli::try_parse_from(args);
+        assert_eq!(parse(&["t", "--shard", "2/4"]).unwrap().shard, (2, 4));
+        for bad in ["4/4", "1", "a/b", "1/0"] {
+            assert!(parse(&["t", "--shard", bad]).is_err(), "{bad}");
+        }
+        assert!(parse(&["t", "--threads", "0"]).is_err());
+        assert!(parse(&["t", "--check-every", "0"]).is_err());
+        assert!(parse(&["t", "--merge", "a.csv", "--trials", "3"]).is_err());
+        let m = parse(&["t", "--merge", "a.csv", "b.csv"]).unwrap();
+        assert_eq!(m.merge.len(), 2);
+    }
+
+    #[test]
+    fn custom_robot_refuses_times_out_of_range() {
+        let parse = |args: &[&str]| CustomRobotCli::try_parse_from(args);
+        assert_eq!(parse(&["c"]).unwrap().time_scale, 10.0);
+        assert!(parse(&["c", "--time-scale", "0"]).is_err());
+        assert!(parse(&["c", "--time-scale", "NaN"]).is_err());
+        assert!(parse(&["c", "--drop-link-at", "-1"]).is_err());
+        assert!(parse(&["c", "--drop-link-at", "inf"]).is_err());
+    }
+
+    #[test]
+    fn a_missing_scenario_file_is_an_error_naming_it() {
+        let args = ScenarioArgs {
+            scenario: Some("/nonexistent/s.json".into()),
+            seed: None,
+        };
+        assert!(args.load(None).unwrap_err().contains("/nonexistent/s.json"));
+        let built_in = ScenarioArgs {
+            scenario: None,
+            seed: Some(9),
+        };
+        assert_eq!(built_in.load(None).unwrap().seed, 9);
+        assert!(built_in.load(Some("adversary.json")).is_ok());
+    }
+}
