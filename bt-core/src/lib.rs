@@ -49,6 +49,18 @@
 //! | `Repeat`, `Retry`, `Timeout`, `OneShot` | `Repeat`, `RetryUntilSuccessful`, `Timeout`, `RunOnce` | [`Node::repeat`], [`Node::retry`], [`Node::timeout`], [`Node::run_once`] |
 //! | `EternalGuard` | `_while` | [`Node::guard`] |
 //! | `terminate(INVALID)` | `halt()` | [`Action::on_halted`] |
+//!
+//! Trees, registries and clocks are `Send`: build a tree on one thread and tick it on
+//! another (every leaf closure, action and clock is required to be `Send`).
+//!
+//! ## Features
+//!
+//! | feature | default | what it adds | dependencies |
+//! |---|---|---|---|
+//! | `serde` | on | `Serialize` / `Deserialize` on [`Status`], [`NodeId`], [`Event`], [`TickRecord`]; `JsonLinesRecorder` | serde, serde_json |
+//! | `xml` | on | `Registry`: loading BehaviorTree.CPP v4 XML (export, [`Tree::to_btcpp_xml`], needs no feature) | roxmltree |
+//!
+//! With `default-features = false` the engine's one dependency is thiserror.
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
@@ -56,6 +68,8 @@ mod clock;
 mod error;
 mod node;
 mod observer;
+#[cfg(feature = "serde")]
+mod recorder;
 mod render;
 mod status;
 mod tree;
@@ -64,8 +78,11 @@ pub mod xml;
 pub use clock::{Clock, LoopReport, MonotonicClock, TickLoop, TickTiming, VirtualClock};
 pub use error::Error;
 pub use node::{Action, Node, NodeType, ParallelPolicy, SuccessThreshold};
-pub use observer::{Event, JsonLinesRecorder, NoObserver, Observer, TickRecord, TickTrace};
+pub use observer::{Event, NoObserver, Observer, TickRecord, TickTrace};
+#[cfg(feature = "serde")]
+pub use recorder::JsonLinesRecorder;
 pub use render::Symbols;
 pub use status::Status;
 pub use tree::{NodeId, Tree};
+#[cfg(feature = "xml")]
 pub use xml::Registry;

@@ -273,6 +273,7 @@ impl<C> Node<C> {
         Node::new(name, Body::Condition(Box::new(f)))
     }
 
+    #[cfg(feature = "xml")]
     pub(crate) fn boxed_condition(name: impl Into<String>, f: ConditionFn<C>) -> Self {
         Node::new(name, Body::Condition(f))
     }

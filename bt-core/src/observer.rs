@@ -1,8 +1,6 @@
 //! Watching a tree tick: events, a JSON-lines recorder, and an in-memory trace.
 
 use crate::{NodeId, Status};
-use serde::Serialize;
-use std::io::Write;
 
 /// Something that happened during a tick (or a halt).
 ///
@@ -10,8 +8,9 @@ use std::io::Write;
 /// *return* (children before parents), `Ticked` and, if its status differs from before,
 /// `StatusChanged`; `Halted` when a running node is abandoned; `TickFinished` last.
 /// Completed nodes that a parent resets to idle emit nothing.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(tag = "event", rename_all = "snake_case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(tag = "event", rename_all = "snake_case"))]
 pub enum Event<'a> {
     /// A tick of the root begins.
     TickStarted {
@@ -101,59 +100,9 @@ impl<A: Observer, B: Observer> Observer for (A, B) {
     }
 }
 
-/// Writes every event as one JSON object per line, e.g.
-/// `{"event":"ticked","tick":3,"node":2,"name":"ProperContact?","previous":"Success","status":"Success"}`.
-///
-/// An I/O error stops the recording and is kept for [`JsonLinesRecorder::finish`]; it
-/// never disturbs the tick.
-///
-/// ```
-/// use bt_core::{JsonLinesRecorder, Node, Tree};
-///
-/// let mut tree = Tree::new(Node::condition("Ok?", |_: &()| true)).unwrap();
-/// let mut recorder = JsonLinesRecorder::new(Vec::new());
-/// tree.tick_with(&mut (), &mut recorder);
-/// let text = String::from_utf8(recorder.finish().unwrap()).unwrap();
-/// assert_eq!(text.lines().count(), 4); // started, ticked, status changed, finished
-/// assert!(text.contains(r#""name":"Ok?""#));
-/// ```
-#[derive(Debug)]
-pub struct JsonLinesRecorder<W: Write> {
-    out: W,
-    error: Option<std::io::Error>,
-}
-
-impl<W: Write> JsonLinesRecorder<W> {
-    /// Records into `out` (wrap files in a `BufWriter`).
-    pub fn new(out: W) -> Self {
-        JsonLinesRecorder { out, error: None }
-    }
-    /// Flushes and returns the writer, or the first I/O error met.
-    pub fn finish(mut self) -> std::io::Result<W> {
-        if let Some(e) = self.error.take() {
-            return Err(e);
-        }
-        self.out.flush()?;
-        Ok(self.out)
-    }
-}
-
-impl<W: Write> Observer for JsonLinesRecorder<W> {
-    fn on_event(&mut self, event: &Event<'_>) {
-        if self.error.is_some() {
-            return;
-        }
-        let written = serde_json::to_writer(&mut self.out, event)
-            .map_err(std::io::Error::from)
-            .and_then(|()| self.out.write_all(b"\n"));
-        if let Err(e) = written {
-            self.error = Some(e);
-        }
-    }
-}
-
 /// One tick as a [`TickTrace`] saw it.
-#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize)]
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct TickRecord {
     /// Tick number.
     pub tick: u64,

@@ -1,7 +1,5 @@
 //! The result of ticking a node.
 
-use serde::{Deserialize, Serialize};
-
 /// What a node reports when it is ticked.
 ///
 /// A node that has not been ticked since it was created, halted or reset has no
@@ -12,7 +10,8 @@ use serde::{Deserialize, Serialize};
 /// assert_eq!(Status::from(true), Status::Success);
 /// assert!(Status::Running.is_running());
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Status {
     /// The node achieved its goal.
     Success,

@@ -4,13 +4,13 @@ use crate::clock::{Clock, MonotonicClock};
 use crate::node::{Body, ConditionFn, DecoratorKind, Node, NodeType, SuccessThreshold};
 use crate::observer::{Event, NoObserver, Observer};
 use crate::{Action, Error, Status};
-use serde::{Deserialize, Serialize};
 use std::time::Duration;
 
 /// A node's index in its [`Tree`]; ids are assigned in depth-first pre-order, so the root
 /// is `NodeId(0)` and every node's children follow it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(transparent)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(transparent))]
 pub struct NodeId(pub u32);
 
 impl NodeId {
