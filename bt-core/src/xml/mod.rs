@@ -5,19 +5,19 @@
 //!
 //! | element | attributes | this engine |
 //! |---|---|---|
-//! | `ReactiveSequence` / `Sequence` | — | [`Node::reactive_sequence`] / [`Node::sequence_with_memory`] |
-//! | `ReactiveFallback` / `Fallback` | — | [`Node::reactive_fallback`] / [`Node::fallback_with_memory`] |
-//! | `Parallel` | `success_count` (−1: all), `failure_count` (default 1), `synchronise` (ours, default `true`) | [`Node::parallel`] |
+//! | `ReactiveSequence` / `Sequence` | — | [`Node::reactive_sequence`](crate::Node::reactive_sequence) / [`Node::sequence_with_memory`](crate::Node::sequence_with_memory) |
+//! | `ReactiveFallback` / `Fallback` | — | [`Node::reactive_fallback`](crate::Node::reactive_fallback) / [`Node::fallback_with_memory`](crate::Node::fallback_with_memory) |
+//! | `Parallel` | `success_count` (−1: all), `failure_count` (default 1), `synchronise` (ours, default `true`) | [`Node::parallel`](crate::Node::parallel) |
 //! | `Inverter`, `ForceSuccess`, `ForceFailure` | — | the decorators of the same name |
-//! | `Repeat` | `num_cycles` ≥ 1 | [`Node::repeat`] (one child tick per tree tick, as py_trees) |
-//! | `RetryUntilSuccessful` | `num_attempts` ≥ 1 | [`Node::retry`] |
-//! | `Timeout` | `msec` | [`Node::timeout`] |
-//! | `RunOnce` | `then_skip="false"` | [`Node::run_once`] |
-//! | `Guard` (ours) | `condition` (a registered condition ID) | [`Node::guard`] |
+//! | `Repeat` | `num_cycles` ≥ 1 | [`Node::repeat`](crate::Node::repeat) (one child tick per tree tick, as py_trees) |
+//! | `RetryUntilSuccessful` | `num_attempts` ≥ 1 | [`Node::retry`](crate::Node::retry) |
+//! | `Timeout` | `msec` | [`Node::timeout`](crate::Node::timeout) |
+//! | `RunOnce` | `then_skip="false"` | [`Node::run_once`](crate::Node::run_once) |
+//! | `Guard` (ours) | `condition` (a registered condition ID) | [`Node::guard`](crate::Node::guard) |
 //! | `SubTree` | `ID` | the named `BehaviorTree`, inlined |
 //!
 //! Leaves are written `<TypeId name="…"/>` (or `<Action ID="…"/>`, `<Condition ID="…"/>`)
-//! and looked up in the [`Registry`]. BT.CPP's `SequenceWithMemory` (which does not restart
+//! and looked up in the `Registry`. BT.CPP's `SequenceWithMemory` (which does not restart
 //! after a failure) and blackboard port remapping (`{key}`) are refused with a typed error
 //! rather than silently given other semantics.
 
