@@ -56,9 +56,17 @@ fn adversary_loses_contact_repositions_then_replans() {
         .expect("contact lost");
     let replan = events
         .iter()
-        .position(|(_, e)| matches!(e, CoordinatorEvent::Replan { previous } if *previous >= 1))
+        .position(|(_, e)| matches!(e, CoordinatorEvent::Replan { previous, .. } if *previous >= 1))
         .expect("replanned");
     assert!(contact_lost < replan);
+    // The second displacement made the plan infeasible: Alg. 1 (the scenario's condition) says why.
+    assert!(matches!(
+        events[replan].1,
+        CoordinatorEvent::Replan {
+            reason: push_coordinator::ReplanReason::DubinsInfeasible,
+            ..
+        }
+    ));
     // Between the first displacement and the replan: move away, align, move in, push.
     let (t_lost, t_replan) = (events[contact_lost].0, events[replan].0);
     let actives: Vec<&str> = e

@@ -2,7 +2,7 @@
 //! write, and the paper's conditions as one-line calls into the domain crates.
 
 use crate::config::{CoordinatorConfig, FeasibilityCondition};
-use crate::events::CoordinatorEvent;
+use crate::events::{CoordinatorEvent, ReplanReason};
 use push_mechanics::{proper_contact, Pose2, ReferenceTrajectory, SideContact};
 use push_mpc::{prediction_converges, LtvMpc, MpcSolution};
 use push_planner::{
@@ -151,14 +151,29 @@ impl Blackboard {
 
     /// ReferenceFeasible?
     pub(crate) fn reference_feasible(&self) -> bool {
-        if self.plan.is_none() || self.plan_exhausted || self.side().is_none() {
-            return false;
+        self.infeasibility().is_none()
+    }
+
+    /// Why ReferenceFeasible? fails, or `None` if it holds.
+    pub(crate) fn infeasibility(&self) -> Option<ReplanReason> {
+        if self.plan.is_none() {
+            return Some(ReplanReason::NoPlan);
         }
-        match self.config.feasibility {
-            FeasibilityCondition::Dubins => self.dubins_feasible(),
-            FeasibilityCondition::MpcPrediction => self.mpc_feasible(),
-            FeasibilityCondition::Both => self.dubins_feasible() && self.mpc_feasible(),
+        if self.plan_exhausted || self.side().is_none() {
+            return Some(ReplanReason::PlanExhausted);
         }
+        let (dubins, mpc) = match self.config.feasibility {
+            FeasibilityCondition::Dubins => (true, false),
+            FeasibilityCondition::MpcPrediction => (false, true),
+            FeasibilityCondition::Both => (true, true),
+        };
+        if dubins && !self.dubins_feasible() {
+            return Some(ReplanReason::DubinsInfeasible);
+        }
+        if mpc && !self.mpc_feasible() {
+            return Some(ReplanReason::PredictionDiverges);
+        }
+        None
     }
 
     /// ProperContact? (Fig. 5) on the current action's side.

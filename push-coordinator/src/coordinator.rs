@@ -299,6 +299,17 @@ impl Coordinator {
     /// Any `now` is answered in constant time. Errors are reserved for the coordinator's own
     /// invariants; hardware faults are safety stops.
     pub fn step(&mut self, now: Duration) -> Result<StepReport, Error> {
+        #[cfg(feature = "tracing")]
+        let before = self.active;
+        let report = self.step_at(now);
+        #[cfg(feature = "tracing")]
+        if let Ok(r) = &report {
+            trace_step(now, before, r);
+        }
+        report
+    }
+
+    fn step_at(&mut self, now: Duration) -> Result<StepReport, Error> {
         let mut report = StepReport {
             status: None,
             command: None,
@@ -431,5 +442,37 @@ impl Coordinator {
                     .follow(bb.robot, goals, next, bb.config.waypoints)
             }
         })
+    }
+}
+
+/// The step's decisions as `tracing` events: the leaf that took over, and every event with
+/// its reason (replans, plans, contact loss, safety stops).
+#[cfg(feature = "tracing")]
+fn trace_step(now: Duration, before: &'static str, report: &StepReport) {
+    let t = now.as_secs_f64();
+    if report.active != before {
+        tracing::debug!(t, from = before, to = report.active, "leaf");
+    }
+    for e in &report.events {
+        match e {
+            CoordinatorEvent::Replan { previous, reason } => {
+                tracing::info!(t, previous, %reason, "replan")
+            }
+            CoordinatorEvent::PlanReady { version, actions } => {
+                tracing::info!(t, version, actions, "plan ready")
+            }
+            CoordinatorEvent::PlanFailed { error, .. } => {
+                tracing::warn!(t, kind = error.kind(), error = %error, "planning failed")
+            }
+            CoordinatorEvent::ContactLost => tracing::info!(t, "contact lost: realign"),
+            CoordinatorEvent::ActionDone { action } => tracing::debug!(t, action, "action done"),
+            CoordinatorEvent::SafetyStop { cause } => {
+                tracing::warn!(t, cause = %cause, "safety stop")
+            }
+            CoordinatorEvent::Resumed => tracing::info!(t, "resumed"),
+        }
+    }
+    if let Some(status) = report.status.filter(|s| s.is_completed()) {
+        tracing::info!(t, ?status, "task over");
     }
 }

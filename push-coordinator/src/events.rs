@@ -3,6 +3,31 @@
 use crate::safety::SafetyCause;
 use serde::Serialize;
 
+/// Why ReferenceFeasible? failed and a plan is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ReplanReason {
+    /// There is no plan yet (the task's start).
+    NoPlan,
+    /// Every action of the plan is done but the object is not at the target.
+    PlanExhausted,
+    /// Alg. 1 (the Dubins check, with the tube if configured) found no feasible rejoin.
+    DubinsInfeasible,
+    /// The MPC's prediction does not converge to the reference.
+    PredictionDiverges,
+}
+
+impl std::fmt::Display for ReplanReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            ReplanReason::NoPlan => "no plan yet",
+            ReplanReason::PlanExhausted => "the plan is done but the object is not at the target",
+            ReplanReason::DubinsInfeasible => "Alg. 1 finds the reference infeasible",
+            ReplanReason::PredictionDiverges => "the MPC prediction does not converge",
+        })
+    }
+}
+
 /// Something the coordinator noticed, for logs and pictures.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "event", rename_all = "snake_case")]
@@ -18,6 +43,8 @@ pub enum CoordinatorEvent {
     Replan {
         /// Version of the plan judged infeasible (0: none yet).
         previous: u32,
+        /// Why ReferenceFeasible? failed.
+        reason: ReplanReason,
     },
     /// Planning failed.
     PlanFailed {

@@ -35,7 +35,7 @@ pub use blackboard::Blackboard;
 pub use config::{CoordinatorConfig, FeasibilityCondition, PlanningMode, PushingTask};
 pub use coordinator::{Coordinator, StepReport};
 pub use error::{Error, HardwareError};
-pub use events::CoordinatorEvent;
+pub use events::{CoordinatorEvent, ReplanReason};
 pub use leaves::names as leaf_names;
 pub use log::{RunLog, RunRecord};
 pub use paper_tree::paper_tree;

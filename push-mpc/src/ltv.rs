@@ -321,6 +321,22 @@ impl LtvMpc {
             self.full.previous = Some(sol.command);
             self.free.previous = Some(sol.command);
         }
+        #[cfg(feature = "tracing")]
+        match &result {
+            Ok(sol) if sol.status.is_fresh() => tracing::trace!(
+                status = ?sol.status,
+                iterations = sol.iterations,
+                cost = sol.cost,
+                obstacles = active,
+                "MPC solved"
+            ),
+            Ok(sol) => tracing::warn!(
+                status = ?sol.status,
+                misses = self.misses,
+                "MPC missed: using a fallback"
+            ),
+            Err(e) => tracing::error!(error = %e, misses = self.misses, "MPC failed"),
+        }
         result
     }
 

@@ -485,6 +485,24 @@ impl Planner {
     /// Plans from the object at `object` (world frame) to `target`: from the start, or
     /// again from wherever the object is after a displacement.
     pub fn plan(&self, object: Pose2, target: Target) -> Result<ManipulationPlan, Error> {
+        #[cfg(feature = "tracing")]
+        let _span = tracing::debug_span!("plan", x = object.x, y = object.y, theta = object.theta)
+            .entered();
+        let result = self.plan_layers(object, target);
+        #[cfg(feature = "tracing")]
+        match &result {
+            Ok(p) => tracing::info!(
+                actions = p.actions.len(),
+                side_changes = p.side_changes,
+                length = p.length,
+                "plan ready"
+            ),
+            Err(e) => tracing::warn!(kind = e.kind(), error = %e, "no plan"),
+        }
+        result
+    }
+
+    fn plan_layers(&self, object: Pose2, target: Target) -> Result<ManipulationPlan, Error> {
         let began = Deadline::start(self.config.deadline);
         let object = object.validated()?;
         let b = self.world.bounds();
@@ -508,9 +526,29 @@ impl Planner {
         }
         self.check_target(target)?;
         let goal = target.position();
+        #[cfg(feature = "tracing")]
+        let timer = Instant::now(); // for the log only: never decides anything
         let (path, tree, iterations) = self.rrt_star(object.position(), goal, began)?;
         let waypoints = self.shortcut(&path);
+        #[cfg(feature = "tracing")]
+        tracing::debug!(
+            iterations,
+            nodes = tree.len() + 1,
+            waypoints = waypoints.len(),
+            elapsed_us = timer.elapsed().as_micros() as u64,
+            "RRT* path (layer 1)"
+        );
+        #[cfg(feature = "tracing")]
+        let timer = Instant::now();
         let (actions, length, side_changes) = self.search(object, target, &waypoints, began)?;
+        #[cfg(feature = "tracing")]
+        tracing::debug!(
+            actions = actions.len(),
+            sides = ?actions.iter().map(|a| a.side).collect::<Vec<_>>(),
+            side_changes,
+            elapsed_us = timer.elapsed().as_micros() as u64,
+            "A* pushes (layer 2)"
+        );
         Ok(ManipulationPlan {
             actions,
             object_path: waypoints,

@@ -55,6 +55,9 @@ impl Action<Blackboard> for ComputePlan {
         bb.mode = Mode::Idle;
         bb.events.push(CoordinatorEvent::Replan {
             previous: bb.plan_version,
+            reason: bb
+                .infeasibility()
+                .unwrap_or(crate::events::ReplanReason::PlanExhausted),
         });
         let (tx, rx) = mpsc::channel();
         let (planner, object, target) = (bb.planner.clone(), bb.object, bb.target);

@@ -62,7 +62,10 @@ fn compute_plan_delivers_a_versioned_plan_or_fails_with_a_reason() {
     assert!(matches!(
         bb.events[..],
         [
-            CoordinatorEvent::Replan { previous: 0 },
+            CoordinatorEvent::Replan {
+                previous: 0,
+                reason: crate::events::ReplanReason::NoPlan
+            },
             CoordinatorEvent::PlanReady { version: 1, .. }
         ]
     ));
