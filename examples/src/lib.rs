@@ -26,6 +26,12 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+/// The repository README's examples, compiled and run as doctests (this crate is not
+/// published, so it may reach outside its folder).
+#[doc = include_str!("../../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
+
 pub mod bridge;
 pub mod cli;
 

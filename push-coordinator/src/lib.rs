@@ -54,7 +54,7 @@ pub use push_planner::{
     AUTHORS_ARENA_RECTANGLES,
 };
 
-/// The README's examples, compiled and run as doctests.
-#[doc = include_str!("../../README.md")]
+/// This crate's README, its examples compiled and run as doctests.
+#[doc = include_str!("../README.md")]
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
