@@ -414,52 +414,96 @@ fn rates(checks: &[Check]) -> Vec<Rates> {
         .collect()
 }
 
+/// A bar chart of the rates with their 95 % intervals: one group per condition, sized so
+/// every label fits; each bar carries its value, so a rate near 0 % is still read.
 fn svg(r: &[Rates]) -> String {
-    let (w, h) = (760.0, 360.0);
+    const GROUP: f64 = 150.0;
+    const BAR: f64 = 34.0;
+    let (left, plot_h, top) = (60.0, 260.0, 56.0);
+    let w = left + GROUP * r.len() as f64 + 20.0;
+    let h = top + plot_h + 70.0;
+    let y = |p: f64| top + plot_h * (1.0 - p);
     let mut s = format!(
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="Helvetica" font-size="11"><rect width="{w}" height="{h}" fill="white"/>"#
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" font-family="Helvetica, Arial, sans-serif" font-size="12"><rect width="100%" height="100%" fill="white"/>"#
     );
-    let y = |p: f64| 300.0 - 260.0 * p;
-    s += r##"<line x1="60" y1="300" x2="740" y2="300" stroke="#333"/><text x="10" y="20">false-negative rate per trial (blue), per check (light blue), false-positive rate per check (red); 95 % CI</text>"##;
-    for p in [0.0, 0.25, 0.5, 0.75, 1.0] {
+    s += r##"<text x="10" y="20" font-size="14">Feasibility conditions: false-negative and false-positive rates, 95 % Wilson intervals</text>"##;
+    let series = [
+        ("false negatives per trial", "#1f77b4"),
+        ("false negatives per check", "#9ecae1"),
+        ("false positives per check", "#d62728"),
+    ];
+    for (k, (name, colour)) in series.iter().enumerate() {
+        let x = left + 230.0 * k as f64;
         s += &format!(
-            r##"<text x="20" y="{:.1}">{:.0} %</text><line x1="60" y1="{:.1}" x2="740" y2="{:.1}" stroke="#eee"/>"##,
-            y(p) + 4.0,
-            p * 100.0,
-            y(p),
-            y(p)
+            r##"<rect x="{x:.1}" y="30" width="14" height="12" fill="{colour}"/><text x="{:.1}" y="40" fill="#222">{name}</text>"##,
+            x + 20.0
         );
     }
+    for p in [0.0, 0.25, 0.5, 0.75, 1.0] {
+        s += &format!(
+            r##"<line x1="{left}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="#e5e5e5"/><text x="{:.1}" y="{:.1}" text-anchor="end" fill="#333">{:.0} %</text>"##,
+            y(p),
+            w - 20.0,
+            y(p),
+            left - 6.0,
+            y(p) + 4.0,
+            p * 100.0
+        );
+    }
+    s += &format!(
+        r##"<line x1="{left}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="#333"/>"##,
+        y(0.0),
+        w - 20.0,
+        y(0.0)
+    );
     for (i, rate) in r.iter().enumerate() {
-        let x0 = 70.0 + i as f64 * 112.0;
-        for (j, (v, colour)) in [
-            (rate.fn_trial, "#1f77b4"),
-            (rate.fn_check, "#9ecae1"),
-            (rate.fp_check, "#d62728"),
-        ]
-        .iter()
-        .enumerate()
+        let x0 = left + 12.0 + i as f64 * GROUP;
+        for (j, v) in [rate.fn_trial, rate.fn_check, rate.fp_check]
+            .iter()
+            .enumerate()
         {
+            let x = x0 + j as f64 * (BAR + 6.0);
             if v.0.is_nan() {
+                s += &format!(
+                    r##"<text x="{:.1}" y="{:.1}" text-anchor="middle" fill="#999">n/a</text>"##,
+                    x + BAR / 2.0,
+                    y(0.0) - 4.0
+                );
                 continue;
             }
-            let x = x0 + j as f64 * 30.0;
             s += &format!(
-                r#"<rect x="{x:.1}" y="{:.1}" width="26" height="{:.1}" fill="{colour}"/>"#,
-                y(v.0),
-                260.0 * v.0
+                r#"<rect x="{x:.1}" y="{:.1}" width="{BAR}" height="{:.1}" fill="{}"/>"#,
+                y(v.0).min(y(0.0) - 1.5),
+                (plot_h * v.0).max(1.5),
+                series[j].1
             );
             s += &format!(
                 r##"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="#000"/>"##,
-                x + 13.0,
+                x + BAR / 2.0,
                 y(v.1),
-                x + 13.0,
+                x + BAR / 2.0,
                 y(v.2)
             );
+            s += &format!(
+                r##"<text x="{:.1}" y="{:.1}" text-anchor="middle" font-size="10" fill="#222">{:.0}</text>"##,
+                x + BAR / 2.0,
+                y(v.2) - 4.0,
+                v.0 * 100.0
+            );
         }
+        // A parenthetical goes on a line of its own, so neighbouring labels never meet.
+        let (name, note) = match CONDITIONS[i].split_once(" (") {
+            Some((a, b)) => (a.to_string(), format!("({b} · paper FN: {}", PAPER_FN[i])),
+            None => (
+                CONDITIONS[i].to_string(),
+                format!("paper FN: {}", PAPER_FN[i]),
+            ),
+        };
+        let mid = x0 + 1.5 * BAR + 6.0;
         s += &format!(
-            r#"<text x="{:.1}" y="318" font-size="10">{}</text>"#,
-            x0, CONDITIONS[i]
+            r##"<text x="{mid:.1}" y="{:.1}" text-anchor="middle" fill="#222">{name}</text><text x="{mid:.1}" y="{:.1}" text-anchor="middle" font-size="10" fill="#666">{note}</text>"##,
+            y(0.0) + 20.0,
+            y(0.0) + 36.0,
         );
     }
     s + "</svg>\n"

@@ -327,6 +327,7 @@ impl Scenario {
         };
         let config = self.coordinator_config().map_err(Error::Config)?;
         let h = sim.handles();
+        let tolerance = config.target_tolerance;
         let mut coordinator = Coordinator::new(
             PushingTask { shape, target },
             config,
@@ -334,7 +335,10 @@ impl Scenario {
             h.localization,
             h.obstacles,
         )?;
-        let mut log = RunLog::default();
+        let mut log = RunLog {
+            target: Some((Vector2::new(self.target.x, self.target.y), tolerance)),
+            ..RunLog::default()
+        };
         let dt = 0.1;
         let mut step = 0u64;
         let mut pending_events: Vec<CoordinatorEvent> = Vec::new();

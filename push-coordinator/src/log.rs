@@ -2,7 +2,8 @@
 
 use crate::CoordinatorEvent;
 use push_mechanics::Pose2;
-use push_planner::{CollisionWorld, ManipulationPlan, SvgFrame, SIDE_COLOURS};
+use push_mechanics::Vector2;
+use push_planner::{nice_step, CollisionWorld, ManipulationPlan, Mark, SvgFrame, SIDE_COLOURS};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::io::Write;
@@ -41,6 +42,8 @@ pub struct RunLog {
     pub plans: Vec<(u32, ManipulationPlan)>,
     /// Disturbances: time and where the object was.
     pub disturbances: Vec<(f64, Pose2)>,
+    /// The target's position (world frame) and its tolerance (m), for pictures.
+    pub target: Option<(Vector2<f64>, f64)>,
 }
 
 impl RunLog {
@@ -61,17 +64,25 @@ impl RunLog {
             .collect()
     }
 
-    /// A picture of the run: arena, obstacles, each plan coloured by side (superseded plans
-    /// faded and dashed), the object's (thick) and robot's (thin) paths, where contact was
-    /// lost (red ×), disturbances (purple ◆) and replans (black ○), and a timeline of the
-    /// active leaf underneath. World frame, 1 m = 200 px.
+    /// A picture of the run: the map with axes in metres, a scale bar and a legend; each
+    /// plan coloured by side (superseded plans faded and dashed), the object's (thick) and
+    /// robot's (thin) paths, their start poses, the target with its tolerance, where
+    /// contact was lost (red ×), disturbances (purple ◆) and replans (black ○); underneath,
+    /// a timeline of the active leaf on a time axis in seconds. World frame, y up.
     pub fn to_svg(&self, world: &CollisionWorld) -> String {
         let f = SvgFrame::new(world);
-        let (w, h) = (f.width, f.height);
-        let timeline = 120.0;
+        let leaves = [
+            "ComputePlan!",
+            "MoveAway!",
+            "AlignWithSide!",
+            "MoveInContact!",
+            "PushAlongTrajectory!",
+        ];
+        let timeline = 40.0 + 20.0 * leaves.len() as f64;
         let (x, y) = (|v: f64| f.x(v), |v: f64| f.y(v));
         let mut s = f.begin(world, timeline);
         let newest = self.plans.last().map(|p| p.0);
+        let mut sides: Vec<usize> = Vec::new();
         for (version, plan) in &self.plans {
             let current = Some(*version) == newest;
             let (opacity, dash) = if current {
@@ -81,6 +92,7 @@ impl RunLog {
             };
             for a in &plan.actions {
                 let colour = SIDE_COLOURS[a.side % SIDE_COLOURS.len()];
+                sides.push(a.side);
                 let points = a
                     .trajectory
                     .samples()
@@ -91,10 +103,17 @@ impl RunLog {
                 s += &f.polyline(points, &style, &format!("plan v{version}, side {}", a.side));
             }
         }
+        if let Some((position, tolerance)) = self.target {
+            s += &f.target(position, tolerance);
+        }
         let object = self.records.iter().map(|r| (r.object.x, r.object.y));
         s += &f.polyline(object, r##"stroke="#111" stroke-width="2""##, "object");
         let robot = self.records.iter().map(|r| (r.robot.x, r.robot.y));
         s += &f.polyline(robot, r##"stroke="#888" stroke-width="1""##, "robot");
+        if let Some(first) = self.records.first() {
+            s += &f.pose(first.object, "#111", "object start");
+            s += &f.pose(first.robot, "#888", "robot start");
+        }
         for r in &self.records {
             for e in &r.events {
                 let (px, py) = (x(r.object.x), y(r.object.y));
@@ -102,7 +121,8 @@ impl RunLog {
                     CoordinatorEvent::ContactLost => {
                         let _ = writeln!(
                             s,
-                            r##"<text x="{px:.1}" y="{py:.1}" fill="#d00" font-size="16" text-anchor="middle">×</text>"##
+                            r##"<text x="{px:.1}" y="{:.1}" fill="#d00" font-size="16" text-anchor="middle">×</text>"##,
+                            py + 5.0
                         );
                     }
                     CoordinatorEvent::Replan { .. } => {
@@ -120,42 +140,117 @@ impl RunLog {
                 s,
                 r##"<text x="{:.1}" y="{:.1}" fill="#90c" font-size="16" text-anchor="middle">◆</text>"##,
                 x(p.x),
-                y(p.y)
+                y(p.y) + 5.0
             );
         }
-        // Timeline of the active leaf.
-        let leaves = [
-            "ComputePlan!",
-            "MoveAway!",
-            "AlignWithSide!",
-            "MoveInContact!",
-            "PushAlongTrajectory!",
-        ];
+        sides.sort_unstable();
+        sides.dedup();
+        let side_labels: Vec<(String, &str)> = sides
+            .iter()
+            .map(|&k| {
+                (
+                    format!("push on side {k}"),
+                    SIDE_COLOURS[k % SIDE_COLOURS.len()],
+                )
+            })
+            .collect();
+        let mut legend: Vec<(Mark<'_>, &str)> = vec![(Mark::Fill("#555"), "obstacle")];
+        legend.extend(
+            side_labels
+                .iter()
+                .map(|(t, c)| (Mark::Line(c, 4.0, false), t.as_str())),
+        );
+        if self.plans.len() > 1 {
+            legend.push((Mark::Line("#999", 4.0, true), "superseded plan"));
+        }
+        legend.extend([
+            (Mark::Line("#111", 2.0, false), "object path"),
+            (Mark::Line("#888", 1.0, false), "robot path"),
+            (Mark::Arrow("#111"), "object start"),
+            (Mark::Arrow("#888"), "robot start"),
+        ]);
+        // Only what the picture shows.
+        let happened = |f: fn(&CoordinatorEvent) -> bool| self.events().iter().any(|(_, e)| f(e));
+        if self.target.is_some() {
+            legend.push((Mark::Ring("#2ca02c"), "target and tolerance"));
+        }
+        if happened(|e| matches!(e, CoordinatorEvent::Replan { .. })) {
+            legend.push((Mark::Ring("#000"), "replan"));
+        }
+        if happened(|e| matches!(e, CoordinatorEvent::ContactLost)) {
+            legend.push((Mark::Symbol("×", "#d00"), "contact lost"));
+        }
+        if !self.disturbances.is_empty() {
+            legend.push((Mark::Symbol("◆", "#90c"), "disturbance"));
+        }
+        s += &f.legend(&legend);
+        s += &self.timeline(&f, &leaves);
+        s.push_str("</svg>\n");
+        s
+    }
+
+    /// The active leaf over time, one row per leaf, on a time axis in seconds.
+    fn timeline(&self, f: &SvgFrame, leaves: &[&str]) -> String {
         let colours = ["#17becf", "#bcbd22", "#ff7f0e", "#2ca02c", "#1f77b4"];
+        let mut s = String::new();
         let t_end = self.records.last().map_or(1.0, |r| r.t).max(1e-6);
-        let top = h + 10.0;
+        let [_, right] = f.map_x_range();
+        let left = 150.0;
+        let at = |t: f64| left + (right - left) * t / t_end;
+        let top = f.below_map() + 6.0;
         for (i, name) in leaves.iter().enumerate() {
             let row = top + i as f64 * 20.0;
             let _ = writeln!(
                 s,
-                r##"<text x="4" y="{:.1}" fill="#333">{name}</text>"##,
+                r##"<text x="{:.1}" y="{:.1}" fill="#333" text-anchor="end">{name}</text>"##,
+                left - 6.0,
                 row + 12.0
             );
+            // One bar per stretch of records with this leaf active.
+            let mut from: Option<f64> = None;
             for pair in self.records.windows(2) {
-                if pair[0].active == *name {
-                    let x0 = 130.0 + (w - 140.0) * pair[0].t / t_end;
-                    let x1 = 130.0 + (w - 140.0) * pair[1].t / t_end;
+                let active = pair[0].active == *name;
+                if active && from.is_none() {
+                    from = Some(pair[0].t);
+                }
+                let ends = active && pair[1].active != *name;
+                let last = std::ptr::eq(&pair[1], self.records.last().unwrap_or(&pair[1]));
+                if let (Some(t0), true) = (from, ends || (active && last)) {
+                    let (x0, x1) = (at(t0), at(pair[1].t));
                     let _ = writeln!(
                         s,
                         r#"<rect x="{x0:.1}" y="{:.1}" width="{:.1}" height="14" fill="{}"/>"#,
                         row + 2.0,
-                        (x1 - x0).max(0.5),
-                        colours[i]
+                        (x1 - x0).max(1.0),
+                        colours[i % colours.len()]
                     );
+                    from = None;
                 }
             }
         }
-        s.push_str("</svg>\n");
+        let axis = top + 20.0 * leaves.len() as f64 + 4.0;
+        let _ = writeln!(
+            s,
+            r##"<line x1="{left:.1}" y1="{axis:.1}" x2="{right:.1}" y2="{axis:.1}" stroke="#333"/>"##
+        );
+        let step = nice_step(t_end, 10.0);
+        let mut t = 0.0;
+        while t <= t_end + 1e-9 {
+            let px = at(t);
+            let _ = writeln!(
+                s,
+                r##"<line x1="{px:.1}" y1="{axis:.1}" x2="{px:.1}" y2="{:.1}" stroke="#333"/><text x="{px:.1}" y="{:.1}" text-anchor="middle" fill="#333">{t:.0}</text>"##,
+                axis + 5.0,
+                axis + 18.0
+            );
+            t += step;
+        }
+        let _ = writeln!(
+            s,
+            r##"<text x="{:.1}" y="{:.1}" fill="#333">t (s)</text>"##,
+            right + 8.0,
+            axis + 18.0
+        );
         s
     }
 }

@@ -28,7 +28,7 @@ pub use planner::{
 };
 pub use reposition::RepositionConfig;
 pub use ros_map::{MapMode, MapOptions, RosMapMeta, MAX_MAP_PIXELS};
-pub use svg::{render_svg, SvgFrame, SIDE_COLOURS};
+pub use svg::{nice_step, render_svg, Mark, SvgFrame, SIDE_COLOURS};
 pub use world::{
     Blocker, CollisionWorld, Footprint, AUTHORS_ARENA_RECTANGLES, LINEAR_SCAN_LIMIT,
     MAX_PART_VERTICES,
