@@ -40,7 +40,7 @@ impl ScenarioArgs {
 /// Where an example writes its run log and pictures.
 #[derive(Debug, Clone, Args)]
 pub struct OutArgs {
-    /// Folder for the run log and pictures [default: target/<example>]
+    /// Folder for the run log and pictures [default: target/EXAMPLE]
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
 }

@@ -382,7 +382,9 @@ impl Scenario {
                         .iter()
                         .rev()
                         .find_map(|(_, e)| match e {
-                            CoordinatorEvent::PlanFailed { reason, .. } => Some(reason.clone()),
+                            CoordinatorEvent::TaskFailed { leaf, reason } => {
+                                Some(format!("{leaf}: {reason}"))
+                            }
                             _ => None,
                         })
                         .unwrap_or_else(|| "the tree failed".into())

@@ -43,12 +43,14 @@ fn corridor_succeeds_for_95_percent_of_50_seeds_with_noise_and_friction_error() 
     );
 }
 
-#[test]
-fn adversary_loses_contact_repositions_then_replans() {
+/// Fig. 8 with `feasibility` driving the tree: contact lost after the first displacement
+/// (move away, align, move in, push on), a replan after the second.
+fn adversary(feasibility: &str) {
     let text = include_str!("../scenarios/adversary.json");
-    let s = Scenario::from_json(text).unwrap();
+    let mut s = Scenario::from_json(text).unwrap();
+    s.feasibility = feasibility.into();
     let e = s.run(|_, _, _| {}).unwrap();
-    assert!(e.success, "{}", e.reason);
+    assert!(e.success, "{feasibility}: {}", e.reason);
     let events: Vec<(f64, &CoordinatorEvent)> = e.log.events();
     let contact_lost = events
         .iter()
@@ -59,14 +61,26 @@ fn adversary_loses_contact_repositions_then_replans() {
         .position(|(_, e)| matches!(e, CoordinatorEvent::Replan { previous, .. } if *previous >= 1))
         .expect("replanned");
     assert!(contact_lost < replan);
-    // The second displacement made the plan infeasible: Alg. 1 (the scenario's condition) says why.
-    assert!(matches!(
-        events[replan].1,
-        CoordinatorEvent::Replan {
-            reason: push_coordinator::ReplanReason::DubinsInfeasible,
-            ..
-        }
-    ));
+    // The second displacement made the plan infeasible, and the condition says why (out of
+    // contact the MPC conditions defer to Alg. 1).
+    use push_coordinator::ReplanReason::{DubinsInfeasible, PredictionDiverges};
+    let CoordinatorEvent::Replan { reason, .. } = events[replan].1 else {
+        unreachable!()
+    };
+    match feasibility {
+        "dubins" => assert_eq!(*reason, DubinsInfeasible),
+        _ => assert!(
+            matches!(reason, DubinsInfeasible | PredictionDiverges),
+            "{reason:?}"
+        ),
+    }
+    // It replanned soon after the second displacement, not after a move timeout.
+    let second = e.log.disturbances[1].0;
+    assert!(
+        events[replan].0 >= second - 1e-6 && events[replan].0 < second + 5.0,
+        "{feasibility}: replan at {} s, displacement at {second} s",
+        events[replan].0
+    );
     // Between the first displacement and the replan: move away, align, move in, push.
     let (t_lost, t_replan) = (events[contact_lost].0, events[replan].0);
     let actives: Vec<&str> = e
@@ -95,6 +109,21 @@ fn adversary_loses_contact_repositions_then_replans() {
     );
     assert_eq!(e.log.plans.len(), 2);
     assert!(e.log.disturbances.len() == 2);
+}
+
+#[test]
+fn adversary_with_alg_1_follows_fig_8() {
+    adversary("dubins");
+}
+
+#[test]
+fn adversary_with_the_mpc_prediction_follows_fig_8() {
+    adversary("mpc");
+}
+
+#[test]
+fn adversary_with_both_conditions_follows_fig_8() {
+    adversary("both");
 }
 
 #[test]

@@ -55,9 +55,21 @@ pub struct Blackboard {
     pub(crate) solution: Option<(Duration, MpcSolution)>,
     pub(crate) was_pushing_in_contact: bool,
     pub(crate) events: Vec<CoordinatorEvent>,
+    /// The last action leaf that failed and why, for the task's end.
+    pub(crate) failure: Option<(&'static str, String)>,
 }
 
 impl Blackboard {
+    /// Records why `leaf` fails (reported if the failure ends the task) and returns Failure.
+    pub(crate) fn fail(
+        &mut self,
+        leaf: &'static str,
+        reason: impl Into<String>,
+    ) -> bt_core::Status {
+        self.failure = Some((leaf, reason.into()));
+        bt_core::Status::Failure
+    }
+
     /// The side the current action pushes.
     pub(crate) fn side(&self) -> Option<usize> {
         let plan = self.plan.as_ref()?;
@@ -131,13 +143,10 @@ impl Blackboard {
             .is_ok_and(|f| f.is_feasible())
     }
 
-    /// The MPC-prediction condition on the latest fresh prediction. Out of contact, or
-    /// with no fresh prediction, it holds: no verdict is no reason to replan (the Table I
+    /// The MPC-prediction condition on the latest fresh prediction, in proper contact.
+    /// With no fresh prediction it holds: no verdict is no reason to replan (the Table I
     /// study takes a missing verdict the same way).
     fn mpc_feasible(&self) -> bool {
-        if !self.proper_contact() {
-            return true;
-        }
         match &self.solution {
             Some((t, s))
                 if s.status.is_fresh()
@@ -162,10 +171,13 @@ impl Blackboard {
         if self.plan_exhausted || self.side().is_none() {
             return Some(ReplanReason::PlanExhausted);
         }
+        // Out of proper contact the MPC's prediction is no verdict on the push: Alg. 1
+        // judges alone (documented on `FeasibilityCondition`).
+        let in_contact = self.proper_contact();
         let (dubins, mpc) = match self.config.feasibility {
             FeasibilityCondition::Dubins => (true, false),
-            FeasibilityCondition::MpcPrediction => (false, true),
-            FeasibilityCondition::Both => (true, true),
+            FeasibilityCondition::MpcPrediction => (!in_contact, in_contact),
+            FeasibilityCondition::Both => (true, in_contact),
         };
         if dubins && !self.dubins_feasible() {
             return Some(ReplanReason::DubinsInfeasible);

@@ -13,9 +13,13 @@ use std::time::Duration;
 pub enum FeasibilityCondition {
     /// Alg. 1: a collision-free Dubins path to some reference pose.
     Dubins,
-    /// The MPC's prediction converges to the reference (`prediction_converges`).
+    /// The MPC's prediction converges to the reference (`prediction_converges`). Out of
+    /// proper contact the prediction says nothing about the push (the model assumes the
+    /// robot at its pusher pose), so there Alg. 1 judges until contact is regained: after
+    /// a displacement the tree replans at once if no rejoin exists (Fig. 8f–g) instead of
+    /// realigning with a reference it cannot reach.
     MpcPrediction,
-    /// Both must hold.
+    /// Both must hold (Alg. 1 alone out of proper contact, as for `MpcPrediction`).
     Both,
 }
 

@@ -157,6 +157,7 @@ impl Coordinator {
             solution: None,
             was_pushing_in_contact: false,
             events: Vec::new(),
+            failure: None,
         };
         Ok(Coordinator {
             tree: Tree::new(paper_tree())?,
@@ -346,6 +347,17 @@ impl Coordinator {
             if status != Status::Running {
                 self.finished = Some(status);
                 self.bb.mode = Mode::Idle;
+                // A task never ends in failure without saying why.
+                if status == Status::Failure {
+                    let (leaf, reason) = self
+                        .bb
+                        .failure
+                        .take()
+                        .unwrap_or(("", "the tree failed without a failing action".to_string()));
+                    self.bb
+                        .events
+                        .push(CoordinatorEvent::TaskFailed { leaf, reason });
+                }
             }
         }
         if self.clock.control_due() {
@@ -470,6 +482,9 @@ fn trace_step(now: Duration, before: &'static str, report: &StepReport) {
                 tracing::warn!(t, cause = %cause, "safety stop")
             }
             CoordinatorEvent::Resumed => tracing::info!(t, "resumed"),
+            CoordinatorEvent::TaskFailed { leaf, reason } => {
+                tracing::error!(t, leaf, reason = reason.as_str(), "task failed")
+            }
         }
     }
     if let Some(status) = report.status.filter(|s| s.is_completed()) {

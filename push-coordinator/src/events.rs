@@ -69,4 +69,11 @@ pub enum CoordinatorEvent {
     },
     /// The cause of the last safety stop cleared: the coordinator acts again.
     Resumed,
+    /// The task ended in failure: the action leaf whose failure ended it, and why.
+    TaskFailed {
+        /// The leaf (its paper name; empty if no action failed).
+        leaf: &'static str,
+        /// Why it failed.
+        reason: String,
+    },
 }

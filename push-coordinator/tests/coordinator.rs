@@ -13,8 +13,8 @@ fn arena() -> Vec<ConvexPolygon> {
         .collect()
 }
 
-fn sim(dropouts: Vec<(f64, f64)>) -> SimWorld {
-    SimWorld::new(SimConfig {
+fn sim_config(dropouts: Vec<(f64, f64)>) -> SimConfig {
+    SimConfig {
         shape: ObjectShape::square(0.09).unwrap(),
         pusher: PusherGeometry::turtlebot3_burger(),
         plant: PlantParams::default(),
@@ -24,8 +24,11 @@ fn sim(dropouts: Vec<(f64, f64)>) -> SimWorld {
         object: Pose2::new(-0.35, -0.5, 0.0).unwrap(),
         disturbances: vec![],
         dropouts,
-    })
-    .unwrap()
+    }
+}
+
+fn sim(dropouts: Vec<(f64, f64)>) -> SimWorld {
+    SimWorld::new(sim_config(dropouts)).unwrap()
 }
 
 fn coordinator(world: &SimWorld, target: Target) -> Result<Coordinator, Error> {
@@ -228,4 +231,120 @@ fn the_coordinator_and_its_world_move_between_threads() {
         before,
         "the robot drives on after the move"
     );
+}
+
+#[test]
+fn a_failed_task_says_which_leaf_failed_and_why() {
+    let world = sim(vec![]);
+    let h = world.handles();
+    let config = CoordinatorConfig {
+        planning: PlanningMode::Deterministic,
+        planner: PlannerConfig {
+            max_expansions: 3,
+            ..PlannerConfig::default()
+        },
+        ..CoordinatorConfig::default()
+    };
+    let task = PushingTask {
+        shape: ObjectShape::square(0.09).unwrap(),
+        target: Target::Position(Vector2::new(1.9, 1.0)),
+    };
+    let mut c = Coordinator::new(task, config, h.robot, h.localization, h.obstacles).unwrap();
+    let mut events = vec![];
+    for k in 0..10 {
+        events.extend(c.step(Duration::from_millis(100 * k)).unwrap().events);
+    }
+    assert_eq!(c.finished(), Some(Status::Failure));
+    let failed: Vec<_> = events
+        .iter()
+        .filter_map(|e| match e {
+            CoordinatorEvent::TaskFailed { leaf, reason } => Some((*leaf, reason.clone())),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(failed.len(), 1, "{events:?}");
+    assert_eq!(failed[0].0, leaf_names::COMPUTE_PLAN);
+    assert!(
+        failed[0].1.contains("A* used its 3 expansions"),
+        "{}",
+        failed[0].1
+    );
+}
+
+/// Poses restamped by an offset the test sets: the motion-capture clock jumps with `now`.
+struct Offset(
+    std::sync::Arc<std::sync::Mutex<Duration>>,
+    Box<dyn Localization>,
+);
+
+impl Localization for Offset {
+    fn robot_pose(&mut self) -> Result<Stamped<Pose2>, HardwareError> {
+        let d = *self.0.lock().unwrap();
+        self.1.robot_pose().map(|p| Stamped {
+            stamp: p.stamp + d,
+            ..p
+        })
+    }
+    fn object_pose(&mut self) -> Result<Stamped<Pose2>, HardwareError> {
+        let d = *self.0.lock().unwrap();
+        self.1.object_pose().map(|p| Stamped {
+            stamp: p.stamp + d,
+            ..p
+        })
+    }
+}
+
+#[test]
+fn regression_a_ten_hour_clock_jump_while_moving_away_is_a_pause_not_a_silent_failure() {
+    // A 10 h jump during MoveAway! ended the task in failure with no event.
+    let mut world = SimWorld::new(SimConfig {
+        disturbances: vec![Disturbance::Displace {
+            at: 15.0,
+            pose: Pose2::new(-0.16, -0.14, -0.2).unwrap(),
+        }],
+        ..sim_config(vec![])
+    })
+    .unwrap();
+    let h = world.handles();
+    let offset = std::sync::Arc::new(std::sync::Mutex::new(Duration::ZERO));
+    let config = CoordinatorConfig {
+        planning: PlanningMode::Deterministic,
+        ..CoordinatorConfig::default()
+    };
+    let task = PushingTask {
+        shape: ObjectShape::square(0.09).unwrap(),
+        target: Target::Position(Vector2::new(1.9, 1.0)),
+    };
+    let localization = Box::new(Offset(offset.clone(), h.localization));
+    let mut c = Coordinator::new(task, config, h.robot, localization, h.obstacles).unwrap();
+    let (mut jumped, mut events) = (false, vec![]);
+    for k in 0..3000u64 {
+        let now = Duration::from_millis(100 * k) + *offset.lock().unwrap();
+        let r = c.step(now).unwrap();
+        if !jumped && r.active == leaf_names::MOVE_AWAY {
+            *offset.lock().unwrap() = Duration::from_secs(10 * 3600);
+            jumped = true;
+        }
+        events.extend(r.events);
+        if c.finished().is_some() {
+            break;
+        }
+        world.advance(0.1).unwrap();
+    }
+    assert!(jumped, "MoveAway! never ran");
+    assert!(events.iter().any(|e| matches!(
+        e,
+        CoordinatorEvent::SafetyStop {
+            cause: SafetyCause::ClockJumped { .. }
+        }
+    )));
+    match c.finished() {
+        Some(Status::Success) => {}
+        other => {
+            let why = events
+                .iter()
+                .find(|e| matches!(e, CoordinatorEvent::TaskFailed { .. }));
+            panic!("ended {other:?}; {why:?}");
+        }
+    }
 }

@@ -77,7 +77,7 @@ impl Action<Blackboard> for ComputePlan {
 
     fn on_running(&mut self, bb: &mut Blackboard) -> Status {
         let Some(rx) = &self.pending else {
-            return Status::Failure;
+            return bb.fail(names::COMPUTE_PLAN, "no planning under way");
         };
         match rx.try_recv() {
             Ok(Ok(plan)) => {
@@ -96,14 +96,18 @@ impl Action<Blackboard> for ComputePlan {
             }
             Ok(Err(e)) => {
                 self.pending = None;
+                let reason = e.to_string();
                 bb.events.push(CoordinatorEvent::PlanFailed {
-                    reason: e.to_string(),
+                    reason: reason.clone(),
                     error: e,
                 });
-                Status::Failure
+                bb.fail(names::COMPUTE_PLAN, reason)
             }
             Err(mpsc::TryRecvError::Empty) => Status::Running,
-            Err(mpsc::TryRecvError::Disconnected) => Status::Failure,
+            Err(mpsc::TryRecvError::Disconnected) => bb.fail(
+                names::COMPUTE_PLAN,
+                "the planning thread ended without a result",
+            ),
         }
     }
 
@@ -162,7 +166,7 @@ impl Action<Blackboard> for Move {
         if self.drive(bb) {
             Status::Running
         } else {
-            Status::Failure
+            bb.fail(self.name, "no goal to drive to")
         }
     }
     fn on_running(&mut self, bb: &mut Blackboard) -> Status {
@@ -172,14 +176,18 @@ impl Action<Blackboard> for Move {
         }
         if bb.now.saturating_sub(self.started) > bb.config.move_timeout {
             bb.mode = Mode::Idle;
-            return Status::Failure;
+            let limit = bb.config.move_timeout.as_secs_f64();
+            return bb.fail(
+                self.name,
+                format!("did not arrive within move_timeout ({limit} s)"),
+            );
         }
         let exhausted = match &bb.mode {
             Mode::Drive { goals, next, owner } => *owner != self.name || *next >= goals.len(),
             _ => true,
         };
         if exhausted && !self.drive(bb) {
-            return Status::Failure;
+            return bb.fail(self.name, "no goal to drive to");
         }
         Status::Running
     }
@@ -245,7 +253,7 @@ pub(crate) struct Push;
 impl Action<Blackboard> for Push {
     fn on_start(&mut self, bb: &mut Blackboard) -> Status {
         let (Some(reference), Some(state)) = (bb.reference(), bb.pushing_state()) else {
-            return Status::Failure;
+            return bb.fail(names::PUSH, "no reference or pushing state");
         };
         bb.push = Some(PushProgress {
             start: reference.nearest_index(state),
@@ -259,7 +267,7 @@ impl Action<Blackboard> for Push {
     fn on_running(&mut self, bb: &mut Blackboard) -> Status {
         let (Some(reference), Some(p), Some(state)) = (bb.reference(), bb.push, bb.pushing_state())
         else {
-            return Status::Failure;
+            return bb.fail(names::PUSH, "no reference, push or pushing state");
         };
         let end = reference.last();
         let elapsed = bb.now.saturating_sub(p.since).as_secs_f64();
