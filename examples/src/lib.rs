@@ -20,7 +20,7 @@
 //! | `noise` | motion-capture σ `{position (m), heading (rad)}` | 0.002, 0.02 |
 //! | `seed` | noise and planner seed | 1 |
 //! | `feasibility` | `"dubins"`, `"mpc"` or `"both"` | `"dubins"` |
-//! | `disturbances` | list of `{"kind": "displace", "at": s, "pose": {…}}` or `{"kind": "shove", "at": s, "duration": s, "velocity": [vx, vy], "omega": w}` | none |
+//! | `disturbances` | list of `{"kind": "displace", "at": s, "pose": {…}}`, `{"kind": "shove", "at": s, "duration": s, "velocity": [vx, vy], "omega": w}` or `{"kind": "wall", "at": s, "vertices": [[x, y], …]}` (a convex obstacle appears, known from then on) | none |
 //! | `dropouts` | localization dropouts `[[from, to], …]` (s) | none |
 //! | `time_limit` | give up after (s) | 300 |
 #![forbid(unsafe_code)]
@@ -412,10 +412,9 @@ impl Scenario {
                     final_object: sim.true_poses().1,
                 });
             }
-            for d in sim.advance(dt)? {
+            for _ in sim.advance(dt)? {
                 let (_, object) = sim.true_poses();
                 log.disturbances.push((sim.time(), object));
-                let _ = d;
             }
             step += 1;
         }

@@ -126,6 +126,77 @@ fn adversary_with_both_conditions_follows_fig_8() {
     adversary("both");
 }
 
+/// Seeds of the wall family in the test (the measured 200 are in BENCHMARKS.md).
+const WALL_SEEDS: u64 = 50;
+
+#[test]
+fn a_wall_across_the_plan_mid_push_stops_the_robot_and_the_tree_replans_around_it() {
+    // A wall put down between the start and the corridor's left block, across the way
+    // every plan takes, at a different time for each seed while the box is being pushed.
+    let wall = vec![[-0.25, 0.0], [0.25, 0.0], [0.25, 0.05], [-0.25, 0.05]];
+    let mut failures = Vec::new();
+    for seed in 0..WALL_SEEDS {
+        let mut rng = SplitMix64::new(5000 + seed);
+        let at = 6.0 + 8.0 * rng.uniform();
+        let s = Scenario {
+            seed,
+            plant_mu_contact: 0.2 * (0.7 + 0.6 * rng.uniform()),
+            plant_mu_ground: 0.35 * (0.7 + 0.6 * rng.uniform()),
+            disturbances: vec![push_coordinator::Disturbance::Wall {
+                at,
+                vertices: wall.clone(),
+            }],
+            ..Scenario::default()
+        };
+        let e = s.run(|_, _, _| {}).unwrap();
+        assert_eq!(e.collisions, 0, "seed {seed}: {:?}", e.collision_log);
+        let events = e.log.events();
+        let changed = events
+            .iter()
+            .position(|(_, e)| matches!(e, CoordinatorEvent::ObstaclesChanged { .. }))
+            .unwrap_or_else(|| panic!("seed {seed}: the wall went unnoticed"));
+        assert!(events[changed].0 >= at && events[changed].0 < at + 0.25);
+        let CoordinatorEvent::ObstaclesChanged { blocks_plan, .. } = events[changed].1 else {
+            unreachable!()
+        };
+        assert!(blocks_plan, "seed {seed}: the wall is across every plan");
+        // The same tick replans, for that reason.
+        assert!(
+            events[changed..]
+                .iter()
+                .any(|(t, e)| *t == events[changed].0
+                    && matches!(
+                        e,
+                        CoordinatorEvent::Replan {
+                            reason: push_coordinator::ReplanReason::ObstaclesChanged,
+                            ..
+                        }
+                    )),
+            "seed {seed}: no replan"
+        );
+        let goal = push_mechanics::Vector2::new(s.target.x, s.target.y);
+        if !e.success || (e.final_object.position() - goal).norm() > 0.10 {
+            failures.push((seed, e.reason));
+            continue;
+        }
+        // The plan followed to the end was made after the wall and keeps clear of it.
+        let wall = push_mechanics::ConvexPolygon::new(&wall).unwrap();
+        assert!(e.log.plans.len() >= 2, "seed {seed}");
+        for a in &e.log.plans.last().unwrap().1.actions {
+            for p in a.trajectory.samples() {
+                assert!(wall.distance(p.state.position()) > 0.05, "seed {seed}");
+            }
+        }
+    }
+    eprintln!(
+        "wall: {} of {WALL_SEEDS} failed: {failures:?}",
+        failures.len()
+    );
+    // 198 of 200 seeds succeed (BENCHMARKS.md); both misses are plans three attempts did
+    // not find, a typed NoSideSequence each.
+    assert!(failures.len() <= 1, "failures: {failures:?}");
+}
+
 #[test]
 fn scenario_files_parse_and_match_the_built_in_task() {
     let file = Scenario::from_json(include_str!("../scenarios/corridor.json")).unwrap();

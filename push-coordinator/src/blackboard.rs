@@ -57,6 +57,8 @@ pub struct Blackboard {
     pub(crate) events: Vec<CoordinatorEvent>,
     /// The last action leaf that failed and why, for the task's end.
     pub(crate) failure: Option<(&'static str, String)>,
+    /// Changed obstacles block the plan: ReferenceFeasible? fails until the next plan.
+    pub(crate) way_blocked: bool,
 }
 
 impl Blackboard {
@@ -168,6 +170,9 @@ impl Blackboard {
         if self.plan.is_none() {
             return Some(ReplanReason::NoPlan);
         }
+        if self.way_blocked {
+            return Some(ReplanReason::ObstaclesChanged);
+        }
         if self.plan_exhausted || self.side().is_none() {
             return Some(ReplanReason::PlanExhausted);
         }
@@ -186,6 +191,75 @@ impl Blackboard {
             return Some(ReplanReason::PredictionDiverges);
         }
         None
+    }
+
+    /// Whether the current world blocks what is under way: the object or the robot where
+    /// they are, the rest of the plan (object and robot in contact along each remaining
+    /// reference), or the robot's current move (its footprint along the straight legs
+    /// through its goals, every 2 cm, facing along the leg and as it starts).
+    pub(crate) fn blocked_by_obstacles(&self) -> bool {
+        let w = &self.world;
+        let object = self
+            .contacts
+            .iter()
+            .flatten()
+            .next()
+            .and_then(|c| Footprint::object(c.shape()).ok());
+        if object.is_some_and(|f| w.collides(&f, self.object))
+            || w.collides(&self.robot_footprint, self.robot)
+        {
+            return true;
+        }
+        if let Some(plan) = &self.plan {
+            for (k, action) in plan.actions.iter().enumerate().skip(self.action) {
+                let Some(Ok(footprint)) = self.contacts[action.side]
+                    .as_ref()
+                    .map(Footprint::in_contact)
+                else {
+                    continue;
+                };
+                let from = if k == self.action {
+                    self.tracked_index().unwrap_or(0)
+                } else {
+                    0
+                };
+                let samples = action.trajectory.samples();
+                if samples
+                    .iter()
+                    .skip(from)
+                    .any(|s| w.collides(&footprint, s.state))
+                {
+                    return true;
+                }
+            }
+        }
+        if let Mode::Drive { goals, next, .. } = &self.mode {
+            let mut at = self.robot;
+            for g in goals.iter().skip(*next) {
+                let leg = g.position() - at.position();
+                let heading = leg.y.atan2(leg.x);
+                let n = (leg.norm() / 0.02).ceil() as usize;
+                for i in 0..=n {
+                    let p = at.position() + leg * (i as f64 / n.max(1) as f64);
+                    // Driving forward along the leg, or backing along it (MoveAway!).
+                    for theta in [heading, at.theta] {
+                        let pose = Pose2 {
+                            x: p.x,
+                            y: p.y,
+                            theta,
+                        };
+                        if w.collides(&self.robot_footprint, pose) {
+                            return true;
+                        }
+                    }
+                }
+                if w.collides(&self.robot_footprint, *g) {
+                    return true;
+                }
+                at = *g;
+            }
+        }
+        false
     }
 
     /// ProperContact? (Fig. 5) on the current action's side.

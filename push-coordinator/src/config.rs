@@ -106,6 +106,11 @@ pub struct CoordinatorConfig {
     pub planning: PlanningMode,
     /// Give up a repositioning move after this long: 30 s.
     pub move_timeout: Duration,
+    /// ComputePlan! plans this many times before it fails: 3. A failed attempt (no plan
+    /// found, or a start the planner refuses) is retried from the object's pose of that
+    /// moment with the RRT* sampler reseeded (`planner.seed + attempt`); a target that
+    /// cannot be reached is not retried.
+    pub plan_attempts: u32,
 }
 
 impl Default for CoordinatorConfig {
@@ -137,6 +142,7 @@ impl Default for CoordinatorConfig {
             planner: PlannerConfig::default(),
             planning: PlanningMode::Background,
             move_timeout: Duration::from_secs(30),
+            plan_attempts: 3,
         }
     }
 }
@@ -190,6 +196,9 @@ impl CoordinatorConfig {
             && self.target_margin < self.target_tolerance)
         {
             return bad("target_margin must be ≥ 0 and below target_tolerance");
+        }
+        if !(1..=100).contains(&self.plan_attempts) {
+            return bad("plan_attempts must be in 1..=100");
         }
         if self.mpc_horizon == 0 {
             return bad("mpc_horizon must be at least 1");

@@ -73,6 +73,8 @@ pub struct Coordinator {
     robot: SafeRobot<Box<dyn Robot>>,
     localization: PoseGuard<Box<dyn Localization>>,
     obstacles: Box<dyn Obstacles>,
+    /// The version of the obstacles the world was built from.
+    obstacles_version: u64,
     pose_controller: PoseController,
     /// The leaf that last ran (from the tree's running leaves).
     active: &'static str,
@@ -87,7 +89,8 @@ impl Coordinator {
     /// outside the map (`Error::Planner(TargetInvalid(..))`, naming the obstacle), or on
     /// invalid settings. One contact model per side is built here
     /// and shared by the planner, Alg. 1, the MPC and the tree. `robot` is wrapped in a
-    /// [`SafeRobot`] and `localization` in a [`PoseGuard`]; `obstacles` is read once, here.
+    /// [`SafeRobot`] and `localization` in a [`PoseGuard`]; `obstacles` is read here and
+    /// again whenever its version changes.
     pub fn new(
         task: PushingTask,
         config: CoordinatorConfig,
@@ -97,11 +100,8 @@ impl Coordinator {
     ) -> Result<Self, Error> {
         config.validate()?;
         let pusher = robot.geometry();
-        let b = obstacles.bounds();
-        let mut world = CollisionWorld::new(b[0], b[1], b[2], b[3])?;
-        for o in obstacles.obstacles() {
-            world.add_obstacle(o)?;
-        }
+        let obstacles_version = obstacles.version();
+        let world = world_of(&*obstacles)?;
         let contacts = SideContact::all_sides(&task.shape, &pusher, config.mu_contact)?;
         let planner = Planner::new(&contacts, world.clone(), config.planner)?;
         planner.check_target(task.target)?;
@@ -158,6 +158,7 @@ impl Coordinator {
             was_pushing_in_contact: false,
             events: Vec::new(),
             failure: None,
+            way_blocked: false,
         };
         Ok(Coordinator {
             tree: Tree::new(paper_tree())?,
@@ -165,6 +166,7 @@ impl Coordinator {
             robot: SafeRobot::new(robot),
             localization,
             obstacles,
+            obstacles_version,
             pose_controller,
             active: "",
             clock,
@@ -232,7 +234,7 @@ impl Coordinator {
         }
         Some((self.bb.reference()?, self.bb.tracked_index()?))
     }
-    /// The obstacle source's current obstacles (the world was built from them once).
+    /// The obstacle source's current obstacles (the world follows them by version).
     pub fn obstacles(&self) -> Vec<ConvexPolygon> {
         self.obstacles.obstacles()
     }
@@ -295,7 +297,8 @@ impl Coordinator {
     ///   goes on from the new `now`;
     /// * `now` more than `max_clock_jump` after the last step's (a suspended process, an
     ///   epoch clock after a zero one): the gap counts as one control period of pause;
-    /// * `send_velocity` failing (a stop is attempted at once), or the MPC out of misses.
+    /// * `send_velocity` failing (a stop is attempted at once), or the MPC out of misses;
+    /// * a new obstacle version that cannot be used (until a usable one comes).
     ///
     /// Any `now` is answered in constant time. Errors are reserved for the coordinator's own
     /// invariants; hardware faults are safety stops.
@@ -339,6 +342,11 @@ impl Coordinator {
                 self.bb.robot = robot;
                 self.bb.measured_object(object);
             }
+        }
+        // At every step, so that an unusable obstacle set holds the stop until it is fixed.
+        if let Err(cause) = self.follow_obstacles() {
+            self.safety_stop(cause, &mut report);
+            return Ok(report);
         }
         let mut fault = None;
         if self.clock.tick_due() {
@@ -395,6 +403,36 @@ impl Coordinator {
             }
         }
         Ok(report)
+    }
+
+    /// Rereads the obstacles when their version changed: a new world for the planner,
+    /// Alg. 1 and the MPC. If the change blocks the object, the robot, the rest of the plan
+    /// or the robot's current move, the robot stops and the tree replans. A set that cannot
+    /// be used (a bad polygon) is a safety stop until a usable version comes.
+    fn follow_obstacles(&mut self) -> Result<(), SafetyCause> {
+        let version = self.obstacles.version();
+        if version == self.obstacles_version {
+            return Ok(());
+        }
+        let unusable = |e: push_planner::Error| SafetyCause::ObstaclesUnusable {
+            reason: e.to_string(),
+        };
+        let world = world_of(&*self.obstacles).map_err(unusable)?;
+        let planner = Planner::new(&self.bb.contacts, world.clone(), self.bb.config.planner)
+            .map_err(unusable)?;
+        self.obstacles_version = version;
+        self.bb.world = world;
+        self.bb.planner = planner;
+        let blocked = self.bb.blocked_by_obstacles();
+        if blocked {
+            self.bb.way_blocked = true;
+            self.bb.mode = Mode::Idle;
+        }
+        self.bb.events.push(CoordinatorEvent::ObstaclesChanged {
+            version,
+            blocks_plan: blocked,
+        });
+        Ok(())
     }
 
     /// The command for this control period; `Ok(None)` means an ordinary stop.
@@ -457,6 +495,16 @@ impl Coordinator {
     }
 }
 
+/// The collision world of `obstacles`' bounds and polygons.
+fn world_of(obstacles: &dyn Obstacles) -> Result<CollisionWorld, push_planner::Error> {
+    let b = obstacles.bounds();
+    let mut world = CollisionWorld::new(b[0], b[1], b[2], b[3])?;
+    for o in obstacles.obstacles() {
+        world.add_obstacle(o)?;
+    }
+    Ok(world)
+}
+
 /// The step's decisions as `tracing` events: the leaf that took over, and every event with
 /// its reason (replans, plans, contact loss, safety stops).
 #[cfg(feature = "tracing")]
@@ -482,6 +530,10 @@ fn trace_step(now: Duration, before: &'static str, report: &StepReport) {
                 tracing::warn!(t, cause = %cause, "safety stop")
             }
             CoordinatorEvent::Resumed => tracing::info!(t, "resumed"),
+            CoordinatorEvent::ObstaclesChanged {
+                version,
+                blocks_plan,
+            } => tracing::info!(t, version, blocks_plan, "obstacles changed"),
             CoordinatorEvent::TaskFailed { leaf, reason } => {
                 tracing::error!(t, leaf, reason = reason.as_str(), "task failed")
             }

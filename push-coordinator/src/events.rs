@@ -15,6 +15,8 @@ pub enum ReplanReason {
     DubinsInfeasible,
     /// The MPC's prediction does not converge to the reference.
     PredictionDiverges,
+    /// The obstacles changed and block the plan or the robot's way.
+    ObstaclesChanged,
 }
 
 impl std::fmt::Display for ReplanReason {
@@ -24,6 +26,7 @@ impl std::fmt::Display for ReplanReason {
             ReplanReason::PlanExhausted => "the plan is done but the object is not at the target",
             ReplanReason::DubinsInfeasible => "Alg. 1 finds the reference infeasible",
             ReplanReason::PredictionDiverges => "the MPC prediction does not converge",
+            ReplanReason::ObstaclesChanged => "the obstacles changed across the plan",
         })
     }
 }
@@ -46,8 +49,10 @@ pub enum CoordinatorEvent {
         /// Why ReferenceFeasible? failed.
         reason: ReplanReason,
     },
-    /// Planning failed.
+    /// A planning attempt failed (ComputePlan! retries up to `plan_attempts` times).
     PlanFailed {
+        /// Which attempt (1: the first).
+        attempt: u32,
         /// Why, in words.
         reason: String,
         /// Why, as the planner's typed error: which layer failed and how far it got
@@ -69,6 +74,15 @@ pub enum CoordinatorEvent {
     },
     /// The cause of the last safety stop cleared: the coordinator acts again.
     Resumed,
+    /// The obstacles changed (their `version` did): the world was rebuilt; `blocks_plan`
+    /// if the change blocks the object, the robot, the rest of the plan or the robot's
+    /// move (then the robot stops and the tree replans).
+    ObstaclesChanged {
+        /// The new version.
+        version: u64,
+        /// Whether it blocks what is under way.
+        blocks_plan: bool,
+    },
     /// The task ended in failure: the action leaf whose failure ended it, and why.
     TaskFailed {
         /// The leaf (its paper name; empty if no action failed).

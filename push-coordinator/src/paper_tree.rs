@@ -42,7 +42,13 @@ pub fn paper_tree() -> Node<Blackboard> {
                                 names::REFERENCE_FEASIBLE,
                                 Blackboard::reference_feasible,
                             ),
-                            Node::action(names::COMPUTE_PLAN, ComputePlan { pending: None }),
+                            Node::action(
+                                names::COMPUTE_PLAN,
+                                ComputePlan {
+                                    pending: None,
+                                    attempt: 0,
+                                },
+                            ),
                         ],
                     ),
                     Node::reactive_fallback(

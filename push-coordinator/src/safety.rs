@@ -92,6 +92,12 @@ pub enum SafetyCause {
         /// What failed.
         reason: String,
     },
+    /// A changed obstacle set cannot be used (a bad polygon, bounds out of range); the
+    /// stop holds until a usable version comes.
+    ObstaclesUnusable {
+        /// Why.
+        reason: String,
+    },
 }
 
 impl std::fmt::Display for SafetyCause {
@@ -107,6 +113,7 @@ impl std::fmt::Display for SafetyCause {
             SafetyCause::ClockJumped { by } => write!(f, "clock jumped {by:.3} s ahead"),
             SafetyCause::CommandFailed { reason } => write!(f, "command failed: {reason}"),
             SafetyCause::ControllerFailed { reason } => write!(f, "controller: {reason}"),
+            SafetyCause::ObstaclesUnusable { reason } => write!(f, "obstacles: {reason}"),
         }
     }
 }

@@ -49,13 +49,19 @@ pub trait Localization: Send {
     fn object_pose(&mut self) -> Result<Stamped<Pose2>, HardwareError>;
 }
 
-/// The known obstacles (world frame), as convex polygons. The coordinator reads them once,
-/// when it is built: obstacles that change during a task are not yet followed.
+/// The known obstacles (world frame), as convex polygons. The coordinator reads them when
+/// it is built and again whenever [`Obstacles::version`] changes (it asks at every tick).
 pub trait Obstacles: Send {
     /// The current obstacle set.
     fn obstacles(&self) -> Vec<ConvexPolygon>;
     /// The map bounds `[x0, y0, x1, y1]` (world frame).
     fn bounds(&self) -> [f64; 4];
+    /// A number that changes whenever `obstacles` or `bounds` would answer differently (a
+    /// map server's update counter). Asked at every tick, so it must be cheap. The
+    /// default, a constant, is a map that never changes.
+    fn version(&self) -> u64 {
+        0
+    }
 }
 
 impl<R: Robot + ?Sized> Robot for Box<R> {
@@ -85,6 +91,9 @@ impl<O: Obstacles + ?Sized> Obstacles for Box<O> {
     }
     fn bounds(&self) -> [f64; 4] {
         (**self).bounds()
+    }
+    fn version(&self) -> u64 {
+        (**self).version()
     }
 }
 
@@ -125,6 +134,11 @@ impl<O: Obstacles + ?Sized> Obstacles for Arc<Mutex<O>> {
     }
     fn bounds(&self) -> [f64; 4] {
         self.lock().unwrap_or_else(PoisonError::into_inner).bounds()
+    }
+    fn version(&self) -> u64 {
+        self.lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .version()
     }
 }
 

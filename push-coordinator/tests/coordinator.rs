@@ -235,7 +235,7 @@ fn the_coordinator_and_its_world_move_between_threads() {
 
 #[test]
 fn a_failed_task_says_which_leaf_failed_and_why() {
-    let world = sim(vec![]);
+    let mut world = sim(vec![]);
     let h = world.handles();
     let config = CoordinatorConfig {
         planning: PlanningMode::Deterministic,
@@ -251,10 +251,20 @@ fn a_failed_task_says_which_leaf_failed_and_why() {
     };
     let mut c = Coordinator::new(task, config, h.robot, h.localization, h.obstacles).unwrap();
     let mut events = vec![];
-    for k in 0..10 {
+    for k in 0..20 {
         events.extend(c.step(Duration::from_millis(100 * k)).unwrap().events);
+        world.advance(0.1).unwrap();
     }
     assert_eq!(c.finished(), Some(Status::Failure));
+    // Each of the `plan_attempts` failed, said so, and the last one ended the task.
+    let attempts: Vec<u32> = events
+        .iter()
+        .filter_map(|e| match e {
+            CoordinatorEvent::PlanFailed { attempt, .. } => Some(*attempt),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(attempts, [1, 2, 3]);
     let failed: Vec<_> = events
         .iter()
         .filter_map(|e| match e {
@@ -265,7 +275,8 @@ fn a_failed_task_says_which_leaf_failed_and_why() {
     assert_eq!(failed.len(), 1, "{events:?}");
     assert_eq!(failed[0].0, leaf_names::COMPUTE_PLAN);
     assert!(
-        failed[0].1.contains("A* used its 3 expansions"),
+        failed[0].1.contains("A* used its 3 expansions")
+            && failed[0].1.ends_with("(attempt 3 of 3)"),
         "{}",
         failed[0].1
     );

@@ -402,3 +402,69 @@ mod whole_range {
         }
     }
 }
+
+/// An obstacle source whose version and bounds the test sets.
+struct Changing(Arc<Mutex<(u64, [f64; 4])>>, Box<dyn Obstacles>);
+
+impl Obstacles for Changing {
+    fn obstacles(&self) -> Vec<ConvexPolygon> {
+        self.1.obstacles()
+    }
+    fn bounds(&self) -> [f64; 4] {
+        self.0.lock().unwrap().1
+    }
+    fn version(&self) -> u64 {
+        self.0.lock().unwrap().0
+    }
+}
+
+#[test]
+fn an_obstacle_update_that_cannot_be_used_stops_the_robot_until_a_usable_one_comes() {
+    let mut world = sim();
+    let h = world.handles();
+    let bounds = sim_config().bounds;
+    let state = Arc::new(Mutex::new((0, bounds)));
+    let config = CoordinatorConfig {
+        planning: PlanningMode::Deterministic,
+        ..CoordinatorConfig::default()
+    };
+    let task = PushingTask {
+        shape: ObjectShape::square(0.09).unwrap(),
+        target: Target::Position(Vector2::new(1.9, 1.0)),
+    };
+    let obstacles = Box::new(Changing(state.clone(), h.obstacles));
+    let mut c = Coordinator::new(task, config, h.robot, h.localization, obstacles).unwrap();
+    let mut events = vec![];
+    for k in 0..60u64 {
+        // Steps 20–29: a map update with NaN bounds; step 30: a good one again.
+        match k {
+            20 => *state.lock().unwrap() = (1, [f64::NAN, -1.0, 2.25, 1.5]),
+            30 => *state.lock().unwrap() = (2, bounds),
+            _ => {}
+        }
+        let r = c.step(Duration::from_millis(100 * k)).unwrap();
+        assert_eq!(r.stopped, (20..30).contains(&k), "step {k}");
+        if (20..30).contains(&k) {
+            assert_eq!(world.command(), Unicycle::STOP);
+        }
+        events.extend(r.events);
+        world.advance(0.1).unwrap();
+    }
+    assert!(matches!(
+        causes(&events)[..],
+        [SafetyCause::ObstaclesUnusable { .. }]
+    ));
+    assert!(resumed(&events));
+    // Only the usable version was taken; the same map again blocks nothing.
+    let changed: Vec<_> = events
+        .iter()
+        .filter_map(|e| match e {
+            CoordinatorEvent::ObstaclesChanged {
+                version,
+                blocks_plan,
+            } => Some((*version, *blocks_plan)),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(changed, [(2, false)]);
+}

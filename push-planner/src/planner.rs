@@ -430,6 +430,13 @@ impl Planner {
     pub fn config(&self) -> &PlannerConfig {
         &self.config
     }
+    /// The same planner with the RRT* sampler seeded with `seed`: another attempt, another
+    /// path (a retry after [`Error::NoPlan`] explores elsewhere, and stays reproducible).
+    pub fn reseeded(&self, seed: u64) -> Planner {
+        let mut planner = self.clone();
+        planner.config.seed = seed;
+        planner
+    }
     /// The robot+object footprint in contact on `side` (robot frame).
     pub fn contact_footprint(&self, side: usize) -> Option<&Footprint> {
         self.footprints.get(side)?.as_ref()

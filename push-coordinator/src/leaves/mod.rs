@@ -48,19 +48,25 @@ pub mod names {
 /// ComputePlan!: the planner from the object's current pose, inline or on a thread.
 pub(crate) struct ComputePlan {
     pub pending: Option<mpsc::Receiver<Result<ManipulationPlan, push_planner::Error>>>,
+    /// The attempt under way (0: the first).
+    pub attempt: u32,
 }
 
-impl Action<Blackboard> for ComputePlan {
-    fn on_start(&mut self, bb: &mut Blackboard) -> Status {
-        bb.mode = Mode::Idle;
-        bb.events.push(CoordinatorEvent::Replan {
-            previous: bb.plan_version,
-            reason: bb
-                .infeasibility()
-                .unwrap_or(crate::events::ReplanReason::PlanExhausted),
-        });
+impl ComputePlan {
+    /// Starts attempt `self.attempt` from the object's current pose.
+    fn launch(&mut self, bb: &mut Blackboard) {
         let (tx, rx) = mpsc::channel();
-        let (planner, object, target) = (bb.planner.clone(), bb.object, bb.target);
+        let planner = if self.attempt == 0 {
+            bb.planner.clone()
+        } else {
+            let seed = bb
+                .planner
+                .config()
+                .seed
+                .wrapping_add(u64::from(self.attempt));
+            bb.planner.reseeded(seed)
+        };
+        let (object, target) = (bb.object, bb.target);
         match bb.config.planning {
             PlanningMode::Deterministic => {
                 let _ = tx.send(planner.plan(object, target));
@@ -72,6 +78,20 @@ impl Action<Blackboard> for ComputePlan {
             }
         }
         self.pending = Some(rx);
+    }
+}
+
+impl Action<Blackboard> for ComputePlan {
+    fn on_start(&mut self, bb: &mut Blackboard) -> Status {
+        bb.mode = Mode::Idle;
+        bb.events.push(CoordinatorEvent::Replan {
+            previous: bb.plan_version,
+            reason: bb
+                .infeasibility()
+                .unwrap_or(crate::events::ReplanReason::PlanExhausted),
+        });
+        self.attempt = 0;
+        self.launch(bb);
         Status::Running
     }
 
@@ -89,6 +109,7 @@ impl Action<Blackboard> for ComputePlan {
                 });
                 bb.plan = Some(plan);
                 bb.plan_exhausted = false;
+                bb.way_blocked = false;
                 bb.action = 0;
                 bb.push = None;
                 bb.solution = None;
@@ -97,11 +118,29 @@ impl Action<Blackboard> for ComputePlan {
             Ok(Err(e)) => {
                 self.pending = None;
                 let reason = e.to_string();
+                // Another path may exist, or the start may be plannable a moment later; an
+                // unreachable target or a bad setting stays so.
+                let retry = matches!(
+                    e,
+                    push_planner::Error::NoPlan(_) | push_planner::Error::StartInvalid(_)
+                );
+                self.attempt += 1;
                 bb.events.push(CoordinatorEvent::PlanFailed {
+                    attempt: self.attempt,
                     reason: reason.clone(),
                     error: e,
                 });
-                bb.fail(names::COMPUTE_PLAN, reason)
+                if retry && self.attempt < bb.config.plan_attempts {
+                    self.launch(bb);
+                    return Status::Running;
+                }
+                bb.fail(
+                    names::COMPUTE_PLAN,
+                    format!(
+                        "{reason} (attempt {} of {})",
+                        self.attempt, bb.config.plan_attempts
+                    ),
+                )
             }
             Err(mpsc::TryRecvError::Empty) => Status::Running,
             Err(mpsc::TryRecvError::Disconnected) => bb.fail(

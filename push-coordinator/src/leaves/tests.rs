@@ -46,7 +46,10 @@ const OBJECT: Pose2 = Pose2 {
 fn planned(c: &mut Coordinator) -> &mut Blackboard {
     let bb = c.blackboard_mut();
     place(bb, Pose2::new(-0.6, -0.7, 0.0).unwrap(), OBJECT);
-    let mut plan = ComputePlan { pending: None };
+    let mut plan = ComputePlan {
+        pending: None,
+        attempt: 0,
+    };
     assert_eq!(plan.on_start(bb), Status::Running);
     assert_eq!(plan.on_running(bb), Status::Success);
     let robot = bb.contact().unwrap().robot_pose(OBJECT);
@@ -72,13 +75,39 @@ fn compute_plan_delivers_a_versioned_plan_or_fails_with_a_reason() {
     // From inside the lower block's shadow to a target in a closed pocket: no plan.
     bb.events.clear();
     bb.object = Pose2::new(2.5, 0.0, 0.0).unwrap(); // outside the map
-    let mut plan = ComputePlan { pending: None };
+    let mut plan = ComputePlan {
+        pending: None,
+        attempt: 0,
+    };
+    plan.on_start(bb);
+    // Retried from the pose of the moment, reseeded, until `plan_attempts` have failed.
+    assert_eq!(bb.config.plan_attempts, 3);
+    assert_eq!(plan.on_running(bb), Status::Running);
+    assert_eq!(plan.on_running(bb), Status::Running);
+    assert_eq!(plan.on_running(bb), Status::Failure);
+    for (k, e) in bb.events[1..].iter().enumerate() {
+        assert!(matches!(e, CoordinatorEvent::PlanFailed {
+                attempt,
+                reason,
+                error: push_planner::Error::StartInvalid(push_planner::Placement::OutsideMap { .. }),
+            } if *attempt == k as u32 + 1 && reason.contains("outside")));
+    }
+    assert_eq!(bb.events.len(), 4);
+    assert!(bb.failure.as_ref().unwrap().1.ends_with("(attempt 3 of 3)"));
+    // A target no plan can reach is not retried.
+    bb.events.clear();
+    bb.object = OBJECT;
+    bb.target = push_planner::Target::Position(push_mechanics::Vector2::new(0.75, -0.5));
     plan.on_start(bb);
     assert_eq!(plan.on_running(bb), Status::Failure);
-    assert!(matches!(&bb.events[1], CoordinatorEvent::PlanFailed {
-            reason,
-            error: push_planner::Error::StartInvalid(push_planner::Placement::OutsideMap { .. }),
-        } if reason.contains("outside")));
+    assert!(matches!(
+        &bb.events[1..],
+        [CoordinatorEvent::PlanFailed {
+            attempt: 1,
+            error: push_planner::Error::TargetInvalid(_),
+            ..
+        }]
+    ));
     assert_eq!(bb.plan_version, 1, "the old plan stays");
 }
 

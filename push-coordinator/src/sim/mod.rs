@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 
 /// An external action on the object (the paper's "malicious actor"), at plant time `at` (s).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Disturbance {
     /// Pick the object up and put it down at `pose` (world frame).
@@ -40,13 +40,24 @@ pub enum Disturbance {
         /// Turn rate (rad/s).
         omega: f64,
     },
+    /// A new obstacle appears (a wall put down, a door closing): solid in the plant and
+    /// known to the coordinator's `Obstacles` from then on. Refused by the plant (and then
+    /// not put down) where it would overlap the robot or the object.
+    Wall {
+        /// When (s).
+        at: f64,
+        /// Its convex outline, world frame (m).
+        vertices: Vec<[f64; 2]>,
+    },
 }
 
 impl Disturbance {
     /// When it happens (s).
     pub fn time(&self) -> f64 {
         match self {
-            Disturbance::Displace { at, .. } | Disturbance::Shove { at, .. } => *at,
+            Disturbance::Displace { at, .. }
+            | Disturbance::Shove { at, .. }
+            | Disturbance::Wall { at, .. } => *at,
         }
     }
 }
@@ -83,6 +94,9 @@ pub(crate) struct Inner {
     pub(crate) collisions: usize,
     pub(crate) collision_log: Vec<(f64, Pose2, Pose2, bool)>,
     pub(crate) applied: Vec<(f64, Disturbance)>,
+    /// The obstacles the world's `Obstacles` reports, and their version (bumped by walls).
+    pub(crate) known: Vec<ConvexPolygon>,
+    pub(crate) known_version: u64,
 }
 
 impl Inner {
@@ -111,7 +125,6 @@ pub struct SimWorld {
     inner: Arc<Mutex<Inner>>,
     pusher: PusherGeometry,
     bounds: [f64; 4],
-    obstacles: Vec<ConvexPolygon>,
 }
 
 /// The three trait objects of a [`SimWorld`].
@@ -157,6 +170,11 @@ impl SimWorld {
                 } => [*at, *duration, velocity[0], velocity[1], *omega]
                     .iter()
                     .all(|v| v.is_finite()),
+                // The outline is checked now: a bad polygon is a bad scenario, not a miss.
+                Disturbance::Wall { at, vertices } => {
+                    ConvexPolygon::new(vertices)?;
+                    at.is_finite()
+                }
             };
             // Not finite, a disturbance would never fall due: refused, not silently dropped.
             if !ok {
@@ -198,10 +216,11 @@ impl SimWorld {
                 collisions: 0,
                 collision_log: Vec::new(),
                 applied: Vec::new(),
+                known: config.obstacles,
+                known_version: 0,
             })),
             pusher: config.pusher,
             bounds: config.bounds,
-            obstacles: config.obstacles,
         })
     }
 
@@ -217,7 +236,7 @@ impl SimWorld {
             }),
             obstacles: Box::new(SimObstacles {
                 bounds: self.bounds,
-                obstacles: self.obstacles.clone(),
+                inner: self.inner.clone(),
             }),
         }
     }
@@ -228,7 +247,7 @@ impl SimWorld {
         let mut inner = lock(&self.inner);
         let end = inner.plant.time() + dt;
         let mut applied = Vec::new();
-        while let Some(d) = inner.pending.first().copied().filter(|d| d.time() < end) {
+        while let Some(d) = inner.pending.first().cloned().filter(|d| d.time() < end) {
             inner.pending.remove(0);
             let until = d.time() - inner.plant.time();
             if until > 1e-12 {
@@ -236,10 +255,10 @@ impl SimWorld {
                 let out = inner.plant.step(until, u)?;
                 inner.note(out);
             }
-            match d {
+            match &d {
                 Disturbance::Displace { pose, .. } => {
                     // An overlapping placement is refused by the plant: the hand misses.
-                    let _ = inner.plant.displace_object(pose);
+                    let _ = inner.plant.displace_object(*pose);
                 }
                 Disturbance::Shove {
                     at,
@@ -248,15 +267,24 @@ impl SimWorld {
                     omega,
                 } => {
                     inner.plant.shove_object(
-                        at,
-                        duration,
+                        *at,
+                        *duration,
                         Vector2::new(velocity[0], velocity[1]),
-                        omega,
+                        *omega,
                     )?;
+                }
+                Disturbance::Wall { vertices, .. } => {
+                    // Overlapping the robot or the object, the wall cannot be put down.
+                    if inner.plant.add_obstacle(vertices).is_ok() {
+                        if let Ok(polygon) = ConvexPolygon::new(vertices) {
+                            inner.known.push(polygon);
+                            inner.known_version += 1;
+                        }
+                    }
                 }
             }
             let t = inner.plant.time();
-            inner.applied.push((t, d));
+            inner.applied.push((t, d.clone()));
             applied.push(d);
         }
         let rest = end - inner.plant.time();
@@ -309,7 +337,7 @@ pub(crate) mod tests {
         SimWorld::new(config(from, to)).unwrap()
     }
 
-    fn config(from: f64, to: f64) -> SimConfig {
+    pub(crate) fn config(from: f64, to: f64) -> SimConfig {
         SimConfig {
             shape: ObjectShape::square(0.09).unwrap(),
             pusher: PusherGeometry::turtlebot3_burger(),
