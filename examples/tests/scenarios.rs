@@ -81,7 +81,8 @@ fn adversary(feasibility: &str) {
         "{feasibility}: replan at {} s, displacement at {second} s",
         events[replan].0
     );
-    // Between the first displacement and the replan: move away, align, move in, push.
+    // Between the first displacement and the replan: (move away, if the robot is nearer
+    // than the standoff: FarFromObject? decides), align, move in, push.
     let (t_lost, t_replan) = (events[contact_lost].0, events[replan].0);
     let actives: Vec<&str> = e
         .log
@@ -90,12 +91,11 @@ fn adversary(feasibility: &str) {
         .filter(|r| r.t > t_lost && r.t < t_replan)
         .map(|r| r.active.as_str())
         .collect();
-    let order = [
-        "MoveAway!",
-        "AlignWithSide!",
-        "MoveInContact!",
-        "PushAlongTrajectory!",
-    ];
+    let actives: Vec<&str> = actives
+        .into_iter()
+        .skip_while(|a| *a == "MoveAway!" || *a == "PushAlongTrajectory!")
+        .collect();
+    let order = ["AlignWithSide!", "MoveInContact!", "PushAlongTrajectory!"];
     let mut at = 0;
     for a in actives {
         if at < order.len() && a == order[at] {

@@ -3,7 +3,7 @@
 
 use crate::config::{CoordinatorConfig, FeasibilityCondition};
 use crate::events::{CoordinatorEvent, ReplanReason};
-use push_mechanics::{proper_contact, Pose2, ReferenceTrajectory, SideContact};
+use push_mechanics::{proper_contact, ConvexPolygon, Pose2, ReferenceTrajectory, SideContact};
 use push_mpc::{prediction_converges, LtvMpc, MpcSolution};
 use push_planner::{
     CollisionWorld, FeasibilityChecker, Footprint, ManipulationPlan, Planner, Target,
@@ -260,6 +260,19 @@ impl Blackboard {
             }
         }
         false
+    }
+
+    /// The object's outline where it is now (world frame), for the robot's moves to avoid.
+    pub(crate) fn object_outline(&self) -> Option<ConvexPolygon> {
+        let shape = self.contacts.iter().flatten().next()?.shape();
+        let (s, c) = self.object.theta.sin_cos();
+        let o = self.object;
+        let placed: Vec<[f64; 2]> = shape
+            .vertices()
+            .iter()
+            .map(|v| [o.x + c * v.x - s * v.y, o.y + s * v.x + c * v.y])
+            .collect();
+        ConvexPolygon::new(&placed).ok()
     }
 
     /// ProperContact? (Fig. 5) on the current action's side.

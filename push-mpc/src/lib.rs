@@ -15,4 +15,4 @@ pub use config::{FootprintCircle, MpcConfig, MpcConfigBuilder, MpcSettings};
 pub use error::Error;
 pub use feasibility::{prediction_converges, ConvergenceMetric};
 pub use ltv::{LtvMpc, MpcSolution, SolveStatus};
-pub use robot::{PoseController, WaypointTolerance};
+pub use robot::{PoseController, WaypointTolerance, TURN_IN_PLACE_BEYOND};

@@ -7,6 +7,12 @@ use serde::{Deserialize, Serialize};
 
 /// Closer than this to the goal position (m), only the heading is steered.
 const NEAR: f64 = 0.03;
+/// …unless the goal is more than this (m) to the side of its heading: then the full law
+/// steers on (creeping along the heading would never take a sideways error up).
+const NEAR_LATERAL: f64 = 0.005;
+/// Following waypoints, a heading error beyond this (rad) is turned away in place before
+/// driving on: the robot stays on the straight legs its path was checked along.
+pub const TURN_IN_PLACE_BEYOND: f64 = 0.35;
 
 /// When a waypoint of a repositioning move counts as reached.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -99,7 +105,9 @@ impl PoseController {
         let (dx, dy) = (goal.x - robot.x, goal.y - robot.y);
         let rho = dx.hypot(dy);
         let heading_error = normalize_angle(goal.theta - robot.theta);
-        if rho < NEAR {
+        // Sideways of the goal's heading: creeping along it cannot take that up.
+        let lateral = (dy * goal.theta.cos() - dx * goal.theta.sin()).abs();
+        if rho < NEAR && lateral < NEAR_LATERAL {
             // At the position the bearing is noise: turn to the heading, creeping along it
             // to take up what remains of the position error.
             let along = dx * robot.theta.cos() + dy * robot.theta.sin();
@@ -135,9 +143,15 @@ impl PoseController {
     }
 
     /// Follows `waypoints` (world frame) from `*next`: skips those already reached (an
-    /// intermediate one within `tolerance.pass`, the last within `arrive` and
-    /// `arrive_heading`), then steers to the next, facing it while passing intermediate
-    /// ones. `None` once the last is reached.
+    /// intermediate one within `tolerance.pass`, or within `arrive` where the path turns
+    /// there by more than [`TURN_IN_PLACE_BEYOND`], within `arrive`; the last within
+    /// `arrive` and `arrive_heading`), then steers to the next.
+    /// An intermediate waypoint's heading says which way to drive to it: forwards if it
+    /// lies ahead along that heading, backwards if behind. Facing further off than
+    /// [`TURN_IN_PLACE_BEYOND`] from the waypoint (or from straight away from it, backing),
+    /// the robot first turns in place, then drives on. A path of straight legs
+    /// and turns in place (`push_planner::robot_path`) is so driven along its legs. `None`
+    /// once the last is reached.
     pub fn follow(
         &self,
         robot: Pose2,
@@ -150,7 +164,14 @@ impl PoseController {
             let reached = if last {
                 self.arrived(robot, g, tolerance.arrive, tolerance.arrive_heading)
             } else {
-                robot.distance(g) <= tolerance.pass
+                let turn = normalize_angle(waypoints[*next + 1].theta - g.theta).abs();
+                // A corner the path turns at in place must be reached closely.
+                let pass = if turn > TURN_IN_PLACE_BEYOND {
+                    tolerance.arrive
+                } else {
+                    tolerance.pass
+                };
+                robot.distance(g) <= pass
             };
             if !reached {
                 break;
@@ -158,15 +179,32 @@ impl PoseController {
             *next += 1;
         }
         let g = *waypoints.get(*next)?;
-        let target = if *next + 1 == waypoints.len() {
-            g
+        if *next + 1 == waypoints.len() {
+            return Some(self.command(robot, g));
+        }
+        let (dx, dy) = (g.x - robot.x, g.y - robot.y);
+        let bearing = dy.atan2(dx);
+        // Facing the waypoint on a forward leg, facing away from it on a backward one.
+        let ahead = dx * g.theta.cos() + dy * g.theta.sin() >= 0.0;
+        let facing = if ahead {
+            bearing
         } else {
-            Pose2 {
-                theta: (g.y - robot.y).atan2(g.x - robot.x),
-                ..g
-            }
+            bearing + std::f64::consts::PI
         };
-        Some(self.command(robot, target))
+        let heading_error = normalize_angle(facing - robot.theta);
+        if heading_error.abs() > TURN_IN_PLACE_BEYOND {
+            let w = (2.0 * heading_error).clamp(-self.limits.omega_max, self.limits.omega_max);
+            return Some(Unicycle::new(0.0, w));
+        }
+        // Arriving with the heading it drives with: no swerve at the waypoint (backing, the
+        // robot faces away from it).
+        Some(self.command(
+            robot,
+            Pose2 {
+                theta: normalize_angle(facing),
+                ..g
+            },
+        ))
     }
 
     /// `true` when `robot` is within `position_tolerance` (m) and `heading_tolerance` (rad)
@@ -187,6 +225,7 @@ impl PoseController {
 mod tests {
     use super::*;
     use push_mechanics::integrate_arc;
+    use std::f64::consts::FRAC_PI_2;
 
     #[test]
     fn following_waypoints_passes_each_and_stops_at_the_last() {
@@ -207,10 +246,49 @@ mod tests {
             }
             p = integrate_arc(p, u, 0.02);
         }
-        assert_eq!(next, 3);
+        assert_eq!(next, 3, "{p:?}");
         assert!(ctl.arrived(p, way[2], 0.01, 0.04));
         // Each intermediate waypoint was passed within its tolerance, in order.
         assert_eq!(passed.len(), 2);
         assert!(passed[0].distance(way[0]) <= 0.04 && passed[1].distance(way[1]) <= 0.04);
+    }
+
+    #[test]
+    fn legs_and_turns_in_place_are_driven_along_the_legs() {
+        // A path as robot_path gives it: forwards along x, turn, forwards along y, turn,
+        // backwards along −x (heading 0, the waypoint behind), then the goal pose (reached
+        // by the pose law, not along a leg).
+        let ctl = PoseController::new(VelocityLimits::TURTLEBOT3_BURGER).unwrap();
+        let way = [
+            Pose2::new(0.3, 0.0, 0.0).unwrap(),
+            Pose2::new(0.3, 0.3, FRAC_PI_2).unwrap(),
+            Pose2::new(0.0, 0.3, 0.0).unwrap(),
+            Pose2::new(-0.05, 0.3, 0.0).unwrap(),
+        ];
+        let corners = [Pose2::default(), way[0], way[1], way[2]];
+        let off_path = |p: Pose2| {
+            corners
+                .windows(2)
+                .map(|w| {
+                    let (a, b) = (w[0].position(), w[1].position());
+                    let t =
+                        ((p.position() - a).dot(&(b - a)) / (b - a).norm_squared()).clamp(0.0, 1.0);
+                    (p.position() - (a + (b - a) * t)).norm()
+                })
+                .fold(f64::INFINITY, f64::min)
+        };
+        let (mut p, mut next, mut worst) = (Pose2::default(), 0, 0.0_f64);
+        for _ in 0..5000 {
+            let Some(u) = ctl.follow(p, &way, &mut next, WaypointTolerance::default()) else {
+                break;
+            };
+            p = integrate_arc(p, u, 0.02);
+            if next < 3 {
+                worst = worst.max(off_path(p));
+            }
+        }
+        assert_eq!(next, way.len(), "{p:?}");
+        assert!(worst < 0.025, "{worst} m off the legs");
+        assert!(ctl.arrived(p, way[3], 0.01, 0.04));
     }
 }

@@ -221,6 +221,18 @@ pub enum NoPlan {
         /// That waypoint's position.
         reached: [f64; 2],
     },
+    /// The robot alone (repositioning) found no collision-free path to its goal: the
+    /// lattice A* of [`crate::robot_path`] ran out of nodes or of its `max_expansions`
+    /// (0 expansions: the goal pose itself is not free).
+    #[error(
+        "no collision-free path for the robot alone after {expansions} lattice expansions (the closest came {closest:.3} m from the goal)"
+    )]
+    RobotPath {
+        /// Expansions used.
+        expansions: usize,
+        /// How far from the goal the closest pose reached was (m).
+        closest: f64,
+    },
 }
 
 /// An occupancy-grid map that cannot be read.

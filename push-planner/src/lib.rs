@@ -12,6 +12,7 @@ mod kdtree;
 mod obstacle_grid;
 mod planner;
 mod reposition;
+mod robot_motion;
 mod ros_map;
 mod svg;
 mod world;
@@ -27,6 +28,7 @@ pub use planner::{
     ManipulationPlan, Planner, PlannerConfig, PushAction, Target, MAX_REFERENCE_SAMPLES,
 };
 pub use reposition::RepositionConfig;
+pub use robot_motion::{robot_path, RobotGoal, RobotMotionConfig};
 pub use ros_map::{MapMode, MapOptions, RosMapMeta, MAX_MAP_PIXELS};
 pub use svg::{nice_step, render_svg, Mark, SvgFrame, SIDE_COLOURS};
 pub use world::{

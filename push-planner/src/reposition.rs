@@ -2,10 +2,9 @@
 //! a side (the paper's RepositionRobot sequence). One model serves the planner's promise
 //! that a side change is possible and the tree's moves that carry it out.
 
-use crate::{CollisionWorld, Error, Footprint};
-use push_mechanics::{normalize_angle, Pose2, SideContact};
+use crate::{CollisionWorld, Error, Footprint, RobotMotionConfig};
+use push_mechanics::{Pose2, SideContact};
 use serde::{Deserialize, Serialize};
-use std::f64::consts::{FRAC_PI_2, PI};
 
 /// How the robot repositions (SI units).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -22,8 +21,8 @@ pub struct RepositionConfig {
     pub turn_margin: f64,
     /// MoveAway! backs off until this much beyond the standoff (m): 0.05.
     pub back_off_margin: f64,
-    /// Going round the object, a waypoint every this many radians of the circle: 0.6.
-    pub arc_step: f64,
+    /// The robot-alone paths of MoveAway! and AlignWithSide! ([`crate::robot_path`]).
+    pub motion: RobotMotionConfig,
 }
 
 impl Default for RepositionConfig {
@@ -33,7 +32,7 @@ impl Default for RepositionConfig {
             approach_shares: [1.0, 0.8, 0.6, 0.45, 0.32],
             turn_margin: 0.01,
             back_off_margin: 0.05,
-            arc_step: 0.6,
+            motion: RobotMotionConfig::default(),
         }
     }
 }
@@ -68,10 +67,7 @@ impl RepositionConfig {
         if !(self.back_off_margin.is_finite() && (0.0..=1e3).contains(&self.back_off_margin)) {
             return bad("reposition.back_off_margin", "must be in [0, 1000] m");
         }
-        if !(self.arc_step.is_finite() && self.arc_step >= 0.01 && self.arc_step <= PI) {
-            return bad("reposition.arc_step", "must be in [0.01, π] rad");
-        }
-        Ok(())
+        self.motion.validate()
     }
 
     /// FarFromObject?: the robot is at least the standoff from the object.
@@ -100,7 +96,11 @@ impl RepositionConfig {
     ) -> Option<Pose2> {
         let at_contact = contact.robot_pose(object);
         let back = |d: f64| backed_off(at_contact, d);
-        let free = |d: f64| (0..=5).all(|k| !world.collides(robot, back(d * k as f64 / 5.0)));
+        // Checked all along the approach, every `motion.check_step`.
+        let free = |d: f64| {
+            let n = (d / self.motion.check_step).ceil().max(1.0) as usize;
+            (0..=n).all(|k| !world.collides(robot, back(d * k as f64 / n as f64)))
+        };
         let turn = robot.radius() + self.turn_margin;
         let distances = self.approach_shares.map(|share| share * self.standoff);
         let roomy = distances
@@ -109,54 +109,6 @@ impl RepositionConfig {
         roomy
             .or_else(|| distances.iter().find(|&&d| free(d)))
             .map(|&d| back(d))
-    }
-
-    /// The approach at the smallest share of the standoff, free or not: where
-    /// [`RepositionConfig::approach_pose`] finds none (the object moved since the plan).
-    pub fn shortest_approach(&self, contact: &SideContact, object: Pose2) -> Pose2 {
-        let share = self.approach_shares.iter().copied().fold(1.0, f64::min);
-        backed_off(contact.robot_pose(object), share * self.standoff)
-    }
-
-    /// AlignWithSide!'s waypoints: round the object at `goal`'s distance from it, the way
-    /// (clockwise or not) with fewer waypoints in collision, ending at `goal`.
-    pub fn way_round(
-        &self,
-        robot: Pose2,
-        object: Pose2,
-        goal: Pose2,
-        world: &CollisionWorld,
-        footprint: &Footprint,
-    ) -> Vec<Pose2> {
-        let o = object.position();
-        let radius = (goal.position() - o).norm();
-        let from = (robot.y - o.y).atan2(robot.x - o.x);
-        let to = (goal.y - o.y).atan2(goal.x - o.x);
-        let sweep = normalize_angle(to - from);
-        let mut best: Option<(usize, Vec<Pose2>)> = None;
-        for total in [sweep, sweep - sweep.signum() * 2.0 * PI] {
-            // At most 2π / arc_step ≤ 629 waypoints (arc_step ≥ 0.01).
-            let steps = (total.abs() / self.arc_step).ceil() as usize;
-            let mut goals: Vec<Pose2> = (1..steps)
-                .map(|k| {
-                    let a = from + total * k as f64 / steps as f64;
-                    Pose2 {
-                        x: o.x + radius * a.cos(),
-                        y: o.y + radius * a.sin(),
-                        theta: normalize_angle(a + total.signum() * FRAC_PI_2),
-                    }
-                })
-                .collect();
-            goals.push(goal);
-            let blocked = goals
-                .iter()
-                .filter(|g| world.collides(footprint, **g))
-                .count();
-            if best.as_ref().is_none_or(|(b, _)| blocked < *b) {
-                best = Some((blocked, goals));
-            }
-        }
-        best.map(|b| b.1).unwrap_or_else(|| vec![goal])
     }
 }
 
@@ -227,27 +179,6 @@ mod tests {
     }
 
     #[test]
-    fn the_way_round_takes_the_free_side() {
-        let config = RepositionConfig::default();
-        let object = Pose2::new(0.0, 0.0, 0.0).unwrap();
-        let mut world = CollisionWorld::new(-5.0, -5.0, 5.0, 5.0).unwrap();
-        // A wall below the object: going round must pass above it.
-        world
-            .add_obstacle(push_mechanics::ConvexPolygon::rectangle(-1.0, -1.0, 1.0, -0.2).unwrap())
-            .unwrap();
-        let robot = Pose2::new(0.33, 0.0, 0.0).unwrap();
-        let goal = Pose2::new(-0.33, 0.0, 0.0).unwrap();
-        let way = config.way_round(robot, object, goal, &world, &robot_fp());
-        assert_eq!(*way.last().unwrap(), goal);
-        assert!(way.iter().all(|p| p.y >= -1e-9), "{way:?}");
-        assert!(way.len() > 3);
-    }
-
-    fn robot_fp() -> Footprint {
-        robot()
-    }
-
-    #[test]
     fn settings_are_validated() {
         assert!(RepositionConfig::default().validate().is_ok());
         for bad in [
@@ -260,7 +191,10 @@ mod tests {
                 ..Default::default()
             },
             RepositionConfig {
-                arc_step: 0.0,
+                motion: RobotMotionConfig {
+                    resolution: 0.0,
+                    ..Default::default()
+                },
                 ..Default::default()
             },
         ] {

@@ -7,7 +7,7 @@ use crate::config::PlanningMode;
 use crate::events::CoordinatorEvent;
 use bt_core::{Action, Status};
 use push_mechanics::{normalize_angle, Pose2};
-use push_planner::ManipulationPlan;
+use push_planner::{robot_path, ManipulationPlan, RobotGoal};
 use std::sync::mpsc;
 use std::time::Duration;
 
@@ -157,8 +157,8 @@ impl Action<Blackboard> for ComputePlan {
     }
 }
 
-/// Where a repositioning move goes, from the blackboard (`None`: nowhere to go).
-pub(crate) type Goals = fn(&Blackboard) -> Option<Vec<Pose2>>;
+/// Where a repositioning move goes, from the blackboard (an error: why it cannot go).
+pub(crate) type Goals = fn(&Blackboard) -> Result<Vec<Pose2>, String>;
 /// Whether a move is done, given the goals it drove to.
 pub(crate) type Done = fn(&Blackboard, &[Pose2]) -> bool;
 
@@ -183,29 +183,27 @@ impl Move {
         }
     }
 
-    fn drive(&mut self, bb: &mut Blackboard) -> bool {
-        match (self.goals)(bb) {
-            Some(goals) if !goals.is_empty() => {
-                self.planned = goals.clone();
-                bb.mode = Mode::Drive {
-                    owner: self.name,
-                    goals,
-                    next: 0,
-                };
-                true
-            }
-            _ => false,
+    fn drive(&mut self, bb: &mut Blackboard) -> Result<(), String> {
+        let goals = (self.goals)(bb)?;
+        if goals.is_empty() {
+            return Err("no goal to drive to".into());
         }
+        self.planned = goals.clone();
+        bb.mode = Mode::Drive {
+            owner: self.name,
+            goals,
+            next: 0,
+        };
+        Ok(())
     }
 }
 
 impl Action<Blackboard> for Move {
     fn on_start(&mut self, bb: &mut Blackboard) -> Status {
         self.started = bb.now;
-        if self.drive(bb) {
-            Status::Running
-        } else {
-            bb.fail(self.name, "no goal to drive to")
+        match self.drive(bb) {
+            Ok(()) => Status::Running,
+            Err(why) => bb.fail(self.name, why),
         }
     }
     fn on_running(&mut self, bb: &mut Blackboard) -> Status {
@@ -225,8 +223,10 @@ impl Action<Blackboard> for Move {
             Mode::Drive { goals, next, owner } => *owner != self.name || *next >= goals.len(),
             _ => true,
         };
-        if exhausted && !self.drive(bb) {
-            return bb.fail(self.name, "no goal to drive to");
+        if exhausted {
+            if let Err(why) = self.drive(bb) {
+                return bb.fail(self.name, why);
+            }
         }
         Status::Running
     }
@@ -238,33 +238,42 @@ impl Action<Blackboard> for Move {
     }
 }
 
-/// MoveAway!: straight back past the standoff.
-pub(crate) fn move_away_goals(bb: &Blackboard) -> Option<Vec<Pose2>> {
-    let r = &bb.config.planner.reposition;
-    Some(vec![r.move_away_goal(bb.robot, bb.object)])
-}
-
-/// The approach pose behind the current side (the planner promised one exists where it
-/// planned the side change); where none is free now, the shortest approach is taken.
-fn approach_pose(bb: &Blackboard) -> Option<Pose2> {
-    let r = &bb.config.planner.reposition;
-    let contact = bb.contact()?;
-    Some(
-        r.approach_pose(contact, bb.object, &bb.world, &bb.robot_footprint)
-            .unwrap_or_else(|| r.shortest_approach(contact, bb.object)),
-    )
-}
-
-/// AlignWithSide!: round the object to the approach pose.
-pub(crate) fn align_goals(bb: &Blackboard) -> Option<Vec<Pose2>> {
-    let goal = approach_pose(bb)?;
-    Some(bb.config.planner.reposition.way_round(
-        bb.robot,
-        bb.object,
-        goal,
+/// A collision-free path for the robot alone to `goal`, the object an obstacle.
+fn robot_alone(bb: &Blackboard, goal: RobotGoal) -> Result<Vec<Pose2>, String> {
+    let object = bb.object_outline();
+    let motion = &bb.config.planner.reposition.motion;
+    robot_path(
         &bb.world,
         &bb.robot_footprint,
-    ))
+        object.as_ref(),
+        bb.robot,
+        goal,
+        motion,
+    )
+    .map_err(|e| e.to_string())
+}
+
+/// MoveAway!: back off (or, where that is blocked, any free way) past the standoff. Where
+/// the lattice finds no way out (a robot parked closer to a wall than its cells), it backs
+/// straight off, as the paper's robot does.
+pub(crate) fn move_away_goals(bb: &Blackboard) -> Result<Vec<Pose2>, String> {
+    let r = &bb.config.planner.reposition;
+    let away = RobotGoal::AwayFrom {
+        point: bb.object.position(),
+        distance: r.standoff + r.back_off_margin,
+    };
+    Ok(robot_alone(bb, away).unwrap_or_else(|_| vec![r.move_away_goal(bb.robot, bb.object)]))
+}
+
+/// AlignWithSide!: round the object to the approach pose behind the current side (the
+/// planner promised one exists where it planned the side change).
+pub(crate) fn align_goals(bb: &Blackboard) -> Result<Vec<Pose2>, String> {
+    let r = &bb.config.planner.reposition;
+    let contact = bb.contact().ok_or("no side to align with")?;
+    let goal = r
+        .approach_pose(contact, bb.object, &bb.world, &bb.robot_footprint)
+        .ok_or("no free approach to the side")?;
+    robot_alone(bb, RobotGoal::Pose(goal))
 }
 
 pub(crate) fn align_done(bb: &Blackboard, planned: &[Pose2]) -> bool {
@@ -275,9 +284,10 @@ pub(crate) fn align_done(bb: &Blackboard, planned: &[Pose2]) -> bool {
     })
 }
 
-/// MoveInContact!: to the ideal contact pose.
-pub(crate) fn contact_goals(bb: &Blackboard) -> Option<Vec<Pose2>> {
-    Some(vec![bb.contact()?.robot_pose(bb.object)])
+/// MoveInContact!: straight on to the ideal contact pose (the approach was checked free).
+pub(crate) fn contact_goals(bb: &Blackboard) -> Result<Vec<Pose2>, String> {
+    let contact = bb.contact().ok_or("no side to move into contact with")?;
+    Ok(vec![contact.robot_pose(bb.object)])
 }
 
 pub(crate) fn contact_done(bb: &Blackboard, _: &[Pose2]) -> bool {

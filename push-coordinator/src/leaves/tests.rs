@@ -151,7 +151,7 @@ fn move_away_drives_back_past_the_standoff_and_owns_its_mode() {
     };
     assert_eq!(owner, names::MOVE_AWAY);
     let reposition = bb.config.planner.reposition;
-    assert!(reposition.far_from_object(goals[0], bb.object));
+    assert!(reposition.far_from_object(*goals.last().unwrap(), bb.object));
     // Another move's mode is not cleared by this one's halt.
     bb.mode = Mode::Drive {
         owner: names::ALIGN_WITH_SIDE,
@@ -167,7 +167,7 @@ fn move_away_drives_back_past_the_standoff_and_owns_its_mode() {
         }
     ));
     // Arrived: success, idle.
-    bb.robot = goals[0];
+    bb.robot = *goals.last().unwrap();
     assert_eq!(away.on_running(bb), Status::Success);
     assert_eq!(bb.mode, Mode::Idle);
 }
@@ -204,7 +204,14 @@ fn align_goes_round_to_the_approach_pose_and_move_in_ends_in_proper_contact() {
         )
         .unwrap();
     assert_eq!(last, approach);
+    // Round the object, not through it: no waypoint comes near it (its half-diagonal
+    // 0.064 m plus the robot's reach behind the axle, 0.105 m).
     assert!(goals.len() > 2, "goes round: {goals:?}");
+    let o = bb.object.position();
+    assert!(
+        goals.iter().all(|g| (g.position() - o).norm() > 0.16),
+        "{goals:?}"
+    );
     assert!(!align_done(bb, &goals));
     bb.robot = last;
     assert!(align_done(bb, &goals));
