@@ -155,6 +155,28 @@ pub struct Table1Cli {
     pub out: OutArgs,
 }
 
+/// `families`: success over seeds, one family of trouble at a time.
+#[derive(Debug, Parser)]
+#[command(
+    name = "families",
+    about = "Run scenario families (the corridor task with one kind of trouble each) over many \
+seeds and count successes on the true pose, obstacle contacts and failures with their reasons"
+)]
+pub struct FamiliesCli {
+    /// Families to run [default: all]
+    #[arg(long, value_name = "NAME", value_enum, num_args = 1..)]
+    pub family: Vec<crate::families::Family>,
+    /// Seeds per family
+    #[arg(long, value_name = "N", default_value_t = 200, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    pub seeds: u64,
+    /// First seed; the family's seeds are first, first + 1, …
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub first: u64,
+    /// Worker threads (the counts do not depend on it)
+    #[arg(long, value_name = "N", default_value_t = 2, value_parser = clap::value_parser!(u64).range(1..=256))]
+    pub threads: u64,
+}
+
 /// `bridge`: the coordinator over JSON lines on stdin / stdout.
 #[derive(Debug, Parser)]
 #[command(

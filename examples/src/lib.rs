@@ -34,6 +34,7 @@ pub struct ReadmeDoctests;
 
 pub mod bridge;
 pub mod cli;
+pub mod families;
 
 use push_coordinator::{
     Coordinator, CoordinatorConfig, CoordinatorEvent, Disturbance, Error, FeasibilityCondition,

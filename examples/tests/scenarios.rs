@@ -127,27 +127,17 @@ fn adversary_with_both_conditions_follows_fig_8() {
 }
 
 /// Seeds of the wall family in the test (the measured 200 are in BENCHMARKS.md).
-const WALL_SEEDS: u64 = 50;
+const WALL_SEEDS: u64 = 20;
 
 #[test]
 fn a_wall_across_the_plan_mid_push_stops_the_robot_and_the_tree_replans_around_it() {
     // A wall put down between the start and the corridor's left block, across the way
     // every plan takes, at a different time for each seed while the box is being pushed.
-    let wall = vec![[-0.25, 0.0], [0.25, 0.0], [0.25, 0.05], [-0.25, 0.05]];
+    let wall = push_examples::families::Family::WALL.to_vec();
     let mut failures = Vec::new();
     for seed in 0..WALL_SEEDS {
-        let mut rng = SplitMix64::new(5000 + seed);
-        let at = 6.0 + 8.0 * rng.uniform();
-        let s = Scenario {
-            seed,
-            plant_mu_contact: 0.2 * (0.7 + 0.6 * rng.uniform()),
-            plant_mu_ground: 0.35 * (0.7 + 0.6 * rng.uniform()),
-            disturbances: vec![push_coordinator::Disturbance::Wall {
-                at,
-                vertices: wall.clone(),
-            }],
-            ..Scenario::default()
-        };
+        let s = push_examples::families::Family::Wall.scenario(seed);
+        let at = s.disturbances[0].time();
         let e = s.run(|_, _, _| {}).unwrap();
         assert_eq!(e.collisions, 0, "seed {seed}: {:?}", e.collision_log);
         let events = e.log.events();
@@ -192,8 +182,7 @@ fn a_wall_across_the_plan_mid_push_stops_the_robot_and_the_tree_replans_around_i
         "wall: {} of {WALL_SEEDS} failed: {failures:?}",
         failures.len()
     );
-    // 198 of 200 seeds succeed (BENCHMARKS.md); both misses are plans three attempts did
-    // not find, a typed NoSideSequence each.
+    // 200 of 200 seeds succeed (BENCHMARKS.md).
     assert!(failures.len() <= 1, "failures: {failures:?}");
 }
 

@@ -111,6 +111,11 @@ pub struct CoordinatorConfig {
     /// moment with the RRT* sampler reseeded (`planner.seed + attempt`); a target that
     /// cannot be reached is not retried.
     pub plan_attempts: u32,
+    /// When every attempt has failed, ComputePlan! seeks a plan that starts with an escape
+    /// push (a straight push of a reachable side into more room, `Planner::escape_push`),
+    /// at most this many times in a row before an ordinary plan succeeds: 2. 0: fail the
+    /// task once the attempts have failed.
+    pub escape_pushes: u32,
 }
 
 impl Default for CoordinatorConfig {
@@ -143,6 +148,7 @@ impl Default for CoordinatorConfig {
             planning: PlanningMode::Background,
             move_timeout: Duration::from_secs(30),
             plan_attempts: 3,
+            escape_pushes: 2,
         }
     }
 }
@@ -197,8 +203,8 @@ impl CoordinatorConfig {
         {
             return bad("target_margin must be ≥ 0 and below target_tolerance");
         }
-        if !(1..=100).contains(&self.plan_attempts) {
-            return bad("plan_attempts must be in 1..=100");
+        if !(1..=100).contains(&self.plan_attempts) || self.escape_pushes > 100 {
+            return bad("plan_attempts must be in 1..=100 and escape_pushes at most 100");
         }
         if self.mpc_horizon == 0 {
             return bad("mpc_horizon must be at least 1");

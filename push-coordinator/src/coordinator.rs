@@ -524,6 +524,9 @@ fn trace_step(now: Duration, before: &'static str, report: &StepReport) {
             CoordinatorEvent::PlanFailed { error, .. } => {
                 tracing::warn!(t, kind = error.kind(), error = %error, "planning failed")
             }
+            CoordinatorEvent::EscapePush { side, length } => {
+                tracing::info!(t, side, length, "escape push")
+            }
             CoordinatorEvent::ContactLost => tracing::info!(t, "contact lost: realign"),
             CoordinatorEvent::ActionDone { action } => tracing::debug!(t, action, "action done"),
             CoordinatorEvent::SafetyStop { cause } => {

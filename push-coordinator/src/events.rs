@@ -59,6 +59,14 @@ pub enum CoordinatorEvent {
         /// (serialised as `{"kind", "message", "detail"}`).
         error: push_planner::Error,
     },
+    /// The plan just delivered starts with an escape push (every attempt at a plan had
+    /// failed): one straight push into more room, then a plan from there.
+    EscapePush {
+        /// The side pushed.
+        side: usize,
+        /// How far (m).
+        length: f64,
+    },
     /// Proper contact was lost while pushing.
     ContactLost,
     /// A pushing action finished; the next one starts.

@@ -42,13 +42,7 @@ pub fn paper_tree() -> Node<Blackboard> {
                                 names::REFERENCE_FEASIBLE,
                                 Blackboard::reference_feasible,
                             ),
-                            Node::action(
-                                names::COMPUTE_PLAN,
-                                ComputePlan {
-                                    pending: None,
-                                    attempt: 0,
-                                },
-                            ),
+                            Node::action(names::COMPUTE_PLAN, ComputePlan::default()),
                         ],
                     ),
                     Node::reactive_fallback(

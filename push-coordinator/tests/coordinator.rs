@@ -256,7 +256,8 @@ fn a_failed_task_says_which_leaf_failed_and_why() {
         world.advance(0.1).unwrap();
     }
     assert_eq!(c.finished(), Some(Status::Failure));
-    // Each of the `plan_attempts` failed, said so, and the last one ended the task.
+    // Each of the `plan_attempts` failed and said so, then the search for an escape push
+    // (no plan from any push's end either), and that ended the task.
     let attempts: Vec<u32> = events
         .iter()
         .filter_map(|e| match e {
@@ -264,7 +265,15 @@ fn a_failed_task_says_which_leaf_failed_and_why() {
             _ => None,
         })
         .collect();
-    assert_eq!(attempts, [1, 2, 3]);
+    assert_eq!(attempts, [1, 2, 3, 4]);
+    assert!(events.iter().any(|e| matches!(
+        e,
+        CoordinatorEvent::PlanFailed {
+            attempt: 4,
+            error: push_planner::Error::NoPlan(push_planner::NoPlan::NoEscapePush { .. }),
+            ..
+        }
+    )));
     let failed: Vec<_> = events
         .iter()
         .filter_map(|e| match e {
@@ -276,7 +285,7 @@ fn a_failed_task_says_which_leaf_failed_and_why() {
     assert_eq!(failed[0].0, leaf_names::COMPUTE_PLAN);
     assert!(
         failed[0].1.contains("A* used its 3 expansions")
-            && failed[0].1.ends_with("(attempt 3 of 3)"),
+            && failed[0].1.ends_with("(after 4 attempts)"),
         "{}",
         failed[0].1
     );

@@ -221,6 +221,13 @@ pub enum NoPlan {
         /// That waypoint's position.
         reached: [f64; 2],
     },
+    /// No straight push of any reachable side leads to a pose a plan leaves (see
+    /// [`crate::Planner::escape_push`]).
+    #[error("no escape push: no push of a reachable side, from {clearance:.3} m of clearance, leads to a plan")]
+    NoEscapePush {
+        /// The object's clearance where it is (m).
+        clearance: f64,
+    },
     /// The robot alone (repositioning) found no collision-free path to its goal: the
     /// lattice A* of [`crate::robot_path`] ran out of nodes or of its `max_expansions`
     /// (0 expansions: the goal pose itself is not free).

@@ -25,7 +25,8 @@ pub use feasibility::{
 };
 pub use grid::{OccupancyGrid, MAX_GRID_OBSTACLES};
 pub use planner::{
-    ManipulationPlan, Planner, PlannerConfig, PushAction, Target, MAX_REFERENCE_SAMPLES,
+    ManipulationPlan, Planner, PlannerConfig, PushAction, Target, MAX_ESCAPE_PLANS,
+    MAX_REFERENCE_SAMPLES,
 };
 pub use reposition::RepositionConfig;
 pub use robot_motion::{robot_path, RobotGoal, RobotMotionConfig};

@@ -96,6 +96,12 @@ pub struct PlannerConfig {
     pub rewire_radius: f64,
     /// Clearance the object's centre keeps in the RRT* layer (m).
     pub clearance: f64,
+    /// A start closer to obstacles than `clearance` (a box shoved against a wall) may be
+    /// planned from: near it the clearance asked is the start's own (less 1 cm), growing by
+    /// this much per metre away from it up to `clearance`: `Some(0.5)`. `None`: the full
+    /// clearance from the start on, as in the paper (no edge leaves a tight start). The
+    /// A* layer still checks robot and object footprints along every push.
+    pub start_clearance_ramp: Option<f64>,
     /// Weight of the clearance term: an edge costs `length · (1 + w / clearance)`.
     pub clearance_weight: f64,
     /// Cost of one repositioning (side change), in metres of pushing.
@@ -136,6 +142,7 @@ impl Default for PlannerConfig {
             goal_bias: 0.05,
             rewire_radius: 0.5,
             clearance: 0.12,
+            start_clearance_ramp: Some(0.5),
             clearance_weight: 0.05,
             side_change_cost: 1.0,
             reposition: RepositionConfig::default(),
@@ -218,6 +225,25 @@ struct SearchNode {
     cost: f64,
 }
 
+/// The clearance RRT* asks of the object's centre at a point: the start's own near a tight
+/// start, ramping up to the full clearance (see [`PlannerConfig::start_clearance_ramp`]).
+#[derive(Debug, Clone, Copy)]
+struct AskedClearance {
+    start: Vector2<f64>,
+    from: f64,
+    ramp: f64,
+    full: f64,
+}
+
+impl AskedClearance {
+    fn at(&self, p: Vector2<f64>) -> f64 {
+        (self.from + self.ramp * (p - self.start).norm()).min(self.full)
+    }
+}
+
+/// Most plans [`Planner::escape_push`] tries from the ends of escape pushes.
+pub const MAX_ESCAPE_PLANS: usize = 20;
+
 /// Most samples one pushing reference may have (10⁶: a day of pushing at 10 Hz).
 pub const MAX_REFERENCE_SAMPLES: usize = 1_000_000;
 
@@ -273,6 +299,12 @@ impl PlannerConfig {
                 non_negative(c.clearance_weight),
                 "clearance_weight",
                 "must be ≥ 0 and finite",
+            ),
+            (
+                c.start_clearance_ramp
+                    .is_none_or(|r| positive(r) && r <= 100.0),
+                "start_clearance_ramp",
+                "must be in (0, 100] or none",
             ),
             (
                 non_negative(c.side_change_cost),
@@ -456,6 +488,87 @@ impl Planner {
         self.pushable(side).0
     }
 
+    /// A plan that starts with an escape push, for a pose no plan leaves (a box shoved
+    /// against a wall, or turned across a corridor, with no room to turn it at the pushing
+    /// radius along the path): for each side the robot can reach, pushes of 50, 40, 30, 20
+    /// and 10 cm, straight or turning either way at the pushing radius, whose robot and
+    /// object stay free, taken in order of the room (clearance) they leave the object's
+    /// centre; the first from whose end [`Planner::plan`] succeeds is that push followed by
+    /// the plan (at most [`MAX_ESCAPE_PLANS`] plans are tried). [`NoPlan::NoEscapePush`] if
+    /// none leads on.
+    pub fn escape_push(&self, object: Pose2, target: Target) -> Result<ManipulationPlan, Error> {
+        let object = object.validated()?;
+        let mut candidates: Vec<(f64, usize, DubinsPath, Pose2)> = Vec::new();
+        for s in (0..self.contacts.len()).filter(|&s| self.contacts[s].is_some()) {
+            if !self.can_reposition(object, s) {
+                continue;
+            }
+            let offset = self.contact(s).heading_offset();
+            let heading = object.theta + offset;
+            let start = self.robot_at(object.position(), heading, s);
+            for turn in [0.0, 1.0, -1.0] {
+                for length in [0.5, 0.4, 0.3, 0.2, 0.1] {
+                    // Along an arc of the pushing radius (or straight), in the robot's frame.
+                    let phi = turn * length / self.radius;
+                    let (ahead, aside) = if turn == 0.0 {
+                        (length, 0.0)
+                    } else {
+                        (
+                            self.radius * phi.abs().sin(),
+                            turn * self.radius * (1.0 - phi.cos()),
+                        )
+                    };
+                    let (sin, cos) = start.theta.sin_cos();
+                    let end = Pose2 {
+                        x: start.x + cos * ahead - sin * aside,
+                        y: start.y + sin * ahead + cos * aside,
+                        theta: normalize_angle(start.theta + phi),
+                    };
+                    let Ok(path) = DubinsPath::shortest(start, end, self.radius) else {
+                        continue;
+                    };
+                    if self
+                        .world
+                        .path_collision(self.pushable(s).1, &path, self.config.sampling)
+                        .is_some()
+                    {
+                        continue;
+                    }
+                    let Ok(trajectory) = self.timed(&[path], s) else {
+                        continue;
+                    };
+                    let last = trajectory.last().state;
+                    let to = Pose2 {
+                        theta: normalize_angle(last.theta - offset),
+                        ..last
+                    };
+                    let room = self.world.point_clearance_within(to.position(), 1.0);
+                    candidates.push((room, s, path, to));
+                }
+            }
+        }
+        // Most room first (a stable sort: ties keep the side, turn and length order).
+        candidates.sort_by(|a, b| b.0.total_cmp(&a.0));
+        for (_, side, path, to) in candidates.into_iter().take(MAX_ESCAPE_PLANS) {
+            let Ok(mut rest) = self.plan_layers(to, target) else {
+                continue;
+            };
+            let escape = PushAction {
+                side,
+                trajectory: self.timed(&[path], side)?,
+            };
+            rest.actions.insert(0, escape);
+            rest.object_path.insert(0, object.position());
+            rest.length += path.length();
+            rest.side_changes = rest.actions.len() - 1;
+            return Ok(rest);
+        }
+        Err(NoPlan::NoEscapePush {
+            clearance: self.world.point_clearance_within(object.position(), 1.0),
+        }
+        .into())
+    }
+
     /// Refuses a target the object cannot be pushed to: not finite, outside the map, in an
     /// obstacle, or (a pose) with the object there overlapping one.
     pub fn check_target(&self, target: Target) -> Result<(), Error> {
@@ -535,8 +648,9 @@ impl Planner {
         let goal = target.position();
         #[cfg(feature = "tracing")]
         let timer = Instant::now(); // for the log only: never decides anything
-        let (path, tree, iterations) = self.rrt_star(object.position(), goal, began)?;
-        let waypoints = self.shortcut(&path);
+        let asked = self.asked_from(object.position());
+        let (path, tree, iterations) = self.rrt_star(object.position(), goal, &asked, began)?;
+        let waypoints = self.shortcut(&path, &asked);
         #[cfg(feature = "tracing")]
         tracing::debug!(
             iterations,
@@ -566,22 +680,46 @@ impl Planner {
         })
     }
 
+    /// The clearance asked of the object's centre along its path from `start`.
+    fn asked_from(&self, start: Vector2<f64>) -> AskedClearance {
+        let full = self.config.clearance;
+        let ramp = self.config.start_clearance_ramp;
+        let from = match ramp {
+            Some(_) => (self.world.point_clearance_within(start, full) - 0.01).clamp(0.0, full),
+            None => full,
+        };
+        AskedClearance {
+            start,
+            from,
+            ramp: ramp.unwrap_or(0.0),
+            full,
+        }
+    }
+
     /// A lower bound on the clearance along the segment `a`–`b`, or `None` once it falls
-    /// below `at_least`: clearance is 1-Lipschitz, so between samples `h` apart it can drop
-    /// at most `h/2` below the smaller sampled value.
-    fn edge_clearance(&self, a: Vector2<f64>, b: Vector2<f64>, at_least: f64) -> Option<f64> {
+    /// below what `asked` asks: clearance is 1-Lipschitz, so between samples `h` apart it
+    /// can drop at most `h/2` below the smaller sampled value (and the asked clearance rise
+    /// at most `ramp·h/2`). Samples are 5 cm apart, on the clearance field's fast lower
+    /// bound; where less than the full clearance is asked (near a tight start, where a few
+    /// centimetres matter) they are 1 cm apart, on exact distances.
+    fn edge_clearance(
+        &self,
+        a: Vector2<f64>,
+        b: Vector2<f64>,
+        asked: &AskedClearance,
+    ) -> Option<f64> {
         let d = (b - a).norm();
-        let n = (d / 0.05).ceil().max(1.0) as usize;
+        let tight = asked.at(a).min(asked.at(b)) < asked.full;
+        let spacing = if tight { 0.01 } else { 0.05 };
+        let n = (d / spacing).ceil().max(1.0) as usize;
         let slack = 0.5 * d / n as f64;
         let mut lowest = f64::INFINITY;
         // The cost saturates at 1 m of clearance: no need to look farther.
-        let cap = at_least.max(1.0) + slack;
+        let cap = asked.full.max(1.0) + slack;
         for i in 0..=n {
-            let c = self
-                .world
-                .point_clearance_bound(a + (b - a) * (i as f64 / n as f64), cap)
-                - slack;
-            if c < at_least {
+            let p = a + (b - a) * (i as f64 / n as f64);
+            let c = self.clearance_at(p, cap, tight) - slack;
+            if c < asked.at(p) + asked.ramp * slack {
                 return None;
             }
             lowest = lowest.min(c);
@@ -589,8 +727,18 @@ impl Planner {
         Some(lowest)
     }
 
-    fn edge_cost(&self, a: Vector2<f64>, b: Vector2<f64>) -> Option<f64> {
-        let clear = self.edge_clearance(a, b, self.config.clearance)?;
+    /// The clearance at `p` up to `cap`: exact where `tight`, else the field's lower bound.
+    fn clearance_at(&self, p: Vector2<f64>, cap: f64, tight: bool) -> f64 {
+        if tight {
+            self.world.point_clearance_within(p, cap)
+        } else {
+            self.world.point_clearance_bound(p, cap)
+        }
+    }
+
+    fn edge_cost(&self, a: Vector2<f64>, b: Vector2<f64>, asked: &AskedClearance) -> Option<f64> {
+        // An edge with no clearance at all (a tight start) still has a finite cost.
+        let clear = self.edge_clearance(a, b, asked)?.max(1e-3);
         Some((b - a).norm() * (1.0 + self.config.clearance_weight / clear.min(1.0)))
     }
 
@@ -599,6 +747,7 @@ impl Planner {
         &self,
         start: Vector2<f64>,
         goal: Vector2<f64>,
+        asked: &AskedClearance,
         deadline: Deadline,
     ) -> Result<(Vec<Vector2<f64>>, Vec<(Vector2<f64>, Vector2<f64>)>, usize), Error> {
         let c = &self.config;
@@ -648,7 +797,8 @@ impl Planner {
             } else {
                 sample
             };
-            if self.world.point_clearance_bound(new, c.clearance) < c.clearance {
+            let here = asked.at(new);
+            if self.clearance_at(new, here, here < asked.full) < here {
                 continue;
             }
             let n = nodes.len() as f64;
@@ -657,7 +807,7 @@ impl Planner {
             grid.within(new, radius, &mut near);
             let mut best: Option<(usize, f64)> = None;
             for &i in &near {
-                if let Some(e) = self.edge_cost(nodes[i], new) {
+                if let Some(e) = self.edge_cost(nodes[i], new, asked) {
                     let total = cost[i] + e;
                     if best.is_none_or(|b| total < b.1) {
                         best = Some((i, total));
@@ -676,7 +826,7 @@ impl Planner {
                 if i == p || i == 0 {
                     continue;
                 }
-                if let Some(e) = self.edge_cost(new, nodes[i]) {
+                if let Some(e) = self.edge_cost(new, nodes[i], asked) {
                     if total + e < cost[i] - 1e-12 {
                         let delta = total + e - cost[i];
                         let old = parent[i];
@@ -697,7 +847,7 @@ impl Planner {
         let mut best: Option<(usize, f64)> = None;
         grid.within(goal, c.step, &mut near);
         for &i in &near {
-            if let Some(e) = self.edge_cost(nodes[i], goal) {
+            if let Some(e) = self.edge_cost(nodes[i], goal, asked) {
                 if best.is_none_or(|b| cost[i] + e < b.1) {
                     best = Some((i, cost[i] + e));
                 }
@@ -730,16 +880,12 @@ impl Planner {
     }
 
     /// Greedy shortcutting, then waypoints at most `4·step` apart.
-    fn shortcut(&self, path: &[Vector2<f64>]) -> Vec<Vector2<f64>> {
+    fn shortcut(&self, path: &[Vector2<f64>], asked: &AskedClearance) -> Vec<Vector2<f64>> {
         let mut out = vec![path[0]];
         let mut i = 0;
         while i + 1 < path.len() {
             let mut j = path.len() - 1;
-            while j > i + 1
-                && self
-                    .edge_clearance(path[i], path[j], self.config.clearance)
-                    .is_none()
-            {
+            while j > i + 1 && self.edge_clearance(path[i], path[j], asked).is_none() {
                 j -= 1;
             }
             out.push(path[j]);

@@ -78,11 +78,15 @@ fn a_target_hugging_a_wall_reports_its_clearance() {
 }
 
 #[test]
-fn a_start_too_close_to_a_wall_grows_no_tree() {
-    // 6 cm from the lower wall (clearance 0.12 m): no edge can leave the start.
-    let err = planner(PlannerConfig::default())
-        .plan(Pose2::new(-0.2, -0.89, 0.0).unwrap(), TARGET)
-        .unwrap_err();
+fn with_the_papers_planner_a_start_too_close_to_a_wall_grows_no_tree() {
+    // 6 cm from the lower wall (clearance 0.12 m from the start on): no edge can leave it.
+    // (By default the clearance ramps up from the start's: tests/recovery.rs.)
+    let err = planner(PlannerConfig {
+        start_clearance_ramp: None,
+        ..PlannerConfig::default()
+    })
+    .plan(Pose2::new(-0.2, -0.89, 0.0).unwrap(), TARGET)
+    .unwrap_err();
     match err {
         Error::NoPlan(NoPlan::PathBudget {
             iterations,

@@ -45,11 +45,21 @@ pub mod names {
     ];
 }
 
-/// ComputePlan!: the planner from the object's current pose, inline or on a thread.
+/// ComputePlan!: the planner from the object's current pose, inline or on a thread. A
+/// failed plan is retried (`plan_attempts` in all, RRT* reseeded); then a plan that starts
+/// with an escape push is sought (`Planner::escape_push`; at most `escape_pushes` in a row
+/// before an ordinary plan succeeds).
+#[derive(Default)]
 pub(crate) struct ComputePlan {
     pub pending: Option<mpsc::Receiver<Result<ManipulationPlan, push_planner::Error>>>,
     /// The attempt under way (0: the first).
     pub attempt: u32,
+    /// Whether the attempt under way is an escape push.
+    pub escaping: bool,
+    /// Escape pushes delivered since the last plan.
+    pub escapes: u32,
+    /// Why the last ordinary attempt failed (the task's reason, with the escape's).
+    pub last_failure: String,
 }
 
 impl ComputePlan {
@@ -66,14 +76,18 @@ impl ComputePlan {
                 .wrapping_add(u64::from(self.attempt));
             bb.planner.reseeded(seed)
         };
-        let (object, target) = (bb.object, bb.target);
+        let (object, target, escaping) = (bb.object, bb.target, self.escaping);
+        let work = move || match escaping {
+            true => planner.escape_push(object, target),
+            false => planner.plan(object, target),
+        };
         match bb.config.planning {
             PlanningMode::Deterministic => {
-                let _ = tx.send(planner.plan(object, target));
+                let _ = tx.send(work());
             }
             PlanningMode::Background => {
                 std::thread::spawn(move || {
-                    let _ = tx.send(planner.plan(object, target));
+                    let _ = tx.send(work());
                 });
             }
         }
@@ -91,6 +105,7 @@ impl Action<Blackboard> for ComputePlan {
                 .unwrap_or(crate::events::ReplanReason::PlanExhausted),
         });
         self.attempt = 0;
+        self.escaping = false;
         self.launch(bb);
         Status::Running
     }
@@ -107,6 +122,15 @@ impl Action<Blackboard> for ComputePlan {
                     version: bb.plan_version,
                     actions: plan.actions.len(),
                 });
+                if std::mem::take(&mut self.escaping) {
+                    self.escapes += 1;
+                    bb.events.push(CoordinatorEvent::EscapePush {
+                        side: plan.actions[0].side,
+                        length: escape_length(&plan),
+                    });
+                } else {
+                    self.escapes = 0;
+                }
                 bb.plan = Some(plan);
                 bb.plan_exhausted = false;
                 bb.way_blocked = false;
@@ -124,6 +148,7 @@ impl Action<Blackboard> for ComputePlan {
                     e,
                     push_planner::Error::NoPlan(_) | push_planner::Error::StartInvalid(_)
                 );
+                let e_kind = e.kind();
                 self.attempt += 1;
                 bb.events.push(CoordinatorEvent::PlanFailed {
                     attempt: self.attempt,
@@ -134,12 +159,27 @@ impl Action<Blackboard> for ComputePlan {
                     self.launch(bb);
                     return Status::Running;
                 }
+                // Past the attempts, a way out is sought where no plan was found (a start
+                // the planner refuses has no way out either).
+                let no_plan = matches!(e_kind, "no_plan");
+                if !self.escaping {
+                    self.last_failure = reason.clone();
+                }
+                if no_plan && !self.escaping && self.escapes < bb.config.escape_pushes {
+                    self.escaping = true;
+                    self.launch(bb);
+                    return Status::Running;
+                }
                 bb.fail(
                     names::COMPUTE_PLAN,
-                    format!(
-                        "{reason} (attempt {} of {})",
-                        self.attempt, bb.config.plan_attempts
-                    ),
+                    if self.escaping {
+                        format!(
+                            "{}; {reason} (after {} attempts)",
+                            self.last_failure, self.attempt
+                        )
+                    } else {
+                        format!("{reason} (after {} attempts)", self.attempt)
+                    },
                 )
             }
             Err(mpsc::TryRecvError::Empty) => Status::Running,
@@ -154,6 +194,15 @@ impl Action<Blackboard> for ComputePlan {
         // The planner cannot be interrupted; its thread ends within its iteration budget and
         // the result, arriving on a dropped channel, is discarded.
         self.pending = None;
+    }
+}
+
+/// How far the first (straight, escape) push of `plan` moves the object (m).
+fn escape_length(plan: &ManipulationPlan) -> f64 {
+    let samples = plan.actions[0].trajectory.samples();
+    match (samples.first(), samples.last()) {
+        (Some(a), Some(b)) => (b.state.position() - a.state.position()).norm(),
+        _ => 0.0,
     }
 }
 

@@ -46,10 +46,7 @@ const OBJECT: Pose2 = Pose2 {
 fn planned(c: &mut Coordinator) -> &mut Blackboard {
     let bb = c.blackboard_mut();
     place(bb, Pose2::new(-0.6, -0.7, 0.0).unwrap(), OBJECT);
-    let mut plan = ComputePlan {
-        pending: None,
-        attempt: 0,
-    };
+    let mut plan = ComputePlan::default();
     assert_eq!(plan.on_start(bb), Status::Running);
     assert_eq!(plan.on_running(bb), Status::Success);
     let robot = bb.contact().unwrap().robot_pose(OBJECT);
@@ -75,10 +72,7 @@ fn compute_plan_delivers_a_versioned_plan_or_fails_with_a_reason() {
     // From inside the lower block's shadow to a target in a closed pocket: no plan.
     bb.events.clear();
     bb.object = Pose2::new(2.5, 0.0, 0.0).unwrap(); // outside the map
-    let mut plan = ComputePlan {
-        pending: None,
-        attempt: 0,
-    };
+    let mut plan = ComputePlan::default();
     plan.on_start(bb);
     // Retried from the pose of the moment, reseeded, until `plan_attempts` have failed.
     assert_eq!(bb.config.plan_attempts, 3);
@@ -93,7 +87,12 @@ fn compute_plan_delivers_a_versioned_plan_or_fails_with_a_reason() {
             } if *attempt == k as u32 + 1 && reason.contains("outside")));
     }
     assert_eq!(bb.events.len(), 4);
-    assert!(bb.failure.as_ref().unwrap().1.ends_with("(attempt 3 of 3)"));
+    assert!(bb
+        .failure
+        .as_ref()
+        .unwrap()
+        .1
+        .ends_with("(after 3 attempts)"));
     // A target no plan can reach is not retried.
     bb.events.clear();
     bb.object = OBJECT;

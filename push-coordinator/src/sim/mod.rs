@@ -242,7 +242,8 @@ impl SimWorld {
     }
 
     /// Advances the plant `dt` seconds under the last command, applying disturbances that
-    /// fall due. Returns those applied.
+    /// fall due. Returns those that took effect: a displacement or a wall that would
+    /// overlap the robot or an obstacle is not applied (the hand misses) and not returned.
     pub fn advance(&mut self, dt: f64) -> Result<Vec<Disturbance>, push_mechanics::Error> {
         let mut inner = lock(&self.inner);
         let end = inner.plant.time() + dt;
@@ -255,10 +256,10 @@ impl SimWorld {
                 let out = inner.plant.step(until, u)?;
                 inner.note(out);
             }
-            match &d {
+            let took_effect = match &d {
                 Disturbance::Displace { pose, .. } => {
                     // An overlapping placement is refused by the plant: the hand misses.
-                    let _ = inner.plant.displace_object(*pose);
+                    inner.plant.displace_object(*pose).is_ok()
                 }
                 Disturbance::Shove {
                     at,
@@ -272,16 +273,22 @@ impl SimWorld {
                         Vector2::new(velocity[0], velocity[1]),
                         *omega,
                     )?;
+                    true
                 }
                 Disturbance::Wall { vertices, .. } => {
                     // Overlapping the robot or the object, the wall cannot be put down.
-                    if inner.plant.add_obstacle(vertices).is_ok() {
+                    let added = inner.plant.add_obstacle(vertices).is_ok();
+                    if added {
                         if let Ok(polygon) = ConvexPolygon::new(vertices) {
                             inner.known.push(polygon);
                             inner.known_version += 1;
                         }
                     }
+                    added
                 }
+            };
+            if !took_effect {
+                continue;
             }
             let t = inner.plant.time();
             inner.applied.push((t, d.clone()));

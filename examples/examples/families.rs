@@ -1,0 +1,39 @@
+//! Scenario families over many seeds: `cargo run --release -p push-examples --example
+//! families -- --seeds 200` prints, per family, the successes on the true pose, the contacts
+//! with obstacles, the disturbances the plant could not apply and every failure's reason.
+
+use clap::Parser;
+use push_examples::cli::FamiliesCli;
+use push_examples::families::{run, Family};
+
+fn main() {
+    let cli = FamiliesCli::parse();
+    let families = if cli.family.is_empty() {
+        Family::ALL.to_vec()
+    } else {
+        cli.family.clone()
+    };
+    println!(
+        "| family | seeds | succeed on the true pose | contacts | disturbance missed | plans | escape pushes |"
+    );
+    println!("|---|---|---|---|---|---|---|");
+    let mut failures = Vec::new();
+    for f in families {
+        let c = run(f, cli.first..cli.first + cli.seeds, cli.threads as usize);
+        println!(
+            "| {} | {} | {} ({:.1} %) | {} | {} | {} | {} |",
+            f.name(),
+            c.seeds,
+            c.succeeded,
+            100.0 * c.succeeded as f64 / c.seeds as f64,
+            c.contacts,
+            c.missed_disturbances,
+            c.plans,
+            c.escapes
+        );
+        failures.extend(c.failures.into_iter().map(|(s, why)| (f.name(), s, why)));
+    }
+    for (family, seed, why) in failures {
+        println!("{family} seed {seed}: {why}");
+    }
+}

@@ -1,0 +1,245 @@
+//! Scenario families: the corridor task with one kind of trouble each, drawn from a seed, so
+//! that success can be counted over hundreds of seeds (the `families` example) and held to
+//! a lower bound in the tests.
+//!
+//! Every family draws the plant's friction within ±30 % of the model's (the authors' 0.35
+//! floor, 0.2 bumper) and keeps the default motion-capture noise (σ 2 mm / 0.02 rad). An
+//! episode succeeds when the coordinator reports success **and** the object's true pose is
+//! within the target tolerance; contacts count every robot or object move the plant refused
+//! because it would enter an obstacle.
+
+use crate::Scenario;
+use push_coordinator::Disturbance;
+use push_mechanics::{Pose2, SplitMix64, Vector2};
+use std::f64::consts::PI;
+
+/// One kind of trouble on the corridor task.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Family {
+    /// No disturbance.
+    Corridor,
+    /// A sideways hand shove mid-push: 0.4–1.1 m/s for 0.1 s (4–11 cm) in any direction,
+    /// at 15–45 s.
+    Shove,
+    /// The object put down 5–15 cm from a wall (the left block's side, either corridor
+    /// wall, the outer walls near the start), turned by at most [`HEADING_SPREAD`], at
+    /// 15–45 s.
+    NearWall,
+    /// The object put down inside the corridor, turned by at most [`HEADING_SPREAD`], at
+    /// 15–45 s.
+    IntoCorridor,
+    /// A 0.5 × 0.05 m wall put down across every plan's way at 6–14 s.
+    Wall,
+}
+
+impl Family {
+    /// All of them, in the order above.
+    pub const ALL: [Family; 5] = [
+        Family::Corridor,
+        Family::Shove,
+        Family::NearWall,
+        Family::IntoCorridor,
+        Family::Wall,
+    ];
+
+    /// Its name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Family::Corridor => "corridor",
+            Family::Shove => "shove",
+            Family::NearWall => "near-wall",
+            Family::IntoCorridor => "into-corridor",
+            Family::Wall => "wall",
+        }
+    }
+
+    /// The wall of [`Family::Wall`] (world frame, m).
+    pub const WALL: [[f64; 2]; 4] = [[-0.25, 0.0], [0.25, 0.0], [0.25, 0.05], [-0.25, 0.05]];
+
+    /// The family's scenario for `seed` (the same seed gives the same scenario).
+    pub fn scenario(self, seed: u64) -> Scenario {
+        // Distinct streams per family, so that families do not share their draws.
+        let mut rng = SplitMix64::new(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ self as u64);
+        let plant_mu_contact = 0.2 * (0.7 + 0.6 * rng.uniform());
+        let plant_mu_ground = 0.35 * (0.7 + 0.6 * rng.uniform());
+        let mid_push = 15.0 + 30.0 * rng.uniform();
+        let disturbances = match self {
+            Family::Corridor => vec![],
+            Family::Shove => {
+                let speed = 0.4 + 0.7 * rng.uniform();
+                let direction = 2.0 * PI * rng.uniform();
+                vec![Disturbance::Shove {
+                    at: mid_push,
+                    duration: 0.1,
+                    velocity: [speed * direction.cos(), speed * direction.sin()],
+                    omega: 0.0,
+                }]
+            }
+            Family::NearWall => vec![Disturbance::Displace {
+                at: mid_push,
+                pose: near_wall(&mut rng),
+            }],
+            Family::IntoCorridor => vec![Disturbance::Displace {
+                at: mid_push,
+                pose: Pose2 {
+                    x: 0.4 + 0.7 * rng.uniform(),
+                    y: 0.4 + 0.2 * rng.uniform(),
+                    theta: HEADING_SPREAD * (2.0 * rng.uniform() - 1.0),
+                },
+            }],
+            Family::Wall => vec![Disturbance::Wall {
+                at: 6.0 + 8.0 * rng.uniform(),
+                vertices: Self::WALL.to_vec(),
+            }],
+        };
+        Scenario {
+            seed,
+            plant_mu_contact,
+            plant_mu_ground,
+            disturbances,
+            ..Scenario::default()
+        }
+    }
+}
+
+/// Displaced boxes are put down turned by at most this much (rad) from the walls' axes: a
+/// hand or a shove seldom turns a box further, and a square box turned near 45° in a
+/// 0.5 m corridor leaves the robot no full-side push that fits (measured: with any heading,
+/// 35 % of near-wall and 75 % of into-corridor seeds succeed).
+pub const HEADING_SPREAD: f64 = 0.3;
+
+/// A pose whose box (the default 9 cm square) lies 5–15 cm from one of the walls the task
+/// passes: the gap is measured along the wall's normal, for the box's heading.
+fn near_wall(rng: &mut SplitMix64) -> Pose2 {
+    let gap = 0.05 + 0.10 * rng.uniform();
+    let theta = HEADING_SPREAD * (2.0 * rng.uniform() - 1.0);
+    let half = 0.045 * (theta.cos().abs() + theta.sin().abs());
+    let along = rng.uniform();
+    let (x, y) = match (rng.uniform() * 5.0) as usize {
+        // The left block's left face (x = 0.25), below the corridor.
+        0 => (0.25 - half - gap, -0.6 + 0.7 * along),
+        // The corridor's floor (the left block's top, y = 0.25).
+        1 => (0.35 + 0.8 * along, 0.25 + half + gap),
+        // The corridor's ceiling (the upper block's bottom, y = 0.75).
+        2 => (0.35 + 0.8 * along, 0.75 - half - gap),
+        // The outer left wall (x = −0.7).
+        3 => (-0.7 + half + gap, -0.6 + 1.2 * along),
+        // The outer bottom wall (y = −0.95).
+        _ => (-0.5 + 0.6 * along, -0.95 + half + gap),
+    };
+    Pose2 { x, y, theta }
+}
+
+/// What a family's seeds came to.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FamilyCount {
+    /// Seeds run.
+    pub seeds: usize,
+    /// Succeeded on the true pose.
+    pub succeeded: usize,
+    /// Robot or object moves the plant refused (contacts with obstacles), over all seeds.
+    pub contacts: usize,
+    /// Seeds whose disturbance the plant could not apply (the hand missed: the pose
+    /// overlapped the robot or an obstacle, or the wall the robot).
+    pub missed_disturbances: usize,
+    /// Replans over all seeds (the first plan included) and escape pushes among them.
+    pub plans: usize,
+    /// Plans that started with an escape push.
+    pub escapes: usize,
+    /// The seeds that did not succeed, with why.
+    pub failures: Vec<(u64, String)>,
+}
+
+/// Runs `family` for `seeds` on `threads` worker threads (the count does not depend on it).
+pub fn run(family: Family, seeds: std::ops::Range<u64>, threads: usize) -> FamilyCount {
+    let list: Vec<u64> = seeds.collect();
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let mut results: Vec<(u64, Outcome)> = std::thread::scope(|scope| {
+        let workers: Vec<_> = (0..threads.max(1))
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut mine = Vec::new();
+                    loop {
+                        let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        let Some(&seed) = list.get(k) else {
+                            break mine;
+                        };
+                        mine.push((seed, outcome(family, seed)));
+                    }
+                })
+            })
+            .collect();
+        workers
+            .into_iter()
+            .flat_map(|w| w.join().expect("a family worker panicked"))
+            .collect()
+    });
+    results.sort_by_key(|r| r.0);
+    let mut count = FamilyCount {
+        seeds: results.len(),
+        ..FamilyCount::default()
+    };
+    for (seed, o) in results {
+        count.contacts += o.contacts;
+        count.plans += o.plans;
+        count.escapes += o.escapes;
+        count.missed_disturbances += usize::from(o.missed);
+        match o.failure {
+            None => count.succeeded += 1,
+            Some(why) => count.failures.push((seed, why)),
+        }
+    }
+    count
+}
+
+struct Outcome {
+    failure: Option<String>,
+    contacts: usize,
+    missed: bool,
+    plans: usize,
+    escapes: usize,
+}
+
+fn outcome(family: Family, seed: u64) -> Outcome {
+    let s = family.scenario(seed);
+    let planned = s.disturbances.len();
+    let e = match s.run(|_, _, _| {}) {
+        Ok(e) => e,
+        Err(e) => {
+            return Outcome {
+                failure: Some(format!("the episode could not run: {e}")),
+                contacts: 0,
+                missed: false,
+                plans: 0,
+                escapes: 0,
+            }
+        }
+    };
+    let goal = Vector2::new(s.target.x, s.target.y);
+    let error = (e.final_object.position() - goal).norm();
+    let tolerance = s
+        .coordinator_config()
+        .map_or(f64::INFINITY, |c| c.target_tolerance);
+    let failure = if !e.success {
+        Some(e.reason.clone())
+    } else if error > tolerance {
+        Some(format!(
+            "reported success, but the true error is {error:.4} m"
+        ))
+    } else {
+        None
+    };
+    let escapes = e
+        .log
+        .events()
+        .iter()
+        .filter(|(_, e)| matches!(e, push_coordinator::CoordinatorEvent::EscapePush { .. }))
+        .count();
+    Outcome {
+        failure,
+        contacts: e.collisions,
+        missed: e.log.disturbances.len() < planned,
+        plans: e.log.plans.len(),
+        escapes,
+    }
+}
