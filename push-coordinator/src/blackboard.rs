@@ -3,7 +3,9 @@
 
 use crate::config::{CoordinatorConfig, FeasibilityCondition};
 use crate::events::{CoordinatorEvent, ReplanReason};
-use push_mechanics::{proper_contact, ConvexPolygon, Pose2, ReferenceTrajectory, SideContact};
+use push_mechanics::{
+    integrate_arc, proper_contact, ConvexPolygon, Pose2, ReferenceTrajectory, SideContact, Unicycle,
+};
 use push_mpc::{prediction_converges, LtvMpc, MpcSolution};
 use push_planner::{
     CollisionWorld, FeasibilityChecker, Footprint, ManipulationPlan, Planner, Target,
@@ -273,6 +275,22 @@ impl Blackboard {
             .map(|v| [o.x + c * v.x - s * v.y, o.y + s * v.x + c * v.y])
             .collect();
         ConvexPolygon::new(&placed).ok()
+    }
+
+    /// Whether `u`, held for one control period, would take the robot (alone) within 5 mm of
+    /// an obstacle, closer than it already is: its sweep checked at five poses. The guard on
+    /// the repositioning moves, for what their paths did not foresee (tracking error, noise,
+    /// an object moved since).
+    pub(crate) fn drives_into_obstacle(&self, u: Unicycle) -> bool {
+        const GUARD: f64 = 0.005;
+        let period = self.config.control_period.as_secs_f64();
+        let fp = &self.robot_footprint;
+        let now = self.world.separation(fp, self.robot, GUARD);
+        (1..=5).any(|k| {
+            let p = integrate_arc(self.robot, u, period * k as f64 / 5.0);
+            let after = self.world.separation(fp, p, GUARD);
+            after < GUARD && after < now
+        })
     }
 
     /// ProperContact? (Fig. 5) on the current action's side.

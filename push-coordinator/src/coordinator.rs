@@ -484,14 +484,23 @@ impl Coordinator {
                 }
             }
         }
-        Ok(match &mut bb.mode {
-            Mode::Idle => None,
-            Mode::Push => bb.solution.as_ref().map(|(_, s)| s.command),
+        let (robot, tolerance) = (bb.robot, bb.config.waypoints);
+        let u = match &mut bb.mode {
+            Mode::Idle => return Ok(None),
+            Mode::Push => return Ok(bb.solution.as_ref().map(|(_, s)| s.command)),
             Mode::Drive { goals, next, .. } => {
-                self.pose_controller
-                    .follow(bb.robot, goals, next, bb.config.waypoints)
+                self.pose_controller.follow(robot, goals, next, tolerance)
             }
-        })
+        };
+        // A command that would take the robot into an obstacle is not sent; the move ends
+        // here and its leaf plans a new path from where the robot is.
+        if u.is_some_and(|u| bb.drives_into_obstacle(u)) {
+            if let Mode::Drive { goals, next, .. } = &mut bb.mode {
+                *next = goals.len();
+            }
+            return Ok(None);
+        }
+        Ok(u)
     }
 }
 

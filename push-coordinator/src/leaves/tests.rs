@@ -264,3 +264,20 @@ fn push_tracks_by_time_finishes_actions_and_reports_lost_contact() {
     assert!(matches!(bb.events[..], [CoordinatorEvent::ContactLost]));
     assert_eq!(bb.mode, Mode::Idle);
 }
+
+#[test]
+fn the_move_guard_stops_a_command_into_a_wall_but_not_one_away_from_it() {
+    let mut c = corridor();
+    let bb = c.blackboard_mut();
+    // Facing the left wall (x = −0.7), its bumper 2 cm or so from it.
+    let front = push_mechanics::PusherGeometry::turtlebot3_burger()
+        .footprint()
+        .iter()
+        .map(|v| v.x)
+        .fold(f64::MIN, f64::max);
+    bb.robot = Pose2::new(-0.7 + front + 0.02, -0.3, std::f64::consts::PI).unwrap();
+    let fast = push_mechanics::Unicycle::new(0.22, 0.0);
+    assert!(bb.drives_into_obstacle(fast), "2.2 cm on, into the wall");
+    assert!(!bb.drives_into_obstacle(push_mechanics::Unicycle::new(-0.22, 0.0)));
+    assert!(!bb.drives_into_obstacle(push_mechanics::Unicycle::new(0.05, 0.0)));
+}
