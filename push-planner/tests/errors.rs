@@ -2,20 +2,11 @@
 //! with the obstacle it hits, RRT*'s budget with how close it came, A*'s last reachable
 //! waypoint, the radius with R_min; map errors name the file, the line and the field.
 
-use push_mechanics::{ObjectShape, Pose2, PusherGeometry, SideContact, Vector2};
+use push_mechanics::{Pose2, Vector2};
 use push_planner::*;
 
-fn planner(config: PlannerConfig) -> Planner {
-    let contacts = SideContact::all_sides(
-        &ObjectShape::square(0.09).unwrap(),
-        &PusherGeometry::turtlebot3_burger(),
-        0.2,
-    )
-    .unwrap();
-    Planner::new(&contacts, CollisionWorld::authors_arena(), config).unwrap()
-}
-
-const TARGET: Target = Target::Position(Vector2::new(1.9, 1.0));
+mod common;
+use common::{planner, TARGET};
 
 #[test]
 fn a_start_in_a_block_names_the_block() {

@@ -7,18 +7,8 @@ use push_mechanics::{
 };
 use push_planner::*;
 
-fn contacts() -> Vec<Option<push_mechanics::SideContact>> {
-    push_mechanics::SideContact::all_sides(
-        &ObjectShape::square(0.09).unwrap(),
-        &PusherGeometry::turtlebot3_burger(),
-        0.2,
-    )
-    .unwrap()
-}
-
-fn planner(config: PlannerConfig) -> Planner {
-    Planner::new(&contacts(), CollisionWorld::authors_arena(), config).unwrap()
-}
+mod common;
+use common::{contacts, planner};
 
 const START: Pose2 = Pose2 {
     x: -0.35,

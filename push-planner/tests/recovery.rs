@@ -1,20 +1,11 @@
 //! Starts no ordinary plan leaves: a box close to a wall (the RRT* clearance relaxed near
 //! the start), and a box with no room to turn away at the pushing radius (an escape push).
 
-use push_mechanics::{ObjectShape, Pose2, PusherGeometry, SideContact, Vector2};
+use push_mechanics::{Pose2, Vector2};
 use push_planner::*;
 
-fn planner(config: PlannerConfig) -> Planner {
-    let contacts = SideContact::all_sides(
-        &ObjectShape::square(0.09).unwrap(),
-        &PusherGeometry::turtlebot3_burger(),
-        0.2,
-    )
-    .unwrap();
-    Planner::new(&contacts, CollisionWorld::authors_arena(), config).unwrap()
-}
-
-const TARGET: Target = Target::Position(Vector2::new(1.9, 1.0));
+mod common;
+use common::{planner, TARGET};
 
 #[test]
 fn regression_a_box_7_cm_from_a_wall_is_planned_from_not_refused_by_rrt_star() {
@@ -100,13 +91,7 @@ fn with_nowhere_to_go_there_is_no_escape_and_the_error_says_so() {
             .add_obstacle(push_mechanics::ConvexPolygon::rectangle(r[0], r[1], r[2], r[3]).unwrap())
             .unwrap();
     }
-    let contacts = SideContact::all_sides(
-        &ObjectShape::square(0.09).unwrap(),
-        &PusherGeometry::turtlebot3_burger(),
-        0.2,
-    )
-    .unwrap();
-    let p = Planner::new(&contacts, world, PlannerConfig::default()).unwrap();
+    let p = Planner::new(&common::contacts(), world, PlannerConfig::default()).unwrap();
     let e = p
         .escape_push(
             Pose2::new(0.0, 0.0, 0.0).unwrap(),
