@@ -4,7 +4,8 @@
 use crate::config::{CoordinatorConfig, FeasibilityCondition};
 use crate::events::{CoordinatorEvent, ReplanReason};
 use push_mechanics::{
-    integrate_arc, proper_contact, ConvexPolygon, Pose2, ReferenceTrajectory, SideContact, Unicycle,
+    integrate_arc, proper_contact, ConvexPolygon, Pose2, ReferenceTrajectory, SideContact,
+    Unicycle, Vector2,
 };
 use push_mpc::{prediction_converges, LtvMpc, MpcSolution};
 use push_planner::{
@@ -39,6 +40,9 @@ pub struct Blackboard {
     pub(crate) object: Pose2,
     /// The last `target_window` object measurements, for ObjectAtTarget?.
     pub(crate) recent_objects: std::collections::VecDeque<Pose2>,
+    /// The object's measured positions of the last second, with their task times, for its
+    /// speed.
+    pub(crate) object_track: std::collections::VecDeque<(Duration, Vector2<f64>)>,
     pub(crate) target: Target,
     pub(crate) config: CoordinatorConfig,
     pub(crate) world: CollisionWorld,
@@ -105,6 +109,43 @@ impl Blackboard {
             self.recent_objects.pop_front();
         }
         self.recent_objects.push_back(object);
+        while self
+            .object_track
+            .front()
+            .is_some_and(|(t, _)| self.now.saturating_sub(*t) > Duration::from_secs(1))
+        {
+            self.object_track.pop_front();
+        }
+        self.object_track.push_back((self.now, object.position()));
+    }
+
+    /// The object's speed (m/s) over the last second of measurements: the mean of the
+    /// newest third against the mean of the oldest, over the time between them. `None`
+    /// until the measurements span 0.3 s.
+    pub(crate) fn object_speed(&self) -> Option<f64> {
+        let n = self.object_track.len();
+        let k = n / 3;
+        if k == 0 {
+            return None;
+        }
+        let mean = |part: &mut dyn Iterator<Item = &(Duration, Vector2<f64>)>| {
+            let (mut t, mut p) = (0.0, Vector2::zeros());
+            for (ti, pi) in part {
+                t += ti.as_secs_f64();
+                p += pi;
+            }
+            (t / k as f64, p / k as f64)
+        };
+        let (t0, p0) = mean(&mut self.object_track.iter().take(k));
+        let (t1, p1) = mean(&mut self.object_track.iter().skip(n - k));
+        (t1 - t0 >= 0.3).then(|| (p1 - p0).norm() / (t1 - t0))
+    }
+
+    /// Whether the object is at rest: slower than `rest_speed`, or not yet measured long
+    /// enough to tell.
+    pub(crate) fn object_at_rest(&self) -> bool {
+        self.object_speed()
+            .is_none_or(|v| v <= self.config.rest_speed)
     }
 
     /// ObjectAtTarget?: the mean of the last `target_window` measurements within the

@@ -116,6 +116,12 @@ pub struct CoordinatorConfig {
     /// at most this many times in a row before an ordinary plan succeeds: 2. 0: fail the
     /// task once the attempts have failed.
     pub escape_pushes: u32,
+    /// ComputePlan! plans from an object at rest: it waits while the object's measured
+    /// speed (over the last second) is above this (m/s): 0.02, ten times what 2 mm of
+    /// motion-capture noise fakes…
+    pub rest_speed: f64,
+    /// …but at most this long: 2 s (a box that keeps moving is planned from anyway).
+    pub rest_wait: Duration,
 }
 
 impl Default for CoordinatorConfig {
@@ -149,6 +155,8 @@ impl Default for CoordinatorConfig {
             move_timeout: Duration::from_secs(30),
             plan_attempts: 3,
             escape_pushes: 2,
+            rest_speed: 0.02,
+            rest_wait: Duration::from_secs(2),
         }
     }
 }
@@ -165,6 +173,7 @@ impl CoordinatorConfig {
             (self.max_clock_jump, "max_clock_jump"),
             (self.move_timeout, "move_timeout"),
             (self.max_prediction_age, "max_prediction_age"),
+            (self.rest_wait, "rest_wait"),
         ] {
             if d.is_zero() || d > 24 * hour {
                 return bad(&format!("{what} must be positive and at most a day"));
@@ -188,6 +197,7 @@ impl CoordinatorConfig {
             (self.align_tolerance.0, "align_tolerance distance"),
             (self.align_tolerance.1, "align_tolerance heading"),
             (self.mu_contact, "mu_contact"),
+            (self.rest_speed, "rest_speed"),
             (self.target_heading_tolerance, "target_heading_tolerance"),
         ] {
             if !(v.is_finite() && v > 0.0) {

@@ -140,6 +140,7 @@ impl Coordinator {
             robot: Pose2::default(),
             object: Pose2::default(),
             recent_objects: std::collections::VecDeque::new(),
+            object_track: std::collections::VecDeque::new(),
             robot_footprint: Footprint::robot(&pusher)?,
             target: task.target,
             config,

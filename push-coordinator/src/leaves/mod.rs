@@ -60,6 +60,8 @@ pub(crate) struct ComputePlan {
     pub escapes: u32,
     /// Why the last ordinary attempt failed (the task's reason, with the escape's).
     pub last_failure: String,
+    /// Since when it waits for the object to come to rest (`None`: not waiting).
+    pub waiting: Option<Duration>,
 }
 
 impl ComputePlan {
@@ -106,11 +108,22 @@ impl Action<Blackboard> for ComputePlan {
         });
         self.attempt = 0;
         self.escaping = false;
-        self.launch(bb);
-        Status::Running
+        self.pending = None;
+        // A box still sliding (after a shove, in a hand) is planned from once it stops.
+        self.waiting = Some(bb.now);
+        self.on_running(bb)
     }
 
     fn on_running(&mut self, bb: &mut Blackboard) -> Status {
+        if let Some(since) = self.waiting {
+            if !bb.object_at_rest() && bb.now.saturating_sub(since) < bb.config.rest_wait {
+                return Status::Running;
+            }
+            self.waiting = None;
+            self.launch(bb);
+            // Planning inline delivers on the next tick, as planning on a thread would.
+            return Status::Running;
+        }
         let Some(rx) = &self.pending else {
             return bb.fail(names::COMPUTE_PLAN, "no planning under way");
         };

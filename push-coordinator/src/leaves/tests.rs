@@ -281,3 +281,56 @@ fn the_move_guard_stops_a_command_into_a_wall_but_not_one_away_from_it() {
     assert!(!bb.drives_into_obstacle(push_mechanics::Unicycle::new(-0.22, 0.0)));
     assert!(!bb.drives_into_obstacle(push_mechanics::Unicycle::new(0.05, 0.0)));
 }
+
+#[test]
+fn compute_plan_waits_for_a_sliding_box_to_come_to_rest_but_not_for_ever() {
+    let mut c = corridor();
+    let bb = c.blackboard_mut();
+    place(bb, Pose2::new(-0.6, -0.7, 0.0).unwrap(), OBJECT);
+    // The box slides at 0.1 m/s for a second, measured every 0.1 s.
+    for k in 0..=10 {
+        bb.now = Duration::from_millis(100 * k);
+        bb.measured_object(Pose2 {
+            x: OBJECT.x + 0.01 * k as f64,
+            ..OBJECT
+        });
+    }
+    assert!((bb.object_speed().unwrap() - 0.1).abs() < 1e-9);
+    let mut plan = ComputePlan::default();
+    assert_eq!(plan.on_start(bb), Status::Running);
+    assert!(plan.pending.is_none(), "no planning while it slides");
+    // It stops: once the last second holds no motion, planning starts.
+    let rest = bb.object;
+    let mut started = None;
+    for k in 11..=30 {
+        bb.now = Duration::from_millis(100 * k);
+        bb.measured_object(rest);
+        plan.on_running(bb);
+        if plan.pending.is_some() && started.is_none() {
+            started = Some(k);
+        }
+    }
+    let k = started.expect("planned once at rest");
+    assert!((13..=20).contains(&k), "started at step {k}");
+    assert!(bb.plan.is_some());
+    // A box that never stops is planned from after `rest_wait`.
+    let mut plan = ComputePlan::default();
+    let t0 = bb.now;
+    let mut started = None;
+    for k in 1..=50 {
+        bb.now = t0 + Duration::from_millis(100 * k);
+        bb.measured_object(Pose2 {
+            x: rest.x + 0.01 * k as f64,
+            ..rest
+        });
+        match k {
+            ..=9 => continue,
+            10 => plan.on_start(bb),
+            _ => plan.on_running(bb),
+        };
+        if plan.pending.is_some() && started.is_none() {
+            started = Some(k);
+        }
+    }
+    assert_eq!(started, Some(30), "after rest_wait (2 s)");
+}
