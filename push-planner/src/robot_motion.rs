@@ -206,11 +206,13 @@ impl Query<'_> {
         }
     }
 
-    /// The motions from `at` to `goal`: turn to face it (forwards or backwards, the
+    /// The cost of joining `goal` from `at`: turn to face it (forwards or backwards, the
     /// cheaper that is free), drive there, turn to its heading. `None` if neither is free.
-    fn join(&self, at: Pose2, goal: Pose2) -> Option<(f64, Vec<Motion>)> {
+    /// (The follower's pose law drives this last short stretch itself, converging on
+    /// position and heading together; the check bounds where it goes.)
+    fn join(&self, at: Pose2, goal: Pose2) -> Option<f64> {
         let d = goal.position() - at.position();
-        let mut best: Option<(f64, Vec<Motion>)> = None;
+        let mut best: Option<f64> = None;
         let bearing = d.y.atan2(d.x);
         let headings: &[f64] = if d.norm() < 1e-9 {
             &[]
@@ -240,11 +242,11 @@ impl Query<'_> {
         }
         for motions in candidates {
             let cost: f64 = motions.iter().map(|m| self.cost(*m)).sum();
-            if best.as_ref().is_some_and(|(b, _)| *b <= cost) {
+            if best.is_some_and(|b| b <= cost) {
                 continue;
             }
             if motions.iter().all(|m| self.motion_free(*m)) {
-                best = Some((cost, motions));
+                best = Some(cost);
             }
         }
         best
@@ -353,15 +355,15 @@ pub fn robot_path(
     });
     let mut expansions = 0;
     let mut closest = heuristic(start);
-    // The cheapest complete path found so far: its cost, last node and joining motions.
-    let mut done: Option<(f64, Node, Vec<Motion>)> = None;
+    // The cheapest complete path found so far: its cost and last lattice node.
+    let mut done: Option<(f64, Node)> = None;
     while let Some(Open {
         cost,
         node,
         priority,
     }) = open.pop()
     {
-        if done.as_ref().is_some_and(|(c, _, _)| *c <= priority) {
+        if done.is_some_and(|(c, _)| c <= priority) {
             break;
         }
         if best_cost.get(&node).is_some_and(|&b| b < cost) {
@@ -376,15 +378,15 @@ pub fn robot_path(
         match goal {
             RobotGoal::AwayFrom { point, distance } => {
                 if (at.position() - point).norm() >= distance {
-                    done = Some((cost, node, Vec::new()));
+                    done = Some((cost, node));
                     break;
                 }
             }
             RobotGoal::Pose(g) => {
                 if (g.position() - at.position()).norm() <= join_within {
-                    if let Some((extra, motions)) = query.join(at, g) {
-                        if done.as_ref().is_none_or(|(c, _, _)| cost + extra < *c) {
-                            done = Some((cost + extra, node, motions));
+                    if let Some(extra) = query.join(at, g) {
+                        if done.is_none_or(|(c, _)| cost + extra < c) {
+                            done = Some((cost + extra, node));
                         }
                     }
                 }
@@ -436,16 +438,13 @@ pub fn robot_path(
             });
         }
     }
-    let Some((_, last, joining)) = done else {
+    let Some((_, last)) = done else {
         return Err(NoPlan::RobotPath {
             expansions,
             closest,
         }
         .into());
     };
-    // The joining motions were checked; the follower's pose law drives that last short
-    // stretch (within 2.5 cells) itself, converging on position and heading together.
-    let _ = joining;
     let mut motions = Vec::new();
     let mut n = last;
     while let Some((parent, m)) = came_from.get(&n) {

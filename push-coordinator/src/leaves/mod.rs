@@ -161,7 +161,7 @@ impl Action<Blackboard> for ComputePlan {
                     e,
                     push_planner::Error::NoPlan(_) | push_planner::Error::StartInvalid(_)
                 );
-                let e_kind = e.kind();
+                let no_plan = matches!(e, push_planner::Error::NoPlan(_));
                 self.attempt += 1;
                 bb.events.push(CoordinatorEvent::PlanFailed {
                     attempt: self.attempt,
@@ -172,12 +172,11 @@ impl Action<Blackboard> for ComputePlan {
                     self.launch(bb);
                     return Status::Running;
                 }
-                // Past the attempts, a way out is sought where no plan was found (a start
-                // the planner refuses has no way out either).
-                let no_plan = matches!(e_kind, "no_plan");
                 if !self.escaping {
                     self.last_failure = reason.clone();
                 }
+                // Past the attempts, a way out is sought where no plan was found (a start
+                // the planner refuses has no way out either).
                 if no_plan && !self.escaping && self.escapes < bb.config.escape_pushes {
                     self.escaping = true;
                     self.launch(bb);
