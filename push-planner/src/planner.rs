@@ -498,7 +498,7 @@ impl Planner {
     /// none leads on.
     pub fn escape_push(&self, object: Pose2, target: Target) -> Result<ManipulationPlan, Error> {
         let object = object.validated()?;
-        let mut candidates: Vec<(f64, usize, DubinsPath, Pose2)> = Vec::new();
+        let mut candidates: Vec<(f64, usize, DubinsPath, ReferenceTrajectory, Pose2)> = Vec::new();
         for s in (0..self.contacts.len()).filter(|&s| self.contacts[s].is_some()) {
             if !self.can_reposition(object, s) {
                 continue;
@@ -543,21 +543,17 @@ impl Planner {
                         ..last
                     };
                     let room = self.world.point_clearance_within(to.position(), 1.0);
-                    candidates.push((room, s, path, to));
+                    candidates.push((room, s, path, trajectory, to));
                 }
             }
         }
         // Most room first (a stable sort: ties keep the side, turn and length order).
         candidates.sort_by(|a, b| b.0.total_cmp(&a.0));
-        for (_, side, path, to) in candidates.into_iter().take(MAX_ESCAPE_PLANS) {
+        for (_, side, path, trajectory, to) in candidates.into_iter().take(MAX_ESCAPE_PLANS) {
             let Ok(mut rest) = self.plan_layers(to, target) else {
                 continue;
             };
-            let escape = PushAction {
-                side,
-                trajectory: self.timed(&[path], side)?,
-            };
-            rest.actions.insert(0, escape);
+            rest.actions.insert(0, PushAction { side, trajectory });
             rest.object_path.insert(0, object.position());
             rest.length += path.length();
             rest.side_changes = rest.actions.len() - 1;

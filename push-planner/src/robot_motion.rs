@@ -343,7 +343,7 @@ pub fn robot_path(
     };
     // A node within this of a goal pose tries to join it directly.
     let join_within = 2.5 * r;
-    let mut came_from: HashMap<Node, (Node, Vec<Motion>)> = HashMap::new();
+    let mut came_from: HashMap<Node, (Node, Motion)> = HashMap::new();
     let mut best_cost: HashMap<Node, f64> = HashMap::new();
     let mut open = BinaryHeap::new();
     let origin: Node = (0, 0, 0);
@@ -430,7 +430,7 @@ pub fn robot_path(
                 continue;
             }
             best_cost.insert(next, c);
-            came_from.insert(next, (node, vec![motion]));
+            came_from.insert(next, (node, motion));
             open.push(Open {
                 priority: c + heuristic(to),
                 cost: c,
@@ -447,10 +447,11 @@ pub fn robot_path(
     };
     let mut motions = Vec::new();
     let mut n = last;
-    while let Some((parent, m)) = came_from.get(&n) {
-        motions.splice(0..0, m.iter().copied());
-        n = *parent;
+    while let Some(&(parent, m)) = came_from.get(&n) {
+        motions.push(m);
+        n = parent;
     }
+    motions.reverse();
     Ok(waypoints(start, &motions, goal))
 }
 
