@@ -40,6 +40,9 @@ pub struct Blackboard {
     pub(crate) object: Pose2,
     /// The last `target_window` object measurements, for ObjectAtTarget?.
     pub(crate) recent_objects: std::collections::VecDeque<Pose2>,
+    /// The last `contact_window` measurements of the object in the robot's frame, for
+    /// ProperContact?.
+    pub(crate) recent_contacts: std::collections::VecDeque<Pose2>,
     /// The object's measured positions of the last second, with their task times, for its
     /// speed.
     pub(crate) object_track: std::collections::VecDeque<(Duration, Vector2<f64>)>,
@@ -65,6 +68,11 @@ pub struct Blackboard {
     pub(crate) failure: Option<(&'static str, String)>,
     /// Changed obstacles block the plan: ReferenceFeasible? fails until the next plan.
     pub(crate) way_blocked: bool,
+    /// AlignWithSide! cannot reach the plan's side: ReferenceFeasible? fails until the next
+    /// plan.
+    pub(crate) side_unreachable: bool,
+    /// How many plans were given up since the last push started, for that reason.
+    pub(crate) unreachable_replans: u32,
 }
 
 impl Blackboard {
@@ -102,9 +110,15 @@ impl Blackboard {
         Some(reference.index_at(t0 + self.now.saturating_sub(p.since).as_secs_f64()))
     }
 
-    /// Records a measurement of the object for ObjectAtTarget?'s window.
-    pub(crate) fn measured_object(&mut self, object: Pose2) {
+    /// Records a measurement of the robot and the object, for ObjectAtTarget?'s and
+    /// ProperContact?'s windows and the object's speed.
+    pub(crate) fn measured(&mut self, robot: Pose2, object: Pose2) {
+        self.robot = robot;
         self.object = object;
+        if self.recent_contacts.len() >= self.config.contact_window {
+            self.recent_contacts.pop_front();
+        }
+        self.recent_contacts.push_back(robot.relative(object));
         if self.recent_objects.len() == self.config.target_window {
             self.recent_objects.pop_front();
         }
@@ -215,6 +229,9 @@ impl Blackboard {
         }
         if self.way_blocked {
             return Some(ReplanReason::ObstaclesChanged);
+        }
+        if self.side_unreachable {
+            return Some(ReplanReason::SideUnreachable);
         }
         if self.plan_exhausted || self.side().is_none() {
             return Some(ReplanReason::PlanExhausted);
@@ -339,9 +356,30 @@ impl Blackboard {
         let Some(c) = self.contact() else {
             return false;
         };
+        // On the mean of the last measurements of the object in the robot's frame: one
+        // noisy sample (0.02 rad of heading noise on each pose) must not end a push.
+        let n = self.recent_contacts.len();
+        let latest = self.robot.relative(self.object);
+        let recent = self
+            .recent_contacts
+            .iter()
+            .chain((n == 0).then_some(&latest));
+        let n = n.max(1) as f64;
+        let (mut x, mut y, mut sin, mut cos) = (0.0, 0.0, 0.0, 0.0);
+        for p in recent {
+            x += p.x;
+            y += p.y;
+            sin += p.theta.sin();
+            cos += p.theta.cos();
+        }
+        let relative = Pose2 {
+            x: x / n,
+            y: y / n,
+            theta: sin.atan2(cos),
+        };
         proper_contact(
             self.robot,
-            self.object,
+            self.robot.compose(relative),
             c.shape(),
             c.side(),
             c.pusher(),

@@ -140,6 +140,7 @@ impl Coordinator {
             robot: Pose2::default(),
             object: Pose2::default(),
             recent_objects: std::collections::VecDeque::new(),
+            recent_contacts: std::collections::VecDeque::new(),
             object_track: std::collections::VecDeque::new(),
             robot_footprint: Footprint::robot(&pusher)?,
             target: task.target,
@@ -160,6 +161,8 @@ impl Coordinator {
             events: Vec::new(),
             failure: None,
             way_blocked: false,
+            side_unreachable: false,
+            unreachable_replans: 0,
         };
         Ok(Coordinator {
             tree: Tree::new(paper_tree())?,
@@ -340,8 +343,7 @@ impl Coordinator {
                 return Ok(report);
             }
             Ok((robot, object)) => {
-                self.bb.robot = robot;
-                self.bb.measured_object(object);
+                self.bb.measured(robot, object);
             }
         }
         // At every step, so that an unusable obstacle set holds the stop until it is fixed.

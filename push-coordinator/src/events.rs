@@ -17,6 +17,8 @@ pub enum ReplanReason {
     PredictionDiverges,
     /// The obstacles changed and block the plan or the robot's way.
     ObstaclesChanged,
+    /// AlignWithSide! finds no free approach to the plan's side, or no path to it.
+    SideUnreachable,
 }
 
 impl std::fmt::Display for ReplanReason {
@@ -27,6 +29,7 @@ impl std::fmt::Display for ReplanReason {
             ReplanReason::DubinsInfeasible => "Alg. 1 finds the reference infeasible",
             ReplanReason::PredictionDiverges => "the MPC prediction does not converge",
             ReplanReason::ObstaclesChanged => "the obstacles changed across the plan",
+            ReplanReason::SideUnreachable => "the robot cannot reach the plan's side",
         })
     }
 }

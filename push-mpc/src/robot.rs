@@ -7,9 +7,6 @@ use serde::{Deserialize, Serialize};
 
 /// Closer than this to the goal position (m), only the heading is steered.
 const NEAR: f64 = 0.03;
-/// …unless the goal is more than this (m) to the side of its heading: then the full law
-/// steers on (creeping along the heading would never take a sideways error up).
-const NEAR_LATERAL: f64 = 0.005;
 /// Following waypoints, a heading error beyond this (rad) is turned away in place before
 /// driving on: the robot stays on the straight legs its path was checked along.
 pub const TURN_IN_PLACE_BEYOND: f64 = 0.35;
@@ -59,7 +56,8 @@ impl WaypointTolerance {
 /// heading, φ: from the goal's heading), driving forwards or backwards (whichever
 /// faces the goal), with speeds clamped to the limits. Within 3 cm of the goal, where the
 /// bearing is dominated by measurement noise, it turns to the goal heading and creeps
-/// along it.
+/// along it (what is left sideways stays: paths end on a straight leg to the goal's
+/// position, so it is small).
 ///
 /// This is the documented alternative to running the MPC in a robot-only mode: a move
 /// away, an alignment or an approach are short, obstacle-free by construction of their goal
@@ -105,9 +103,7 @@ impl PoseController {
         let (dx, dy) = (goal.x - robot.x, goal.y - robot.y);
         let rho = dx.hypot(dy);
         let heading_error = normalize_angle(goal.theta - robot.theta);
-        // Sideways of the goal's heading: creeping along it cannot take that up.
-        let lateral = (dy * goal.theta.cos() - dx * goal.theta.sin()).abs();
-        if rho < NEAR && lateral < NEAR_LATERAL {
+        if rho < NEAR {
             // At the position the bearing is noise: turn to the heading, creeping along it
             // to take up what remains of the position error.
             let along = dx * robot.theta.cos() + dy * robot.theta.sin();
@@ -143,9 +139,11 @@ impl PoseController {
     }
 
     /// Follows `waypoints` (world frame) from `*next`: skips those already reached (an
-    /// intermediate one within `tolerance.pass`, or within `arrive` where the path turns
-    /// there by more than [`TURN_IN_PLACE_BEYOND`], within `arrive`; the last within
-    /// `arrive` and `arrive_heading`), then steers to the next.
+    /// intermediate one within `tolerance.pass`; a corner, where the path turns by more
+    /// than [`TURN_IN_PLACE_BEYOND`], also within `arrive` along its heading; the last
+    /// within `arrive` and `arrive_heading`), then steers to the next. Within 3 cm of a
+    /// corner it holds the corner's heading and creeps along it (the bearing is noise
+    /// there).
     /// An intermediate waypoint's heading says which way to drive to it: forwards if it
     /// lies ahead along that heading, backwards if behind. Facing further off than
     /// [`TURN_IN_PLACE_BEYOND`] from the waypoint (or from straight away from it, backing),
@@ -164,14 +162,14 @@ impl PoseController {
             let reached = if last {
                 self.arrived(robot, g, tolerance.arrive, tolerance.arrive_heading)
             } else {
-                let turn = normalize_angle(waypoints[*next + 1].theta - g.theta).abs();
-                // A corner the path turns at in place must be reached closely.
-                let pass = if turn > TURN_IN_PLACE_BEYOND {
-                    tolerance.arrive
+                let rho = robot.distance(g);
+                if corner(waypoints, *next) {
+                    // A corner the path turns at in place must be reached closely along
+                    // its leg; what is left sideways the next leg takes up.
+                    rho <= tolerance.pass && to_go(robot, g).abs() <= tolerance.arrive
                 } else {
-                    tolerance.pass
-                };
-                robot.distance(g) <= pass
+                    rho <= tolerance.pass
+                }
             };
             if !reached {
                 break;
@@ -183,6 +181,17 @@ impl PoseController {
             return Some(self.command(robot, g));
         }
         let (dx, dy) = (g.x - robot.x, g.y - robot.y);
+        if dx.hypot(dy) < NEAR && corner(waypoints, *next) {
+            // Near a corner the bearing is noise (2 mm of it is 0.2 rad at 1 cm): hold
+            // the leg's heading and creep along it.
+            let along = dx * robot.theta.cos() + dy * robot.theta.sin();
+            let heading_error = normalize_angle(g.theta - robot.theta);
+            let l = self.limits;
+            return Some(Unicycle::new(
+                (self.k_rho * along).clamp(-l.v_max, l.v_max),
+                (2.0 * heading_error).clamp(-l.omega_max, l.omega_max),
+            ));
+        }
         let bearing = dy.atan2(dx);
         // Facing the waypoint on a forward leg, facing away from it on a backward one.
         let ahead = dx * g.theta.cos() + dy * g.theta.sin() >= 0.0;
@@ -221,11 +230,104 @@ impl PoseController {
     }
 }
 
+/// Whether the path turns in place at intermediate waypoint `i` (by more than
+/// [`TURN_IN_PLACE_BEYOND`]).
+fn corner(waypoints: &[Pose2], i: usize) -> bool {
+    waypoints.get(i + 1).is_some_and(|next| {
+        normalize_angle(next.theta - waypoints[i].theta).abs() > TURN_IN_PLACE_BEYOND
+    })
+}
+
+/// How far `goal` still lies ahead of `robot` along the goal's heading (m; negative once
+/// passed).
+fn to_go(robot: Pose2, goal: Pose2) -> f64 {
+    (goal.x - robot.x) * goal.theta.cos() + (goal.y - robot.y) * goal.theta.sin()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use push_mechanics::integrate_arc;
     use std::f64::consts::FRAC_PI_2;
+
+    /// A robot that answers its commands with a lag, measured with motion-capture noise.
+    struct LaggingNoisyRobot {
+        pose: Pose2,
+        velocity: Unicycle,
+        seed: u64,
+    }
+
+    impl LaggingNoisyRobot {
+        /// Zero-mean noise of standard deviation `sigma` (a sum of 12 uniforms).
+        fn noise(&mut self, sigma: f64) -> f64 {
+            let mut sum = -6.0;
+            for _ in 0..12 {
+                self.seed ^= self.seed << 13;
+                self.seed ^= self.seed >> 7;
+                self.seed ^= self.seed << 17;
+                sum += (self.seed >> 11) as f64 / (1u64 << 53) as f64;
+            }
+            sigma * sum
+        }
+
+        fn measured(&mut self) -> Pose2 {
+            let p = self.pose;
+            Pose2 {
+                x: p.x + self.noise(0.002),
+                y: p.y + self.noise(0.002),
+                theta: normalize_angle(p.theta + self.noise(0.02)),
+            }
+        }
+
+        /// 20 ms with a first-order lag of 0.15 s on (v, ω).
+        fn step(&mut self, command: Unicycle) {
+            let k = 0.02 / 0.15;
+            self.velocity = Unicycle::new(
+                self.velocity.v + k * (command.v - self.velocity.v),
+                self.velocity.omega + k * (command.omega - self.velocity.omega),
+            );
+            self.pose = integrate_arc(self.pose, self.velocity, 0.02);
+        }
+    }
+
+    #[test]
+    fn a_lagging_noisy_robot_reaches_corners_and_a_goal_beside_its_last_leg() {
+        // Near a corner or the goal the bearing is noise (the MuJoCo host's robot, lagging
+        // its commands, dithered there until its moves timed out; this lag model does not
+        // reproduce that dither, the host run in CI does).
+        let ctl = PoseController::new(VelocityLimits::TURTLEBOT3_BURGER).unwrap();
+        // A corner, a leg, a turn to face back, and a goal 8 mm to the side of where the
+        // turn leaves the robot: too close to steer on, too far off to ignore.
+        let way = [
+            Pose2::new(0.15, 0.0, 0.0).unwrap(),
+            Pose2::new(0.15, 0.0, -FRAC_PI_2).unwrap(),
+            Pose2::new(0.15, -0.08, -FRAC_PI_2).unwrap(),
+            Pose2::new(0.158, -0.08, FRAC_PI_2).unwrap(),
+        ];
+        for seed in 1..=20u64 {
+            let mut robot = LaggingNoisyRobot {
+                pose: Pose2::default(),
+                velocity: Unicycle::STOP,
+                seed: seed.wrapping_mul(0x9E37_79B9_7F4A_7C15),
+            };
+            let mut next = 0;
+            let mut steps = 0;
+            while let Some(u) = ctl.follow(robot.measured(), &way, &mut next, Default::default()) {
+                robot.step(u);
+                steps += 1;
+                assert!(
+                    steps < 1500,
+                    "seed {seed}: stuck at waypoint {next}, {:?}",
+                    robot.pose
+                );
+            }
+            assert!(
+                robot.pose.distance(way[3]) < 0.015,
+                "seed {seed}: {:?}",
+                robot.pose
+            );
+        }
+    }
 
     #[test]
     fn following_waypoints_passes_each_and_stops_at_the_last() {

@@ -206,13 +206,12 @@ impl Query<'_> {
         }
     }
 
-    /// The cost of joining `goal` from `at`: turn to face it (forwards or backwards, the
-    /// cheaper that is free), drive there, turn to its heading. `None` if neither is free.
-    /// (The follower's pose law drives this last short stretch itself, converging on
-    /// position and heading together; the check bounds where it goes.)
-    fn join(&self, at: Pose2, goal: Pose2) -> Option<f64> {
+    /// Joining `goal` from `at`: turn to face it (forwards or backwards, the cheaper that
+    /// is free), drive there, turn to its heading; its cost and motions. `None` if neither
+    /// is free.
+    fn join(&self, at: Pose2, goal: Pose2) -> Option<(f64, Vec<Motion>)> {
         let d = goal.position() - at.position();
-        let mut best: Option<f64> = None;
+        let mut best: Option<(f64, Vec<Motion>)> = None;
         let bearing = d.y.atan2(d.x);
         let headings: &[f64] = if d.norm() < 1e-9 {
             &[]
@@ -242,11 +241,11 @@ impl Query<'_> {
         }
         for motions in candidates {
             let cost: f64 = motions.iter().map(|m| self.cost(*m)).sum();
-            if best.is_some_and(|b| b <= cost) {
+            if best.as_ref().is_some_and(|(b, _)| *b <= cost) {
                 continue;
             }
             if motions.iter().all(|m| self.motion_free(*m)) {
-                best = Some(cost);
+                best = Some((cost, motions));
             }
         }
         best
@@ -355,15 +354,16 @@ pub fn robot_path(
     });
     let mut expansions = 0;
     let mut closest = heuristic(start);
-    // The cheapest complete path found so far: its cost and last lattice node.
-    let mut done: Option<(f64, Node)> = None;
+    // The cheapest complete path found so far: its cost, last lattice node and the motions
+    // that join the goal from there.
+    let mut done: Option<(f64, Node, Vec<Motion>)> = None;
     while let Some(Open {
         cost,
         node,
         priority,
     }) = open.pop()
     {
-        if done.is_some_and(|(c, _)| c <= priority) {
+        if done.as_ref().is_some_and(|(c, _, _)| *c <= priority) {
             break;
         }
         if best_cost.get(&node).is_some_and(|&b| b < cost) {
@@ -378,15 +378,15 @@ pub fn robot_path(
         match goal {
             RobotGoal::AwayFrom { point, distance } => {
                 if (at.position() - point).norm() >= distance {
-                    done = Some((cost, node));
+                    done = Some((cost, node, Vec::new()));
                     break;
                 }
             }
             RobotGoal::Pose(g) => {
                 if (g.position() - at.position()).norm() <= join_within {
-                    if let Some(extra) = query.join(at, g) {
-                        if done.is_none_or(|(c, _)| cost + extra < c) {
-                            done = Some((cost + extra, node));
+                    if let Some((extra, join)) = query.join(at, g) {
+                        if done.as_ref().is_none_or(|(c, _, _)| cost + extra < *c) {
+                            done = Some((cost + extra, node, join));
                         }
                     }
                 }
@@ -438,7 +438,7 @@ pub fn robot_path(
             });
         }
     }
-    let Some((_, last)) = done else {
+    let Some((_, last, join)) = done else {
         return Err(NoPlan::RobotPath {
             expansions,
             closest,
@@ -452,6 +452,7 @@ pub fn robot_path(
         n = parent;
     }
     motions.reverse();
+    motions.extend(join);
     Ok(waypoints(start, &motions, goal))
 }
 
@@ -486,8 +487,12 @@ fn waypoints(start: Pose2, motions: &[Motion], goal: RobotGoal) -> Vec<Pose2> {
         previous_straight = straight;
         at = end;
     }
+    // The goal exactly (the join ends on it, up to rounding).
     if let RobotGoal::Pose(g) = goal {
-        out.push(g);
+        match out.last_mut() {
+            Some(last) if last.distance(g) < 1e-9 => *last = g,
+            _ => out.push(g),
+        }
     }
     if out.is_empty() {
         out.push(start);
@@ -566,6 +571,36 @@ mod tests {
             .sum();
         assert!(length < 1.0_f64.hypot(0.5) * 1.1, "{length}");
         assert!(swept_clear(&world, None, start, &path, 0.019));
+    }
+
+    #[test]
+    fn regression_the_goal_join_is_waypoints_a_follower_drives_as_checked() {
+        // The join from the last lattice node to an off-lattice goal used to be one waypoint,
+        // the goal, left to the pose law: it swerved off the checked turn-leg-turn (in
+        // MuJoCo, far enough to dither beside the goal). Now each waypoint is reached by a
+        // turn in place or a straight leg along its own heading.
+        let world = CollisionWorld::new(-2.0, -2.0, 2.0, 2.0).unwrap();
+        let start = Pose2::new(0.0, 0.0, 0.3).unwrap();
+        let c = RobotMotionConfig::default();
+        for goal in [
+            Pose2::new(1.0, 0.5, -1.0).unwrap(),
+            Pose2::new(-0.43, 0.21, 2.5).unwrap(),
+            Pose2::new(0.07, -0.61, 0.0).unwrap(),
+        ] {
+            let path =
+                robot_path(&world, &robot(), None, start, RobotGoal::Pose(goal), &c).unwrap();
+            assert_eq!(*path.last().unwrap(), goal);
+            let mut at = start;
+            for p in &path {
+                let d = p.position() - at.position();
+                let across = d.y * p.theta.cos() - d.x * p.theta.sin();
+                assert!(
+                    across.abs() < 1e-9,
+                    "{at:?} → {p:?} is no leg along its heading"
+                );
+                at = *p;
+            }
+        }
     }
 
     #[test]

@@ -147,6 +147,7 @@ impl Action<Blackboard> for ComputePlan {
                 bb.plan = Some(plan);
                 bb.plan_exhausted = false;
                 bb.way_blocked = false;
+                bb.side_unreachable = false;
                 bb.action = 0;
                 bb.push = None;
                 bb.solution = None;
@@ -259,12 +260,30 @@ impl Move {
     }
 }
 
+impl Move {
+    /// A move that cannot start or go on. The robot cannot reach the plan's side (no free
+    /// approach pose or no path to it, typically after a shove left the box by a wall):
+    /// the plan is judged infeasible, so that ComputePlan! takes over at the next tick
+    /// (a new plan may push another side), up to `plan_attempts` times before a push
+    /// starts again; any other reason fails the leaf.
+    fn cannot_move(&mut self, bb: &mut Blackboard, why: String) -> Status {
+        let reachable_side_missing = self.name == names::ALIGN_WITH_SIDE && bb.contact().is_some();
+        if reachable_side_missing && bb.unreachable_replans < bb.config.plan_attempts {
+            bb.unreachable_replans += 1;
+            bb.side_unreachable = true;
+            bb.mode = Mode::Idle;
+            return Status::Running;
+        }
+        bb.fail(self.name, why)
+    }
+}
+
 impl Action<Blackboard> for Move {
     fn on_start(&mut self, bb: &mut Blackboard) -> Status {
         self.started = bb.now;
         match self.drive(bb) {
             Ok(()) => Status::Running,
-            Err(why) => bb.fail(self.name, why),
+            Err(why) => self.cannot_move(bb, why),
         }
     }
     fn on_running(&mut self, bb: &mut Blackboard) -> Status {
@@ -284,9 +303,9 @@ impl Action<Blackboard> for Move {
             Mode::Drive { goals, next, owner } => *owner != self.name || *next >= goals.len(),
             _ => true,
         };
-        if exhausted {
+        if exhausted && !bb.side_unreachable {
             if let Err(why) = self.drive(bb) {
-                return bb.fail(self.name, why);
+                return self.cannot_move(bb, why);
             }
         }
         Status::Running
@@ -371,6 +390,7 @@ impl Action<Blackboard> for Push {
         });
         bb.mode = Mode::Push;
         bb.was_pushing_in_contact = true;
+        bb.unreachable_replans = 0;
         self.on_running(bb)
     }
 

@@ -1,9 +1,10 @@
 //! Unit tests of each leaf and condition, on a real blackboard.
 
 use super::*;
+use crate::events::ReplanReason;
 use crate::sim::tests::world;
 use crate::{Coordinator, CoordinatorConfig, PushingTask};
-use push_mechanics::{ObjectShape, Vector2};
+use push_mechanics::{ConvexPolygon, ObjectShape, Vector2};
 use push_planner::Target;
 
 /// A coordinator on the simulated arena (its blackboard is what the leaves see), with
@@ -121,20 +122,48 @@ fn the_conditions_read_the_blackboard() {
     assert!(!bb.reference_feasible(), "an exhausted plan is no plan");
     // One measurement at the target is not success: the mean of the last five is judged.
     let at = Pose2::new(1.85, 0.95, 2.0).unwrap();
-    bb.measured_object(at);
+    bb.measured(bb.robot, at);
     assert!(!bb.at_target());
     for _ in 0..4 {
-        bb.measured_object(at);
+        bb.measured(bb.robot, at);
     }
     assert!(bb.at_target() && !bb.proper_contact());
     // 9.8 cm away is within the tolerance (10 cm) but not its margin (5 mm).
     let near = Pose2::new(1.9 - 0.098, 1.0, 0.0).unwrap();
     for _ in 0..5 {
-        bb.measured_object(near);
+        bb.measured(bb.robot, near);
     }
     assert!(!bb.at_target());
     bb.robot = Pose2::new(1.0, 0.0, 0.0).unwrap();
     assert!(bb.far_from_object());
+}
+
+#[test]
+fn regression_one_noisy_heading_sample_does_not_end_a_push() {
+    // Found by the MuJoCo host: with 0.02 rad of noise on each pose, a single sample's
+    // relative heading beyond the 0.1 rad tolerance ended pushes in proper contact.
+    let mut c = corridor();
+    let bb = planned(&mut c);
+    let (robot, object) = (bb.robot, bb.object);
+    let turned = |by: f64| Pose2 {
+        theta: object.theta + by,
+        ..object
+    };
+    for _ in 0..3 {
+        bb.measured(robot, object);
+    }
+    bb.measured(robot, turned(0.12));
+    assert!(
+        bb.proper_contact(),
+        "one sample 0.12 rad off among good ones"
+    );
+    bb.measured(robot, turned(0.12));
+    bb.measured(robot, turned(0.12));
+    assert!(!bb.proper_contact(), "three in a row: the box has turned");
+    for _ in 0..3 {
+        bb.measured(robot, object);
+    }
+    assert!(bb.proper_contact());
 }
 
 #[test]
@@ -220,6 +249,46 @@ fn align_goes_round_to_the_approach_pose_and_move_in_ends_in_proper_contact() {
 }
 
 #[test]
+fn an_unreachable_side_is_replanned_a_few_times_before_align_fails() {
+    // Found by the MuJoCo host: a shove left the box where the plan's side had no free
+    // approach, and AlignWithSide! ended the task although another plan could push it.
+    let mut c = corridor();
+    let bb = planned(&mut c);
+    let approach = bb
+        .config
+        .planner
+        .reposition
+        .approach_pose(
+            bb.contact().unwrap(),
+            bb.object,
+            &bb.world,
+            &bb.robot_footprint,
+        )
+        .unwrap();
+    bb.robot = Pose2::new(bb.object.x + 0.35, bb.object.y, std::f64::consts::PI).unwrap();
+    // A post where the approach pose is: the side cannot be reached.
+    let post = ConvexPolygon::rectangle(
+        approach.x - 0.02,
+        approach.y - 0.02,
+        approach.x + 0.02,
+        approach.y + 0.02,
+    )
+    .unwrap();
+    bb.world.add_obstacle(post).unwrap();
+    assert!(bb.reference_feasible());
+    for attempt in 1..=bb.config.plan_attempts {
+        let mut align = Move::new(names::ALIGN_WITH_SIDE, align_goals, align_done);
+        assert_eq!(align.on_start(bb), Status::Running, "attempt {attempt}");
+        assert_eq!(bb.infeasibility(), Some(ReplanReason::SideUnreachable));
+        assert!(matches!(bb.mode, Mode::Idle));
+        bb.side_unreachable = false; // as a new plan would
+    }
+    let mut align = Move::new(names::ALIGN_WITH_SIDE, align_goals, align_done);
+    assert_eq!(align.on_start(bb), Status::Failure);
+    assert_eq!(bb.failure.as_ref().unwrap().0, names::ALIGN_WITH_SIDE);
+}
+
+#[test]
 fn push_tracks_by_time_finishes_actions_and_reports_lost_contact() {
     let mut c = corridor();
     let bb = planned(&mut c);
@@ -290,10 +359,13 @@ fn compute_plan_waits_for_a_sliding_box_to_come_to_rest_but_not_for_ever() {
     // The box slides at 0.1 m/s for a second, measured every 0.1 s.
     for k in 0..=10 {
         bb.now = Duration::from_millis(100 * k);
-        bb.measured_object(Pose2 {
-            x: OBJECT.x + 0.01 * k as f64,
-            ..OBJECT
-        });
+        bb.measured(
+            bb.robot,
+            Pose2 {
+                x: OBJECT.x + 0.01 * k as f64,
+                ..OBJECT
+            },
+        );
     }
     assert!((bb.object_speed().unwrap() - 0.1).abs() < 1e-9);
     let mut plan = ComputePlan::default();
@@ -304,7 +376,7 @@ fn compute_plan_waits_for_a_sliding_box_to_come_to_rest_but_not_for_ever() {
     let mut started = None;
     for k in 11..=30 {
         bb.now = Duration::from_millis(100 * k);
-        bb.measured_object(rest);
+        bb.measured(bb.robot, rest);
         plan.on_running(bb);
         if plan.pending.is_some() && started.is_none() {
             started = Some(k);
@@ -319,10 +391,13 @@ fn compute_plan_waits_for_a_sliding_box_to_come_to_rest_but_not_for_ever() {
     let mut started = None;
     for k in 1..=50 {
         bb.now = t0 + Duration::from_millis(100 * k);
-        bb.measured_object(Pose2 {
-            x: rest.x + 0.01 * k as f64,
-            ..rest
-        });
+        bb.measured(
+            bb.robot,
+            Pose2 {
+                x: rest.x + 0.01 * k as f64,
+                ..rest
+            },
+        );
         match k {
             ..=9 => continue,
             10 => plan.on_start(bb),
