@@ -17,7 +17,7 @@ fn main() {
         "| family | seeds | succeed on the true pose | contacts | disturbance missed | plans | escape pushes |"
     );
     println!("|---|---|---|---|---|---|---|");
-    let mut failures = Vec::new();
+    let (mut failures, mut contacts) = (Vec::new(), Vec::new());
     for f in families {
         let c = run(f, cli.first..cli.first + cli.seeds, cli.threads as usize);
         println!(
@@ -32,8 +32,12 @@ fn main() {
             c.escapes
         );
         failures.extend(c.failures.into_iter().map(|(s, why)| (f.name(), s, why)));
+        contacts.extend(c.contact_seeds.into_iter().map(|(s, n)| (f.name(), s, n)));
     }
     for (family, seed, why) in failures {
         println!("{family} seed {seed}: {why}");
+    }
+    for (family, seed, n) in contacts {
+        println!("{family} seed {seed}: {n} contacts");
     }
 }

@@ -148,6 +148,8 @@ pub struct FamilyCount {
     pub escapes: usize,
     /// The seeds that did not succeed, with why.
     pub failures: Vec<(u64, String)>,
+    /// The seeds with contacts, with how many.
+    pub contact_seeds: Vec<(u64, usize)>,
 }
 
 /// Runs `family` for `seeds` on `threads` worker threads (the count does not depend on it).
@@ -181,6 +183,9 @@ pub fn run(family: Family, seeds: std::ops::Range<u64>, threads: usize) -> Famil
     };
     for (seed, o) in results {
         count.contacts += o.contacts;
+        if o.contacts > 0 {
+            count.contact_seeds.push((seed, o.contacts));
+        }
         count.plans += o.plans;
         count.escapes += o.escapes;
         count.missed_disturbances += usize::from(o.missed);

@@ -71,8 +71,30 @@ pub struct Blackboard {
     /// AlignWithSide! cannot reach the plan's side: ReferenceFeasible? fails until the next
     /// plan.
     pub(crate) side_unreachable: bool,
-    /// How many plans were given up since the last push started, for that reason.
-    pub(crate) unreachable_replans: u32,
+    /// A push was blocked: ProperContact? fails until AlignWithSide! starts, so that the
+    /// robot realigns (centring the side on the bumper again).
+    pub(crate) realign: bool,
+    /// Where the recovery from failed plans stands.
+    pub(crate) recovery: Recovery,
+}
+
+/// Where the recovery from failed plans stands (the recovery tree's counters).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Recovery {
+    /// Plans failed since the last plan was delivered (reseeds RRT*).
+    pub failed_plans: u32,
+    /// Escape pushes delivered since the last ordinary plan.
+    pub escapes: u32,
+    /// Why the last ordinary plan failed, and whether no plan was found (the only failure
+    /// an escape push can help with).
+    pub last_failure: String,
+    pub last_was_no_plan: bool,
+    /// Plans given up since the last push started because their side was unreachable.
+    pub unreachable_sides: u32,
+    /// Pushes blocked since the current plan was delivered.
+    pub blocked_pushes: u32,
+    /// The second blocked push of a plan: ReferenceFeasible? fails until the next plan.
+    pub push_blocked: bool,
 }
 
 impl Blackboard {
@@ -233,6 +255,9 @@ impl Blackboard {
         if self.side_unreachable {
             return Some(ReplanReason::SideUnreachable);
         }
+        if self.recovery.push_blocked {
+            return Some(ReplanReason::PushBlocked);
+        }
         if self.plan_exhausted || self.side().is_none() {
             return Some(ReplanReason::PlanExhausted);
         }
@@ -351,8 +376,26 @@ impl Blackboard {
         })
     }
 
-    /// ProperContact? (Fig. 5) on the current action's side.
+    /// The push's command would take the robot into an obstacle: stop; realign the first
+    /// time in a plan, replace the plan the second.
+    pub(crate) fn push_blocked(&mut self) {
+        self.events.push(CoordinatorEvent::PushBlocked);
+        self.mode = Mode::Idle;
+        let r = &mut self.recovery;
+        r.blocked_pushes += 1;
+        if r.blocked_pushes >= 2 {
+            r.push_blocked = true;
+        } else {
+            self.realign = true;
+        }
+    }
+
+    /// ProperContact? (Fig. 5) on the current action's side (false while a blocked push
+    /// waits for its realignment).
     pub(crate) fn proper_contact(&self) -> bool {
+        if self.realign {
+            return false;
+        }
         let Some(c) = self.contact() else {
             return false;
         };

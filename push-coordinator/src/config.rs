@@ -111,15 +111,20 @@ pub struct CoordinatorConfig {
     pub planning: PlanningMode,
     /// Give up a repositioning move after this long: 30 s.
     pub move_timeout: Duration,
-    /// ComputePlan! plans this many times before it fails: 3. A failed attempt (no plan
-    /// found, or a start the planner refuses) is retried from the object's pose of that
-    /// moment with the RRT* sampler reseeded (`planner.seed + attempt`); a target that
-    /// cannot be reached is not retried.
+    /// The tree: `true` (default) the recovery tree ([`recovery_tree`](crate::recovery_tree)),
+    /// where a failed plan is retried, then an escape push is sought, and an unreachable
+    /// side is replanned; `false` the paper's Fig. 6 exactly
+    /// ([`paper_tree`](crate::paper_tree)), where any failure ends the task.
+    pub recovery: bool,
+    /// The recovery tree plans this many times before it seeks an escape push: 3 (its
+    /// `Retry`). Each attempt plans from the object's pose of that moment, the RRT* sampler
+    /// reseeded (`planner.seed + failures`). It is also how many times in a row an
+    /// unreachable side is replanned.
     pub plan_attempts: u32,
-    /// When every attempt has failed, ComputePlan! seeks a plan that starts with an escape
-    /// push (a straight push of a reachable side into more room, `Planner::escape_push`),
-    /// at most this many times in a row before an ordinary plan succeeds: 2. 0: fail the
-    /// task once the attempts have failed.
+    /// When every attempt has failed with no plan found, EscapePush! seeks a plan that
+    /// starts with an escape push (a straight or turning push of a reachable side into
+    /// more room, `Planner::escape_push`), at most this many times in a row before an
+    /// ordinary plan succeeds: 2. 0: fail the task once the attempts have failed.
     pub escape_pushes: u32,
     /// ComputePlan! plans from an object at rest: it waits while the object's measured
     /// speed (over the last second) is above this (m/s): 0.02, ten times what 2 mm of
@@ -159,6 +164,7 @@ impl Default for CoordinatorConfig {
             planner: PlannerConfig::default(),
             planning: PlanningMode::Background,
             move_timeout: Duration::from_secs(30),
+            recovery: true,
             plan_attempts: 3,
             escape_pushes: 2,
             rest_speed: 0.02,

@@ -5,7 +5,7 @@ use crate::blackboard::{Blackboard, Mode};
 use crate::config::{CoordinatorConfig, FeasibilityCondition, PushingTask};
 use crate::events::CoordinatorEvent;
 use crate::leaves::names;
-use crate::paper_tree::paper_tree;
+use crate::paper_tree::{paper_tree, recovery_tree};
 use crate::safety::{PoseGuard, SafeRobot, SafetyCause};
 use crate::task_clock::TaskClock;
 use crate::{Error, Localization, Obstacles, Robot};
@@ -162,10 +162,15 @@ impl Coordinator {
             failure: None,
             way_blocked: false,
             side_unreachable: false,
-            unreachable_replans: 0,
+            realign: false,
+            recovery: Default::default(),
         };
         Ok(Coordinator {
-            tree: Tree::new(paper_tree())?,
+            tree: Tree::new(if bb.config.recovery {
+                recovery_tree(bb.config.plan_attempts)
+            } else {
+                paper_tree()
+            })?,
             bb,
             robot: SafeRobot::new(robot),
             localization,
@@ -490,7 +495,14 @@ impl Coordinator {
         let (robot, tolerance) = (bb.robot, bb.config.waypoints);
         let u = match &mut bb.mode {
             Mode::Idle => return Ok(None),
-            Mode::Push => return Ok(bb.solution.as_ref().map(|(_, s)| s.command)),
+            Mode::Push => {
+                let u = bb.solution.as_ref().map(|(_, s)| s.command);
+                if u.is_some_and(|u| bb.drives_into_obstacle(u)) {
+                    bb.push_blocked();
+                    return Ok(None);
+                }
+                return Ok(u);
+            }
             Mode::Drive { goals, next, .. } => {
                 self.pose_controller.follow(robot, goals, next, tolerance)
             }

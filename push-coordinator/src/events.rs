@@ -19,6 +19,8 @@ pub enum ReplanReason {
     ObstaclesChanged,
     /// AlignWithSide! finds no free approach to the plan's side, or no path to it.
     SideUnreachable,
+    /// Pushing would take the robot into an obstacle again after a realignment.
+    PushBlocked,
 }
 
 impl std::fmt::Display for ReplanReason {
@@ -30,6 +32,7 @@ impl std::fmt::Display for ReplanReason {
             ReplanReason::PredictionDiverges => "the MPC prediction does not converge",
             ReplanReason::ObstaclesChanged => "the obstacles changed across the plan",
             ReplanReason::SideUnreachable => "the robot cannot reach the plan's side",
+            ReplanReason::PushBlocked => "pushing would take the robot into an obstacle",
         })
     }
 }
@@ -72,6 +75,10 @@ pub enum CoordinatorEvent {
     },
     /// Proper contact was lost while pushing.
     ContactLost,
+    /// The push's next command would take the robot within 5 mm of an obstacle (the box
+    /// has slid along the bumper, so the robot is not where the MPC's model puts it): the
+    /// robot stops and realigns, or, the second time in one plan, the plan is replaced.
+    PushBlocked,
     /// A pushing action finished; the next one starts.
     ActionDone {
         /// Index of the finished action.

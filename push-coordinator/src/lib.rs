@@ -38,7 +38,7 @@ pub use error::{Error, HardwareError};
 pub use events::{CoordinatorEvent, ReplanReason};
 pub use leaves::names as leaf_names;
 pub use log::{RunLog, RunRecord};
-pub use paper_tree::paper_tree;
+pub use paper_tree::{paper_tree, recovery_tree};
 pub use safety::{PoseGuard, SafeRobot, SafetyCause};
 pub use sim::{Disturbance, SimConfig, SimHandles, SimWorld};
 pub use traits::{Localization, Obstacles, Robot, Stamped};

@@ -73,6 +73,7 @@ impl RunLog {
         let f = SvgFrame::new(world);
         let leaves = [
             "ComputePlan!",
+            "EscapePush!",
             "MoveAway!",
             "AlignWithSide!",
             "MoveInContact!",

@@ -1,4 +1,5 @@
-//! The tree of the paper's Fig. 6, written down once.
+//! The tree of the paper's Fig. 6, written down once, and the same tree with a recovery
+//! branch where the paper plans once.
 
 use crate::blackboard::Blackboard;
 use crate::leaves::{self, names, ComputePlan, Done, Goals, Move, Push};
@@ -12,7 +13,8 @@ fn far_from_object(bb: &Blackboard, _: &[push_mechanics::Pose2]) -> bool {
     bb.far_from_object()
 }
 
-/// The tree of the paper's Fig. 6 over the coordinator's [`Blackboard`]:
+/// The tree of the paper's Fig. 6 over the coordinator's [`Blackboard`], exactly (the
+/// coordinator's tree with `recovery: false`): a failed plan fails the task.
 ///
 /// ```text
 /// ManipulationTask (reactive fallback)
@@ -28,6 +30,43 @@ fn far_from_object(bb: &Blackboard, _: &[push_mechanics::Pose2]) -> bool {
 ///     └── PushAlongTrajectory!
 /// ```
 pub fn paper_tree() -> Node<Blackboard> {
+    manipulation_task(Node::action(names::COMPUTE_PLAN, ComputePlan::default()))
+}
+
+/// Fig. 6 with a recovery branch in place of the paper's lone ComputePlan! (the
+/// coordinator's default tree), in the manner of Nav2's `RecoveryNode`: planning is retried
+/// `plan_attempts` times (each attempt from the object's pose of that moment, RRT*
+/// reseeded), then a plan that starts with an escape push is sought; only then does the
+/// task fail, with the last reasons.
+///
+/// ```text
+/// PlanIsFeasible (reactive fallback)
+/// ├── ReferenceFeasible?
+/// └── RecoverPlan (fallback with memory)
+///     ├── RetryPlan (retry, plan_attempts): ComputePlan!
+///     └── EscapePush!
+/// ```
+///
+/// ```
+/// let tree = bt_core::Tree::new(push_coordinator::recovery_tree(3)).unwrap();
+/// assert!(tree.render_structure().contains("EscapePush!"));
+/// ```
+pub fn recovery_tree(plan_attempts: u32) -> Node<Blackboard> {
+    manipulation_task(Node::fallback_with_memory(
+        "RecoverPlan",
+        vec![
+            Node::retry(
+                "RetryPlan",
+                plan_attempts.max(1),
+                Node::action(names::COMPUTE_PLAN, ComputePlan::default()),
+            ),
+            Node::action(names::ESCAPE_PUSH, ComputePlan::escape()),
+        ],
+    ))
+}
+
+/// Fig. 6 with `plan` where ComputePlan! stands.
+fn manipulation_task(plan: Node<Blackboard>) -> Node<Blackboard> {
     Node::reactive_fallback(
         "ManipulationTask",
         vec![
@@ -42,7 +81,7 @@ pub fn paper_tree() -> Node<Blackboard> {
                                 names::REFERENCE_FEASIBLE,
                                 Blackboard::reference_feasible,
                             ),
-                            Node::action(names::COMPUTE_PLAN, ComputePlan::default()),
+                            plan,
                         ],
                     ),
                     Node::reactive_fallback(

@@ -49,18 +49,24 @@ fn coordinator(world: &SimWorld, target: Target) -> Result<Coordinator, Error> {
     )
 }
 
-#[test]
-fn the_tree_is_fig_6() {
-    let world = sim(vec![]);
-    let c = coordinator(&world, Target::Position(Vector2::new(1.9, 1.0))).unwrap();
-    let expected = "\
-[o] ManipulationTask
-    --> ObjectAtTarget?
-    [-] Manipulate
-        [o] PlanIsFeasible
-            --> ReferenceFeasible?
-            --> ComputePlan!
-        [o] RobotInContact
+/// The tree's outline with its node counts: (conditions, actions).
+fn outline(c: &Coordinator) -> (String, (usize, usize)) {
+    let kinds: Vec<_> = c
+        .tree()
+        .ids()
+        .map(|id| c.tree().node_type(id).cloned().unwrap())
+        .collect();
+    let count = |f: fn(&bt_core::NodeType) -> bool| kinds.iter().filter(|k| f(k)).count();
+    (
+        c.tree().render_structure(),
+        (
+            count(|k| matches!(k, bt_core::NodeType::Condition)),
+            count(|k| matches!(k, bt_core::NodeType::Action)),
+        ),
+    )
+}
+
+const FIG_6_BELOW_PLANNING: &str = "        [o] RobotInContact
             --> ProperContact?
             {-} RepositionRobot
                 [o] RobotIsFree
@@ -70,21 +76,53 @@ fn the_tree_is_fig_6() {
                 --> MoveInContact!
         --> PushAlongTrajectory!
 ";
-    assert_eq!(c.tree().render_structure(), expected);
-    let kinds: Vec<_> = c
-        .tree()
-        .ids()
-        .map(|id| c.tree().node_type(id).cloned().unwrap())
-        .collect();
-    let conditions = kinds
-        .iter()
-        .filter(|k| matches!(k, bt_core::NodeType::Condition))
-        .count();
-    let actions = kinds
-        .iter()
-        .filter(|k| matches!(k, bt_core::NodeType::Action))
-        .count();
-    assert_eq!((conditions, actions), (4, 5));
+
+#[test]
+fn the_tree_is_fig_6_with_recovery_where_the_paper_plans_once() {
+    let world = sim(vec![]);
+    let target = Target::Position(Vector2::new(1.9, 1.0));
+    let c = coordinator(&world, target).unwrap();
+    let (text, counts) = outline(&c);
+    let planning = "\
+[o] ManipulationTask
+    --> ObjectAtTarget?
+    [-] Manipulate
+        [o] PlanIsFeasible
+            --> ReferenceFeasible?
+            {o} RecoverPlan
+                -^- RetryPlan
+                    --> ComputePlan!
+                --> EscapePush!
+";
+    assert_eq!(text, format!("{planning}{FIG_6_BELOW_PLANNING}"));
+    assert_eq!(counts, (4, 6));
+    // `recovery: false` is the paper's tree exactly.
+    let h = world.handles();
+    let paper = Coordinator::new(
+        PushingTask {
+            shape: ObjectShape::square(0.09).unwrap(),
+            target,
+        },
+        CoordinatorConfig {
+            recovery: false,
+            ..CoordinatorConfig::default()
+        },
+        h.robot,
+        h.localization,
+        h.obstacles,
+    )
+    .unwrap();
+    let (text, counts) = outline(&paper);
+    let planning = "\
+[o] ManipulationTask
+    --> ObjectAtTarget?
+    [-] Manipulate
+        [o] PlanIsFeasible
+            --> ReferenceFeasible?
+            --> ComputePlan!
+";
+    assert_eq!(text, format!("{planning}{FIG_6_BELOW_PLANNING}"));
+    assert_eq!(counts, (4, 5));
 }
 
 #[test]
@@ -282,7 +320,7 @@ fn a_failed_task_says_which_leaf_failed_and_why() {
         })
         .collect();
     assert_eq!(failed.len(), 1, "{events:?}");
-    assert_eq!(failed[0].0, leaf_names::COMPUTE_PLAN);
+    assert_eq!(failed[0].0, leaf_names::ESCAPE_PUSH);
     assert!(
         failed[0].1.contains("A* used its 3 expansions")
             && failed[0].1.ends_with("(after 4 attempts)"),

@@ -31,11 +31,14 @@ pub mod names {
     pub const MOVE_IN_CONTACT: &str = "MoveInContact!";
     /// PushAlongTrajectory!
     pub const PUSH: &str = "PushAlongTrajectory!";
+    /// EscapePush! (not in the paper: the recovery tree's last resort when planning fails).
+    pub const ESCAPE_PUSH: &str = "EscapePush!";
     /// Every leaf, in the tree's order.
-    pub const ALL: [&str; 9] = [
+    pub const ALL: [&str; 10] = [
         OBJECT_AT_TARGET,
         REFERENCE_FEASIBLE,
         COMPUTE_PLAN,
+        ESCAPE_PUSH,
         PROPER_CONTACT,
         FAR_FROM_OBJECT,
         MOVE_AWAY,
@@ -45,41 +48,51 @@ pub mod names {
     ];
 }
 
-/// ComputePlan!: the planner from the object's current pose, inline or on a thread. A
-/// failed plan is retried (`plan_attempts` in all, RRT* reseeded); then a plan that starts
-/// with an escape push is sought (`Planner::escape_push`; at most `escape_pushes` in a row
-/// before an ordinary plan succeeds).
+/// ComputePlan! (and, with `escape`, EscapePush!): the planner from the object's current
+/// pose once it has come to rest, inline or on a thread; one attempt per start. Planning
+/// again after a failure is the tree's business (a `Retry` above it, see
+/// [`recovery_tree`](crate::recovery_tree)): an attempt after a failure reseeds RRT*
+/// (`planner.seed + failures`). EscapePush! seeks a plan that starts with an escape push
+/// (`Planner::escape_push`), at most `escape_pushes` in a row before an ordinary plan
+/// succeeds.
 #[derive(Default)]
 pub(crate) struct ComputePlan {
+    /// Whether this is EscapePush!.
+    pub escape: bool,
     pub pending: Option<mpsc::Receiver<Result<ManipulationPlan, push_planner::Error>>>,
-    /// The attempt under way (0: the first).
-    pub attempt: u32,
-    /// Whether the attempt under way is an escape push.
-    pub escaping: bool,
-    /// Escape pushes delivered since the last plan.
-    pub escapes: u32,
-    /// Why the last ordinary attempt failed (the task's reason, with the escape's).
-    pub last_failure: String,
     /// Since when it waits for the object to come to rest (`None`: not waiting).
     pub waiting: Option<Duration>,
 }
 
 impl ComputePlan {
-    /// Starts attempt `self.attempt` from the object's current pose.
+    /// EscapePush!.
+    pub(crate) fn escape() -> Self {
+        ComputePlan {
+            escape: true,
+            ..ComputePlan::default()
+        }
+    }
+
+    fn name(&self) -> &'static str {
+        if self.escape {
+            names::ESCAPE_PUSH
+        } else {
+            names::COMPUTE_PLAN
+        }
+    }
+
+    /// Starts planning from the object's current pose.
     fn launch(&mut self, bb: &mut Blackboard) {
         let (tx, rx) = mpsc::channel();
-        let planner = if self.attempt == 0 {
+        let failures = bb.recovery.failed_plans;
+        let planner = if failures == 0 {
             bb.planner.clone()
         } else {
-            let seed = bb
-                .planner
-                .config()
-                .seed
-                .wrapping_add(u64::from(self.attempt));
+            let seed = bb.planner.config().seed.wrapping_add(u64::from(failures));
             bb.planner.reseeded(seed)
         };
-        let (object, target, escaping) = (bb.object, bb.target, self.escaping);
-        let work = move || match escaping {
+        let (object, target, escape) = (bb.object, bb.target, self.escape);
+        let work = move || match escape {
             true => planner.escape_push(object, target),
             false => planner.plan(object, target),
         };
@@ -100,15 +113,33 @@ impl ComputePlan {
 impl Action<Blackboard> for ComputePlan {
     fn on_start(&mut self, bb: &mut Blackboard) -> Status {
         bb.mode = Mode::Idle;
-        bb.events.push(CoordinatorEvent::Replan {
-            previous: bb.plan_version,
-            reason: bb
-                .infeasibility()
-                .unwrap_or(crate::events::ReplanReason::PlanExhausted),
-        });
-        self.attempt = 0;
-        self.escaping = false;
         self.pending = None;
+        let r = &bb.recovery;
+        if self.escape {
+            // A way out is sought only where no plan was found (a start the planner refuses,
+            // or a target it cannot reach, has none), and not for ever.
+            let why = if !r.last_was_no_plan {
+                Some(String::new())
+            } else if r.escapes >= bb.config.escape_pushes {
+                Some(format!(
+                    "; no more escape pushes ({} in a row)",
+                    bb.config.escape_pushes
+                ))
+            } else {
+                None
+            };
+            if let Some(why) = why {
+                let reason = format!("{}{why}", r.last_failure);
+                return bb.fail(names::ESCAPE_PUSH, reason);
+            }
+        } else if r.failed_plans == 0 {
+            bb.events.push(CoordinatorEvent::Replan {
+                previous: bb.plan_version,
+                reason: bb
+                    .infeasibility()
+                    .unwrap_or(crate::events::ReplanReason::PlanExhausted),
+            });
+        }
         // A box still sliding (after a shove, in a hand) is planned from once it stops.
         self.waiting = Some(bb.now);
         self.on_running(bb)
@@ -125,7 +156,7 @@ impl Action<Blackboard> for ComputePlan {
             return Status::Running;
         }
         let Some(rx) = &self.pending else {
-            return bb.fail(names::COMPUTE_PLAN, "no planning under way");
+            return bb.fail(self.name(), "no planning under way");
         };
         match rx.try_recv() {
             Ok(Ok(plan)) => {
@@ -135,19 +166,24 @@ impl Action<Blackboard> for ComputePlan {
                     version: bb.plan_version,
                     actions: plan.actions.len(),
                 });
-                if std::mem::take(&mut self.escaping) {
-                    self.escapes += 1;
+                let r = &mut bb.recovery;
+                r.failed_plans = 0;
+                if self.escape {
+                    r.escapes += 1;
                     bb.events.push(CoordinatorEvent::EscapePush {
                         side: plan.actions[0].side,
                         length: escape_length(&plan),
                     });
                 } else {
-                    self.escapes = 0;
+                    r.escapes = 0;
                 }
                 bb.plan = Some(plan);
                 bb.plan_exhausted = false;
                 bb.way_blocked = false;
                 bb.side_unreachable = false;
+                bb.realign = false;
+                bb.recovery.blocked_pushes = 0;
+                bb.recovery.push_blocked = false;
                 bb.action = 0;
                 bb.push = None;
                 bb.solution = None;
@@ -156,57 +192,36 @@ impl Action<Blackboard> for ComputePlan {
             Ok(Err(e)) => {
                 self.pending = None;
                 let reason = e.to_string();
-                // Another path may exist, or the start may be plannable a moment later; an
-                // unreachable target or a bad setting stays so.
-                let retry = matches!(
-                    e,
-                    push_planner::Error::NoPlan(_) | push_planner::Error::StartInvalid(_)
-                );
-                let no_plan = matches!(e, push_planner::Error::NoPlan(_));
-                self.attempt += 1;
+                let r = &mut bb.recovery;
+                r.failed_plans += 1;
+                let attempt = r.failed_plans;
+                let reason = if self.escape {
+                    format!("{}; {reason} (after {attempt} attempts)", r.last_failure)
+                } else {
+                    r.last_failure = reason.clone();
+                    r.last_was_no_plan = matches!(e, push_planner::Error::NoPlan(_));
+                    format!("{reason} (after {attempt} attempts)")
+                };
                 bb.events.push(CoordinatorEvent::PlanFailed {
-                    attempt: self.attempt,
+                    attempt,
                     reason: reason.clone(),
                     error: e,
                 });
-                if retry && self.attempt < bb.config.plan_attempts {
-                    self.launch(bb);
-                    return Status::Running;
-                }
-                if !self.escaping {
-                    self.last_failure = reason.clone();
-                }
-                // Past the attempts, a way out is sought where no plan was found (a start
-                // the planner refuses has no way out either).
-                if no_plan && !self.escaping && self.escapes < bb.config.escape_pushes {
-                    self.escaping = true;
-                    self.launch(bb);
-                    return Status::Running;
-                }
-                bb.fail(
-                    names::COMPUTE_PLAN,
-                    if self.escaping {
-                        format!(
-                            "{}; {reason} (after {} attempts)",
-                            self.last_failure, self.attempt
-                        )
-                    } else {
-                        format!("{reason} (after {} attempts)", self.attempt)
-                    },
-                )
+                bb.fail(self.name(), reason)
             }
             Err(mpsc::TryRecvError::Empty) => Status::Running,
-            Err(mpsc::TryRecvError::Disconnected) => bb.fail(
-                names::COMPUTE_PLAN,
-                "the planning thread ended without a result",
-            ),
+            Err(mpsc::TryRecvError::Disconnected) => {
+                bb.fail(self.name(), "the planning thread ended without a result")
+            }
         }
     }
 
-    fn on_halted(&mut self, _: &mut Blackboard) {
+    fn on_halted(&mut self, bb: &mut Blackboard) {
         // The planner cannot be interrupted; its thread ends within its iteration budget and
         // the result, arriving on a dropped channel, is discarded.
         self.pending = None;
+        // Replanning was abandoned (the plan became feasible again): the next starts afresh.
+        bb.recovery.failed_plans = 0;
     }
 }
 
@@ -265,11 +280,16 @@ impl Move {
     /// approach pose or no path to it, typically after a shove left the box by a wall):
     /// the plan is judged infeasible, so that ComputePlan! takes over at the next tick
     /// (a new plan may push another side), up to `plan_attempts` times before a push
-    /// starts again; any other reason fails the leaf.
+    /// starts again (with `recovery` off, as in the paper, at once); any other reason fails
+    /// the leaf.
     fn cannot_move(&mut self, bb: &mut Blackboard, why: String) -> Status {
         let reachable_side_missing = self.name == names::ALIGN_WITH_SIDE && bb.contact().is_some();
-        if reachable_side_missing && bb.unreachable_replans < bb.config.plan_attempts {
-            bb.unreachable_replans += 1;
+        let r = &mut bb.recovery;
+        if bb.config.recovery
+            && reachable_side_missing
+            && r.unreachable_sides < bb.config.plan_attempts
+        {
+            r.unreachable_sides += 1;
             bb.side_unreachable = true;
             bb.mode = Mode::Idle;
             return Status::Running;
@@ -281,6 +301,10 @@ impl Move {
 impl Action<Blackboard> for Move {
     fn on_start(&mut self, bb: &mut Blackboard) -> Status {
         self.started = bb.now;
+        if self.name == names::ALIGN_WITH_SIDE {
+            // A blocked push's realignment is under way: contact counts again once made.
+            bb.realign = false;
+        }
         match self.drive(bb) {
             Ok(()) => Status::Running,
             Err(why) => self.cannot_move(bb, why),
@@ -390,11 +414,16 @@ impl Action<Blackboard> for Push {
         });
         bb.mode = Mode::Push;
         bb.was_pushing_in_contact = true;
-        bb.unreachable_replans = 0;
+        bb.recovery.unreachable_sides = 0;
         self.on_running(bb)
     }
 
     fn on_running(&mut self, bb: &mut Blackboard) -> Status {
+        if bb.push.is_none() {
+            // The action just done is followed by one on the same side, still in proper
+            // contact: the leaf goes on with it.
+            return self.on_start(bb);
+        }
         let (Some(reference), Some(p), Some(state)) = (bb.reference(), bb.push, bb.pushing_state())
         else {
             return bb.fail(names::PUSH, "no reference, push or pushing state");
@@ -428,7 +457,8 @@ impl Action<Blackboard> for Push {
             bb.mode = Mode::Idle;
         }
         bb.push = None;
-        if bb.was_pushing_in_contact && !bb.proper_contact() && !bb.plan_exhausted {
+        // (A blocked push is reported as such, not as lost contact.)
+        if bb.was_pushing_in_contact && !bb.realign && !bb.proper_contact() && !bb.plan_exhausted {
             bb.events.push(CoordinatorEvent::ContactLost);
         }
         bb.was_pushing_in_contact = false;

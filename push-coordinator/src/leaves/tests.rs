@@ -70,34 +70,45 @@ fn compute_plan_delivers_a_versioned_plan_or_fails_with_a_reason() {
             CoordinatorEvent::PlanReady { version: 1, .. }
         ]
     ));
-    // From inside the lower block's shadow to a target in a closed pocket: no plan.
+    // A start outside the map: each start of the leaf is one attempt, counted across the
+    // restarts the recovery tree's Retry makes, with one Replan for them all.
     bb.events.clear();
-    bb.object = Pose2::new(2.5, 0.0, 0.0).unwrap(); // outside the map
-    let mut plan = ComputePlan::default();
-    plan.on_start(bb);
-    // Retried from the pose of the moment, reseeded, until `plan_attempts` have failed.
-    assert_eq!(bb.config.plan_attempts, 3);
-    assert_eq!(plan.on_running(bb), Status::Running);
-    assert_eq!(plan.on_running(bb), Status::Running);
-    assert_eq!(plan.on_running(bb), Status::Failure);
-    for (k, e) in bb.events[1..].iter().enumerate() {
-        assert!(matches!(e, CoordinatorEvent::PlanFailed {
-                attempt,
+    bb.object = Pose2::new(2.5, 0.0, 0.0).unwrap();
+    for attempt in 1..=3u32 {
+        let mut plan = ComputePlan::default();
+        assert_eq!(plan.on_start(bb), Status::Running, "waits for the result");
+        assert_eq!(plan.on_running(bb), Status::Failure);
+        assert!(
+            matches!(bb.events.last().unwrap(), CoordinatorEvent::PlanFailed {
+                attempt: a,
                 reason,
                 error: push_planner::Error::StartInvalid(push_planner::Placement::OutsideMap { .. }),
-            } if *attempt == k as u32 + 1 && reason.contains("outside")));
+            } if *a == attempt && reason.contains("outside"))
+        );
+        assert!(bb
+            .failure
+            .as_ref()
+            .unwrap()
+            .1
+            .ends_with(&format!("(after {attempt} attempts)")));
     }
-    assert_eq!(bb.events.len(), 4);
-    assert!(bb
-        .failure
-        .as_ref()
-        .unwrap()
-        .1
-        .ends_with("(after 3 attempts)"));
-    // A target no plan can reach is not retried.
+    let replans = bb
+        .events
+        .iter()
+        .filter(|e| matches!(e, CoordinatorEvent::Replan { .. }));
+    assert_eq!(replans.count(), 1);
+    // A refused start has no way out: EscapePush! fails at once with the last reason.
+    let mut escape = ComputePlan::escape();
+    assert_eq!(escape.on_start(bb), Status::Failure);
+    let (leaf, why) = bb.failure.clone().unwrap();
+    assert_eq!(leaf, names::ESCAPE_PUSH);
+    assert!(why.contains("outside"), "{why}");
+    // A target no plan can reach fails its attempt with the target's error.
     bb.events.clear();
+    bb.recovery = Default::default();
     bb.object = OBJECT;
     bb.target = push_planner::Target::Position(push_mechanics::Vector2::new(0.75, -0.5));
+    let mut plan = ComputePlan::default();
     plan.on_start(bb);
     assert_eq!(plan.on_running(bb), Status::Failure);
     assert!(matches!(
