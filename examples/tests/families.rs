@@ -24,18 +24,16 @@ fn the_plain_corridor_always_succeeds_without_contact() {
 
 #[test]
 fn a_mid_push_shove_is_recovered_without_contact() {
-    // Measured: 19 of these 20, 194 of 200.
+    // Measured: 19 of these 20, 193 of 200.
     let c = family(Family::Shove);
     assert!(c.succeeded >= 18 && c.contacts == 0, "{c:?}");
 }
 
 #[test]
-fn a_box_put_down_in_the_corridor_is_pushed_on_with_at_most_one_contact() {
-    // Measured: 20 of these 20, 196 of 200. Seed 19 has one refused move: the robot turning
-    // in place beside the corridor's ceiling, on a pose 2 mm / 0.02 rad off (the move
-    // guard keeps 5 mm; 1 cm gave more contacts near walls, not fewer).
+fn a_box_put_down_in_the_corridor_is_pushed_on_without_contact() {
+    // Measured: 20 of these 20, 198 of 200.
     let c = family(Family::IntoCorridor);
-    assert!(c.succeeded >= 19 && c.contacts <= 1, "{c:?}");
+    assert!(c.succeeded >= 19 && c.contacts == 0, "{c:?}");
 }
 
 #[test]
@@ -45,9 +43,9 @@ fn a_wall_across_the_plan_is_planned_around_without_contact() {
 }
 
 #[test]
-fn a_box_put_down_near_a_wall_is_recovered_more_often_than_not() {
-    // Measured: 13 of these 20, 122 of 200 — the open case (BENCHMARKS.md): full-side
+fn a_box_put_down_near_a_wall_is_recovered_more_often_than_not_without_contact() {
+    // Measured: 16 of these 20, 131 of 200 — the open case (BENCHMARKS.md): full-side
     // pushes at a 0.47 m radius cannot turn a box away from a wall 5–15 cm off.
     let c = family(Family::NearWall);
-    assert!(c.succeeded >= 11, "{c:?}");
+    assert!(c.succeeded >= 14 && c.contacts == 0, "{c:?}");
 }

@@ -40,7 +40,7 @@ pub struct Blackboard {
     pub(crate) object: Pose2,
     /// The last `target_window` object measurements, for ObjectAtTarget?.
     pub(crate) recent_objects: std::collections::VecDeque<Pose2>,
-    /// The last `contact_window` measurements of the object in the robot's frame, for
+    /// The last `condition_window` measurements of the object in the robot's frame, for
     /// ProperContact?.
     pub(crate) recent_contacts: std::collections::VecDeque<Pose2>,
     /// The object's measured positions of the last second, with their task times, for its
@@ -55,6 +55,7 @@ pub struct Blackboard {
     pub(crate) checkers: Vec<Option<FeasibilityChecker>>,
     pub(crate) mpc: Vec<Option<LtvMpc>>,
     pub(crate) robot_footprint: Footprint,
+    pub(crate) object_footprint: Footprint,
     pub(crate) plan: Option<ManipulationPlan>,
     pub(crate) plan_exhausted: bool,
     pub(crate) plan_version: u32,
@@ -137,7 +138,7 @@ impl Blackboard {
     pub(crate) fn measured(&mut self, robot: Pose2, object: Pose2) {
         self.robot = robot;
         self.object = object;
-        if self.recent_contacts.len() >= self.config.contact_window {
+        if self.recent_contacts.len() >= self.config.condition_window {
             self.recent_contacts.pop_front();
         }
         self.recent_contacts.push_back(robot.relative(object));
@@ -188,22 +189,10 @@ impl Blackboard {
     /// tolerance less `target_margin` (while pushing, the mean trails the object: on the
     /// safe side).
     pub(crate) fn at_target(&self) -> bool {
-        let n = self.recent_objects.len();
-        if n < self.config.target_window {
+        if self.recent_objects.len() < self.config.target_window {
             return false;
         }
-        let (mut x, mut y, mut s, mut c) = (0.0, 0.0, 0.0, 0.0);
-        for p in &self.recent_objects {
-            x += p.x;
-            y += p.y;
-            s += p.theta.sin();
-            c += p.theta.cos();
-        }
-        let mean = Pose2 {
-            x: x / n as f64,
-            y: y / n as f64,
-            theta: s.atan2(c),
-        };
+        let mean = self.filtered_object(self.config.target_window);
         self.target.reached(
             mean,
             self.config.target_tolerance - self.config.target_margin,
@@ -211,7 +200,15 @@ impl Blackboard {
         )
     }
 
-    /// Alg. 1 (with the tube, if configured) on the current action.
+    /// The mean of the last `n` object measurements (the latest alone before there are
+    /// any): what ObjectAtTarget? (`target_window`) and Alg. 1 (`condition_window`) judge,
+    /// so that one noisy sample neither ends the task nor starts a replan.
+    pub(crate) fn filtered_object(&self, n: usize) -> Pose2 {
+        mean_pose(self.recent_objects.iter().rev().take(n)).unwrap_or(self.object)
+    }
+
+    /// Alg. 1 (with the tube, if configured) on the current action, from the filtered
+    /// object pose.
     fn dubins_feasible(&self) -> bool {
         let (Some(reference), Some(side)) = (self.reference(), self.side()) else {
             return false;
@@ -220,7 +217,11 @@ impl Blackboard {
             return false;
         };
         checker
-            .check(reference, self.object, &self.world)
+            .check(
+                reference,
+                self.filtered_object(self.config.condition_window),
+                &self.world,
+            )
             .is_ok_and(|f| f.is_feasible())
     }
 
@@ -252,12 +253,6 @@ impl Blackboard {
         if self.way_blocked {
             return Some(ReplanReason::ObstaclesChanged);
         }
-        if self.side_unreachable {
-            return Some(ReplanReason::SideUnreachable);
-        }
-        if self.recovery.push_blocked {
-            return Some(ReplanReason::PushBlocked);
-        }
         if self.plan_exhausted || self.side().is_none() {
             return Some(ReplanReason::PlanExhausted);
         }
@@ -274,6 +269,14 @@ impl Blackboard {
         }
         if mpc && !self.mpc_feasible() {
             return Some(ReplanReason::PredictionDiverges);
+        }
+        // The leaves' own verdicts, after the condition's (which names the cause when it
+        // agrees, as after a displacement).
+        if self.side_unreachable {
+            return Some(ReplanReason::SideUnreachable);
+        }
+        if self.recovery.push_blocked {
+            return Some(ReplanReason::PushBlocked);
         }
         None
     }
@@ -350,14 +353,7 @@ impl Blackboard {
     /// The object's outline where it is now (world frame), for the robot's moves to avoid.
     pub(crate) fn object_outline(&self) -> Option<ConvexPolygon> {
         let shape = self.contacts.iter().flatten().next()?.shape();
-        let (s, c) = self.object.theta.sin_cos();
-        let o = self.object;
-        let placed: Vec<[f64; 2]> = shape
-            .vertices()
-            .iter()
-            .map(|v| [o.x + c * v.x - s * v.y, o.y + s * v.x + c * v.y])
-            .collect();
-        ConvexPolygon::new(&placed).ok()
+        shape.outline_at(self.object).ok()
     }
 
     /// Whether `u`, held for one control period, would take the robot (alone) within 5 mm of
@@ -365,15 +361,42 @@ impl Blackboard {
     /// the repositioning moves, for what their paths did not foresee (tracking error, noise,
     /// an object moved since).
     pub(crate) fn drives_into_obstacle(&self, u: Unicycle) -> bool {
+        self.sweeps_into_obstacle(u, &self.robot_footprint, Pose2::default())
+    }
+
+    /// Whether pushing with `u` for the next control period would bring the object (moved
+    /// rigidly with the robot, as in sticking contact) within 5 mm of an obstacle.
+    pub(crate) fn pushes_into_obstacle(&self, u: Unicycle) -> bool {
+        let carried = self.robot.relative(self.object);
+        self.sweeps_into_obstacle(u, &self.object_footprint, carried)
+    }
+
+    /// Whether `footprint`, at `offset` in the robot's frame, comes within 5 mm of an
+    /// obstacle (and nearer than it is now) at any of 5 poses over the next control
+    /// period with the robot driven by `u`, or where it comes to rest if it brakes after
+    /// (at the robot's acceleration limits: 2.4 cm from 0.22 m/s at 1 m/s²), since any
+    /// next step may stop it.
+    fn sweeps_into_obstacle(&self, u: Unicycle, footprint: &Footprint, offset: Pose2) -> bool {
         const GUARD: f64 = 0.005;
         let period = self.config.control_period.as_secs_f64();
-        let fp = &self.robot_footprint;
-        let now = self.world.separation(fp, self.robot, GUARD);
-        (1..=5).any(|k| {
-            let p = integrate_arc(self.robot, u, period * k as f64 / 5.0);
-            let after = self.world.separation(fp, p, GUARD);
+        let now = self
+            .world
+            .separation(footprint, self.robot.compose(offset), GUARD);
+        let near = |p: Pose2| {
+            let after = self.world.separation(footprint, p.compose(offset), GUARD);
             after < GUARD && after < now
-        })
+        };
+        let end = integrate_arc(self.robot, u, period);
+        let braking = match self.contacts.iter().flatten().next() {
+            Some(c) => {
+                let l = c.pusher().limits();
+                (u.v.abs() / l.accel_max).max(u.omega.abs() / l.alpha_max)
+            }
+            None => 0.0,
+        };
+        let half = Unicycle::new(0.5 * u.v, 0.5 * u.omega);
+        (1..=5).any(|k| near(integrate_arc(self.robot, u, period * k as f64 / 5.0)))
+            || (1..=3).any(|k| near(integrate_arc(end, half, braking * k as f64 / 3.0)))
     }
 
     /// The push's command would take the robot into an obstacle: stop; realign the first
@@ -401,25 +424,8 @@ impl Blackboard {
         };
         // On the mean of the last measurements of the object in the robot's frame: one
         // noisy sample (0.02 rad of heading noise on each pose) must not end a push.
-        let n = self.recent_contacts.len();
-        let latest = self.robot.relative(self.object);
-        let recent = self
-            .recent_contacts
-            .iter()
-            .chain((n == 0).then_some(&latest));
-        let n = n.max(1) as f64;
-        let (mut x, mut y, mut sin, mut cos) = (0.0, 0.0, 0.0, 0.0);
-        for p in recent {
-            x += p.x;
-            y += p.y;
-            sin += p.theta.sin();
-            cos += p.theta.cos();
-        }
-        let relative = Pose2 {
-            x: x / n,
-            y: y / n,
-            theta: sin.atan2(cos),
-        };
+        let relative = mean_pose(self.recent_contacts.iter())
+            .unwrap_or_else(|| self.robot.relative(self.object));
         proper_contact(
             self.robot,
             self.robot.compose(relative),
@@ -443,4 +449,21 @@ impl Blackboard {
     pub(crate) fn pushing_state(&self) -> Option<Pose2> {
         Some(self.contact()?.pushing_state(self.robot, self.object))
     }
+}
+
+/// The mean of `poses` (headings averaged on the circle); `None` if there are none.
+fn mean_pose<'a>(poses: impl Iterator<Item = &'a Pose2>) -> Option<Pose2> {
+    let (mut n, mut x, mut y, mut s, mut c) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for p in poses {
+        n += 1.0;
+        x += p.x;
+        y += p.y;
+        s += p.theta.sin();
+        c += p.theta.cos();
+    }
+    (n > 0.0).then(|| Pose2 {
+        x: x / n,
+        y: y / n,
+        theta: s.atan2(c),
+    })
 }

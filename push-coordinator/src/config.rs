@@ -68,11 +68,12 @@ pub struct CoordinatorConfig {
     pub target_margin: f64,
     /// ProperContact? rectangle: 0.025 m, 0.1 rad.
     pub contact: ContactTolerance,
-    /// ProperContact? judges the mean of the last `contact_window` measurements of the
-    /// object in the robot's frame: 3. With 2 mm / 0.02 rad of noise on each pose, one
+    /// ProperContact? judges the mean of the last `condition_window` measurements of the
+    /// object in the robot's frame, and Alg. 1 the mean of the last `condition_window`
+    /// object measurements: 3. With 2 mm / 0.02 rad of noise on each pose, one
     /// sample's relative heading is off by more than the 0.1 rad tolerance about once in
     /// 2,500 (a lost contact every few pushes at 20 Hz); the mean of three, once in 10⁹.
-    pub contact_window: usize,
+    pub condition_window: usize,
     /// A push is done when the object is this close to the action's last pose (m, rad):
     /// 0.01, 0.1.
     pub push_done: (f64, f64),
@@ -144,7 +145,7 @@ impl Default for CoordinatorConfig {
             target_window: 5,
             target_margin: 0.005,
             contact: ContactTolerance::default(),
-            contact_window: 3,
+            condition_window: 3,
             push_done: (0.01, 0.1),
             push_overrun: Duration::from_secs(10),
             align_tolerance: (0.02, 0.06),
@@ -219,8 +220,8 @@ impl CoordinatorConfig {
         if !(1..=1000).contains(&self.target_window) {
             return bad("target_window must be in 1..=1000");
         }
-        if !(1..=1000).contains(&self.contact_window) {
-            return bad("contact_window must be in 1..=1000");
+        if !(1..=1000).contains(&self.condition_window) {
+            return bad("condition_window must be in 1..=1000");
         }
         if !(self.target_margin.is_finite()
             && self.target_margin >= 0.0

@@ -143,6 +143,7 @@ impl Coordinator {
             recent_contacts: std::collections::VecDeque::new(),
             object_track: std::collections::VecDeque::new(),
             robot_footprint: Footprint::robot(&pusher)?,
+            object_footprint: Footprint::object(&task.shape)?,
             target: task.target,
             config,
             world,
@@ -497,7 +498,7 @@ impl Coordinator {
             Mode::Idle => return Ok(None),
             Mode::Push => {
                 let u = bb.solution.as_ref().map(|(_, s)| s.command);
-                if u.is_some_and(|u| bb.drives_into_obstacle(u)) {
+                if u.is_some_and(|u| bb.drives_into_obstacle(u) || bb.pushes_into_obstacle(u)) {
                     bb.push_blocked();
                     return Ok(None);
                 }

@@ -17,9 +17,11 @@ pub enum ReplanReason {
     PredictionDiverges,
     /// The obstacles changed and block the plan or the robot's way.
     ObstaclesChanged,
-    /// AlignWithSide! finds no free approach to the plan's side, or no path to it.
+    /// The robot cannot reach the plan's side: MoveAway! finds no way out, or
+    /// AlignWithSide! no free approach or no path to it.
     SideUnreachable,
-    /// Pushing would take the robot into an obstacle again after a realignment.
+    /// Pushing would take the robot or the object into an obstacle again after a
+    /// realignment.
     PushBlocked,
 }
 
@@ -32,7 +34,9 @@ impl std::fmt::Display for ReplanReason {
             ReplanReason::PredictionDiverges => "the MPC prediction does not converge",
             ReplanReason::ObstaclesChanged => "the obstacles changed across the plan",
             ReplanReason::SideUnreachable => "the robot cannot reach the plan's side",
-            ReplanReason::PushBlocked => "pushing would take the robot into an obstacle",
+            ReplanReason::PushBlocked => {
+                "pushing would take the robot or the object into an obstacle"
+            }
         })
     }
 }
@@ -75,9 +79,10 @@ pub enum CoordinatorEvent {
     },
     /// Proper contact was lost while pushing.
     ContactLost,
-    /// The push's next command would take the robot within 5 mm of an obstacle (the box
-    /// has slid along the bumper, so the robot is not where the MPC's model puts it): the
-    /// robot stops and realigns, or, the second time in one plan, the plan is replaced.
+    /// The push's next command would take the robot, or the object carried with it, within
+    /// 5 mm of an obstacle (the box has slid along the bumper or turned, so neither is where
+    /// the MPC's model puts it): the robot stops and realigns, or, the second time in one
+    /// plan, the plan is replaced.
     PushBlocked,
     /// A pushing action finished; the next one starts.
     ActionDone {

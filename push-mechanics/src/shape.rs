@@ -166,6 +166,26 @@ impl ObjectShape {
     pub fn vertices(&self) -> &[Vector2<f64>] {
         &self.vertices
     }
+
+    /// The outline with the object at `pose` (world frame), e.g. as an obstacle for the
+    /// robot alone; an error for a pose that is not finite.
+    ///
+    /// ```
+    /// use push_mechanics::{ObjectShape, Pose2};
+    /// let square = ObjectShape::square(0.09).unwrap();
+    /// let outline = square.outline_at(Pose2::new(1.0, 0.0, 0.0).unwrap()).unwrap();
+    /// assert!(outline.vertices().iter().all(|v| (v.x - 1.0).abs() <= 0.045 + 1e-12));
+    /// ```
+    pub fn outline_at(&self, pose: crate::Pose2) -> Result<crate::ConvexPolygon, Error> {
+        let pose = pose.validated()?;
+        let (s, c) = pose.theta.sin_cos();
+        let placed: Vec<[f64; 2]> = self
+            .vertices
+            .iter()
+            .map(|v| [pose.x + c * v.x - s * v.y, pose.y + s * v.x + c * v.y])
+            .collect();
+        crate::ConvexPolygon::new(&placed)
+    }
     /// Sides in order.
     pub fn sides(&self) -> &[Side] {
         &self.sides

@@ -8,8 +8,10 @@ use serde::{Deserialize, Serialize};
 /// Closer than this to the goal position (m), only the heading is steered.
 const NEAR: f64 = 0.03;
 /// Following waypoints, a heading error beyond this (rad) is turned away in place before
-/// driving on: the robot stays on the straight legs its path was checked along.
-pub const TURN_IN_PLACE_BEYOND: f64 = 0.35;
+/// driving on, and the speed falls to zero towards it: the robot stays on the straight
+/// legs its path was checked along (driving off at 0.35 rad, it curved 5 cm beside a 30 cm
+/// leg, through a 2 cm margin). Seven standard deviations of 0.02 rad of heading noise.
+pub const TURN_IN_PLACE_BEYOND: f64 = 0.15;
 
 /// When a waypoint of a repositioning move counts as reached.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -206,14 +208,18 @@ impl PoseController {
             return Some(Unicycle::new(0.0, w));
         }
         // Arriving with the heading it drives with: no swerve at the waypoint (backing, the
-        // robot faces away from it).
-        Some(self.command(
+        // robot faces away from it). Slower the further it is turned off the leg (stopped at
+        // the turn-in-place threshold), so that it drives the checked leg, not a curve
+        // beside it.
+        let u = self.command(
             robot,
             Pose2 {
                 theta: normalize_angle(facing),
                 ..g
             },
-        ))
+        );
+        let on_leg = 1.0 - heading_error.abs() / TURN_IN_PLACE_BEYOND;
+        Some(Unicycle::new(u.v * on_leg, u.omega))
     }
 
     /// `true` when `robot` is within `position_tolerance` (m) and `heading_tolerance` (rad)

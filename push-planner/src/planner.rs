@@ -550,7 +550,7 @@ impl Planner {
         // Most room first (a stable sort: ties keep the side, turn and length order).
         candidates.sort_by(|a, b| b.0.total_cmp(&a.0));
         for (_, side, path, trajectory, to) in candidates.into_iter().take(MAX_ESCAPE_PLANS) {
-            let Ok(mut rest) = self.plan_layers(to, target) else {
+            let Ok(mut rest) = self.plan_layers(to, target, None) else {
                 continue;
             };
             rest.actions.insert(0, PushAction { side, trajectory });
@@ -601,10 +601,48 @@ impl Planner {
     /// Plans from the object at `object` (world frame) to `target`: from the start, or
     /// again from wherever the object is after a displacement.
     pub fn plan(&self, object: Pose2, target: Target) -> Result<ManipulationPlan, Error> {
+        self.plan_with(object, target, None)
+    }
+
+    /// [`Planner::plan`] for a robot at `robot` (world frame): the first push is of a side
+    /// the robot can reach, by a collision-free path of the robot alone to the side's
+    /// approach pose ([`robot_path`](crate::robot_path), the object an obstacle): the model
+    /// the coordinator's AlignWithSide! drives. ([`Planner::plan`] asks only that the
+    /// approach pose be free.)
+    ///
+    /// ```
+    /// use push_planner::{CollisionWorld, Planner, PlannerConfig, Target};
+    /// use push_mechanics::*;
+    /// let contacts = SideContact::all_sides(&ObjectShape::square(0.09).unwrap(),
+    ///     &PusherGeometry::turtlebot3_burger(), 0.2).unwrap();
+    /// let planner = Planner::new(&contacts, CollisionWorld::authors_arena(), PlannerConfig::default()).unwrap();
+    /// let (object, target) = (Pose2::new(-0.35, -0.5, 0.0).unwrap(), Target::Position(Vector2::new(1.9, 1.0)));
+    /// // The robot where the corridor example starts it: the first side is one it can reach.
+    /// let robot = Pose2::new(-0.5, -0.7, 0.0).unwrap();
+    /// let plan = planner.plan_for_robot(object, target, robot).unwrap();
+    /// assert!(!plan.actions.is_empty());
+    /// // A robot boxed in where no side can be reached gets no plan.
+    /// assert!(planner.plan_for_robot(object, target, Pose2::new(9.0, 9.0, 0.0).unwrap()).is_err());
+    /// ```
+    pub fn plan_for_robot(
+        &self,
+        object: Pose2,
+        target: Target,
+        robot: Pose2,
+    ) -> Result<ManipulationPlan, Error> {
+        self.plan_with(object, target, Some(robot.validated()?))
+    }
+
+    fn plan_with(
+        &self,
+        object: Pose2,
+        target: Target,
+        robot: Option<Pose2>,
+    ) -> Result<ManipulationPlan, Error> {
         #[cfg(feature = "tracing")]
         let _span = tracing::debug_span!("plan", x = object.x, y = object.y, theta = object.theta)
             .entered();
-        let result = self.plan_layers(object, target);
+        let result = self.plan_layers(object, target, robot);
         #[cfg(feature = "tracing")]
         match &result {
             Ok(p) => tracing::info!(
@@ -618,7 +656,12 @@ impl Planner {
         result
     }
 
-    fn plan_layers(&self, object: Pose2, target: Target) -> Result<ManipulationPlan, Error> {
+    fn plan_layers(
+        &self,
+        object: Pose2,
+        target: Target,
+        robot: Option<Pose2>,
+    ) -> Result<ManipulationPlan, Error> {
         let began = Deadline::start(self.config.deadline);
         let object = object.validated()?;
         let b = self.world.bounds();
@@ -657,7 +700,8 @@ impl Planner {
         );
         #[cfg(feature = "tracing")]
         let timer = Instant::now();
-        let (actions, length, side_changes) = self.search(object, target, &waypoints, began)?;
+        let (actions, length, side_changes) =
+            self.search(object, target, &waypoints, robot, began)?;
         #[cfg(feature = "tracing")]
         tracing::debug!(
             actions = actions.len(),
@@ -916,12 +960,34 @@ impl Planner {
             .is_some()
     }
 
+    /// Whether a robot at `robot` can drive alone to the approach pose of side `to`.
+    fn robot_reaches(&self, object: Pose2, to: usize, robot: Pose2) -> bool {
+        let r = &self.config.reposition;
+        let Some(approach) = r.approach_pose(self.contact(to), object, &self.world, &self.robot)
+        else {
+            return false;
+        };
+        let Ok(outline) = self.contact(to).shape().outline_at(object) else {
+            return false;
+        };
+        crate::robot_path(
+            &self.world,
+            &self.robot,
+            Some(&outline),
+            robot,
+            crate::RobotGoal::Pose(approach),
+            &r.motion,
+        )
+        .is_ok()
+    }
+
     #[allow(clippy::type_complexity)]
     fn search(
         &self,
         object: Pose2,
         target: Target,
         waypoints: &[Vector2<f64>],
+        robot: Option<Pose2>,
         deadline: Deadline,
     ) -> Result<(Vec<PushAction>, f64, usize), Error> {
         let c = &self.config;
@@ -957,7 +1023,9 @@ impl Planner {
         };
         for &s in &sides {
             let heading = object.theta + side_angle(s);
-            if !self.can_reposition(object, s) {
+            if !self.can_reposition(object, s)
+                || robot.is_some_and(|r| !self.robot_reaches(object, s, r))
+            {
                 continue;
             }
             let id = nodes.len();

@@ -456,36 +456,37 @@ pub fn robot_path(
     Ok(waypoints(start, &motions, goal))
 }
 
-/// The poses ending each leg or turn of `motions`, runs of one kind merged.
+/// The poses ending each leg or turn of `motions`, runs of one kind merged: turns in
+/// place, or straight legs with one heading driven one way.
 fn waypoints(start: Pose2, motions: &[Motion], goal: RobotGoal) -> Vec<Pose2> {
     let mut out: Vec<Pose2> = Vec::new();
-    let mut at = start;
-    let mut previous_straight = false;
+    // The kind of the motion that ended the last waypoint: (straight, forwards).
+    let mut previous: Option<(bool, bool)> = None;
     for m in motions {
-        let (end, straight) = match *m {
-            Motion::Turn { at, to } => (Pose2 { theta: to, ..at }, false),
-            Motion::Straight { from, to } => (
-                Pose2 {
-                    x: to.x,
-                    y: to.y,
-                    theta: from.theta,
-                },
-                true,
-            ),
+        let (end, kind) = match *m {
+            Motion::Turn { at, to } => (Pose2 { theta: to, ..at }, (false, true)),
+            Motion::Straight { from, to } => {
+                let d = to - from.position();
+                let forwards = d.x * from.theta.cos() + d.y * from.theta.sin() >= 0.0;
+                (
+                    Pose2 {
+                        x: to.x,
+                        y: to.y,
+                        theta: from.theta,
+                    },
+                    (true, forwards),
+                )
+            }
         };
-        // A straight leg on from a straight leg with the same heading and direction, or a
-        // turn on from a turn: one waypoint.
-        let same_run = out.last().is_some_and(|last| {
-            previous_straight == straight
-                && (!straight || (last.theta == end.theta && same_direction(at, *last, end)))
-        });
-        if same_run {
-            *out.last_mut().expect("same_run implies a last waypoint") = end;
-        } else {
-            out.push(end);
+        let same_run = previous == Some(kind)
+            && out
+                .last()
+                .is_some_and(|last| !kind.0 || last.theta == end.theta);
+        match out.last_mut() {
+            Some(last) if same_run => *last = end,
+            _ => out.push(end),
         }
-        previous_straight = straight;
-        at = end;
+        previous = Some(kind);
     }
     // The goal exactly (the join ends on it, up to rounding).
     if let RobotGoal::Pose(g) = goal {
@@ -498,12 +499,6 @@ fn waypoints(start: Pose2, motions: &[Motion], goal: RobotGoal) -> Vec<Pose2> {
         out.push(start);
     }
     out
-}
-
-/// Whether the legs `before → mid` and `mid → end` run the same way along `mid`'s heading.
-fn same_direction(before: Pose2, mid: Pose2, end: Pose2) -> bool {
-    let along = |a: Pose2, b: Pose2| (b.x - a.x) * mid.theta.cos() + (b.y - a.y) * mid.theta.sin();
-    along(before, mid).signum() == along(mid, end).signum()
 }
 
 #[cfg(test)]
@@ -600,6 +595,36 @@ mod tests {
                 );
                 at = *p;
             }
+        }
+    }
+
+    #[test]
+    fn regression_a_straight_run_is_one_leg_not_a_waypoint_per_cell() {
+        // The merge of straight moves compared each move's direction with a zero-length
+        // one (the sign of ±0): runs split at every 5 cm cell, and the follower, aiming at
+        // the next waypoint, crawled at 4 cm/s.
+        let world = CollisionWorld::new(-2.0, -2.0, 2.0, 2.0).unwrap();
+        let c = RobotMotionConfig::default();
+        for (start, goal) in [
+            ((0.234, 0.445, 0.63), (-0.75, -0.6, 3.0)),
+            ((0.0, 0.0, 0.0), (1.2, 0.0, 0.0)),
+            ((0.0, 0.0, 0.3), (-1.0, 0.4, -1.0)),
+        ] {
+            let start = Pose2::new(start.0, start.1, start.2).unwrap();
+            let goal = Pose2::new(goal.0, goal.1, goal.2).unwrap();
+            let path =
+                robot_path(&world, &robot(), None, start, RobotGoal::Pose(goal), &c).unwrap();
+            let mut at = start;
+            let mut previous_leg: Option<f64> = None;
+            for p in &path {
+                let moved = p.distance(at) > 1e-9;
+                if moved {
+                    assert!(previous_leg != Some(p.theta), "split leg: {path:?}");
+                }
+                previous_leg = moved.then_some(p.theta);
+                at = *p;
+            }
+            assert!(path.len() <= 8, "{path:?}");
         }
     }
 

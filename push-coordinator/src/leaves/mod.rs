@@ -91,10 +91,10 @@ impl ComputePlan {
             let seed = bb.planner.config().seed.wrapping_add(u64::from(failures));
             bb.planner.reseeded(seed)
         };
-        let (object, target, escape) = (bb.object, bb.target, self.escape);
+        let (object, target, robot, escape) = (bb.object, bb.target, bb.robot, self.escape);
         let work = move || match escape {
             true => planner.escape_push(object, target),
-            false => planner.plan(object, target),
+            false => planner.plan_for_robot(object, target, robot),
         };
         match bb.config.planning {
             PlanningMode::Deterministic => {
@@ -276,14 +276,17 @@ impl Move {
 }
 
 impl Move {
-    /// A move that cannot start or go on. The robot cannot reach the plan's side (no free
-    /// approach pose or no path to it, typically after a shove left the box by a wall):
+    /// A move that cannot start or go on. The robot cannot reach the plan's side (no way
+    /// out from beside the object, no free approach pose or no path to it, typically after
+    /// a shove left the box by a wall):
     /// the plan is judged infeasible, so that ComputePlan! takes over at the next tick
     /// (a new plan may push another side), up to `plan_attempts` times before a push
     /// starts again (with `recovery` off, as in the paper, at once); any other reason fails
     /// the leaf.
     fn cannot_move(&mut self, bb: &mut Blackboard, why: String) -> Status {
-        let reachable_side_missing = self.name == names::ALIGN_WITH_SIDE && bb.contact().is_some();
+        let reachable_side_missing = [names::MOVE_AWAY, names::ALIGN_WITH_SIDE]
+            .contains(&self.name)
+            && bb.contact().is_some();
         let r = &mut bb.recovery;
         if bb.config.recovery
             && reachable_side_missing
@@ -359,14 +362,32 @@ fn robot_alone(bb: &Blackboard, goal: RobotGoal) -> Result<Vec<Pose2>, String> {
 
 /// MoveAway!: back off (or, where that is blocked, any free way) past the standoff. Where
 /// the lattice finds no way out (a robot parked closer to a wall than its cells), it backs
-/// straight off, as the paper's robot does.
+/// straight off, as the paper's robot does, if that is free (checked every 1 cm); else the
+/// lattice's reason.
 pub(crate) fn move_away_goals(bb: &Blackboard) -> Result<Vec<Pose2>, String> {
     let r = &bb.config.planner.reposition;
     let away = RobotGoal::AwayFrom {
         point: bb.object.position(),
         distance: r.standoff + r.back_off_margin,
     };
-    Ok(robot_alone(bb, away).unwrap_or_else(|_| vec![r.move_away_goal(bb.robot, bb.object)]))
+    robot_alone(bb, away).or_else(|why| {
+        let goal = r.move_away_goal(bb.robot, bb.object);
+        let steps = (bb.robot.distance(goal) / 0.01).ceil().max(1.0) as usize;
+        let free = (0..=steps).all(|k| {
+            let f = k as f64 / steps as f64;
+            let p = Pose2 {
+                x: bb.robot.x + (goal.x - bb.robot.x) * f,
+                y: bb.robot.y + (goal.y - bb.robot.y) * f,
+                theta: bb.robot.theta,
+            };
+            !bb.world.collides(&bb.robot_footprint, p)
+        });
+        if free {
+            Ok(vec![goal])
+        } else {
+            Err(why)
+        }
+    })
 }
 
 /// AlignWithSide!: round the object to the approach pose behind the current side (the
