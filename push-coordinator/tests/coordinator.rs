@@ -66,6 +66,14 @@ fn outline(c: &Coordinator) -> (String, (usize, usize)) {
     )
 }
 
+const FIG_6_ABOVE_PLANNING: &str = "\
+[o] ManipulationTask
+    --> ObjectAtTarget?
+    [-] Manipulate
+        [o] PlanIsFeasible
+            --> ReferenceFeasible?
+";
+
 const FIG_6_BELOW_PLANNING: &str = "        [o] RobotInContact
             --> ProperContact?
             {-} RepositionRobot
@@ -83,18 +91,15 @@ fn the_tree_is_fig_6_with_recovery_where_the_paper_plans_once() {
     let target = Target::Position(Vector2::new(1.9, 1.0));
     let c = coordinator(&world, target).unwrap();
     let (text, counts) = outline(&c);
-    let planning = "\
-[o] ManipulationTask
-    --> ObjectAtTarget?
-    [-] Manipulate
-        [o] PlanIsFeasible
-            --> ReferenceFeasible?
-            {o} RecoverPlan
+    let planning = "            {o} RecoverPlan
                 -^- RetryPlan
                     --> ComputePlan!
                 --> EscapePush!
 ";
-    assert_eq!(text, format!("{planning}{FIG_6_BELOW_PLANNING}"));
+    assert_eq!(
+        text,
+        format!("{FIG_6_ABOVE_PLANNING}{planning}{FIG_6_BELOW_PLANNING}")
+    );
     assert_eq!(counts, (4, 6));
     // `recovery: false` is the paper's tree exactly.
     let h = world.handles();
@@ -113,15 +118,11 @@ fn the_tree_is_fig_6_with_recovery_where_the_paper_plans_once() {
     )
     .unwrap();
     let (text, counts) = outline(&paper);
-    let planning = "\
-[o] ManipulationTask
-    --> ObjectAtTarget?
-    [-] Manipulate
-        [o] PlanIsFeasible
-            --> ReferenceFeasible?
-            --> ComputePlan!
-";
-    assert_eq!(text, format!("{planning}{FIG_6_BELOW_PLANNING}"));
+    let planning = "            --> ComputePlan!\n";
+    assert_eq!(
+        text,
+        format!("{FIG_6_ABOVE_PLANNING}{planning}{FIG_6_BELOW_PLANNING}")
+    );
     assert_eq!(counts, (4, 5));
 }
 

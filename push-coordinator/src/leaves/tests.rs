@@ -43,6 +43,18 @@ const OBJECT: Pose2 = Pose2 {
     theta: 0.0,
 };
 
+/// The approach pose behind the current action's side.
+fn approach(bb: &Blackboard) -> Pose2 {
+    let r = bb.config.planner.reposition;
+    r.approach_pose(
+        bb.contact().unwrap(),
+        bb.object,
+        &bb.world,
+        &bb.robot_footprint,
+    )
+    .unwrap()
+}
+
 /// A blackboard with a plan, the robot in ideal contact on the first action's side.
 fn planned(c: &mut Coordinator) -> &mut Blackboard {
     let bb = c.blackboard_mut();
@@ -233,16 +245,7 @@ fn align_goes_round_to_the_approach_pose_and_move_in_ends_in_proper_contact() {
     bb.robot = Pose2::new(bb.object.x + 0.35, bb.object.y, std::f64::consts::PI).unwrap();
     let goals = align_goals(bb).unwrap();
     let last = *goals.last().unwrap();
-    let reposition = bb.config.planner.reposition;
-    let approach = reposition
-        .approach_pose(
-            bb.contact().unwrap(),
-            bb.object,
-            &bb.world,
-            &bb.robot_footprint,
-        )
-        .unwrap();
-    assert_eq!(last, approach);
+    assert_eq!(last, approach(bb));
     // Round the object, not through it: no waypoint comes near it (its half-diagonal
     // 0.064 m plus the robot's reach behind the axle, 0.105 m).
     assert!(goals.len() > 2, "goes round: {goals:?}");
@@ -265,17 +268,7 @@ fn an_unreachable_side_is_replanned_a_few_times_before_align_fails() {
     // approach, and AlignWithSide! ended the task although another plan could push it.
     let mut c = corridor();
     let bb = planned(&mut c);
-    let approach = bb
-        .config
-        .planner
-        .reposition
-        .approach_pose(
-            bb.contact().unwrap(),
-            bb.object,
-            &bb.world,
-            &bb.robot_footprint,
-        )
-        .unwrap();
+    let approach = approach(bb);
     bb.robot = Pose2::new(bb.object.x + 0.35, bb.object.y, std::f64::consts::PI).unwrap();
     // A post where the approach pose is: the side cannot be reached.
     let post = ConvexPolygon::rectangle(
