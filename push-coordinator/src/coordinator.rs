@@ -553,6 +553,9 @@ fn trace_step(now: Duration, before: &'static str, report: &StepReport) {
                 tracing::info!(t, side, length, "escape push")
             }
             CoordinatorEvent::ContactLost => tracing::info!(t, "contact lost: realign"),
+            CoordinatorEvent::PushBlocked => {
+                tracing::warn!(t, "push blocked by an obstacle ahead: realign or replan")
+            }
             CoordinatorEvent::ActionDone { action } => tracing::debug!(t, action, "action done"),
             CoordinatorEvent::SafetyStop { cause } => {
                 tracing::warn!(t, cause = %cause, "safety stop")
