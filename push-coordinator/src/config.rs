@@ -92,6 +92,8 @@ pub struct CoordinatorConfig {
     pub dubins: FeasibilityConfig,
     /// MPC horizon N: 25 (2.5 s at the planner's 0.1 s sample time).
     pub mpc_horizon: usize,
+    /// MPC control horizon Nc ≤ N (inputs after the first Nc held): none, all N free.
+    pub mpc_control_horizon: Option<usize>,
     /// Metric of `prediction_converges`.
     pub convergence: ConvergenceMetric,
     /// The MPC condition uses a prediction at most this old: 0.5 s.
@@ -156,6 +158,7 @@ impl Default for CoordinatorConfig {
                 ..FeasibilityConfig::default()
             },
             mpc_horizon: 25,
+            mpc_control_horizon: None,
             convergence: ConvergenceMetric::default(),
             max_prediction_age: Duration::from_millis(500),
             mu_contact: 0.2,

@@ -118,12 +118,16 @@ impl Coordinator {
             .map(|c| {
                 c.as_ref()
                     .map(|c| {
-                        MpcConfig::builder()
+                        let builder = MpcConfig::builder()
                             .pushing(c)
                             .horizon(config.mpc_horizon)
-                            .sample_time(config.planner.sample_time)
-                            .build()
-                            .and_then(LtvMpc::new)
+                            .sample_time(config.planner.sample_time);
+                        match config.mpc_control_horizon {
+                            Some(nc) => builder.control_horizon(nc),
+                            None => builder,
+                        }
+                        .build()
+                        .and_then(LtvMpc::new)
                     })
                     .transpose()
             })

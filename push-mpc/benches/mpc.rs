@@ -22,11 +22,10 @@ fn bench(c: &mut Criterion) {
         ConvexPolygon::rectangle(0.25, -1.0, 1.25, 0.25).unwrap(),
         ConvexPolygon::rectangle(0.25, 0.75, 1.25, 1.5).unwrap(),
     ];
-    let mut group = c.benchmark_group("ltv_mpc_solve");
-    for n in [25usize, 50, 75] {
-        let mut mpc = LtvMpc::new(MpcConfig::builder().horizon(n).build().unwrap()).unwrap();
+    let solve = |group: &mut criterion::BenchmarkGroup<'_, _>, id: String, config| {
+        let mut mpc = LtvMpc::new(config).unwrap();
         let mut k = 0;
-        group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+        group.bench_function(BenchmarkId::from_parameter(id), |b| {
             b.iter(|| {
                 k = (k + 1) % 200;
                 let s = reference.samples()[k].state;
@@ -37,6 +36,22 @@ fn bench(c: &mut Criterion) {
                 )
             })
         });
+    };
+    let mut group = c.benchmark_group("ltv_mpc_solve");
+    for n in [25usize, 50, 75] {
+        let config = MpcConfig::builder().horizon(n).build().unwrap();
+        solve(&mut group, n.to_string(), config);
+    }
+    group.finish();
+    // Move blocking: N steps predicted, the inputs after Nc held.
+    let mut group = c.benchmark_group("ltv_mpc_solve_control_horizon");
+    for (n, nc) in [(25usize, 5usize), (50, 10), (75, 10)] {
+        let config = MpcConfig::builder()
+            .horizon(n)
+            .control_horizon(nc)
+            .build()
+            .unwrap();
+        solve(&mut group, format!("{n}_{nc}"), config);
     }
     group.finish();
 }

@@ -20,6 +20,7 @@ pub struct FootprintCircle {
 #[derive(Debug, Clone, PartialEq)]
 pub struct MpcConfig {
     pub(crate) horizon: usize,
+    pub(crate) control_horizon: usize,
     pub(crate) sample_time: f64,
     pub(crate) q: [f64; 3],
     pub(crate) r: [f64; 2],
@@ -46,6 +47,10 @@ impl MpcConfig {
     /// Horizon N (steps).
     pub fn horizon(&self) -> usize {
         self.horizon
+    }
+    /// Control horizon Nc ≤ N (steps): inputs after the first Nc are held at the Nc-th.
+    pub fn control_horizon(&self) -> usize {
+        self.control_horizon
     }
     /// Sample time T (s).
     pub fn sample_time(&self) -> f64 {
@@ -105,6 +110,10 @@ pub struct MpcConfigBuilder {
 pub struct MpcSettings {
     /// Horizon N: 25.
     pub horizon: usize,
+    /// Control horizon Nc, 1 ≤ Nc ≤ N: the inputs of steps Nc … N − 1 are held at the
+    /// input of step Nc − 1 (move blocking: the prediction runs N steps, the optimiser
+    /// chooses Nc inputs); none: all N inputs free (the default).
+    pub control_horizon: Option<usize>,
     /// Sample time T (s): 0.1.
     pub sample_time: f64,
     /// Stage weights on (x, y, θ) errors: 200, 200, 2.
@@ -137,6 +146,7 @@ impl Default for MpcSettings {
     fn default() -> Self {
         MpcSettings {
             horizon: 25,
+            control_horizon: None,
             sample_time: 0.1,
             q: [200.0, 200.0, 2.0],
             r: [1.0, 0.05],
@@ -195,6 +205,20 @@ impl MpcConfigBuilder {
     /// Horizon N ≥ 1 (the paper's Table I: 25, 50, 75 at T = 0.1 s).
     pub fn horizon(mut self, n: usize) -> Self {
         self.config.horizon = n;
+        self
+    }
+    /// Control horizon 1 ≤ Nc ≤ N: inputs after the first Nc are held at the Nc-th
+    /// (default: none, all N inputs free).
+    ///
+    /// ```
+    /// use push_mpc::MpcConfig;
+    /// let c = MpcConfig::builder().horizon(50).control_horizon(10).build().unwrap();
+    /// assert_eq!((c.horizon(), c.control_horizon()), (50, 10));
+    /// assert!(MpcConfig::builder().horizon(50).control_horizon(51).build().is_err());
+    /// assert!(MpcConfig::builder().control_horizon(0).build().is_err());
+    /// ```
+    pub fn control_horizon(mut self, nc: usize) -> Self {
+        self.config.control_horizon = Some(nc);
         self
     }
     /// Sample time T > 0 (s).
@@ -271,6 +295,11 @@ impl MpcConfigBuilder {
         if c.horizon > 1000 {
             return Err(bad("horizon", "must be at most 1000"));
         }
+        if c.control_horizon
+            .is_some_and(|nc| nc == 0 || nc > c.horizon)
+        {
+            return Err(bad("control_horizon", "must be in 1..=horizon"));
+        }
         // Bounds far past useful values, so that no QP coefficient overflows.
         let positive = |v: f64| v.is_finite() && v > 0.0 && v <= 1e12;
         let non_negative = |v: f64| (0.0..=1e12).contains(&v);
@@ -344,6 +373,7 @@ impl MpcConfigBuilder {
         });
         Ok(MpcConfig {
             horizon: c.horizon,
+            control_horizon: c.control_horizon.unwrap_or(c.horizon),
             sample_time: c.sample_time,
             q: c.q,
             r: c.r,

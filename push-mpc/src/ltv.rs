@@ -166,6 +166,8 @@ struct Core {
 #[derive(Debug, Clone, Copy)]
 struct Layout {
     n: usize,
+    /// Control horizon: inputs Nc … N − 1 equal input Nc − 1 (2 equality rows each).
+    nc: usize,
     circles: usize,
     du: usize,
     slack: usize,
@@ -184,13 +186,15 @@ impl Layout {
         let du = 3 * (n + 1);
         let slack = du + 2 * n;
         let vars = slack + circles * n;
-        let eq_rows = 3 * (n + 1);
+        let nc = c.control_horizon;
+        let eq_rows = 3 * (n + 1) + 2 * (n - nc);
         let rows_per_step = INPUT_ROWS
             + if c.cone.is_some() { 2 } else { 0 }
             + if c.rate.is_some() { 4 } else { 0 };
         let rows = eq_rows + n * rows_per_step + 2 * circles * n;
         Layout {
             n,
+            nc,
             circles,
             du,
             slack,
@@ -490,6 +494,14 @@ impl Core {
                 }
             }
         }
+        // Move blocking: δu_k − δu_{Nc−1} (v and ω rows), k = Nc … N − 1.
+        for k in l.nc..l.n {
+            let row = 3 * (l.n + 1) + 2 * (k - l.nc);
+            for i in 0..2 {
+                push(row + i, l.du + 2 * k + i);
+                push(row + i, l.du + 2 * (l.nc - 1) + i);
+            }
+        }
         // Inputs.
         for k in 0..l.n {
             let row = l.eq_rows + k * l.rows_per_step;
@@ -600,6 +612,16 @@ impl Core {
             b[row] = next.x - xr[k + 1].x;
             b[row + 1] = next.y - xr[k + 1].y;
             b[row + 2] = normalize_angle(next.theta - xr[k + 1].theta);
+        }
+        // Held inputs equal the last free one: δu_k − δu_{Nc−1} = u_ref,Nc−1 − u_ref,k.
+        for k in l.nc..l.n {
+            let row = 3 * (l.n + 1) + 2 * (k - l.nc);
+            let (held, u) = (ur[l.nc - 1], ur[k]);
+            for (i, gap) in [(0, held.v - u.v), (1, held.omega - u.omega)] {
+                put(1.0);
+                put(-1.0);
+                b[row + i] = gap;
+            }
         }
         for k in 0..l.n {
             let row = l.eq_rows + k * l.rows_per_step;

@@ -210,6 +210,50 @@ fn horizons_of_table_one_and_prediction_convergence() {
 }
 
 #[test]
+fn a_control_horizon_holds_the_inputs_after_it_and_still_converges() {
+    let reference = arc_reference(1.0, 20.0);
+    for (n, nc) in [(25, 5), (50, 10), (75, 10), (25, 1)] {
+        let config = MpcConfig::builder()
+            .horizon(n)
+            .control_horizon(nc)
+            .build()
+            .unwrap();
+        let mut mpc = LtvMpc::new(config).unwrap();
+        let off = Pose2::new(0.0, 0.02, 0.05).unwrap();
+        let sol = mpc.solve(off, &reference, 0, &[]).unwrap();
+        let held = sol.inputs[nc - 1];
+        for (k, u) in sol.inputs.iter().enumerate().skip(nc) {
+            assert!(
+                (u.v - held.v).abs() < 1e-9 && (u.omega - held.omega).abs() < 1e-9,
+                "N = {n}, Nc = {nc}: input {k} {u:?} is not the held {held:?}"
+            );
+        }
+        // With every input free the later ones differ (the reference turns, the offset
+        // decays): blocking is what makes them equal.
+        let mut free = LtvMpc::new(MpcConfig::builder().horizon(n).build().unwrap()).unwrap();
+        let sol = free.solve(off, &reference, 0, &[]).unwrap();
+        assert!(sol.inputs[nc..]
+            .iter()
+            .any(|u| (u.omega - sol.inputs[nc - 1].omega).abs() > 1e-4));
+    }
+    // In closed loop, Nc = 5 of N = 25 tracks as well as all 25 free.
+    let config = MpcConfig::builder()
+        .horizon(25)
+        .control_horizon(5)
+        .build()
+        .unwrap();
+    let r = run(
+        &reference,
+        (0.02, 0.02, 0.05),
+        PlantParams::default(),
+        &[],
+        config,
+        true,
+    );
+    assert_converged(&r);
+}
+
+#[test]
 fn bad_input_and_solver_failure_are_typed_errors() {
     let reference = arc_reference(1.0, 5.0);
     let mut mpc = LtvMpc::new(MpcConfig::builder().build().unwrap()).unwrap();
