@@ -44,7 +44,7 @@ fn a_wall_across_the_plan_is_planned_around_without_contact() {
 
 #[test]
 fn a_box_put_down_near_a_wall_is_recovered_more_often_than_not_without_contact() {
-    // Measured: 16 of these 20, 131 of 200 — the open case (BENCHMARKS.md): full-side
+    // Measured: 16 of these 20, 132 of 200 — the open case (BENCHMARKS.md): full-side
     // pushes at a 0.47 m radius cannot turn a box away from a wall 5–15 cm off.
     let c = family(Family::NearWall);
     assert!(c.succeeded >= 14 && c.contacts == 0, "{c:?}");

@@ -963,22 +963,22 @@ impl Planner {
     /// Whether a robot at `robot` can drive alone to the approach pose of side `to`.
     fn robot_reaches(&self, object: Pose2, to: usize, robot: Pose2) -> bool {
         let r = &self.config.reposition;
-        let Some(approach) = r.approach_pose(self.contact(to), object, &self.world, &self.robot)
-        else {
-            return false;
-        };
         let Ok(outline) = self.contact(to).shape().outline_at(object) else {
             return false;
         };
-        crate::robot_path(
-            &self.world,
-            &self.robot,
-            Some(&outline),
-            robot,
-            crate::RobotGoal::Pose(approach),
-            &r.motion,
-        )
-        .is_ok()
+        r.approach_poses(self.contact(to), object, &self.world, &self.robot)
+            .into_iter()
+            .any(|approach| {
+                crate::robot_path(
+                    &self.world,
+                    &self.robot,
+                    Some(&outline),
+                    robot,
+                    crate::RobotGoal::Pose(approach),
+                    &r.motion,
+                )
+                .is_ok()
+            })
     }
 
     #[allow(clippy::type_complexity)]

@@ -94,6 +94,21 @@ impl RepositionConfig {
         world: &CollisionWorld,
         robot: &Footprint,
     ) -> Option<Pose2> {
+        self.approach_poses(contact, object, world, robot)
+            .into_iter()
+            .next()
+    }
+
+    /// Every approach pose of [`RepositionConfig::approach_pose`], best first: the shares
+    /// of the standoff with room to turn in place, then the other free ones (a robot that
+    /// cannot reach the first, beside a wall, may reach another).
+    pub fn approach_poses(
+        &self,
+        contact: &SideContact,
+        object: Pose2,
+        world: &CollisionWorld,
+        robot: &Footprint,
+    ) -> Vec<Pose2> {
         let at_contact = contact.robot_pose(object);
         let back = |d: f64| backed_off(at_contact, d);
         // Checked all along the approach, every `motion.check_step`.
@@ -103,12 +118,11 @@ impl RepositionConfig {
         };
         let turn = robot.radius() + self.turn_margin;
         let distances = self.approach_shares.map(|share| share * self.standoff);
-        let roomy = distances
-            .iter()
-            .find(|&&d| world.point_clearance_within(back(d).position(), turn) >= turn && free(d));
-        roomy
-            .or_else(|| distances.iter().find(|&&d| free(d)))
-            .map(|&d| back(d))
+        let roomy = |d: f64| world.point_clearance_within(back(d).position(), turn) >= turn;
+        let free: Vec<f64> = distances.into_iter().filter(|&d| free(d)).collect();
+        let (mut first, rest): (Vec<f64>, Vec<f64>) = free.into_iter().partition(|&d| roomy(d));
+        first.extend(rest);
+        first.into_iter().map(back).collect()
     }
 }
 

@@ -390,15 +390,20 @@ pub(crate) fn move_away_goals(bb: &Blackboard) -> Result<Vec<Pose2>, String> {
     })
 }
 
-/// AlignWithSide!: round the object to the approach pose behind the current side (the
-/// planner promised one exists where it planned the side change).
+/// AlignWithSide!: round the object to an approach pose behind the current side (the
+/// planner promised one exists where it planned the side change): the best the robot has
+/// a path to.
 pub(crate) fn align_goals(bb: &Blackboard) -> Result<Vec<Pose2>, String> {
     let r = &bb.config.planner.reposition;
     let contact = bb.contact().ok_or("no side to align with")?;
-    let goal = r
-        .approach_pose(contact, bb.object, &bb.world, &bb.robot_footprint)
-        .ok_or("no free approach to the side")?;
-    robot_alone(bb, RobotGoal::Pose(goal))
+    let mut why = String::from("no free approach to the side");
+    for goal in r.approach_poses(contact, bb.object, &bb.world, &bb.robot_footprint) {
+        match robot_alone(bb, RobotGoal::Pose(goal)) {
+            Ok(path) => return Ok(path),
+            Err(e) => why = e,
+        }
+    }
+    Err(why)
 }
 
 pub(crate) fn align_done(bb: &Blackboard, planned: &[Pose2]) -> bool {
