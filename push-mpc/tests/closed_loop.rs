@@ -88,6 +88,18 @@ fn run(
     out
 }
 
+/// [`run`] from 2 cm / 2 cm / 0.05 rad off `reference`, the default plant, no obstacles.
+fn run_on_arc(reference: &ReferenceTrajectory, config: MpcConfig) -> Run {
+    run(
+        reference,
+        (0.02, 0.02, 0.05),
+        PlantParams::default(),
+        &[],
+        config,
+        true,
+    )
+}
+
 /// The tracking goal of the issue: within 5 mm and 0.02 rad over the second half.
 fn assert_converged(r: &Run) {
     assert!(
@@ -120,14 +132,7 @@ fn converges_onto_a_curved_reference_within_the_cone() {
     let config = MpcConfig::builder().build().unwrap();
     let cone = *config.cone().unwrap();
     let reference = arc_reference(1.0, 20.0);
-    let r = run(
-        &reference,
-        (0.02, 0.02, 0.05),
-        PlantParams::default(),
-        &[],
-        config,
-        true,
-    );
+    let r = run_on_arc(&reference, config);
     assert_converged(&r);
     for u in &r.commands {
         assert!(u.v >= 0.0 && u.v <= 0.22 && u.omega.abs() <= 2.84, "{u:?}");
@@ -242,14 +247,7 @@ fn a_control_horizon_holds_the_inputs_after_it_and_still_converges() {
         .control_horizon(5)
         .build()
         .unwrap();
-    let r = run(
-        &reference,
-        (0.02, 0.02, 0.05),
-        PlantParams::default(),
-        &[],
-        config,
-        true,
-    );
+    let r = run_on_arc(&reference, config);
     assert_converged(&r);
 }
 

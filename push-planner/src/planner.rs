@@ -1023,9 +1023,12 @@ impl Planner {
         };
         for &s in &sides {
             let heading = object.theta + side_angle(s);
-            if !self.can_reposition(object, s)
-                || robot.is_some_and(|r| !self.robot_reaches(object, s, r))
-            {
+            // A robot's path to an approach pose implies a free one.
+            let reachable = match robot {
+                Some(r) => self.robot_reaches(object, s, r),
+                None => self.can_reposition(object, s),
+            };
+            if !reachable {
                 continue;
             }
             let id = nodes.len();

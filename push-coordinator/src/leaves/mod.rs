@@ -372,7 +372,9 @@ pub(crate) fn move_away_goals(bb: &Blackboard) -> Result<Vec<Pose2>, String> {
     };
     robot_alone(bb, away).or_else(|why| {
         let goal = r.move_away_goal(bb.robot, bb.object);
-        let steps = (bb.robot.distance(goal) / 0.01).ceil().max(1.0) as usize;
+        // At most standoff + margin away (MoveAway! runs only nearer than the standoff);
+        // capped all the same, so that no pose can make this loop long.
+        let steps = (bb.robot.distance(goal) / 0.01).ceil().clamp(1.0, 1000.0) as usize;
         let free = (0..=steps).all(|k| {
             let f = k as f64 / steps as f64;
             let p = Pose2 {
