@@ -92,6 +92,17 @@ pub enum Error {
         /// 1-based column.
         column: u32,
     },
+    /// A [`ControlNode`](crate::ControlNode) was given a number of children it does not
+    /// accept.
+    #[error("node '{node}' has {found} children, it accepts {expected}")]
+    Arity {
+        /// The node's name.
+        node: String,
+        /// The range it accepts, e.g. `"1..=1"`.
+        expected: String,
+        /// How many it was given.
+        found: usize,
+    },
     /// A BehaviorTree.CPP node whose semantics this engine does not reproduce.
     #[error("node '{id}' at {line}:{column} is not supported: {reason}")]
     UnsupportedNode {

@@ -64,7 +64,9 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+pub mod btcpp;
 mod clock;
+mod control;
 mod error;
 mod node;
 mod observer;
@@ -76,6 +78,7 @@ mod tree;
 pub mod xml;
 
 pub use clock::{Clock, LoopReport, MonotonicClock, TickLoop, TickTiming, VirtualClock};
+pub use control::{Children, ControlNode};
 pub use error::Error;
 pub use node::{Action, Node, NodeType, ParallelPolicy, SuccessThreshold};
 pub use observer::{Event, NoObserver, Observer, TickRecord, TickTrace};

@@ -1,6 +1,6 @@
 //! Describing a tree: leaves, control nodes and decorators, before it is built.
 
-use crate::Status;
+use crate::{ControlNode, Status};
 use std::time::Duration;
 
 /// A long-running leaf with a life cycle, like BehaviorTree.CPP's `StatefulActionNode`
@@ -161,23 +161,36 @@ pub enum NodeType {
         /// The condition's name.
         condition: String,
     },
+    /// A [`ControlNode`](crate::ControlNode) (its element name is the node's type ID).
+    Custom {
+        /// How many children it accepts.
+        children: std::ops::RangeInclusive<usize>,
+        /// Its settings, as XML attributes.
+        attributes: Vec<(String, String)>,
+    },
 }
 
 impl NodeType {
     /// `true` for decorators (exactly one child).
     pub fn is_decorator(&self) -> bool {
-        !matches!(
-            self,
-            NodeType::Condition
-                | NodeType::Action
-                | NodeType::Sequence { .. }
-                | NodeType::Fallback { .. }
-                | NodeType::Parallel(_)
-        )
+        match self {
+            NodeType::Custom { children, .. } => *children == (1..=1),
+            _ => !matches!(
+                self,
+                NodeType::Condition
+                    | NodeType::Action
+                    | NodeType::Sequence { .. }
+                    | NodeType::Fallback { .. }
+                    | NodeType::Parallel(_)
+            ),
+        }
     }
-    /// `true` for conditions and actions.
+    /// `true` for conditions, actions and custom nodes that take no children.
     pub fn is_leaf(&self) -> bool {
-        matches!(self, NodeType::Condition | NodeType::Action)
+        match self {
+            NodeType::Custom { children, .. } => *children == (0..=0),
+            _ => matches!(self, NodeType::Condition | NodeType::Action),
+        }
     }
 }
 
@@ -185,11 +198,13 @@ pub(crate) type ConditionFn<C> = Box<dyn Fn(&C) -> bool + Send>;
 
 pub(crate) enum Body<C> {
     Condition(ConditionFn<C>),
-    Action(Box<dyn Action<C> + Send>),
+    /// The action, and whether a completed run's status is held (BT.CPP's leaves).
+    Action(Box<dyn Action<C> + Send>, bool),
     Sequence(bool, Vec<Node<C>>),
     Fallback(bool, Vec<Node<C>>),
     Parallel(ParallelPolicy, Vec<Node<C>>),
     Decorator(DecoratorKind<C>, Box<Node<C>>),
+    Custom(Box<dyn ControlNode<C>>, Vec<Node<C>>),
 }
 
 pub(crate) enum DecoratorKind<C> {
@@ -208,7 +223,7 @@ impl<C> Body<C> {
     pub(crate) fn node_type(&self) -> NodeType {
         match self {
             Body::Condition(_) => NodeType::Condition,
-            Body::Action(_) => NodeType::Action,
+            Body::Action(..) => NodeType::Action,
             Body::Sequence(memory, _) => NodeType::Sequence { memory: *memory },
             Body::Fallback(memory, _) => NodeType::Fallback { memory: *memory },
             Body::Parallel(policy, _) => NodeType::Parallel(*policy),
@@ -223,6 +238,10 @@ impl<C> Body<C> {
                 DecoratorKind::Guard(name, _) => NodeType::Guard {
                     condition: name.clone(),
                 },
+            },
+            Body::Custom(node, _) => NodeType::Custom {
+                children: node.child_count(),
+                attributes: node.attributes(),
             },
         }
     }
@@ -280,12 +299,12 @@ impl<C> Node<C> {
 
     /// An action leaf with a life cycle (see [`Action`]).
     pub fn action(name: impl Into<String>, action: impl Action<C> + Send + 'static) -> Self {
-        Node::new(name, Body::Action(Box::new(action)))
+        Node::new(name, Body::Action(Box::new(action), false))
     }
 
     /// An action leaf from a boxed [`Action`].
     pub fn boxed_action(name: impl Into<String>, action: Box<dyn Action<C> + Send>) -> Self {
-        Node::new(name, Body::Action(action))
+        Node::new(name, Body::Action(action, false))
     }
 
     /// An action leaf from a closure called on every tick (nothing to cancel on halt).
@@ -293,7 +312,7 @@ impl<C> Node<C> {
         name: impl Into<String>,
         f: impl FnMut(&mut C) -> Status + Send + 'static,
     ) -> Self {
-        Node::new(name, Body::Action(Box::new(FnAction(f))))
+        Node::new(name, Body::Action(Box::new(FnAction(f)), false))
     }
 
     /// py_trees `Sequence(memory=False)`, BT.CPP `ReactiveSequence`: every tick restarts at
@@ -391,6 +410,41 @@ impl<C> Node<C> {
                 Box::new(child),
             ),
         )
+    }
+
+    /// A node with its own tick logic over `children` (see [`ControlNode`]), written in
+    /// BehaviorTree.CPP XML as `<type_id>`. The child count is checked when the tree is
+    /// built.
+    pub fn control(
+        name: impl Into<String>,
+        type_id: impl Into<String>,
+        node: impl ControlNode<C> + 'static,
+        children: Vec<Node<C>>,
+    ) -> Self {
+        Node::boxed_control(name, type_id, Box::new(node), children)
+    }
+
+    /// [`Node::control`] from a boxed node.
+    pub fn boxed_control(
+        name: impl Into<String>,
+        type_id: impl Into<String>,
+        node: Box<dyn ControlNode<C>>,
+        children: Vec<Node<C>>,
+    ) -> Self {
+        Node::new(name, Body::Custom(node, children)).with_id(type_id)
+    }
+
+    /// For an action leaf, BehaviorTree.CPP's `StatefulActionNode` rule: once a run has
+    /// completed, further ticks return its status without calling the action, until the
+    /// parent makes the leaf idle (halts or resets it). py_trees (the default) starts a
+    /// new run instead. The XML loader sets it for actions registered with
+    /// [`Registry::register_action`](crate::Registry::register_action). No effect on
+    /// other nodes.
+    pub fn holding_result(mut self) -> Self {
+        if let Body::Action(_, hold) = &mut self.body {
+            *hold = true;
+        }
+        self
     }
 
     /// Sets the node's type ID, used as the element name in BehaviorTree.CPP XML

@@ -12,8 +12,18 @@ pub enum Symbols {
     Ascii,
 }
 
-fn node_symbol(kind: &NodeType) -> &'static str {
-    // py_trees 2.6 display symbols.
+fn node_symbol(kind: &NodeType, type_id: &str) -> &'static str {
+    // py_trees 2.6 display symbols; BT.CPP's composites by their element names.
+    if let NodeType::Custom { .. } = kind {
+        match type_id {
+            "Sequence" | "SequenceWithMemory" => return "{-}",
+            "ReactiveSequence" => return "[-]",
+            "Fallback" => return "{o}",
+            "ReactiveFallback" => return "[o]",
+            "Parallel" | "ParallelAll" => return "/_/",
+            _ => {}
+        }
+    }
     match kind {
         NodeType::Sequence { memory: true } => "{-}",
         NodeType::Sequence { memory: false } => "[-]",
@@ -21,6 +31,8 @@ fn node_symbol(kind: &NodeType) -> &'static str {
         NodeType::Fallback { memory: false } => "[o]",
         NodeType::Parallel(_) => "/_/",
         NodeType::Condition | NodeType::Action => "-->",
+        k if k.is_leaf() => "-->",
+        NodeType::Custom { .. } if !kind.is_decorator() => "[+]",
         _ => "-^-",
     }
 }
@@ -32,6 +44,7 @@ fn status_symbol(status: Option<Status>, symbols: Symbols) -> &'static str {
         (Some(Status::Success), Symbols::Ascii) => "o",
         (Some(Status::Failure), Symbols::Ascii) => "x",
         (Some(Status::Running), _) => "*",
+        (Some(Status::Skipped), _) => "~",
         (None, _) => "-",
     }
 }
@@ -59,7 +72,7 @@ impl<C> Tree<C> {
                 out,
                 "{}{} {}",
                 "    ".repeat(depth),
-                node_symbol(kind),
+                node_symbol(kind, self.type_id(id).unwrap_or_default()),
                 self.name(id).unwrap_or_default()
             );
         }
@@ -76,7 +89,7 @@ impl<C> Tree<C> {
             out,
             "{}{} {} [{}]",
             "    ".repeat(depth),
-            node_symbol(&kind),
+            node_symbol(&kind, self.type_id(id).unwrap_or_default()),
             self.name(id).unwrap_or_default(),
             status_symbol(self.status(id), symbols)
         );
@@ -138,6 +151,7 @@ impl<C> Tree<C> {
                 Some(Status::Running) => ", color=blue, penwidth=3",
                 Some(Status::Failure) => ", color=red, penwidth=2",
                 Some(Status::Success) => ", color=darkgreen, penwidth=2",
+                Some(Status::Skipped) => ", color=gray60, style=\"filled,dashed\"",
                 None => "",
             };
             let _ = writeln!(

@@ -5,6 +5,11 @@
 /// A node that has not been ticked since it was created, halted or reset has no
 /// status: the tree reports that as `None` (py_trees' `INVALID`, BehaviorTree.CPP's `IDLE`).
 ///
+/// [`Status::Skipped`] is BehaviorTree.CPP 4's `SKIPPED`: the node chose not to run
+/// (`RunOnce then_skip`, a control node whose children were all skipped). py_trees has no
+/// such status; its nodes here treat a skipped child as BT.CPP's do (a Sequence moves past
+/// it, a Fallback too, a Parallel counts it neither way, a decorator passes it up).
+///
 /// ```
 /// use bt_core::Status;
 /// assert_eq!(Status::from(true), Status::Success);
@@ -19,6 +24,8 @@ pub enum Status {
     Failure,
     /// The node's work is under way; tick it again.
     Running,
+    /// The node did not run this tick (BehaviorTree.CPP 4's `SKIPPED`).
+    Skipped,
 }
 
 impl Status {
@@ -29,15 +36,15 @@ impl Status {
 
     /// `true` for [`Status::Success`] and [`Status::Failure`].
     pub fn is_completed(self) -> bool {
-        self != Status::Running
+        matches!(self, Status::Success | Status::Failure)
     }
 
-    /// Success and Failure swapped, Running kept (py_trees `Inverter`).
+    /// Success and Failure swapped, Running and Skipped kept (py_trees `Inverter`).
     pub fn inverted(self) -> Status {
         match self {
             Status::Success => Status::Failure,
             Status::Failure => Status::Success,
-            Status::Running => Status::Running,
+            other => other,
         }
     }
 
@@ -47,6 +54,7 @@ impl Status {
             Status::Success => "SUCCESS",
             Status::Failure => "FAILURE",
             Status::Running => "RUNNING",
+            Status::Skipped => "SKIPPED",
         }
     }
 }

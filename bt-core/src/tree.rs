@@ -1,9 +1,10 @@
 //! A built tree: the arena of nodes and the tick and halt algorithms.
 
 use crate::clock::{Clock, MonotonicClock};
+use crate::control::{Children, ObserverRef};
 use crate::node::{Body, ConditionFn, DecoratorKind, Node, NodeType, SuccessThreshold};
 use crate::observer::{Event, NoObserver, Observer};
-use crate::{Action, Error, Status};
+use crate::{Action, ControlNode, Error, Status};
 use std::time::Duration;
 
 /// A node's index in its [`Tree`]; ids are assigned in depth-first pre-order, so the root
@@ -32,7 +33,7 @@ struct Slot<C> {
 
 enum Exec<C> {
     Condition(ConditionFn<C>),
-    Action(Box<dyn Action<C> + Send>),
+    Action(Box<dyn Action<C> + Send>, bool),
     Sequence {
         memory: bool,
         current: u32,
@@ -65,6 +66,12 @@ enum Exec<C> {
         result: Option<Status>,
     },
     Guard(ConditionFn<C>),
+    Custom {
+        // Taken out while it ticks, so that it can reach the rest of the tree.
+        node: Option<Box<dyn ControlNode<C>>>,
+        // Which children it ticked on its current tick.
+        ticked: Vec<bool>,
+    },
 }
 
 struct Meta {
@@ -146,7 +153,7 @@ impl<C> Tree<C> {
         let type_id = type_id.unwrap_or_else(|| default_type_id(&name, &kind));
         let (exec, children): (Exec<C>, Vec<Node<C>>) = match body {
             Body::Condition(f) => (Exec::Condition(f), Vec::new()),
-            Body::Action(a) => (Exec::Action(a), Vec::new()),
+            Body::Action(a, hold) => (Exec::Action(a, hold), Vec::new()),
             Body::Sequence(memory, children) => (
                 Exec::Sequence {
                     memory,
@@ -217,6 +224,21 @@ impl<C> Tree<C> {
                     DecoratorKind::Guard(_, f) => Exec::Guard(f),
                 };
                 (exec, vec![*child])
+            }
+            Body::Custom(node, children) => {
+                let accepts = node.child_count();
+                if !accepts.contains(&children.len()) {
+                    return Err(Error::Arity {
+                        node: name,
+                        expected: format!("{}..={}", accepts.start(), accepts.end()),
+                        found: children.len(),
+                    });
+                }
+                let exec = Exec::Custom {
+                    node: Some(node),
+                    ticked: vec![false; children.len()],
+                };
+                (exec, children)
             }
         };
         self.slots.push(Slot {
@@ -355,6 +377,18 @@ impl<C> Tree<C> {
         if self.slots[0].status.is_some() {
             self.reset(0, ctx, observer);
         }
+        // As BT.CPP's haltTree, which halts every node: nodes left with a status under an
+        // idle parent (BT.CPP's halts are shallow) are made idle, and every control
+        // node's state is cleared.
+        for slot in &mut self.slots {
+            slot.status = None;
+            if let Exec::Custom {
+                node: Some(node), ..
+            } = &mut slot.exec
+            {
+                node.on_halted(ctx);
+            }
+        }
     }
 
     #[inline]
@@ -362,17 +396,21 @@ impl<C> Tree<C> {
         self.child_ids[(self.slots[i].first_child + k) as usize].index()
     }
 
-    fn tick_node<O: Observer + ?Sized>(&mut self, i: usize, ctx: &mut C, obs: &mut O) -> Status {
+    pub(crate) fn tick_node<O: Observer + ?Sized>(
+        &mut self,
+        i: usize,
+        ctx: &mut C,
+        obs: &mut O,
+    ) -> Status {
         let previous = self.slots[i].status;
         let status = match &mut self.slots[i].exec {
             Exec::Condition(f) => Status::from(f(ctx)),
-            Exec::Action(a) => {
-                if previous == Some(Status::Running) {
-                    a.on_running(ctx)
-                } else {
-                    a.on_start(ctx)
-                }
-            }
+            Exec::Action(a, hold) => match previous {
+                Some(Status::Running) => a.on_running(ctx),
+                // BT.CPP's tick loop makes a completed root idle: it never holds.
+                Some(done) if *hold && i != 0 => done,
+                _ => a.on_start(ctx),
+            },
             Exec::Sequence { memory, .. } => {
                 let memory = *memory;
                 self.tick_sequence(i, memory, ctx, obs)
@@ -382,6 +420,7 @@ impl<C> Tree<C> {
                 self.tick_fallback(i, memory, ctx, obs)
             }
             Exec::Parallel { .. } => self.tick_parallel(i, ctx, obs),
+            Exec::Custom { .. } => self.tick_custom(i, previous, ctx, obs),
             _ => self.tick_decorator(i, ctx, obs),
         };
         self.slots[i].status = Some(status);
@@ -477,19 +516,27 @@ impl<C> Tree<C> {
             self.set_current(i, NONE);
             return Status::Success;
         }
+        let mut skipped = 0;
         for k in index..len {
             let c = self.child(i, k);
-            let s = self.tick_child(c, ctx, obs);
-            if s != Status::Success {
-                self.set_current(i, k);
-                if !memory {
-                    self.reset_children_from(i, k + 1, len, ctx, obs);
+            match self.tick_child(c, ctx, obs) {
+                Status::Success => {}
+                Status::Skipped => skipped += 1,
+                s => {
+                    self.set_current(i, k);
+                    if !memory {
+                        self.reset_children_from(i, k + 1, len, ctx, obs);
+                    }
+                    return s;
                 }
-                return s;
             }
         }
         self.set_current(i, len - 1);
-        Status::Success
+        if skipped == len {
+            Status::Skipped
+        } else {
+            Status::Success
+        }
     }
 
     // py_trees 2.6 composites.Selector.tick
@@ -516,19 +563,27 @@ impl<C> Tree<C> {
             0
         };
         let previous = self.current(i);
+        let mut skipped = 0;
         for k in index..len {
             let c = self.child(i, k);
-            let s = self.tick_child(c, ctx, obs);
-            if s != Status::Failure {
-                self.set_current(i, k);
-                if previous != k {
-                    self.reset_children_from(i, k + 1, len, ctx, obs);
+            match self.tick_child(c, ctx, obs) {
+                Status::Failure => {}
+                Status::Skipped => skipped += 1,
+                s => {
+                    self.set_current(i, k);
+                    if previous != k {
+                        self.reset_children_from(i, k + 1, len, ctx, obs);
+                    }
+                    return s;
                 }
-                return s;
             }
         }
         self.set_current(i, len - 1);
-        Status::Failure
+        if skipped == len {
+            Status::Skipped
+        } else {
+            Status::Failure
+        }
     }
 
     // py_trees 2.6 composites.Parallel.tick, generalised to thresholds
@@ -553,7 +608,7 @@ impl<C> Tree<C> {
         if len == 0 {
             return Status::Success;
         }
-        let (mut successes, mut failures) = (0u32, 0u32);
+        let (mut successes, mut failures, mut skipped) = (0u32, 0u32, 0u32);
         for k in 0..len {
             let c = self.child(i, k);
             let s = match self.slots[c].status {
@@ -563,10 +618,15 @@ impl<C> Tree<C> {
             match s {
                 Status::Success => successes += 1,
                 Status::Failure => failures += 1,
+                Status::Skipped => skipped += 1,
                 Status::Running => {}
             }
         }
-        let status = if failures >= failure_threshold || len - failures < needed {
+        // A skipped child counts neither way; "all" means all that ran.
+        let needed = if needed == len { len - skipped } else { needed };
+        let status = if skipped == len {
+            Status::Skipped
+        } else if failures >= failure_threshold || len - skipped - failures < needed {
             Status::Failure
         } else if successes >= needed {
             Status::Success
@@ -644,10 +704,97 @@ impl<C> Tree<C> {
             }
             _ => child_status,
         };
-        if status.is_completed() && self.slots[c].status == Some(Status::Running) {
+        if status != Status::Running && self.slots[c].status == Some(Status::Running) {
             self.reset(c, ctx, obs);
         }
         status
+    }
+
+    // A ControlNode's tick, then the halt contract: abandoned or left-over running children
+    // are halted.
+    fn tick_custom<O: Observer + ?Sized>(
+        &mut self,
+        i: usize,
+        previous: Option<Status>,
+        ctx: &mut C,
+        obs: &mut O,
+    ) -> Status {
+        let Exec::Custom { node, ticked } = &mut self.slots[i].exec else {
+            return Status::Failure;
+        };
+        let (Some(mut node), mut ticked) = (node.take(), std::mem::take(ticked)) else {
+            return Status::Failure;
+        };
+        ticked.fill(false);
+        let mut observer = ObserverRef(obs);
+        let status = {
+            let mut children = Children {
+                tree: self,
+                node: i,
+                previous,
+                ticked: &mut ticked,
+                observer: &mut observer,
+            };
+            node.tick(ctx, &mut children)
+        };
+        for (k, &was_ticked) in ticked.iter().enumerate() {
+            let c = self.child(i, k as u32);
+            if self.slots[c].status == Some(Status::Running)
+                && (!was_ticked || status != Status::Running)
+            {
+                self.halt_child(c, ctx, observer.0);
+            }
+        }
+        if let Exec::Custom {
+            node: slot,
+            ticked: t,
+        } = &mut self.slots[i].exec
+        {
+            *slot = Some(node);
+            *t = ticked;
+        }
+        status
+    }
+
+    pub(crate) fn child_index(&self, i: usize, k: usize) -> usize {
+        assert!(
+            k < self.slots[i].child_count as usize,
+            "child {k} of a node with {} children",
+            self.slots[i].child_count
+        );
+        self.child(i, k as u32)
+    }
+
+    pub(crate) fn slot_status(&self, i: usize) -> Option<Status> {
+        self.slots[i].status
+    }
+
+    /// BT.CPP's `haltChild`: a running node is halted (each of its children in turn
+    /// gets this same treatment), then the node is made idle. Unlike py_trees' `stop`,
+    /// the subtree of a node that is not running keeps its statuses.
+    pub(crate) fn halt_child<O: Observer + ?Sized>(&mut self, i: usize, ctx: &mut C, obs: &mut O) {
+        if self.slots[i].status == Some(Status::Running) {
+            for k in 0..self.slots[i].child_count {
+                let c = self.child(i, k);
+                self.halt_child(c, ctx, obs);
+            }
+            match &mut self.slots[i].exec {
+                Exec::Action(a, _) => a.on_halted(ctx),
+                Exec::Custom {
+                    node: Some(node), ..
+                } => node.on_halted(ctx),
+                Exec::Sequence { current, .. } | Exec::Fallback { current, .. } => *current = NONE,
+                _ => {}
+            }
+            if obs.enabled() {
+                obs.on_event(&Event::Halted {
+                    tick: self.tick_count,
+                    node: NodeId(i as u32),
+                    name: self.meta[i].name.as_str(),
+                });
+            }
+        }
+        self.slots[i].status = None;
     }
 
     /// py_trees `stop(INVALID)`: halts the node if it runs, resets it and its subtree.
@@ -656,7 +803,7 @@ impl<C> Tree<C> {
         let len = self.slots[i].child_count;
         match &mut self.slots[i].exec {
             Exec::Condition(_) => {}
-            Exec::Action(a) => {
+            Exec::Action(a, _) => {
                 if was_running {
                     a.on_halted(ctx);
                 }
@@ -664,6 +811,17 @@ impl<C> Tree<C> {
             Exec::Sequence { current, .. } | Exec::Fallback { current, .. } => {
                 *current = NONE;
                 self.reset_children_from(i, 0, len, ctx, obs);
+            }
+            Exec::Custom { .. } => {
+                self.reset_children_from(i, 0, len, ctx, obs);
+                if was_running {
+                    if let Exec::Custom {
+                        node: Some(node), ..
+                    } = &mut self.slots[i].exec
+                    {
+                        node.on_halted(ctx);
+                    }
+                }
             }
             _ => self.reset_children_from(i, 0, len, ctx, obs),
         }

@@ -65,11 +65,14 @@ fn long_form_leaves_subtrees_and_attributes_load() {
         tree.render_structure(),
         "[o] Task\n    --> ObjectAtTarget?\n    -^- Timeout\n        /_/ Parallel\n            -^- RetryUntilSuccessful\n                --> PushAlongTrajectory\n            --> MoveAway\n"
     );
+    // Built-ins are BT.CPP's own nodes, with their ports.
     let t = tree.find("Timeout").unwrap();
-    assert_eq!(
+    assert_eq!(tree.type_id(t), Some("Timeout"));
+    assert!(matches!(
         tree.node_type(t),
-        Some(&bt_core::NodeType::Timeout(Duration::from_millis(1500)))
-    );
+        Some(bt_core::NodeType::Custom { attributes, .. })
+            if attributes == &[("msec".to_string(), "1500".to_string())]
+    ));
 }
 
 fn load_err(xml: &str) -> Error {
@@ -135,16 +138,30 @@ fn errors_name_the_problem_and_the_position() {
     let e = load_err("<root><BehaviorTree ID=\"M\"><Repeat num_cycles=\"0\"><MoveAway/></Repeat></BehaviorTree></root>");
     assert!(matches!(e, Error::BadAttribute { .. }), "{e:?}");
 
-    let e = load_err("<root><BehaviorTree ID=\"M\"><SequenceWithMemory><MoveAway/></SequenceWithMemory></BehaviorTree></root>");
-    assert!(matches!(e, Error::UnsupportedNode { .. }), "{e:?}");
-
-    let e = load_err(
-        "<root><BehaviorTree ID=\"M\"><RunOnce><MoveAway/></RunOnce></BehaviorTree></root>",
-    );
-    assert!(
-        matches!(e, Error::BadAttribute { ref attribute, .. } if attribute == "then_skip"),
-        "{e:?}"
-    );
+    // Attributes that would change behaviour are refused, never dropped.
+    for (xml, attribute) in [
+        ("<Sequence foo=\"1\"><MoveAway/></Sequence>", "foo"),
+        (
+            "<Parallel synchronise=\"false\"><MoveAway/></Parallel>",
+            "synchronise",
+        ),
+        ("<MoveAway _skipIf=\"x == 1\"/>", "_skipIf"),
+        ("<Sequence _while=\"ok\"><MoveAway/></Sequence>", "_while"),
+        ("<MoveAway _onSuccess=\"n := 1\"/>", "_onSuccess"),
+        ("<MoveAway speed=\"0.2\"/>", "speed"),
+        (
+            "<Inverter _failureIf=\"true\"><MoveAway/></Inverter>",
+            "_failureIf",
+        ),
+    ] {
+        let e = load_err(&format!(
+            "<root><BehaviorTree ID=\"M\">{xml}</BehaviorTree></root>"
+        ));
+        assert!(
+            matches!(e, Error::BadAttribute { attribute: ref a, .. } if a == attribute),
+            "{xml}: {e:?}"
+        );
+    }
 
     let e = load_err("<root><BehaviorTree ID=\"A\"><SubTree ID=\"B\"/></BehaviorTree><BehaviorTree ID=\"B\"><SubTree ID=\"A\"/></BehaviorTree></root>");
     assert!(
@@ -164,7 +181,10 @@ fn errors_name_the_problem_and_the_position() {
     assert!(matches!(e, Error::InvalidXml { .. }), "{e:?}");
 
     let e = load_err("<root><BehaviorTree ID=\"A\"><Parallel success_count=\"4\"><MoveAway/></Parallel></BehaviorTree></root>");
-    assert!(matches!(e, Error::ParallelThreshold { .. }), "{e:?}");
+    assert!(
+        matches!(e, Error::BadAttribute { ref attribute, .. } if attribute == "success_count"),
+        "{e:?}"
+    );
 
     let e = load_err("<root><BehaviorTree ID=\"A\"><Guard condition=\"Missing\"><MoveAway/></Guard></BehaviorTree></root>");
     assert!(matches!(e, Error::BadAttribute { .. }), "{e:?}");
@@ -205,6 +225,37 @@ fn deep_nesting_and_subtree_bombs_are_refused() {
     ));
 }
 
+/// Nodes whose BT.CPP counterparts tick, start and halt leaves as py_trees' do.
+fn same_in_both_engines(spec: &common::Spec) -> bool {
+    match spec {
+        common::Spec::Action(_) | common::Spec::Condition(_) => true,
+        common::Spec::Sequence(_, kids) | common::Spec::Fallback(_, kids) => {
+            kids.iter().all(same_in_both_engines)
+        }
+        common::Spec::Parallel(..) => false,
+        common::Spec::Decorator(kind, _, _, child) => {
+            matches!(kind % 10, 0..=2 | 6) && same_in_both_engines(child)
+        }
+    }
+}
+
+fn has_guard(spec: &common::Spec) -> bool {
+    match spec {
+        common::Spec::Action(_) | common::Spec::Condition(_) => false,
+        common::Spec::Sequence(_, kids)
+        | common::Spec::Fallback(_, kids)
+        | common::Spec::Parallel(_, kids) => kids.iter().any(has_guard),
+        common::Spec::Decorator(kind, _, _, child) => kind % 10 >= 7 || has_guard(child),
+    }
+}
+
+fn without_comments(xml: &str) -> String {
+    xml.lines()
+        .filter(|l| !l.trim_start().starts_with("<!--"))
+        .map(|l| format!("{l}\n"))
+        .collect()
+}
+
 fn structure_and_behaviour_survive(spec: &common::Spec) -> Result<(), TestCaseError> {
     let tree = Tree::new(build(spec, &mut 0)).unwrap();
     let xml = tree.to_btcpp_xml("T");
@@ -214,8 +265,21 @@ fn structure_and_behaviour_survive(spec: &common::Spec) -> Result<(), TestCaseEr
     let loaded = registry
         .load_tree(&xml)
         .map_err(|e| TestCaseError::fail(e.to_string()))?;
-    prop_assert_eq!(loaded.render_structure(), tree.render_structure());
-    prop_assert_eq!(loaded.to_btcpp_xml("T"), xml);
+    let again = loaded.to_btcpp_xml("T");
+    // A Guard is exported as a ReactiveSequence over its condition; elsewhere the loaded
+    // tree is the same tree (the export's notes on semantics aside).
+    if !has_guard(spec) {
+        prop_assert_eq!(loaded.render_structure(), tree.render_structure());
+        prop_assert_eq!(&again, &without_comments(&xml));
+    }
+    // What was loaded exports to what loads back to itself.
+    let reloaded = registry
+        .load_tree(&again)
+        .map_err(|e| TestCaseError::fail(e.to_string()))?;
+    prop_assert_eq!(reloaded.to_btcpp_xml("T"), again);
+    if !same_in_both_engines(spec) {
+        return Ok(());
+    }
     // Same behaviour tick for tick.
     let (c1, c2) = (VirtualClock::new(), VirtualClock::new());
     let mut a = Tree::new(build(spec, &mut 0))

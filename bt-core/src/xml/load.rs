@@ -2,12 +2,15 @@
 
 use super::{MAX_XML_DEPTH, MAX_XML_NODES};
 use crate::node::ConditionFn;
-use crate::{Action, Error, Node, ParallelPolicy, Status, SuccessThreshold, Tree};
+use crate::{btcpp, Action, Error, Node, Status, Tree};
 use std::collections::HashMap;
 use std::time::Duration;
 
 type ConditionFactory<C> = Box<dyn Fn() -> ConditionFn<C> + Send>;
 type ActionFactory<C> = Box<dyn Fn() -> Box<dyn Action<C> + Send> + Send>;
+/// An action's factory, and whether its leaves hold a completed status (BT.CPP's
+/// `StatefulActionNode`).
+type ActionEntry<C> = (ActionFactory<C>, bool);
 
 /// Maps leaf type IDs to builders, so BehaviorTree.CPP XML can be loaded into a tree over
 /// your context type `C`. Built-in control nodes and decorators need no registration.
@@ -35,7 +38,7 @@ type ActionFactory<C> = Box<dyn Fn() -> Box<dyn Action<C> + Send> + Send>;
 /// ```
 pub struct Registry<C> {
     conditions: HashMap<String, ConditionFactory<C>>,
-    actions: HashMap<String, ActionFactory<C>>,
+    actions: HashMap<String, ActionEntry<C>>,
 }
 
 impl<C> Default for Registry<C> {
@@ -79,7 +82,7 @@ impl<C: 'static> Registry<C> {
         factory: impl Fn() -> A + Send + 'static,
     ) -> &mut Self {
         self.actions
-            .insert(id.into(), Box::new(move || Box::new(factory())));
+            .insert(id.into(), (Box::new(move || Box::new(factory())), true));
         self
     }
 
@@ -91,7 +94,10 @@ impl<C: 'static> Registry<C> {
     ) -> &mut Self {
         self.actions.insert(
             id.into(),
-            Box::new(move || Box::new(crate::node::FnAction(f.clone()))),
+            (
+                Box::new(move || Box::new(crate::node::FnAction(f.clone()))),
+                false,
+            ),
         );
         self
     }
@@ -262,88 +268,166 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
                     "is a blackboard reference ({key}); use the context type instead",
                 ));
             }
+            if a.name().starts_with('_') && !(tag == "SubTree" && a.name() == "_autoremap") {
+                return Err(self.bad_attr(
+                    n,
+                    id,
+                    a.name(),
+                    "is a BT.CPP scripting pre/post-condition, which this engine does not implement",
+                ));
+            }
         }
         let name = n.attribute("name").unwrap_or(id).to_string();
         let kids: Vec<_> = n.children().filter(|c| c.is_element()).collect();
 
         if tag == "SubTree" {
+            self.expect_attributes(n, id, &["ID", "name", "_autoremap"])?;
             self.expect_children(n, id, &kids, Arity::None)?;
             if self.subtree_stack.contains(&id) {
                 return Err(self.invalid(n, format!("SubTree \"{id}\" includes itself")));
             }
             return self.behavior_tree(id, depth);
         }
-
-        let composite = |this: &mut Self, kids: &[roxmltree::Node<'x, 'i>]| {
-            this.expect_children(n, id, kids, Arity::AtLeastOne)?;
-            kids.iter()
-                .map(|&k| this.element(k, depth + 1))
-                .collect::<Result<Vec<_>, _>>()
-        };
-        let node = match id {
-            "Sequence" => Node::sequence_with_memory(name, composite(self, &kids)?),
-            "ReactiveSequence" => Node::reactive_sequence(name, composite(self, &kids)?),
-            "Fallback" => Node::fallback_with_memory(name, composite(self, &kids)?),
-            "ReactiveFallback" => Node::reactive_fallback(name, composite(self, &kids)?),
-            "SequenceWithMemory" => {
+        if let Some(node) = self.builtin(n, id, name.clone(), &kids, depth)? {
+            return Ok(node);
+        }
+        let want_condition = tag != "Action";
+        let want_action = tag != "Condition";
+        let node = match (
+            self.registry.conditions.get(id).filter(|_| want_condition),
+            self.registry.actions.get(id).filter(|_| want_action),
+        ) {
+            (Some(make), _) => Node::boxed_condition(name, make()),
+            (None, Some((make, hold))) => {
+                let node = Node::boxed_action(name, make());
+                if *hold {
+                    node.holding_result()
+                } else {
+                    node
+                }
+            }
+            (None, None) => {
                 let (line, column) = self.pos(n);
-                return Err(Error::UnsupportedNode {
+                return Err(Error::UnknownNode {
                     id: id.into(),
-                    reason: "BT.CPP's SequenceWithMemory does not restart after a failure, which py_trees has no node for; use Sequence (py_trees' memory sequence)",
                     line,
                     column,
                 });
             }
+        };
+        self.expect_attributes(n, id, &["ID", "name"])?;
+        self.expect_children(n, id, &kids, Arity::None)?;
+        Ok(node.with_id(id))
+    }
+
+    /// A BT.CPP built-in with BT.CPP's semantics ([`crate::btcpp`]), or `None` if `id`
+    /// is not one. (py_trees' nodes keep completed children's statuses, which BT.CPP's
+    /// actions would then hold: the two families are not mixed.)
+    fn builtin(
+        &mut self,
+        n: roxmltree::Node<'x, 'i>,
+        id: &str,
+        name: String,
+        kids: &[roxmltree::Node<'x, 'i>],
+        depth: usize,
+    ) -> Result<Option<Node<C>>, Error> {
+        let (ports, arity): (&[&str], Arity) = match id {
+            "Sequence" | "ReactiveSequence" | "SequenceWithMemory" | "Fallback"
+            | "ReactiveFallback" => (&[], Arity::AtLeastOne),
+            "Parallel" => (&["success_count", "failure_count"], Arity::AtLeastOne),
+            "ParallelAll" => (&["max_failures"], Arity::AtLeastOne),
+            "IfThenElse" | "WhileDoElse" => (&[], Arity::TwoOrThree),
+            "Inverter" | "ForceSuccess" | "ForceFailure" | "KeepRunningUntilFailure" => {
+                (&[], Arity::One)
+            }
+            "Repeat" => (&["num_cycles"], Arity::One),
+            "RetryUntilSuccessful" => (&["num_attempts"], Arity::One),
+            "RunOnce" => (&["then_skip"], Arity::One),
+            "Timeout" => (&["msec"], Arity::One),
+            "Delay" => (&["delay_msec"], Arity::One),
+            "Guard" => (&["condition"], Arity::One),
+            "AlwaysSuccess" | "AlwaysFailure" => (&[], Arity::None),
+            "Sleep" => (&["msec"], Arity::None),
+            _ => return Ok(None),
+        };
+        let mut allowed = vec!["ID", "name"];
+        allowed.extend_from_slice(ports);
+        self.expect_attributes(n, id, &allowed)?;
+        self.expect_children(n, id, kids, arity)?;
+        let mut children = kids
+            .iter()
+            .map(|&k| self.element(k, depth + 1))
+            .collect::<Result<Vec<_>, _>>()?;
+        let count = children.len();
+        let custom = |node: Box<dyn crate::ControlNode<C>>, children: Vec<Node<C>>| {
+            Node::boxed_control(name.clone(), id, node, children)
+        };
+        let node = match id {
+            "Sequence" => custom(Box::<btcpp::Sequence>::default(), children),
+            "ReactiveSequence" => custom(Box::new(btcpp::ReactiveSequence), children),
+            "Fallback" => custom(Box::<btcpp::Fallback>::default(), children),
+            "ReactiveFallback" => custom(Box::new(btcpp::ReactiveFallback), children),
+            "SequenceWithMemory" => custom(Box::<btcpp::SequenceWithMemory>::default(), children),
             "Parallel" => {
-                let children = composite(self, &kids)?;
-                let count = children.len() as i64;
-                let resolve = |v: i64| if v < 0 { count + v + 1 } else { v };
                 let success = self.int_attr(n, id, "success_count", Some(-1))?;
                 let failure = self.int_attr(n, id, "failure_count", Some(1))?;
-                let synchronise = self.bool_attr(n, id, "synchronise", true)?;
-                let success = if success == -1 {
-                    SuccessThreshold::All
-                } else {
-                    SuccessThreshold::AtLeast(resolve(success).max(0) as usize)
-                };
-                let policy = ParallelPolicy {
-                    success,
-                    failure_threshold: resolve(failure).max(0) as usize,
-                    synchronise,
-                };
-                Node::parallel(name, policy, children)
+                for (port, t) in [("success_count", success), ("failure_count", failure)] {
+                    if t == 0 || t > count as i64 || t < -(count as i64) - 1 {
+                        return Err(self.bad_attr(n, id, port, &format!(
+                            "{t} is impossible with {count} children (1..={count}, or -1 for all, -2 all but one, ...)"
+                        )));
+                    }
+                }
+                custom(Box::new(btcpp::Parallel::new(success, failure)), children)
             }
-            "Inverter"
-            | "ForceSuccess"
-            | "ForceFailure"
-            | "Repeat"
-            | "RetryUntilSuccessful"
-            | "Timeout"
-            | "RunOnce"
-            | "Guard" => {
-                self.expect_children(n, id, &kids, Arity::One)?;
-                let child = self.element(kids[0], depth + 1)?;
+            "ParallelAll" => {
+                let max = self.int_attr(n, id, "max_failures", Some(1))?;
+                if max > count as i64 || max < -(count as i64) - 1 {
+                    return Err(self.bad_attr(
+                        n,
+                        id,
+                        "max_failures",
+                        &format!("{max} is impossible with {count} children"),
+                    ));
+                }
+                custom(Box::new(btcpp::ParallelAll::new(max)), children)
+            }
+            "IfThenElse" => custom(Box::<btcpp::IfThenElse>::default(), children),
+            "WhileDoElse" => custom(Box::new(btcpp::WhileDoElse), children),
+            "AlwaysSuccess" => custom(Box::new(btcpp::Always(Status::Success)), children),
+            "AlwaysFailure" => custom(Box::new(btcpp::Always(Status::Failure)), children),
+            "Sleep" => {
+                let d = self.msec_attr(n, id, "msec")?;
+                custom(Box::new(btcpp::Sleep::new(d)), children)
+            }
+            _ => {
+                let child = children.pop().expect("arity checked");
                 match id {
-                    "Inverter" => Node::inverter(name, child),
-                    "ForceSuccess" => Node::force_success(name, child),
-                    "ForceFailure" => Node::force_failure(name, child),
-                    "Repeat" => Node::repeat(name, self.count_attr(n, id, "num_cycles")?, child),
+                    "Inverter" => custom(Box::new(btcpp::Inverter), vec![child]),
+                    "ForceSuccess" => custom(Box::new(btcpp::ForceSuccess), vec![child]),
+                    "ForceFailure" => custom(Box::new(btcpp::ForceFailure), vec![child]),
+                    "KeepRunningUntilFailure" => {
+                        custom(Box::new(btcpp::KeepRunningUntilFailure), vec![child])
+                    }
+                    "Repeat" => {
+                        let n_ = self.cycles_attr(n, id, "num_cycles")?;
+                        custom(Box::new(btcpp::Repeat::new(n_)), vec![child])
+                    }
                     "RetryUntilSuccessful" => {
-                        Node::retry(name, self.count_attr(n, id, "num_attempts")?, child)
+                        let n_ = self.cycles_attr(n, id, "num_attempts")?;
+                        custom(Box::new(btcpp::RetryUntilSuccessful::new(n_)), vec![child])
                     }
                     "Timeout" => {
-                        let ms = self.int_attr(n, id, "msec", None)?;
-                        if ms < 0 {
-                            return Err(self.bad_attr(n, id, "msec", "must not be negative"));
-                        }
-                        Node::timeout(name, Duration::from_millis(ms as u64), child)
+                        let d = self.msec_attr(n, id, "msec")?;
+                        custom(Box::new(btcpp::Timeout::new(d)), vec![child])
+                    }
+                    "Delay" => {
+                        let d = self.msec_attr(n, id, "delay_msec")?;
+                        custom(Box::new(btcpp::Delay::new(d)), vec![child])
                     }
                     "RunOnce" => {
-                        if self.bool_attr(n, id, "then_skip", true)? {
-                            return Err(self.bad_attr(n, id, "then_skip",
-                                "must be \"false\": this engine has no SKIPPED status (the default \"true\" needs one)"));
-                        }
-                        Node::run_once(name, child)
+                        let skip = self.bool_attr(n, id, "then_skip", true)?;
+                        custom(Box::new(btcpp::RunOnce::new(skip)), vec![child])
                     }
                     _ => {
                         let cond_id = n
@@ -352,34 +436,34 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
                         let factory = self.registry.conditions.get(cond_id).ok_or_else(|| {
                             self.bad_attr(n, id, "condition", "names no registered condition")
                         })?;
-                        let f = factory();
-                        Node::guard(name, cond_id, f, child)
+                        Node::guard(name, cond_id, factory(), child)
                     }
                 }
             }
-            _ => {
-                let want_condition = tag != "Action";
-                let want_action = tag != "Condition";
-                let node = match (
-                    self.registry.conditions.get(id).filter(|_| want_condition),
-                    self.registry.actions.get(id).filter(|_| want_action),
-                ) {
-                    (Some(make), _) => Node::boxed_condition(name, make()),
-                    (None, Some(make)) => Node::boxed_action(name, make()),
-                    (None, None) => {
-                        let (line, column) = self.pos(n);
-                        return Err(Error::UnknownNode {
-                            id: id.into(),
-                            line,
-                            column,
-                        });
-                    }
-                };
-                self.expect_children(n, id, &kids, Arity::None)?;
-                node.with_id(id)
-            }
         };
-        Ok(node)
+        Ok(Some(node))
+    }
+
+    /// Refuses any attribute not in `allowed`: one that changes behaviour must never be
+    /// ignored.
+    fn expect_attributes(
+        &self,
+        n: roxmltree::Node,
+        id: &str,
+        allowed: &[&str],
+    ) -> Result<(), Error> {
+        match n.attributes().find(|a| !allowed.contains(&a.name())) {
+            None => Ok(()),
+            Some(a) => Err(self.bad_attr(
+                n,
+                id,
+                a.name(),
+                &format!(
+                    "is not a port of {id} (its ports: {})",
+                    port_list(&allowed[2..])
+                ),
+            )),
+        }
     }
 
     fn expect_children(
@@ -392,6 +476,7 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
         let (ok, expected) = match arity {
             Arity::None => (kids.is_empty(), "none"),
             Arity::One => (kids.len() == 1, "exactly 1"),
+            Arity::TwoOrThree => ((2..=3).contains(&kids.len()), "2 or 3"),
             Arity::AtLeastOne => (!kids.is_empty(), "at least 1"),
         };
         if ok {
@@ -434,12 +519,24 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
         }
     }
 
-    fn count_attr(&self, n: roxmltree::Node, id: &str, attribute: &str) -> Result<u32, Error> {
-        let v = self.int_attr(n, id, attribute, None)?;
-        u32::try_from(v)
-            .ok()
-            .filter(|&v| v >= 1)
-            .ok_or_else(|| self.bad_attr(n, id, attribute, &format!("{v} is not a count from 1")))
+    /// A count from 1, or −1 for "forever" (BT.CPP's `num_cycles`, `num_attempts`).
+    fn cycles_attr(&self, n: roxmltree::Node, id: &str, attribute: &str) -> Result<i64, Error> {
+        match self.int_attr(n, id, attribute, None)? {
+            v if v >= 1 || v == -1 => Ok(v),
+            v => Err(self.bad_attr(
+                n,
+                id,
+                attribute,
+                &format!("{v} is not a count from 1 (or -1: forever)"),
+            )),
+        }
+    }
+
+    fn msec_attr(&self, n: roxmltree::Node, id: &str, attribute: &str) -> Result<Duration, Error> {
+        match self.int_attr(n, id, attribute, None)? {
+            ms if ms >= 0 => Ok(Duration::from_millis(ms as u64)),
+            _ => Err(self.bad_attr(n, id, attribute, "must not be negative")),
+        }
     }
 
     fn bool_attr(
@@ -462,5 +559,14 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
 enum Arity {
     None,
     One,
+    TwoOrThree,
     AtLeastOne,
+}
+
+fn port_list(ports: &[&str]) -> String {
+    if ports.is_empty() {
+        "none".into()
+    } else {
+        ports.join(", ")
+    }
 }

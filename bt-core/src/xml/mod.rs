@@ -1,25 +1,29 @@
 //! BehaviorTree.CPP v4 XML (`BTCPP_format="4"`): export any tree, import through a
 //! `Registry` (feature `xml`, on by default).
 //!
-//! Built-in element names and their meaning here:
+//! **Import** builds BT.CPP's built-ins with BT.CPP's semantics ([`crate::btcpp`], checked
+//! against traces recorded from BehaviorTree.CPP itself), and leaves from the `Registry`;
+//! `SubTree`s are inlined. Beyond BT.CPP: `Guard condition="ID"` is
+//! [`Node::guard`](crate::Node::guard) over a registered condition. Every attribute is
+//! either used or refused with a typed error naming its line and column: a port a node
+//! does not have, a blackboard reference (`{key}`) and BT.CPP's scripting pre- and
+//! post-conditions (`_skipIf`, `_while`, `_successIf`, `_failureIf`, `_onSuccess`,
+//! `_onFailure`, `_onHalted`, `_post`) are refused, never ignored.
 //!
-//! | element | attributes | this engine |
+//! **Export** ([`Tree::to_btcpp_xml`]) writes each node as its BT.CPP counterpart:
+//!
+//! | this engine | exported as | BT.CPP's behaviour differs where |
 //! |---|---|---|
-//! | `ReactiveSequence` / `Sequence` | — | [`Node::reactive_sequence`](crate::Node::reactive_sequence) / [`Node::sequence_with_memory`](crate::Node::sequence_with_memory) |
-//! | `ReactiveFallback` / `Fallback` | — | [`Node::reactive_fallback`](crate::Node::reactive_fallback) / [`Node::fallback_with_memory`](crate::Node::fallback_with_memory) |
-//! | `Parallel` | `success_count` (−1: all), `failure_count` (default 1), `synchronise` (ours, default `true`) | [`Node::parallel`](crate::Node::parallel) |
-//! | `Inverter`, `ForceSuccess`, `ForceFailure` | — | the decorators of the same name |
-//! | `Repeat` | `num_cycles` ≥ 1 | [`Node::repeat`](crate::Node::repeat) (one child tick per tree tick, as py_trees) |
-//! | `RetryUntilSuccessful` | `num_attempts` ≥ 1 | [`Node::retry`](crate::Node::retry) |
-//! | `Timeout` | `msec` | [`Node::timeout`](crate::Node::timeout) |
-//! | `RunOnce` | `then_skip="false"` | [`Node::run_once`](crate::Node::run_once) |
-//! | `Guard` (ours) | `condition` (a registered condition ID) | [`Node::guard`](crate::Node::guard) |
-//! | `SubTree` | `ID` | the named `BehaviorTree`, inlined |
+//! | reactive / memory Sequence, Fallback | `ReactiveSequence`, `Sequence`, `ReactiveFallback`, `Fallback` | — |
+//! | Inverter, ForceSuccess, ForceFailure, RunOnce | same names (`then_skip="false"`) | — |
+//! | Parallel | `Parallel success_count failure_count` | BT.CPP checks after each child and never re-ticks completed ones (an XML comment marks a py_trees `synchronise=False` policy) |
+//! | Repeat, Retry | `Repeat num_cycles`, `RetryUntilSuccessful num_attempts` | BT.CPP restarts a child that completes a run begun on an earlier tick within the same tick |
+//! | Timeout | `Timeout msec` (whole ms) | BT.CPP fails on the tick after the deadline without ticking the child |
+//! | Guard | `ReactiveSequence` over the condition and the child | — (same ticks, halts and result) |
+//! | [`ControlNode`](crate::ControlNode)s | their type ID with their [`attributes`](crate::ControlNode::attributes) | — |
 //!
-//! Leaves are written `<TypeId name="…"/>` (or `<Action ID="…"/>`, `<Condition ID="…"/>`)
-//! and looked up in the `Registry`. BT.CPP's `SequenceWithMemory` (which does not restart
-//! after a failure) and blackboard port remapping (`{key}`) are refused with a typed error
-//! rather than silently given other semantics.
+//! Leaves and custom nodes that are not BT.CPP built-ins are declared in the document's
+//! `TreeNodesModel`, so that Groot2 opens it.
 
 use crate::{NodeId, NodeType, SuccessThreshold, Tree};
 use std::collections::BTreeMap;
@@ -38,7 +42,7 @@ pub const MAX_XML_NODES: usize = 100_000;
 /// The BT.CPP element name of a built-in node type (`None` for leaves).
 pub(crate) fn builtin_id(kind: &NodeType) -> Option<&'static str> {
     Some(match kind {
-        NodeType::Condition | NodeType::Action => return None,
+        NodeType::Condition | NodeType::Action | NodeType::Custom { .. } => return None,
         NodeType::Sequence { memory: true } => "Sequence",
         NodeType::Sequence { memory: false } => "ReactiveSequence",
         NodeType::Fallback { memory: true } => "Fallback",
@@ -105,25 +109,33 @@ impl<C> Tree<C> {
         self.write_xml_node(self.root(), 2, &mut out);
         out.push_str("  </BehaviorTree>\n");
         out.push_str("  <TreeNodesModel>\n");
-        let mut leaves: BTreeMap<&str, &'static str> = BTreeMap::new();
-        let mut guard = false;
+        let mut models: BTreeMap<&str, &'static str> = BTreeMap::new();
         for id in self.ids() {
-            match self.node_type(id) {
-                Some(NodeType::Condition) => {
-                    leaves.insert(self.type_id(id).unwrap_or_default(), "Condition");
+            let type_id = self.type_id(id).unwrap_or_default();
+            let kind = match self.node_type(id) {
+                Some(NodeType::Condition) => "Condition",
+                Some(NodeType::Action) => "Action",
+                Some(NodeType::Guard { condition }) => {
+                    models.insert(condition.as_str(), "Condition");
+                    continue;
                 }
-                Some(NodeType::Action) => {
-                    leaves.insert(self.type_id(id).unwrap_or_default(), "Action");
+                Some(k @ NodeType::Custom { .. })
+                    if !crate::btcpp::BUILTIN_IDS.contains(&type_id) =>
+                {
+                    if k.is_leaf() {
+                        "Action"
+                    } else if k.is_decorator() {
+                        "Decorator"
+                    } else {
+                        "Control"
+                    }
                 }
-                Some(NodeType::Guard { .. }) => guard = true,
-                _ => {}
-            }
+                _ => continue,
+            };
+            models.insert(type_id, kind);
         }
-        for (id, kind) in leaves {
+        for (id, kind) in models {
             let _ = writeln!(out, "    <{kind} ID=\"{}\"/>", escape(id));
-        }
-        if guard {
-            out.push_str("    <Decorator ID=\"Guard\">\n      <input_port name=\"condition\">ID of the condition re-checked every tick</input_port>\n    </Decorator>\n");
         }
         out.push_str("  </TreeNodesModel>\n</root>\n");
         out
@@ -132,8 +144,9 @@ impl<C> Tree<C> {
     fn write_xml_node(&self, id: NodeId, depth: usize, out: &mut String) {
         let indent = "  ".repeat(depth);
         let kind = self.node_type(id).cloned().unwrap_or(NodeType::Action);
-        let element = self.type_id(id).unwrap_or("Leaf");
+        let mut element = self.type_id(id).unwrap_or("Leaf");
         let mut attrs = format!(" name=\"{}\"", escape(self.name(id).unwrap_or_default()));
+        let mut guard = None;
         match &kind {
             NodeType::Parallel(p) => {
                 let success = match p.success {
@@ -146,7 +159,10 @@ impl<C> Tree<C> {
                     p.failure_threshold
                 );
                 if !p.synchronise {
-                    attrs.push_str(" synchronise=\"false\"");
+                    let _ = writeln!(
+                        out,
+                        "{indent}<!-- py_trees' Parallel re-ticks completed children; BT.CPP's does not -->"
+                    );
                 }
             }
             NodeType::Repeat(n) => {
@@ -160,7 +176,15 @@ impl<C> Tree<C> {
             }
             NodeType::RunOnce => attrs.push_str(" then_skip=\"false\""),
             NodeType::Guard { condition } => {
-                let _ = write!(attrs, " condition=\"{}\"", escape(condition));
+                // BT.CPP has no such decorator; a ReactiveSequence over the condition and
+                // the child ticks, halts and fails exactly as the guard does.
+                element = "ReactiveSequence";
+                guard = Some(condition.as_str());
+            }
+            NodeType::Custom { attributes, .. } => {
+                for (k, v) in attributes {
+                    let _ = write!(attrs, " {}=\"{}\"", escape(k), escape(v));
+                }
             }
             _ => {}
         }
@@ -169,6 +193,10 @@ impl<C> Tree<C> {
             let _ = writeln!(out, "{indent}<{element}{attrs}/>");
         } else {
             let _ = writeln!(out, "{indent}<{element}{attrs}>");
+            if let Some(condition) = guard {
+                let c = escape(condition);
+                let _ = writeln!(out, "{indent}  <{c} name=\"{c}\"/>");
+            }
             for &child in children {
                 self.write_xml_node(child, depth + 1, out);
             }
