@@ -61,6 +61,31 @@ fn bench(c: &mut Criterion) {
         })
     });
 
+    // With a Groot2 publisher serving it and no client connected (`--features groot2`).
+    #[cfg(feature = "groot2")]
+    {
+        ctx.contact = true;
+        let publisher =
+            bt_core::groot2::Groot2Publisher::bind(&tree, ("127.0.0.1", 0)).expect("binds");
+        c.bench_function("paper_tree_tick_groot2_no_client", |b| {
+            b.iter(|| {
+                let s = tree.tick(black_box(&mut ctx));
+                publisher.update(&tree);
+                black_box(s)
+            })
+        });
+    }
+
+    // The same tree exported to BT.CPP XML and loaded back: BT.CPP's semantics, every
+    // composite a `ControlNode`.
+    let xml = paper::built().to_btcpp_xml("ManipulationTask");
+    let mut loaded = paper::registry().load_tree(&xml).expect("loads");
+    let mut ctx = paper::PaperCtx::pushing();
+    assert_eq!(loaded.tick(&mut ctx), Status::Running);
+    c.bench_function("paper_tree_tick_pushing_btcpp_xml", |b| {
+        b.iter(|| black_box(loaded.tick(black_box(&mut ctx))))
+    });
+
     let mut big = thousand_node_tree();
     let mut x = 0u64;
     assert_eq!(big.len(), 1001);

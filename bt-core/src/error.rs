@@ -103,6 +103,9 @@ pub enum Error {
         /// How many it was given.
         found: usize,
     },
+    /// The live monitor could not start (a port taken, an address that does not resolve).
+    #[error("monitor: {0}")]
+    Monitor(String),
     /// A BehaviorTree.CPP node whose semantics this engine does not reproduce.
     #[error("node '{id}' at {line}:{column} is not supported: {reason}")]
     UnsupportedNode {

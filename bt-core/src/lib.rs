@@ -59,6 +59,7 @@
 //! |---|---|---|---|
 //! | `serde` | on | `Serialize` / `Deserialize` on [`Status`], [`NodeId`], [`Event`], [`TickRecord`]; `JsonLinesRecorder` | serde, serde_json |
 //! | `xml` | on | `Registry`: loading BehaviorTree.CPP v4 XML (export, [`Tree::to_btcpp_xml`], needs no feature) | roxmltree |
+//! | `groot2` | off | `groot2::Groot2Publisher`: a live monitor for Groot2 and other clients of BT.CPP 4's protocol | — (std only) |
 //!
 //! With `default-features = false` the engine's one dependency is thiserror.
 #![forbid(unsafe_code)]
@@ -68,6 +69,9 @@ pub mod btcpp;
 mod clock;
 mod control;
 mod error;
+#[cfg(feature = "groot2")]
+pub mod groot2;
+pub mod nav2;
 mod node;
 mod observer;
 #[cfg(feature = "serde")]

@@ -6,7 +6,7 @@
 mod common;
 
 use bt_core::{Event, NodeId, Observer, Status, Tree, VirtualClock};
-use common::{build, spec_strategy, Ctx};
+use common::{build, spec_strategy, xml_registry, xml_strategy, Ctx};
 use proptest::prelude::*;
 use std::collections::BTreeSet;
 use std::time::Duration;
@@ -93,8 +93,25 @@ proptest! {
         spec in spec_strategy(),
         ops in prop::collection::vec(prop::bool::weighted(0.92), 1..40),
     ) {
+        check_contract(Tree::new(build(&spec, &mut 0)).unwrap(), &ops)?;
+    }
+
+    /// The same contract for BT.CPP's and Nav2's nodes, which are `ControlNode`s: the
+    /// engine keeps it whatever their tick logic does.
+    #[test]
+    fn control_nodes_keep_the_halt_contract(
+        spec in xml_strategy(),
+        ops in prop::collection::vec(prop::bool::weighted(0.92), 1..40),
+    ) {
+        let tree = xml_registry(&spec).load_tree(&spec.to_xml()).unwrap();
+        check_contract(tree, &ops)?;
+    }
+}
+
+fn check_contract(tree: Tree<Ctx>, ops: &[bool]) -> Result<(), TestCaseError> {
+    {
         let clock = VirtualClock::new();
-        let mut tree = Tree::new(build(&spec, &mut 0)).unwrap().with_clock(clock.clone());
+        let mut tree = tree.with_clock(clock.clone());
         let parent: Vec<_> = tree.ids().map(|id| tree.parent(id)).collect();
         let is_action: Vec<_> = tree
             .ids()
@@ -117,23 +134,38 @@ proptest! {
                 tree.tick_with(&mut ctx, &mut contract);
             } else {
                 tree.halt_with(&mut ctx, &mut contract);
-                prop_assert!(contract.running.is_empty(), "halt left {:?} running", contract.running);
+                prop_assert!(
+                    contract.running.is_empty(),
+                    "halt left {:?} running",
+                    contract.running
+                );
                 prop_assert!(tree.ids().all(|id| tree.status(id).is_none()));
             }
-            prop_assert!(contract.violations.is_empty(), "tick {}: {:?}", t, contract.violations);
+            prop_assert!(
+                contract.violations.is_empty(),
+                "tick {}: {:?}",
+                t,
+                contract.violations
+            );
             // The engine's own statuses agree with what the events said.
             for id in tree.ids() {
                 prop_assert_eq!(
                     tree.status(id) == Some(Status::Running),
                     contract.running.contains(&id),
-                    "status of {:?} disagrees with the events", id
+                    "status of {:?} disagrees with the events",
+                    id
                 );
             }
         }
         tree.halt_with(&mut ctx, &mut contract);
-        prop_assert!(contract.violations.is_empty(), "final halt: {:?}", contract.violations);
+        prop_assert!(
+            contract.violations.is_empty(),
+            "final halt: {:?}",
+            contract.violations
+        );
         prop_assert!(contract.running.is_empty());
         // Every Halted event of an action is one on_halted call, and nothing else calls it.
         prop_assert_eq!(ctx.halts, contract.action_halts);
     }
+    Ok(())
 }

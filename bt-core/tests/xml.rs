@@ -10,17 +10,7 @@ use proptest::prelude::*;
 use std::time::Duration;
 
 fn paper_registry() -> Registry<PaperCtx> {
-    let mut r = Registry::new();
-    r.register_condition("ObjectAtTarget", |c: &PaperCtx| c.at_target)
-        .register_condition("ReferenceFeasible", |c: &PaperCtx| c.feasible)
-        .register_condition("ProperContact", |c: &PaperCtx| c.contact)
-        .register_condition("FarFromObject", |c: &PaperCtx| c.far)
-        .register_action_fn("ComputePlan", |c: &mut PaperCtx| c.plan)
-        .register_action_fn("MoveAway", |c: &mut PaperCtx| c.move_away)
-        .register_action_fn("AlignWithSide", |c: &mut PaperCtx| c.align)
-        .register_action_fn("MoveInContact", |c: &mut PaperCtx| c.move_in)
-        .register_action_fn("PushAlongTrajectory", |c: &mut PaperCtx| c.push);
-    r
+    paper::registry()
 }
 
 #[test]

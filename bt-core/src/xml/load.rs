@@ -1,12 +1,14 @@
 //! Import: BT.CPP v4 XML into a tree over your context, through a [`Registry`] of leaves.
 
-use super::{MAX_XML_DEPTH, MAX_XML_NODES};
+use super::{Ports, MAX_XML_DEPTH, MAX_XML_NODES};
 use crate::node::ConditionFn;
 use crate::{btcpp, Action, Error, Node, Status, Tree};
 use std::collections::HashMap;
 use std::time::Duration;
 
 type ConditionFactory<C> = Box<dyn Fn() -> ConditionFn<C> + Send>;
+type ControlFactory<C> =
+    Box<dyn Fn(&Ports<'_>) -> Result<Box<dyn crate::ControlNode<C>>, Error> + Send>;
 type ActionFactory<C> = Box<dyn Fn() -> Box<dyn Action<C> + Send> + Send>;
 /// An action's factory, and whether its leaves hold a completed status (BT.CPP's
 /// `StatefulActionNode`).
@@ -39,6 +41,7 @@ type ActionEntry<C> = (ActionFactory<C>, bool);
 pub struct Registry<C> {
     conditions: HashMap<String, ConditionFactory<C>>,
     actions: HashMap<String, ActionEntry<C>>,
+    controls: HashMap<String, (Vec<&'static str>, ControlFactory<C>)>,
 }
 
 impl<C> Default for Registry<C> {
@@ -46,6 +49,7 @@ impl<C> Default for Registry<C> {
         Registry {
             conditions: HashMap::new(),
             actions: HashMap::new(),
+            controls: HashMap::new(),
         }
     }
 }
@@ -102,9 +106,27 @@ impl<C: 'static> Registry<C> {
         self
     }
 
-    /// `true` if `id` is registered as a condition or an action.
+    /// Registers a control node, decorator or leaf with its own tick logic (a
+    /// [`ControlNode`](crate::ControlNode)) under `id`, with the ports (attributes) it
+    /// reads: `factory` builds a fresh node per element from their values. Any other
+    /// attribute is refused; the node's child count is checked at load. BT.CPP's
+    /// built-in element names take precedence.
+    pub fn register_control(
+        &mut self,
+        id: impl Into<String>,
+        ports: &[&'static str],
+        factory: impl Fn(&Ports<'_>) -> Result<Box<dyn crate::ControlNode<C>>, Error> + Send + 'static,
+    ) -> &mut Self {
+        self.controls
+            .insert(id.into(), (ports.to_vec(), Box::new(factory)));
+        self
+    }
+
+    /// `true` if `id` is registered (condition, action or control node).
     pub fn contains(&self, id: &str) -> bool {
-        self.conditions.contains_key(id) || self.actions.contains_key(id)
+        self.conditions.contains_key(id)
+            || self.actions.contains_key(id)
+            || self.controls.contains_key(id)
     }
 
     /// Parses a BehaviorTree.CPP v4 document into the description of its main tree.
@@ -290,6 +312,34 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
         }
         if let Some(node) = self.builtin(n, id, name.clone(), &kids, depth)? {
             return Ok(node);
+        }
+        if let Some((ports, factory)) = self.registry.controls.get(id) {
+            let mut allowed = vec!["ID", "name"];
+            allowed.extend_from_slice(ports);
+            self.expect_attributes(n, id, &allowed)?;
+            let (line, column) = self.pos(n);
+            let values = n.attributes().map(|a| (a.name(), a.value())).collect();
+            let node = factory(&Ports {
+                id,
+                values,
+                line,
+                column,
+            })?;
+            let accepts = node.child_count();
+            if !accepts.contains(&kids.len()) {
+                return Err(Error::ChildCount {
+                    id: id.into(),
+                    expected: describe(&accepts),
+                    found: kids.len(),
+                    line,
+                    column,
+                });
+            }
+            let children = kids
+                .iter()
+                .map(|&k| self.element(k, depth + 1))
+                .collect::<Result<Vec<_>, _>>()?;
+            return Ok(Node::boxed_control(name, id, node, children));
         }
         let want_condition = tag != "Action";
         let want_action = tag != "Condition";
@@ -561,6 +611,18 @@ enum Arity {
     One,
     TwoOrThree,
     AtLeastOne,
+}
+
+fn describe(range: &std::ops::RangeInclusive<usize>) -> &'static str {
+    match (*range.start(), *range.end()) {
+        (0, 0) => "none",
+        (1, 1) => "exactly 1",
+        (2, 2) => "exactly 2",
+        (2, 3) => "2 or 3",
+        (1, usize::MAX) => "at least 1",
+        (2, usize::MAX) => "at least 2",
+        _ => "another number (see the node's child_count)",
+    }
 }
 
 fn port_list(ports: &[&str]) -> String {

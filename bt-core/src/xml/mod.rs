@@ -32,7 +32,11 @@ use std::fmt::Write;
 #[cfg(feature = "xml")]
 mod load;
 #[cfg(feature = "xml")]
+mod ports;
+#[cfg(feature = "xml")]
 pub use load::Registry;
+#[cfg(feature = "xml")]
+pub use ports::{FromPort, Ports};
 
 /// Deepest element nesting accepted on import.
 pub const MAX_XML_DEPTH: usize = 256;

@@ -130,3 +130,122 @@ pub fn spec_strategy() -> impl Strategy<Value = Spec> {
         ]
     })
 }
+
+#[cfg(feature = "xml")]
+#[allow(unused_imports)]
+pub use xml_specs::*;
+
+#[cfg(feature = "xml")]
+mod xml_specs {
+    use super::{Ctx, Scripted};
+    use proptest::prelude::*;
+
+    /// A random BT.CPP XML tree over every built-in and Nav2 node, and its scripted leaves
+    /// (`L<n>`, each registered by [`xml_registry`]).
+    #[derive(Clone, Debug)]
+    pub enum XmlSpec {
+        Action(Vec<u8>),
+        Condition(Vec<bool>),
+        Node(&'static str, String, Vec<XmlSpec>),
+    }
+
+    /// Control nodes with their attributes and child counts.
+    const XML_CONTROLS: &[(&str, &str, usize, usize)] = &[
+        ("Sequence", "", 1, 4),
+        ("ReactiveSequence", "", 1, 4),
+        ("SequenceWithMemory", "", 1, 4),
+        ("Fallback", "", 1, 4),
+        ("ReactiveFallback", "", 1, 4),
+        (
+            "Parallel",
+            " success_count=\"-1\" failure_count=\"1\"",
+            1,
+            4,
+        ),
+        (
+            "Parallel",
+            " success_count=\"1\" failure_count=\"-1\"",
+            1,
+            4,
+        ),
+        ("ParallelAll", " max_failures=\"1\"", 1, 4),
+        ("IfThenElse", "", 2, 3),
+        ("WhileDoElse", "", 2, 3),
+        ("PipelineSequence", "", 1, 4),
+        ("RoundRobin", "", 1, 4),
+        ("RecoveryNode", " number_of_retries=\"2\"", 2, 2),
+        ("Inverter", "", 1, 1),
+        ("ForceSuccess", "", 1, 1),
+        ("ForceFailure", "", 1, 1),
+        ("KeepRunningUntilFailure", "", 1, 1),
+        ("Repeat", " num_cycles=\"2\"", 1, 1),
+        ("RetryUntilSuccessful", " num_attempts=\"2\"", 1, 1),
+        ("RunOnce", "", 1, 1),
+        ("RunOnce", " then_skip=\"false\"", 1, 1),
+        ("Timeout", " msec=\"350\"", 1, 1),
+        ("Delay", " delay_msec=\"150\"", 1, 1),
+        ("RateController", " hz=\"4\"", 1, 1),
+    ];
+
+    pub fn xml_strategy() -> impl Strategy<Value = XmlSpec> {
+        let leaf = prop_oneof![
+            3 => prop::collection::vec(0u8..4, 1..6).prop_map(XmlSpec::Action),
+            1 => prop::collection::vec(any::<bool>(), 1..6).prop_map(XmlSpec::Condition),
+        ];
+        leaf.prop_recursive(4, 40, 4, |inner| {
+            (0..XML_CONTROLS.len(), prop::collection::vec(inner, 4)).prop_map(|(k, kids)| {
+                let (id, attrs, lo, hi) = XML_CONTROLS[k];
+                let n = lo.max(kids.len().min(hi));
+                XmlSpec::Node(id, attrs.to_string(), kids.into_iter().take(n).collect())
+            })
+        })
+    }
+
+    impl XmlSpec {
+        /// The tree as a BT.CPP document; leaves are numbered in pre-order.
+        pub fn to_xml(&self) -> String {
+            fn write(s: &XmlSpec, n: &mut usize, out: &mut String) {
+                *n += 1;
+                match s {
+                    XmlSpec::Action(_) | XmlSpec::Condition(_) => {
+                        out.push_str(&format!("<L{n} name=\"L{n}\"/>"))
+                    }
+                    XmlSpec::Node(id, attrs, kids) => {
+                        out.push_str(&format!("<{id} name=\"N{n}\"{attrs}>"));
+                        for k in kids {
+                            write(k, n, out);
+                        }
+                        out.push_str(&format!("</{id}>"));
+                    }
+                }
+            }
+            let mut out = String::from("<root BTCPP_format=\"4\"><BehaviorTree ID=\"T\">");
+            write(self, &mut 0, &mut out);
+            out + "</BehaviorTree></root>"
+        }
+
+        fn register(&self, n: &mut usize, registry: &mut bt_core::Registry<Ctx>) {
+            *n += 1;
+            let id = format!("L{n}");
+            match self {
+                XmlSpec::Action(script) => {
+                    let script = script.clone();
+                    registry.register_action(id, move || Scripted(script.clone()));
+                }
+                XmlSpec::Condition(script) => {
+                    let script = script.clone();
+                    registry.register_condition(id, move |c: &Ctx| script[c.tick % script.len()]);
+                }
+                XmlSpec::Node(_, _, kids) => kids.iter().for_each(|k| k.register(n, registry)),
+            }
+        }
+    }
+
+    /// The registry that loads [`XmlSpec::to_xml`]: its leaves and Nav2's nodes.
+    pub fn xml_registry(spec: &XmlSpec) -> bt_core::Registry<Ctx> {
+        let mut registry = bt_core::Registry::new();
+        bt_core::nav2::register(&mut registry);
+        spec.register(&mut 0, &mut registry);
+        registry
+    }
+}

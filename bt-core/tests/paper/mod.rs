@@ -85,3 +85,19 @@ pub fn built() -> Tree<PaperCtx> {
         Err(e) => panic!("paper tree builds: {e}"),
     }
 }
+
+/// The paper tree's leaves, for loading its BT.CPP XML (BT.CPP's semantics).
+#[cfg(feature = "xml")]
+pub fn registry() -> bt_core::Registry<PaperCtx> {
+    let mut r = bt_core::Registry::new();
+    r.register_condition("ObjectAtTarget", |c: &PaperCtx| c.at_target)
+        .register_condition("ReferenceFeasible", |c: &PaperCtx| c.feasible)
+        .register_condition("ProperContact", |c: &PaperCtx| c.contact)
+        .register_condition("FarFromObject", |c: &PaperCtx| c.far)
+        .register_action_fn("ComputePlan", |c: &mut PaperCtx| c.plan)
+        .register_action_fn("MoveAway", |c: &mut PaperCtx| c.move_away)
+        .register_action_fn("AlignWithSide", |c: &mut PaperCtx| c.align)
+        .register_action_fn("MoveInContact", |c: &mut PaperCtx| c.move_in)
+        .register_action_fn("PushAlongTrajectory", |c: &mut PaperCtx| c.push);
+    r
+}
