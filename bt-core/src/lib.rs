@@ -65,6 +65,7 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+mod blackboard;
 pub mod btcpp;
 mod clock;
 mod control;
@@ -77,11 +78,14 @@ mod observer;
 #[cfg(feature = "serde")]
 mod recorder;
 mod render;
+#[cfg(feature = "xml")]
+mod script;
 mod status;
 mod tree;
 pub mod xml;
 
 pub use clock::{Clock, LoopReport, MonotonicClock, TickLoop, TickTiming, VirtualClock};
+pub use blackboard::{Blackboard, HasBlackboard, Value};
 pub use control::{Children, ControlNode};
 pub use error::Error;
 pub use node::{Action, Node, NodeType, ParallelPolicy, SuccessThreshold};
