@@ -32,6 +32,11 @@ import behaviortreepy as bt
 
 SEED = 20261215
 CASES = 450
+# Trees over the blackboard: scripts, pre- and post-conditions, Switch, SubTree remapping.
+SCRIPTED_CASES = 200
+VARIABLES = ("a", "b", "c")
+# Switch reads its variable as text: a string entry of its own, set by SetBlackboard.
+MODE = "m"
 TICKS = 30
 OUT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "fixtures",
                    "btcpp_conformance.json")
@@ -73,10 +78,16 @@ def register_leaves(factory, leaves):
             factory.register_simple_stateful_action(name, start, running, halted)
 
 
-def run(xml, leaves, halts):
+def run(xml, leaves, halts, variables=()):
     factory = bt.BehaviorTreeFactory()
     register_leaves(factory, leaves)
-    tree = factory.create_tree_from_text(xml)
+    # The variables exist, as ints, before the tree declares its ports on them.
+    bb = bt.Blackboard.create()
+    for v in variables:
+        bb.set_int(v, 0)
+    if variables:
+        bb.set_string(MODE, "0")
+    tree = factory.create_tree_from_text(xml, bb)
     ticks = []
     for t in range(TICKS):
         REC.tick = t
@@ -86,6 +97,8 @@ def run(xml, leaves, halts):
             REC.record["halt"] = True
         else:
             REC.record["root"] = tree.tick_exactly_once().name
+        if variables:
+            REC.record["blackboard"] = {v: bb.get_string(v) for v in variables + (MODE,)}
         ticks.append(REC.record)
     # Destroying the tree halts it: not part of the trace.
     REC.record = {"ticked": [], "started": [], "halted": []}
@@ -166,13 +179,104 @@ class Gen:
         return f'{indent}<{kind} name="N{c}"{attrs}>\n{children}{indent}</{kind}>\n'
 
 
+class ScriptedGen(Gen):
+    """Trees whose branches depend on blackboard variables a, b, c (ints, 0 at start)."""
+
+    def expr(self):
+        v = self.rng.choice(VARIABLES)
+        return self.rng.choice([
+            f"{v} &gt; {self.rng.randint(0, 4)}",
+            f"{v} == {self.rng.randint(0, 3)}",
+            f"{v} &lt; {self.rng.randint(1, 5)} &amp;&amp; {self.rng.choice(VARIABLES)} != 2",
+            f"!({v} &gt;= 2) || {self.rng.choice(VARIABLES)} == 1",
+        ])
+
+    def assignment(self):
+        v, w = self.rng.choice(VARIABLES), self.rng.choice(VARIABLES)
+        return self.rng.choice([
+            f"{v} += 1", f"{v} := {w} + 1", f"{v} = {self.rng.randint(0, 3)}",
+            f"{v} := {w} &gt; 1 ? 0 : {w} + 2", f"{v} -= 1; {w} += 2",
+        ])
+
+    def leaf(self, indent):
+        r = self.rng.random()
+        if r < 0.2:
+            return f'{indent}<Script code="{self.assignment()}"/>\n'
+        if r < 0.3:
+            return f'{indent}<ScriptCondition code="{self.expr()}"/>\n'
+        if r < 0.35:
+            return (f'{indent}<SetBlackboard output_key="{self.rng.choice(VARIABLES + (MODE,))}"'
+                    f' value="{self.rng.randint(0, 3)}"/>\n')
+        text = super().leaf(indent)
+        if self.rng.random() < 0.4 and not text.lstrip().startswith("<Always"):
+            attr = self.rng.choice(["_skipIf", "_failureIf", "_successIf", "_while",
+                                    "_onSuccess", "_onFailure", "_post"])
+            code = self.assignment() if attr in ("_onSuccess", "_onFailure", "_post") else self.expr()
+            text = text.replace("/>", f' {attr}="{code}"/>', 1)
+        return text
+
+    def node(self, depth, indent="    "):
+        r = self.rng.random()
+        if 0 < depth < 3 and r < 0.12:
+            body = self.node(depth + 1, indent + "  ")
+            return (f'{indent}<Precondition if="{self.expr()}" else="{self.rng.choice(["FAILURE", "SUCCESS"])}">\n'
+                    f'{body}{indent}</Precondition>\n')
+        if 0 < depth < 3 and r < 0.2:
+            k = self.rng.randint(2, 3)
+            cases = "".join(f' case_{i + 1}="{self.rng.randint(0, 3)}"' for i in range(k))
+            kids = "".join(self.node(depth + 1, indent + "  ") for _ in range(k + 1))
+            return (f'{indent}<Switch{k} variable="{{{MODE}}}"{cases}>\n'
+                    f'{kids}{indent}</Switch{k}>\n')
+        if 0 < depth < 3 and r < 0.28 and len(self.subtrees) < 2:
+            k = len(self.subtrees)
+            sid = f"Sub{k + 1}"
+            self.subtrees.append(None)
+            body = self.node(depth + 1, "    ")
+            self.subtrees[k] = f'  <BehaviorTree ID="{sid}">\n{body}  </BehaviorTree>\n'
+            if self.rng.random() < 0.5:
+                remap = ' _autoremap="true"'
+            else:
+                remap = "".join(f' {v}="{{{self.rng.choice(VARIABLES)}}}"' for v in VARIABLES)
+                remap += f' {MODE}="{{{MODE}}}"'
+            return f'{indent}<SubTree ID="{sid}"{remap}/>\n'
+        text = super().node(depth, indent)
+        if depth > 0 and text.lstrip().startswith("<") and self.rng.random() < 0.15:
+            tag_end = text.index(">")
+            if text[tag_end - 1] != "/":
+                attr = self.rng.choice(["_skipIf", "_while", "_onSuccess"])
+                code = self.assignment() if attr == "_onSuccess" else self.expr()
+                text = text[:tag_end] + f' {attr}="{code}"' + text[tag_end:]
+        return text
+
+
 def document(main, subtrees):
     return ('<root BTCPP_format="4" main_tree_to_execute="Main">\n'
             f'  <BehaviorTree ID="Main">\n{main}  </BehaviorTree>\n'
             + "".join(subtrees) + "</root>\n")
 
 
+class Quiet:
+    """BT.CPP prints some type checks on stdout: keep them out of ours."""
+
+    def __enter__(self):
+        sys.stdout.flush()
+        self.saved = os.dup(1)
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, 1)
+        os.close(devnull)
+
+    def __exit__(self, *exc):
+        os.dup2(self.saved, 1)
+        os.close(self.saved)
+
+
 def main():
+    with Quiet():
+        cases, thrown = record()
+    write(cases, thrown)
+
+
+def record():
     rng = random.Random(SEED)
     cases = []
     # Trees on which BT.CPP throws (a logic error it detects while ticking, e.g. two
@@ -190,6 +294,25 @@ def main():
             thrown[reason] = thrown.get(reason, 0) + 1
             continue
         cases.append({"name": f"random_{len(cases)}", "xml": xml, "leaves": leaves, "ticks": ticks})
+    scripted = 0
+    while scripted < SCRIPTED_CASES:
+        gen = ScriptedGen(rng)
+        xml = document(gen.node(0), gen.subtrees)
+        halts = {rng.randint(5, TICKS - 5)} if rng.random() < 0.3 else set()
+        leaves = [{"id": n, "kind": k, "script": s} for n, k, s in gen.leaves]
+        try:
+            ticks = run(xml, gen.leaves, halts, VARIABLES)
+        except RuntimeError as e:
+            reason = str(e).split("\n")[0]
+            thrown[reason] = thrown.get(reason, 0) + 1
+            continue
+        scripted += 1
+        cases.append({"name": f"scripted_{scripted}", "xml": xml, "leaves": leaves,
+                      "variables": list(VARIABLES), "ticks": ticks})
+    return cases, thrown
+
+
+def write(cases, thrown):
     doc = {
         "generator": f"behaviortreepy {bt.__version__} (BehaviorTree.CPP 4), tickExactlyOnce",
         "command": "python3 bt-core/conformance/generate_btcpp.py",

@@ -53,7 +53,14 @@ impl Value {
     /// `self` converted to the type of `like` (an entry keeps the type it was created
     /// with, as in BT.CPP).
     fn cast_like(self, like: &Value) -> Result<Value, String> {
-        let fail = |v: &Value| format!("cannot store {} {} in a {} entry", v.kind(), v.to_text(), like.kind());
+        let fail = |v: &Value| {
+            format!(
+                "cannot store {} {} in a {} entry",
+                v.kind(),
+                v.to_text(),
+                like.kind()
+            )
+        };
         Ok(match (like, &self) {
             (Value::Str(_), _) => Value::Str(self.to_text()),
             (_, Value::Str(s)) => match like {
@@ -86,6 +93,7 @@ enum Entry {
 }
 
 /// A SubTree instance's blackboard, as the loaded XML lays it out.
+#[cfg(feature = "xml")]
 #[derive(Debug, Default)]
 pub(crate) struct ScopeSpec {
     pub(crate) parent: Option<usize>,
@@ -97,15 +105,23 @@ pub(crate) struct ScopeSpec {
 }
 
 /// The scopes of one loaded tree (shared by its nodes): scope 0 is the root tree's.
+#[cfg(feature = "xml")]
 #[derive(Debug, Default)]
 pub(crate) struct Layout {
     pub(crate) scopes: Vec<ScopeSpec>,
 }
 
+#[cfg(feature = "xml")]
 impl Layout {
     /// Where `key` lives seen from `scope`: the scope and key that hold it (or would
     /// hold it, when `create`), following remapping, autoremap and `@`.
-    fn resolve(&self, bb: &Blackboard, mut scope: usize, key: &str, create: bool) -> Option<(usize, String)> {
+    fn resolve(
+        &self,
+        bb: &Blackboard,
+        mut scope: usize,
+        key: &str,
+        create: bool,
+    ) -> Option<(usize, String)> {
         if let Some(root_key) = key.strip_prefix('@') {
             return Some((0, root_key.to_string()));
         }
@@ -133,11 +149,19 @@ impl Layout {
         match bb.local(s, &k) {
             Some(Entry::Value(v)) => Some(v.clone()),
             Some(Entry::Other(_)) => None,
-            None => self.scopes[s].literals.get(&k).map(|t| Value::Str(t.clone())),
+            None => self.scopes[s]
+                .literals
+                .get(&k)
+                .map(|t| Value::Str(t.clone())),
         }
     }
 
-    pub(crate) fn get<'b, T: Any>(&self, bb: &'b Blackboard, scope: usize, key: &str) -> Option<&'b T> {
+    pub(crate) fn get<'b, T: Any>(
+        &self,
+        bb: &'b Blackboard,
+        scope: usize,
+        key: &str,
+    ) -> Option<&'b T> {
         let (s, k) = self.resolve(bb, scope, key, false)?;
         match bb.local(s, &k)? {
             Entry::Other(v) => v.downcast_ref(),
@@ -145,14 +169,23 @@ impl Layout {
         }
     }
 
-    pub(crate) fn set_value(&self, bb: &mut Blackboard, scope: usize, key: &str, value: Value) -> Result<(), String> {
+    pub(crate) fn set_value(
+        &self,
+        bb: &mut Blackboard,
+        scope: usize,
+        key: &str,
+        value: Value,
+    ) -> Result<(), String> {
         let (s, k) = self
             .resolve(bb, scope, key, true)
             .ok_or_else(|| format!("no blackboard scope for '{key}'"))?;
         let old = match bb.local(s, &k) {
             Some(Entry::Value(old)) => Some(old.clone()),
             Some(Entry::Other(_)) => None,
-            None => self.scopes[s].literals.get(&k).map(|t| Value::Str(t.clone())),
+            None => self.scopes[s]
+                .literals
+                .get(&k)
+                .map(|t| Value::Str(t.clone())),
         };
         let value = match old {
             Some(old) => value.cast_like(&old)?,
@@ -162,7 +195,13 @@ impl Layout {
         Ok(())
     }
 
-    pub(crate) fn set<T: Any + Send>(&self, bb: &mut Blackboard, scope: usize, key: &str, value: T) {
+    pub(crate) fn set<T: Any + Send>(
+        &self,
+        bb: &mut Blackboard,
+        scope: usize,
+        key: &str,
+        value: T,
+    ) {
         if let Some((s, k)) = self.resolve(bb, scope, key, true) {
             bb.insert(s, k, Entry::Other(Box::new(value)));
         }
@@ -198,6 +237,7 @@ impl Layout {
 #[derive(Default)]
 pub struct Blackboard {
     scopes: Vec<HashMap<String, Entry>>,
+    last_error: Option<String>,
 }
 
 impl fmt::Debug for Blackboard {
@@ -276,7 +316,11 @@ impl Blackboard {
 
     /// Stores a value of any `Send` type in the root scope (scripts cannot read it).
     pub fn set<T: Any + Send>(&mut self, key: &str, value: T) {
-        self.insert(0, Self::root(key).to_string(), Entry::Other(Box::new(value)));
+        self.insert(
+            0,
+            Self::root(key).to_string(),
+            Entry::Other(Box::new(value)),
+        );
     }
 
     /// Stores a script-able value in the root scope. An existing entry keeps its type:
@@ -294,12 +338,29 @@ impl Blackboard {
 
     /// Removes a root entry (BT.CPP's `UnsetBlackboard`); `false` if there was none.
     pub fn remove(&mut self, key: &str) -> bool {
-        self.scopes.get_mut(0).is_some_and(|m| m.remove(Self::root(key)).is_some())
+        self.scopes
+            .get_mut(0)
+            .is_some_and(|m| m.remove(Self::root(key)).is_some())
+    }
+
+    /// The last error of a script or a port (a node that failed because of it): BT.CPP
+    /// throws there, here the node fails and the reason is kept.
+    pub fn last_error(&self) -> Option<&str> {
+        self.last_error.as_deref()
+    }
+
+    #[cfg(feature = "xml")]
+    pub(crate) fn record_error(&mut self, error: String) {
+        self.last_error = Some(error);
     }
 
     /// The keys of the root scope, sorted.
     pub fn keys(&self) -> Vec<String> {
-        let mut keys: Vec<_> = self.scopes.first().map(|m| m.keys().cloned().collect()).unwrap_or_default();
+        let mut keys: Vec<_> = self
+            .scopes
+            .first()
+            .map(|m| m.keys().cloned().collect())
+            .unwrap_or_default();
         keys.sort();
         keys
     }

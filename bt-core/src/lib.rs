@@ -72,6 +72,7 @@ mod control;
 mod error;
 #[cfg(feature = "groot2")]
 pub mod groot2;
+mod hooks;
 pub mod nav2;
 mod node;
 mod observer;
@@ -84,8 +85,8 @@ mod status;
 mod tree;
 pub mod xml;
 
-pub use clock::{Clock, LoopReport, MonotonicClock, TickLoop, TickTiming, VirtualClock};
 pub use blackboard::{Blackboard, HasBlackboard, Value};
+pub use clock::{Clock, LoopReport, MonotonicClock, TickLoop, TickTiming, VirtualClock};
 pub use control::{Children, ControlNode};
 pub use error::Error;
 pub use node::{Action, Node, NodeType, ParallelPolicy, SuccessThreshold};
@@ -96,4 +97,4 @@ pub use render::Symbols;
 pub use status::Status;
 pub use tree::{NodeId, Tree};
 #[cfg(feature = "xml")]
-pub use xml::Registry;
+pub use xml::{PortMap, Registry};

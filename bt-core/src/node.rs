@@ -276,6 +276,7 @@ pub struct Node<C> {
     pub(crate) name: String,
     pub(crate) id: Option<String>,
     pub(crate) body: Body<C>,
+    pub(crate) hooks: Option<Box<dyn crate::hooks::NodeHooks<C>>>,
 }
 
 impl<C> Node<C> {
@@ -284,6 +285,7 @@ impl<C> Node<C> {
             name: name.into(),
             id: None,
             body,
+            hooks: None,
         }
     }
 

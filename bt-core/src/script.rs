@@ -19,8 +19,8 @@ enum Tok {
 }
 
 const OPS: &[&str] = &[
-    ":=", "+=", "-=", "*=", "/=", "==", "!=", "<=", ">=", "&&", "||", "..", "=", "<", ">",
-    "+", "-", "*", "/", "!", "?", ":", "(", ")", ";",
+    ":=", "+=", "-=", "*=", "/=", "==", "!=", "<=", ">=", "&&", "||", "..", "=", "<", ">", "+",
+    "-", "*", "/", "!", "?", ":", "(", ")", ";",
 ];
 
 fn lex(code: &str) -> Result<Vec<Tok>, String> {
@@ -31,7 +31,8 @@ fn lex(code: &str) -> Result<Vec<Tok>, String> {
         let c = b[i];
         if c.is_ascii_whitespace() {
             i += 1;
-        } else if c.is_ascii_digit() || (c == b'.' && b.get(i + 1).is_some_and(u8::is_ascii_digit)) {
+        } else if c.is_ascii_digit() || (c == b'.' && b.get(i + 1).is_some_and(u8::is_ascii_digit))
+        {
             let start = i;
             if c == b'0' && matches!(b.get(i + 1), Some(b'x' | b'X')) {
                 i += 2;
@@ -141,7 +142,9 @@ impl Parser {
         }
     }
     fn statement(&mut self) -> Result<Stmt, String> {
-        if let (Some(Tok::Ident(name)), Some(Tok::Op(op))) = (self.toks.get(self.at), self.toks.get(self.at + 1)) {
+        if let (Some(Tok::Ident(name)), Some(Tok::Op(op))) =
+            (self.toks.get(self.at), self.toks.get(self.at + 1))
+        {
             if matches!(*op, ":=" | "=" | "+=" | "-=" | "*=" | "/=") {
                 let (name, op) = (name.clone(), *op);
                 self.at += 2;
@@ -226,7 +229,10 @@ impl Script {
     /// Parses `code`; any syntax outside the supported subset is an error.
     pub(crate) fn parse(code: &str) -> Result<Script, String> {
         let toks = lex(code)?;
-        let depth = toks.iter().filter(|t| matches!(t, Tok::Op("(" | "!" | "-" | "?"))).count();
+        let depth = toks
+            .iter()
+            .filter(|t| matches!(t, Tok::Op("(" | "!" | "-" | "?")))
+            .count();
         if depth > MAX_DEPTH {
             return Err(format!("more than {MAX_DEPTH} nested operators"));
         }
@@ -238,7 +244,10 @@ impl Script {
             }
             statements.push(p.statement()?);
             if p.peek().is_some() && !p.eat(";") {
-                return Err(format!("unexpected {:?} after a statement", p.peek().cloned().unwrap_or(Tok::Op(";"))));
+                return Err(format!(
+                    "unexpected {:?} after a statement",
+                    p.peek().cloned().unwrap_or(Tok::Op(";"))
+                ));
             }
         }
         if statements.is_empty() {
@@ -248,7 +257,12 @@ impl Script {
     }
 
     /// Runs the script in `scope`; the value of its last statement.
-    pub(crate) fn run(&self, layout: &Layout, scope: usize, bb: &mut Blackboard) -> Result<Value, String> {
+    pub(crate) fn run(
+        &self,
+        layout: &Layout,
+        scope: usize,
+        bb: &mut Blackboard,
+    ) -> Result<Value, String> {
         let mut last = Value::Bool(true);
         for s in &self.statements {
             last = match s {
@@ -259,7 +273,9 @@ impl Script {
                         ":=" => rhs,
                         "=" => {
                             if layout.value(bb, scope, name).is_none() {
-                                return Err(format!("'{name}' is not on the blackboard (create it with :=)"));
+                                return Err(format!(
+                                    "'{name}' is not on the blackboard (create it with :=)"
+                                ));
                             }
                             rhs
                         }
@@ -279,7 +295,12 @@ impl Script {
     }
 
     /// Runs the script and reads its result as a condition.
-    pub(crate) fn test(&self, layout: &Layout, scope: usize, bb: &mut Blackboard) -> Result<bool, String> {
+    pub(crate) fn test(
+        &self,
+        layout: &Layout,
+        scope: usize,
+        bb: &mut Blackboard,
+    ) -> Result<bool, String> {
         truthy(&self.run(layout, scope, bb)?)
     }
 }
@@ -289,7 +310,11 @@ fn truthy(v: &Value) -> Result<bool, String> {
         Value::Str(s) => match s.as_str() {
             "true" => Ok(true),
             "false" => Ok(false),
-            _ => s.trim().parse::<f64>().map(|x| x != 0.0).map_err(|_| format!("'{s}' is not a boolean")),
+            _ => s
+                .trim()
+                .parse::<f64>()
+                .map(|x| x != 0.0)
+                .map_err(|_| format!("'{s}' is not a boolean")),
         },
         v => Ok(v.as_f64().unwrap_or(0.0) != 0.0),
     }
@@ -322,9 +347,16 @@ fn compare(op: &str, a: &Value, b: &Value) -> Result<Value, String> {
         (Value::Str(x), Value::Str(y)) => Some(x.cmp(y)),
         // Text against a number: the text is read as a number (BT.CPP's conversion).
         (Value::Str(s), n) | (n, Value::Str(s)) => {
-            let t = s.trim().parse::<f64>().map_err(|_| format!("cannot compare '{s}' with a number"))?;
+            let t = s
+                .trim()
+                .parse::<f64>()
+                .map_err(|_| format!("cannot compare '{s}' with a number"))?;
             let n = n.as_f64().unwrap_or(f64::NAN);
-            let (x, y) = if matches!(a, Value::Str(_)) { (t, n) } else { (n, t) };
+            let (x, y) = if matches!(a, Value::Str(_)) {
+                (t, n)
+            } else {
+                (n, t)
+            };
             x.partial_cmp(&y)
         }
         _ => number(a)?.partial_cmp(&number(b)?),
@@ -377,7 +409,9 @@ mod tests {
     use super::*;
 
     fn run(code: &str) -> (Result<Value, String>, Blackboard) {
-        let layout = Layout { scopes: vec![Default::default()] };
+        let layout = Layout {
+            scopes: vec![Default::default()],
+        };
         let mut bb = Blackboard::new();
         let r = Script::parse(code).and_then(|s| s.run(&layout, 0, &mut bb));
         (r, bb)
@@ -403,7 +437,18 @@ mod tests {
 
     #[test]
     fn errors_are_reported_not_panicked() {
-        for code in ["x = 5", "x := 5; x = 'a'", "x := '3' + 1", "y := zz == 1", "x := 5 % 2", "x := 1 & 3", "(", "x := ", "'open", ""] {
+        for code in [
+            "x = 5",
+            "x := 5; x = 'a'",
+            "x := '3' + 1",
+            "y := zz == 1",
+            "x := 5 % 2",
+            "x := 1 & 3",
+            "(",
+            "x := ",
+            "'open",
+            "",
+        ] {
             assert!(run(code).0.is_err(), "{code}");
         }
         let deep = format!("x := {}1{}", "(".repeat(1000), ")".repeat(1000));

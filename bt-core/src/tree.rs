@@ -2,6 +2,7 @@
 
 use crate::clock::{Clock, MonotonicClock};
 use crate::control::{Children, ObserverRef};
+use crate::hooks::{NodeHooks, Pre};
 use crate::node::{Body, ConditionFn, DecoratorKind, Node, NodeType, SuccessThreshold};
 use crate::observer::{Event, NoObserver, Observer};
 use crate::{Action, ControlNode, Error, Status};
@@ -26,6 +27,8 @@ const NONE: u32 = u32::MAX;
 /// What the tick needs of a node, kept apart from names so the hot loop stays compact.
 struct Slot<C> {
     status: Option<Status>,
+    /// Has pre- or post-conditions (in `Tree::hooks`).
+    hooked: bool,
     first_child: u32,
     child_count: u32,
     exec: Exec<C>,
@@ -79,6 +82,8 @@ struct Meta {
     type_id: String,
     kind: NodeType,
     parent: Option<NodeId>,
+    /// Pre- and post-condition attributes (`_skipIf`, ...), for export.
+    hook_attributes: Vec<(String, String)>,
 }
 
 /// A behavior tree over a context (blackboard) type `C`, ready to tick.
@@ -111,6 +116,8 @@ pub struct Tree<C> {
     child_ids: Vec<NodeId>,
     clock: Box<dyn Clock + Send>,
     tick_count: u64,
+    /// Pre- and post-conditions by node index (empty when no node has any).
+    hooks: Vec<Option<Box<dyn NodeHooks<C>>>>,
 }
 
 impl<C> Tree<C> {
@@ -123,6 +130,7 @@ impl<C> Tree<C> {
             child_ids: Vec::new(),
             clock: Box::new(MonotonicClock::new()),
             tick_count: 0,
+            hooks: Vec::new(),
         };
         tree.add(root, None)?;
         if tree.slots.len() >= NONE as usize {
@@ -148,7 +156,14 @@ impl<C> Tree<C> {
             name,
             id: type_id,
             body,
+            hooks,
         } = node;
+        let hooked = hooks.is_some();
+        let hook_attributes = hooks.as_ref().map(|h| h.attributes()).unwrap_or_default();
+        if hooked {
+            self.hooks.resize_with(index + 1, || None);
+            self.hooks[index] = hooks;
+        }
         let kind = body.node_type();
         let type_id = type_id.unwrap_or_else(|| default_type_id(&name, &kind));
         let (exec, children): (Exec<C>, Vec<Node<C>>) = match body {
@@ -243,6 +258,7 @@ impl<C> Tree<C> {
         };
         self.slots.push(Slot {
             status: None,
+            hooked,
             first_child: self.child_ids.len() as u32,
             child_count: children.len() as u32,
             exec,
@@ -252,6 +268,7 @@ impl<C> Tree<C> {
             type_id,
             kind,
             parent,
+            hook_attributes,
         });
         // Reserve this node's contiguous run of child ids, then fill it depth-first.
         let first = self.child_ids.len();
@@ -290,6 +307,15 @@ impl<C> Tree<C> {
     pub fn type_id(&self, id: NodeId) -> Option<&str> {
         self.meta.get(id.index()).map(|m| m.type_id.as_str())
     }
+    /// A node's scripted pre- and post-conditions as XML attributes (`_skipIf`, ...;
+    /// empty for most nodes).
+    pub fn condition_attributes(&self, id: NodeId) -> &[(String, String)] {
+        self.meta
+            .get(id.index())
+            .map(|m| m.hook_attributes.as_slice())
+            .unwrap_or_default()
+    }
+
     /// What a node is.
     pub fn node_type(&self, id: NodeId) -> Option<&NodeType> {
         self.meta.get(id.index()).map(|m| &m.kind)
@@ -402,13 +428,65 @@ impl<C> Tree<C> {
         ctx: &mut C,
         obs: &mut O,
     ) -> Status {
+        if self.slots[i].hooked {
+            return self.tick_hooked(i, ctx, obs);
+        }
+        self.tick_body(i, ctx, obs)
+    }
+
+    /// A node with pre- and post-conditions (BT.CPP's `_skipIf`, `_onSuccess`, ...).
+    fn tick_hooked<O: Observer + ?Sized>(&mut self, i: usize, ctx: &mut C, obs: &mut O) -> Status {
+        let Some(mut hooks) = self.hooks[i].take() else {
+            return self.tick_body(i, ctx, obs);
+        };
+        let previous = self.slots[i].status;
+        let status = match hooks.before(ctx, previous) {
+            Pre::Tick => self.tick_body(i, ctx, obs),
+            Pre::Return(status) => self.set_unticked(i, status, obs),
+            Pre::HaltAndSkip => {
+                self.hooks[i] = Some(hooks);
+                self.halt_child(i, ctx, obs);
+                let Some(h) = self.hooks[i].take() else {
+                    return Status::Skipped;
+                };
+                hooks = h;
+                self.set_unticked(i, Status::Skipped, obs)
+            }
+        };
+        hooks.after(ctx, status);
+        self.hooks[i] = Some(hooks);
+        status
+    }
+
+    /// A node's status decided without ticking it (by a pre-condition).
+    fn set_unticked<O: Observer + ?Sized>(
+        &mut self,
+        i: usize,
+        status: Status,
+        obs: &mut O,
+    ) -> Status {
+        let previous = self.slots[i].status;
+        self.slots[i].status = Some(status);
+        if obs.enabled() && previous != Some(status) {
+            obs.on_event(&Event::StatusChanged {
+                tick: self.tick_count,
+                node: NodeId(i as u32),
+                name: self.meta[i].name.as_str(),
+                from: previous,
+                to: Some(status),
+            });
+        }
+        status
+    }
+
+    fn tick_body<O: Observer + ?Sized>(&mut self, i: usize, ctx: &mut C, obs: &mut O) -> Status {
         let previous = self.slots[i].status;
         let status = match &mut self.slots[i].exec {
             Exec::Condition(f) => Status::from(f(ctx)),
             Exec::Action(a, hold) => match previous {
                 Some(Status::Running) => a.on_running(ctx),
                 // BT.CPP's tick loop makes a completed root idle: it never holds.
-                Some(done) if *hold && i != 0 => done,
+                Some(done) if *hold && done.is_completed() && i != 0 => done,
                 _ => a.on_start(ctx),
             },
             Exec::Sequence { memory, .. } => {
@@ -452,7 +530,7 @@ impl<C> Tree<C> {
     /// nobody observes: conditions are most of a tree's leaves.
     #[inline(always)]
     fn tick_child<O: Observer + ?Sized>(&mut self, c: usize, ctx: &mut C, obs: &mut O) -> Status {
-        if !obs.enabled() {
+        if !obs.enabled() && !self.slots[c].hooked {
             if let Exec::Condition(f) = &self.slots[c].exec {
                 let s = Status::from(f(ctx));
                 self.slots[c].status = Some(s);
@@ -786,6 +864,11 @@ impl<C> Tree<C> {
                 Exec::Sequence { current, .. } | Exec::Fallback { current, .. } => *current = NONE,
                 _ => {}
             }
+            if self.slots[i].hooked {
+                if let Some(h) = self.hooks[i].as_mut() {
+                    h.halted(ctx);
+                }
+            }
             if obs.enabled() {
                 obs.on_event(&Event::Halted {
                     tick: self.tick_count,
@@ -826,6 +909,11 @@ impl<C> Tree<C> {
             _ => self.reset_children_from(i, 0, len, ctx, obs),
         }
         self.slots[i].status = None;
+        if was_running && self.slots[i].hooked {
+            if let Some(h) = self.hooks[i].as_mut() {
+                h.halted(ctx);
+            }
+        }
         if was_running && obs.enabled() {
             obs.on_event(&Event::Halted {
                 tick: self.tick_count,

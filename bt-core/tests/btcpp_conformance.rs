@@ -3,8 +3,9 @@
 //! through the `Registry` with scripted leaves, and per tick the root status, the leaves
 //! ticked in order, the actions started and the actions halted must equal BT.CPP's.
 
-use bt_core::{Action, Event, Observer, Registry, Status};
+use bt_core::{Action, Blackboard, Event, HasBlackboard, Observer, Registry, Status, Value};
 use serde::Deserialize;
+use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex};
 
 #[derive(Deserialize)]
@@ -17,6 +18,9 @@ struct Case {
     name: String,
     xml: String,
     leaves: Vec<Leaf>,
+    /// Int blackboard entries that start at 0 (and `m`, text "0"), for scripted cases.
+    #[serde(default)]
+    variables: Vec<String>,
     ticks: Vec<Expected>,
 }
 
@@ -36,6 +40,9 @@ struct Expected {
     root: Option<String>,
     #[serde(default)]
     halt: bool,
+    /// The variables after the tick, as BT.CPP prints them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    blackboard: Option<BTreeMap<String, String>>,
 }
 
 /// The leaves' calls, in order: what BT.CPP's callbacks record.
@@ -56,6 +63,16 @@ struct Ctx {
     tick: usize,
     ticked: Log,
     started: Vec<String>,
+    bb: Blackboard,
+}
+
+impl HasBlackboard for Ctx {
+    fn blackboard(&self) -> &Blackboard {
+        &self.bb
+    }
+    fn blackboard_mut(&mut self) -> &mut Blackboard {
+        &mut self.bb
+    }
 }
 
 fn scripted(script: &[u8], tick: usize) -> Status {
@@ -101,6 +118,7 @@ impl Observer for Halts<'_> {
 
 fn registry(case: &Case, log: &Log) -> Registry<Ctx> {
     let mut registry = Registry::new();
+    registry.with_blackboard();
     for leaf in &case.leaves {
         let (name, script) = (leaf.id.clone(), leaf.script.clone().into_bytes());
         if leaf.kind == "condition" {
@@ -119,11 +137,25 @@ fn registry(case: &Case, log: &Log) -> Registry<Ctx> {
     registry
 }
 
-fn replay(case: &Case) -> Result<(), String> {
+/// Replays `case` on the tree loaded from its XML, or (`reexported`) from bt-core's own
+/// export of that tree.
+fn replay(case: &Case, reexported: bool) -> Result<(), String> {
     let mut ctx = Ctx::default();
+    for v in &case.variables {
+        ctx.bb.set_value(v, Value::Int(0)).unwrap();
+    }
+    if !case.variables.is_empty() {
+        ctx.bb.set_value("m", Value::Str("0".into())).unwrap();
+    }
     let mut tree = registry(case, &ctx.ticked)
         .load_tree(&case.xml)
         .map_err(|e| format!("case {}: {e}", case.name))?;
+    if reexported {
+        let xml = tree.to_btcpp_xml("Main");
+        tree = registry(case, &ctx.ticked)
+            .load_tree(&xml)
+            .map_err(|e| format!("case {} re-exported: {e}\n{xml}", case.name))?;
+    }
     let names: Vec<String> = tree
         .ids()
         .map(|id| tree.name(id).unwrap_or_default().to_string())
@@ -145,17 +177,29 @@ fn replay(case: &Case) -> Result<(), String> {
         } else {
             Some(tree.tick_with(&mut ctx, &mut halts).as_str().to_string())
         };
+        let blackboard = expected.blackboard.as_ref().map(|b| {
+            b.keys()
+                .map(|k| {
+                    (
+                        k.clone(),
+                        ctx.bb.value(k).map(|v| v.to_text()).unwrap_or_default(),
+                    )
+                })
+                .collect()
+        });
         let got = Expected {
             ticked: ctx.ticked.take(),
             started: std::mem::take(&mut ctx.started),
             halted: halts.halted,
             root,
             halt: expected.halt,
+            blackboard,
         };
         if &got != expected {
             return Err(format!(
-                "case {} tick {t}:\n  expected {expected:?}\n  got      {got:?}\n{}\n{}",
+                "case {} tick {t}:\n  expected {expected:?}\n  got      {got:?}\n  error {:?}\n{}\n{}",
                 case.name,
+                ctx.bb.last_error(),
                 tree.render_text(bt_core::Symbols::Ascii),
                 case.xml
             ));
@@ -179,13 +223,35 @@ fn matches_behaviortree_cpp_4_exactly() {
     let failures: Vec<String> = fixture
         .cases
         .iter()
-        .filter_map(|c| replay(c).err())
+        .filter_map(|c| replay(c, false).err())
         .collect();
     assert!(
         failures.is_empty(),
         "{} of {} cases differ from BehaviorTree.CPP; first:\n{}",
         failures.len(),
         fixture.cases.len(),
+        failures[0]
+    );
+}
+
+/// bt-core's export of each tree ticks as BT.CPP's original did. (SubTrees are inlined on
+/// export: each SubTree's own blackboard has no inlined equivalent, so the cases whose
+/// subtrees use the blackboard are left out.)
+#[test]
+fn exports_tick_as_the_original_did() {
+    let fixture = fixture();
+    let cases: Vec<&Case> = fixture
+        .cases
+        .iter()
+        .filter(|c| c.variables.is_empty() || !c.xml.contains("<SubTree"))
+        .collect();
+    assert!(cases.len() > 500, "{} cases", cases.len());
+    let failures: Vec<String> = cases.iter().filter_map(|c| replay(c, true).err()).collect();
+    assert!(
+        failures.is_empty(),
+        "{} of {} differ; first:\n{}",
+        failures.len(),
+        cases.len(),
         failures[0]
     );
 }

@@ -135,13 +135,11 @@ fn errors_name_the_problem_and_the_position() {
             "<Parallel synchronise=\"false\"><MoveAway/></Parallel>",
             "synchronise",
         ),
-        ("<MoveAway _skipIf=\"x == 1\"/>", "_skipIf"),
-        ("<Sequence _while=\"ok\"><MoveAway/></Sequence>", "_while"),
-        ("<MoveAway _onSuccess=\"n := 1\"/>", "_onSuccess"),
         ("<MoveAway speed=\"0.2\"/>", "speed"),
+        ("<MoveAway _unknown=\"1\"/>", "_unknown"),
         (
-            "<Inverter _failureIf=\"true\"><MoveAway/></Inverter>",
-            "_failureIf",
+            "<Repeat num_cycles=\"{n}\"><MoveAway/></Repeat>",
+            "num_cycles",
         ),
     ] {
         let e = load_err(&format!(
@@ -152,6 +150,23 @@ fn errors_name_the_problem_and_the_position() {
             "{xml}: {e:?}"
         );
     }
+    // What needs a blackboard is refused over a context without one.
+    for xml in [
+        "<MoveAway _skipIf=\"x == 1\"/>",
+        "<Sequence _while=\"ok\"><MoveAway/></Sequence>",
+        "<MoveAway _onSuccess=\"n := 1\"/>",
+        "<Inverter _failureIf=\"true\"><MoveAway/></Inverter>",
+        "<Script code=\"a := 1\"/>",
+        "<Switch2 variable=\"{v}\" case_1=\"1\" case_2=\"2\"><MoveAway/><MoveAway/><MoveAway/></Switch2>",
+    ] {
+        let e = load_err(&format!("<root><BehaviorTree ID=\"M\">{xml}</BehaviorTree></root>"));
+        assert!(matches!(e, Error::UnsupportedNode { .. }), "{xml}: {e:?}");
+    }
+    let e = load_err("<root main_tree_to_execute=\"M\"><BehaviorTree ID=\"M\"><Sequence><SubTree ID=\"S\" goal=\"{g}\"/></Sequence></BehaviorTree><BehaviorTree ID=\"S\"><MoveAway/></BehaviorTree></root>");
+    assert!(
+        matches!(e, Error::UnsupportedNode { .. }),
+        "remapping: {e:?}"
+    );
 
     let e = load_err("<root><BehaviorTree ID=\"A\"><SubTree ID=\"B\"/></BehaviorTree><BehaviorTree ID=\"B\"><SubTree ID=\"A\"/></BehaviorTree></root>");
     assert!(
@@ -186,9 +201,6 @@ fn errors_name_the_problem_and_the_position() {
         matches!(e, Error::UnknownNode { .. }),
         "a condition is not an action: {e:?}"
     );
-
-    let e = load_err("<root><BehaviorTree ID=\"A\"><Repeat num_cycles=\"{n}\"><MoveAway/></Repeat></BehaviorTree></root>");
-    assert!(matches!(e, Error::BadAttribute { .. }), "{e:?}");
 }
 
 #[test]

@@ -1,18 +1,27 @@
 //! Import: BT.CPP v4 XML into a tree over your context, through a [`Registry`] of leaves.
 
+use super::blackboard_nodes::{
+    Access, Place, PortMap, PortValue, PreKind, Precondition, ScriptHooks, ScriptNode,
+    SetBlackboard, Switch,
+};
+use super::document::Document;
 use super::{Ports, MAX_XML_DEPTH, MAX_XML_NODES};
+use crate::blackboard::{Layout, ScopeSpec};
 use crate::node::ConditionFn;
-use crate::{btcpp, Action, Error, Node, Status, Tree};
+use crate::script::Script;
+use crate::{btcpp, Action, Error, HasBlackboard, Node, Status, Tree};
 use std::collections::HashMap;
+use std::sync::{Arc, OnceLock};
 use std::time::Duration;
 
-type ConditionFactory<C> = Box<dyn Fn() -> ConditionFn<C> + Send>;
+type ConditionFactory<C> = Box<dyn Fn(PortMap) -> ConditionFn<C> + Send>;
 type ControlFactory<C> =
     Box<dyn Fn(&Ports<'_>) -> Result<Box<dyn crate::ControlNode<C>>, Error> + Send>;
-type ActionFactory<C> = Box<dyn Fn() -> Box<dyn Action<C> + Send> + Send>;
-/// An action's factory, and whether its leaves hold a completed status (BT.CPP's
-/// `StatefulActionNode`).
-type ActionEntry<C> = (ActionFactory<C>, bool);
+type ActionFactory<C> = Box<dyn Fn(PortMap) -> Box<dyn Action<C> + Send> + Send>;
+/// A leaf's declared ports and factory; an action's also says whether its leaves hold
+/// a completed status (BT.CPP's `StatefulActionNode`).
+type ConditionEntry<C> = (Vec<&'static str>, ConditionFactory<C>);
+type ActionEntry<C> = (Vec<&'static str>, ActionFactory<C>, bool);
 
 /// Maps leaf type IDs to builders, so BehaviorTree.CPP XML can be loaded into a tree over
 /// your context type `C`. Built-in control nodes and decorators need no registration.
@@ -39,9 +48,11 @@ type ActionEntry<C> = (ActionFactory<C>, bool);
 /// assert_eq!(err.to_string(), "unknown node 'BatteryOk' at 4:7: register it in the Registry");
 /// ```
 pub struct Registry<C> {
-    conditions: HashMap<String, ConditionFactory<C>>,
+    conditions: HashMap<String, ConditionEntry<C>>,
     actions: HashMap<String, ActionEntry<C>>,
     controls: HashMap<String, (Vec<&'static str>, ControlFactory<C>)>,
+    /// Set when `C` has a blackboard: ports, remapping and scripts are then available.
+    access: Option<Access<C>>,
 }
 
 impl<C> Default for Registry<C> {
@@ -50,16 +61,110 @@ impl<C> Default for Registry<C> {
             conditions: HashMap::new(),
             actions: HashMap::new(),
             controls: HashMap::new(),
+            access: None,
         }
     }
 }
 
 struct Loader<'r, 'x, 'i, C> {
     registry: &'r Registry<C>,
-    doc: &'x roxmltree::Document<'i>,
-    trees: HashMap<&'x str, roxmltree::Node<'x, 'i>>,
+    doc: &'x Document<'i>,
     subtree_stack: Vec<&'x str>,
     nodes: usize,
+    /// The blackboard scopes of SubTree instances, and the scope being loaded.
+    scopes: Vec<ScopeSpec>,
+    scope: usize,
+    layout: Arc<OnceLock<Layout>>,
+}
+
+/// BT.CPP 4's scripted pre- and post-condition attributes.
+const HOOKS: &[&str] = &[
+    "_failureIf",
+    "_successIf",
+    "_skipIf",
+    "_while",
+    "_onSuccess",
+    "_onFailure",
+    "_post",
+    "_onHalted",
+];
+
+const NEEDS_BLACKBOARD: &str = "needs a blackboard: load it with a Registry over a context that has one (Registry::with_blackboard, C: HasBlackboard)";
+
+impl<C: HasBlackboard + 'static> Registry<C> {
+    /// Enables what needs the context's blackboard: `{key}` ports, SubTree remapping,
+    /// `Script`, `ScriptCondition`, `SetBlackboard`, `UnsetBlackboard`, `Precondition`,
+    /// `Switch2`..`Switch6`, and the scripted pre- and post-conditions (`_skipIf`,
+    /// `_while`, `_successIf`, `_failureIf`, `_onSuccess`, `_onFailure`, `_onHalted`,
+    /// `_post`). Without it they are refused with a typed error.
+    ///
+    /// ```
+    /// use bt_core::{Blackboard, Registry, Status, Value};
+    /// let mut registry = Registry::<Blackboard>::new();
+    /// registry.with_blackboard();
+    /// let mut tree = registry.load_tree(r#"<root BTCPP_format="4"><BehaviorTree ID="M">
+    ///   <Sequence>
+    ///     <Script code="tries := 0"/>
+    ///     <RetryUntilSuccessful num_attempts="5">
+    ///       <ScriptCondition code="tries += 1; tries >= 3"/>
+    ///     </RetryUntilSuccessful>
+    ///     <AlwaysSuccess _onSuccess="done := true"/>
+    ///   </Sequence></BehaviorTree></root>"#)?;
+    /// let mut bb = Blackboard::new();
+    /// while tree.tick(&mut bb) == Status::Running {}
+    /// assert_eq!(bb.value("tries"), Some(Value::Int(3)));
+    /// assert_eq!(bb.value("done"), Some(Value::Bool(true)));
+    /// # Ok::<(), bt_core::Error>(())
+    /// ```
+    pub fn with_blackboard(&mut self) -> &mut Self {
+        self.access = Some(Access {
+            get: C::blackboard,
+            get_mut: C::blackboard_mut,
+        });
+        self
+    }
+
+    /// Registers a condition leaf whose `ports` (attributes) are literal values or
+    /// blackboard entries (`{key}`), read through its [`PortMap`] on each tick.
+    pub fn register_condition_with_ports(
+        &mut self,
+        id: impl Into<String>,
+        ports: &[&'static str],
+        f: impl Fn(&C, &PortMap) -> bool + Clone + Send + 'static,
+    ) -> &mut Self {
+        self.with_blackboard();
+        self.conditions.insert(
+            id.into(),
+            (
+                ports.to_vec(),
+                Box::new(move |map: PortMap| {
+                    let f = f.clone();
+                    Box::new(move |c: &C| f(c, &map))
+                }),
+            ),
+        );
+        self
+    }
+
+    /// Registers an action leaf with ports: `factory` makes a fresh action per node from
+    /// its [`PortMap`] (keep it to read inputs and write outputs on each tick).
+    pub fn register_action_with_ports<A: Action<C> + Send + 'static>(
+        &mut self,
+        id: impl Into<String>,
+        ports: &[&'static str],
+        factory: impl Fn(PortMap) -> A + Send + 'static,
+    ) -> &mut Self {
+        self.with_blackboard();
+        self.actions.insert(
+            id.into(),
+            (
+                ports.to_vec(),
+                Box::new(move |map| Box::new(factory(map))),
+                true,
+            ),
+        );
+        self
+    }
 }
 
 impl<C: 'static> Registry<C> {
@@ -74,8 +179,10 @@ impl<C: 'static> Registry<C> {
         id: impl Into<String>,
         f: impl Fn(&C) -> bool + Clone + Send + 'static,
     ) -> &mut Self {
-        self.conditions
-            .insert(id.into(), Box::new(move || Box::new(f.clone())));
+        self.conditions.insert(
+            id.into(),
+            (Vec::new(), Box::new(move |_| Box::new(f.clone()))),
+        );
         self
     }
 
@@ -85,8 +192,10 @@ impl<C: 'static> Registry<C> {
         id: impl Into<String>,
         factory: impl Fn() -> A + Send + 'static,
     ) -> &mut Self {
-        self.actions
-            .insert(id.into(), (Box::new(move || Box::new(factory())), true));
+        self.actions.insert(
+            id.into(),
+            (Vec::new(), Box::new(move |_| Box::new(factory())), true),
+        );
         self
     }
 
@@ -99,7 +208,8 @@ impl<C: 'static> Registry<C> {
         self.actions.insert(
             id.into(),
             (
-                Box::new(move || Box::new(crate::node::FnAction(f.clone()))),
+                Vec::new(),
+                Box::new(move |_| Box::new(crate::node::FnAction(f.clone()))),
                 false,
             ),
         );
@@ -129,90 +239,62 @@ impl<C: 'static> Registry<C> {
             || self.controls.contains_key(id)
     }
 
-    /// Parses a BehaviorTree.CPP v4 document into the description of its main tree.
+    /// Parses a BehaviorTree.CPP v4 document into the description of its main tree
+    /// (`main_tree_to_execute`, or its only `<BehaviorTree>`).
     pub fn load(&self, xml: &str) -> Result<Node<C>, Error> {
-        let options = roxmltree::ParsingOptions {
-            allow_dtd: false,
-            ..roxmltree::ParsingOptions::default()
-        };
-        let doc = roxmltree::Document::parse_with_options(xml, options).map_err(|e| {
-            let pos = e.pos();
-            Error::MalformedXml {
-                line: pos.row,
-                column: pos.col,
-                message: e.to_string(),
+        let texts = [super::document::lenient(xml).into_owned()];
+        self.load_from(&Document::parse(&texts, false)?, None)
+    }
+
+    /// [`Registry::load`], choosing the tree by its ID.
+    pub fn load_id(&self, xml: &str, tree_id: &str) -> Result<Node<C>, Error> {
+        let texts = [super::document::lenient(xml).into_owned()];
+        self.load_from(&Document::parse(&texts, false)?, Some(tree_id))
+    }
+
+    /// Loads a file, with the files its `<include path="…"/>` elements name (relative to
+    /// the including file; each read once, at most 64 of 16 MiB); `tree_id` chooses the
+    /// tree (default: the main one).
+    pub fn load_file(
+        &self,
+        path: impl AsRef<std::path::Path>,
+        tree_id: Option<&str>,
+    ) -> Result<Node<C>, Error> {
+        let texts = super::document::read_with_includes(path.as_ref())?;
+        self.load_from(&Document::parse(&texts, true)?, tree_id)
+    }
+
+    fn load_from(&self, doc: &Document<'_>, tree_id: Option<&str>) -> Result<Node<C>, Error> {
+        let main = match tree_id.map(str::to_string).or_else(|| doc.main.clone()) {
+            Some(id) => id,
+            None if doc.ids().is_empty() => {
+                return Err(super::document::invalid(doc.root(), "the document has no <BehaviorTree>".into()))
             }
-        })?;
-        let root = doc.root_element();
-        let at = |n: roxmltree::Node| {
-            let p = doc.text_pos_at(n.range().start);
-            (p.row, p.col)
-        };
-        let invalid = |n: roxmltree::Node, message: String| {
-            let (line, column) = at(n);
-            Error::InvalidXml {
-                line,
-                column,
-                message,
+            None => {
+                return Err(super::document::invalid(
+                    doc.root(),
+                    format!(
+                        "several BehaviorTrees ({}) and no main_tree_to_execute: choose one with Registry::load_id",
+                        doc.ids().join(", ")
+                    ),
+                ))
             }
         };
-        if root.tag_name().name() != "root" {
-            return Err(invalid(
-                root,
-                format!(
-                    "the document element is <{}>, expected <root>",
-                    root.tag_name().name()
-                ),
-            ));
-        }
-        if let Some(format) = root.attribute("BTCPP_format") {
-            if format.trim() != "4" {
-                return Err(invalid(
-                    root,
-                    format!("BTCPP_format=\"{format}\" is not supported, only \"4\""),
-                ));
-            }
-        }
-        let mut trees = HashMap::new();
-        let mut order = Vec::new();
-        for t in root
-            .children()
-            .filter(|n| n.is_element() && n.tag_name().name() == "BehaviorTree")
-        {
-            let id = t
-                .attribute("ID")
-                .ok_or_else(|| invalid(t, "<BehaviorTree> without an ID".into()))?;
-            if trees.insert(id, t).is_some() {
-                return Err(invalid(t, format!("two BehaviorTrees with ID \"{id}\"")));
-            }
-            order.push(id);
-        }
-        let main = match root.attribute("main_tree_to_execute") {
-            Some(id) => *trees.get_key_value(id).map(|(k, _)| k).ok_or_else(|| {
-                invalid(
-                    root,
-                    format!("main_tree_to_execute=\"{id}\" names no BehaviorTree"),
-                )
-            })?,
-            None => match order.as_slice() {
-                [only] => only,
-                [] => return Err(invalid(root, "the document has no <BehaviorTree>".into())),
-                _ => {
-                    return Err(invalid(
-                        root,
-                        "several BehaviorTrees and no main_tree_to_execute".into(),
-                    ))
-                }
-            },
-        };
+        let layout = Arc::new(OnceLock::new());
         let mut loader = Loader {
             registry: self,
-            doc: &doc,
-            trees,
+            doc,
             subtree_stack: Vec::new(),
             nodes: 0,
+            scopes: vec![ScopeSpec::default()],
+            scope: 0,
+            layout: layout.clone(),
         };
-        loader.behavior_tree(main, 0)
+        let node = loader.behavior_tree(&main, 0)?;
+        let _ = layout.set(Layout {
+            scopes: std::mem::take(&mut loader.scopes),
+        });
+        Ok(node)
     }
 
     /// [`Registry::load`] and [`Tree::new`] in one.
@@ -223,25 +305,43 @@ impl<C: 'static> Registry<C> {
 
 impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
     fn pos(&self, n: roxmltree::Node) -> (u32, u32) {
-        let p = self.doc.text_pos_at(n.range().start);
+        let p = n.document().text_pos_at(n.range().start);
         (p.row, p.col)
     }
 
     fn invalid(&self, n: roxmltree::Node, message: String) -> Error {
-        let (line, column) = self.pos(n);
-        Error::InvalidXml {
-            line,
-            column,
-            message,
+        super::document::invalid(n, message)
+    }
+
+    fn place(&self) -> Place {
+        Place {
+            layout: self.layout.clone(),
+            scope: self.scope,
         }
     }
 
-    fn behavior_tree(&mut self, id: &'x str, depth: usize) -> Result<Node<C>, Error> {
-        let Some(&tree) = self.trees.get(id) else {
+    /// The blackboard access, or a typed refusal of what needs it.
+    fn access(&self, n: roxmltree::Node, id: &str) -> Result<Access<C>, Error> {
+        self.registry.access.ok_or_else(|| {
+            let (line, column) = self.pos(n);
+            Error::UnsupportedNode {
+                id: id.into(),
+                reason: NEEDS_BLACKBOARD,
+                line,
+                column,
+            }
+        })
+    }
+
+    fn behavior_tree(&mut self, id: &str, depth: usize) -> Result<Node<C>, Error> {
+        let Some(tree) = self.doc.tree(id) else {
             return Err(Error::InvalidXml {
                 line: 0,
                 column: 0,
-                message: format!("no BehaviorTree with ID \"{id}\""),
+                message: format!(
+                    "no BehaviorTree with ID \"{id}\" (the document has: {})",
+                    self.doc.ids().join(", ")
+                ),
             });
         };
         let children: Vec<_> = tree.children().filter(|n| n.is_element()).collect();
@@ -255,10 +355,109 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
                 column,
             });
         }
+        let id: &'x str = tree.attribute("ID").unwrap_or("");
         self.subtree_stack.push(id);
         let node = self.element(children[0], depth + 1);
         self.subtree_stack.pop();
         node
+    }
+
+    /// A SubTree instance: its own blackboard scope, remapped to the parent's by its
+    /// attributes (`port="{key}"`, a literal `port="value"`, `_autoremap`).
+    fn subtree(
+        &mut self,
+        n: roxmltree::Node<'x, 'i>,
+        id: &'x str,
+        depth: usize,
+    ) -> Result<Node<C>, Error> {
+        if self.subtree_stack.contains(&id) {
+            return Err(self.invalid(n, format!("SubTree \"{id}\" includes itself")));
+        }
+        let mut spec = ScopeSpec {
+            parent: Some(self.scope),
+            ..ScopeSpec::default()
+        };
+        for a in n.attributes() {
+            match a.name() {
+                "ID" | "name" => {}
+                "_autoremap" => spec.autoremap = self.bool_attr(n, id, "_autoremap", false)?,
+                port => {
+                    self.access(n, id)?;
+                    match PortValue::parse(a.value()) {
+                        PortValue::Key(key) => spec.remap.insert(port.to_string(), key),
+                        PortValue::Literal(text) => spec.literals.insert(port.to_string(), text),
+                    };
+                }
+            }
+        }
+        let outer = self.scope;
+        self.scopes.push(spec);
+        self.scope = self.scopes.len() - 1;
+        let node = self.behavior_tree(id, depth);
+        self.scope = outer;
+        node
+    }
+
+    /// The scripted pre- and post-conditions among an element's attributes.
+    fn hooks(&self, n: roxmltree::Node, id: &str) -> Result<Option<ScriptHooks<C>>, Error> {
+        let mut pre = Vec::new();
+        let mut source = Vec::new();
+        let (mut on_success, mut on_failure, mut post, mut on_halted) = (None, None, None, None);
+        for a in n.attributes().filter(|a| a.name().starts_with('_')) {
+            let kind = match a.name() {
+                "_failureIf" => Some(PreKind::FailureIf),
+                "_successIf" => Some(PreKind::SuccessIf),
+                "_skipIf" => Some(PreKind::SkipIf),
+                "_while" => Some(PreKind::While),
+                "_onSuccess" | "_onFailure" | "_post" | "_onHalted" => None,
+                "_autoremap" if n.tag_name().name() == "SubTree" => continue,
+                other => {
+                    return Err(self.bad_attr(
+                        n,
+                        id,
+                        other,
+                        "is not a BT.CPP 4 pre- or post-condition",
+                    ))
+                }
+            };
+            self.access(n, id)?;
+            let script = Script::parse(a.value()).map_err(|e| {
+                self.bad_attr(
+                    n,
+                    id,
+                    a.name(),
+                    &format!("is not a script this engine runs: {e}"),
+                )
+            })?;
+            source.push((a.name().to_string(), a.value().to_string()));
+            match (kind, a.name()) {
+                (Some(k), _) => pre.push((k, script)),
+                (None, "_onSuccess") => on_success = Some(script),
+                (None, "_onFailure") => on_failure = Some(script),
+                (None, "_post") => post = Some(script),
+                _ => on_halted = Some(script),
+            }
+        }
+        if pre.is_empty()
+            && on_success.is_none()
+            && on_failure.is_none()
+            && post.is_none()
+            && on_halted.is_none()
+        {
+            return Ok(None);
+        }
+        // BT.CPP's order of evaluation.
+        pre.sort_by_key(|(k, _)| *k as u8);
+        Ok(Some(ScriptHooks {
+            source,
+            pre,
+            on_success,
+            on_failure,
+            post,
+            on_halted,
+            place: self.place(),
+            access: self.access(n, id)?,
+        }))
     }
 
     fn element(&mut self, n: roxmltree::Node<'x, 'i>, depth: usize) -> Result<Node<C>, Error> {
@@ -281,42 +480,41 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
         } else {
             tag
         };
-        for a in n.attributes() {
-            if a.value().trim_start().starts_with('{') && a.name() != "name" {
-                return Err(self.bad_attr(
-                    n,
-                    id,
-                    a.name(),
-                    "is a blackboard reference ({key}); use the context type instead",
-                ));
-            }
-            if a.name().starts_with('_') && !(tag == "SubTree" && a.name() == "_autoremap") {
-                return Err(self.bad_attr(
-                    n,
-                    id,
-                    a.name(),
-                    "is a BT.CPP scripting pre/post-condition, which this engine does not implement",
-                ));
-            }
-        }
         let name = n.attribute("name").unwrap_or(id).to_string();
         let kids: Vec<_> = n.children().filter(|c| c.is_element()).collect();
-
         if tag == "SubTree" {
-            self.expect_attributes(n, id, &["ID", "name", "_autoremap"])?;
             self.expect_children(n, id, &kids, Arity::None)?;
-            if self.subtree_stack.contains(&id) {
-                return Err(self.invalid(n, format!("SubTree \"{id}\" includes itself")));
-            }
-            return self.behavior_tree(id, depth);
+            return self.subtree(n, id, depth);
         }
-        if let Some(node) = self.builtin(n, id, name.clone(), &kids, depth)? {
+        let hooks = self.hooks(n, id)?;
+        let mut node = self.node(n, tag, id, name, &kids, depth)?;
+        if let Some(hooks) = hooks {
+            node.hooks = Some(Box::new(hooks));
+        }
+        Ok(node)
+    }
+
+    /// An element that is not a SubTree, its pre- and post-conditions aside.
+    fn node(
+        &mut self,
+        n: roxmltree::Node<'x, 'i>,
+        tag: &str,
+        id: &'x str,
+        name: String,
+        kids: &[roxmltree::Node<'x, 'i>],
+        depth: usize,
+    ) -> Result<Node<C>, Error> {
+        if let Some(node) = self.blackboard_node(n, id, &name, kids, depth)? {
+            return Ok(node);
+        }
+        if let Some(node) = self.builtin(n, id, name.clone(), kids, depth)? {
             return Ok(node);
         }
         if let Some((ports, factory)) = self.registry.controls.get(id) {
             let mut allowed = vec!["ID", "name"];
             allowed.extend_from_slice(ports);
             self.expect_attributes(n, id, &allowed)?;
+            self.expect_literal(n, id)?;
             let (line, column) = self.pos(n);
             let values = n.attributes().map(|a| (a.name(), a.value())).collect();
             let node = factory(&Ports {
@@ -343,19 +541,10 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
         }
         let want_condition = tag != "Action";
         let want_action = tag != "Condition";
-        let node = match (
-            self.registry.conditions.get(id).filter(|_| want_condition),
-            self.registry.actions.get(id).filter(|_| want_action),
-        ) {
-            (Some(make), _) => Node::boxed_condition(name, make()),
-            (None, Some((make, hold))) => {
-                let node = Node::boxed_action(name, make());
-                if *hold {
-                    node.holding_result()
-                } else {
-                    node
-                }
-            }
+        let conditions = self.registry.conditions.get(id).filter(|_| want_condition);
+        let actions = self.registry.actions.get(id).filter(|_| want_action);
+        let ports: &[&str] = match (conditions, actions) {
+            (Some((ports, _)), _) | (None, Some((ports, _, _))) => ports,
             (None, None) => {
                 let (line, column) = self.pos(n);
                 return Err(Error::UnknownNode {
@@ -365,9 +554,178 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
                 });
             }
         };
-        self.expect_attributes(n, id, &["ID", "name"])?;
-        self.expect_children(n, id, &kids, Arity::None)?;
+        let mut allowed = vec!["ID", "name"];
+        allowed.extend_from_slice(ports);
+        self.expect_attributes(n, id, &allowed)?;
+        self.expect_children(n, id, kids, Arity::None)?;
+        let map = PortMap::new(
+            self.place(),
+            n.attributes()
+                .filter(|a| ports.contains(&a.name()))
+                .map(|a| (a.name().to_string(), PortValue::parse(a.value())))
+                .collect(),
+        );
+        let node = match (conditions, actions) {
+            (Some((_, make)), _) => Node::boxed_condition(name, make(map)),
+            (None, Some((_, make, hold))) => {
+                let node = Node::boxed_action(name, make(map));
+                if *hold {
+                    node.holding_result()
+                } else {
+                    node
+                }
+            }
+            (None, None) => unreachable!("checked above"),
+        };
         Ok(node.with_id(id))
+    }
+
+    /// Refuses blackboard references (`{key}`) among a node's settings that are read
+    /// once, when the tree is built.
+    fn expect_literal(&self, n: roxmltree::Node, id: &str) -> Result<(), Error> {
+        match n.attributes().find(|a| a.name() != "name" && matches!(PortValue::parse(a.value()), PortValue::Key(_))) {
+            None => Ok(()),
+            Some(a) => Err(self.bad_attr(n, id, a.name(), "takes a literal value here: a blackboard reference ({key}) is not supported for this node's settings")),
+        }
+    }
+
+    /// BT.CPP's nodes that work on the blackboard, or `None` if `id` is not one.
+    fn blackboard_node(
+        &mut self,
+        n: roxmltree::Node<'x, 'i>,
+        id: &str,
+        name: &str,
+        kids: &[roxmltree::Node<'x, 'i>],
+        depth: usize,
+    ) -> Result<Option<Node<C>>, Error> {
+        let switch_cases = id
+            .strip_prefix("Switch")
+            .and_then(|k| k.parse::<usize>().ok())
+            .filter(|k| (2..=6).contains(k));
+        let ports: Vec<String> = match id {
+            "Script" | "ScriptCondition" => vec!["code".into()],
+            "SetBlackboard" => vec!["output_key".into(), "value".into()],
+            "UnsetBlackboard" => vec!["key".into()],
+            "Precondition" => vec!["if".into(), "else".into()],
+            _ => match switch_cases {
+                Some(k) => std::iter::once("variable".to_string())
+                    .chain((1..=k).map(|c| format!("case_{c}")))
+                    .collect(),
+                None => return Ok(None),
+            },
+        };
+        let access = self.access(n, id)?;
+        let mut allowed = vec!["ID", "name"];
+        allowed.extend(ports.iter().map(String::as_str));
+        self.expect_attributes(n, id, &allowed)?;
+        let place = self.place();
+        let required = |port: &str| {
+            n.attribute(port)
+                .ok_or_else(|| self.bad_attr(n, id, port, "is missing"))
+        };
+        let script = |port: &str| -> Result<(String, Script), Error> {
+            let code = required(port)?;
+            let script = Script::parse(code).map_err(|e| {
+                self.bad_attr(
+                    n,
+                    id,
+                    port,
+                    &format!("is not a script this engine runs: {e}"),
+                )
+            })?;
+            Ok((code.to_string(), script))
+        };
+        let key = |port: &str| -> Result<String, Error> {
+            Ok(match PortValue::parse(required(port)?) {
+                PortValue::Key(k) | PortValue::Literal(k) => k.trim().to_string(),
+            })
+        };
+        let (node, arity): (Box<dyn crate::ControlNode<C>>, Arity) = match id {
+            "Script" | "ScriptCondition" => {
+                let (code, script) = script("code")?;
+                (
+                    Box::new(ScriptNode {
+                        code,
+                        script,
+                        condition: id == "ScriptCondition",
+                        place,
+                        access,
+                    }),
+                    Arity::None,
+                )
+            }
+            "SetBlackboard" => {
+                let value = Some(PortValue::parse(required("value")?));
+                (
+                    Box::new(SetBlackboard {
+                        key: key("output_key")?,
+                        value,
+                        place,
+                        access,
+                    }),
+                    Arity::None,
+                )
+            }
+            "UnsetBlackboard" => (
+                Box::new(SetBlackboard {
+                    key: key("key")?,
+                    value: None,
+                    place,
+                    access,
+                }),
+                Arity::None,
+            ),
+            "Precondition" => {
+                let (code, script) = script("if")?;
+                let otherwise = match n.attribute("else").unwrap_or("FAILURE").trim() {
+                    "SUCCESS" => Status::Success,
+                    "FAILURE" => Status::Failure,
+                    "RUNNING" => Status::Running,
+                    "SKIPPED" => Status::Skipped,
+                    other => {
+                        return Err(self.bad_attr(
+                            n,
+                            id,
+                            "else",
+                            &format!("\"{other}\" is not SUCCESS, FAILURE, RUNNING or SKIPPED"),
+                        ))
+                    }
+                };
+                (
+                    Box::new(Precondition {
+                        code,
+                        script,
+                        otherwise,
+                        place,
+                        access,
+                    }),
+                    Arity::One,
+                )
+            }
+            _ => {
+                let k = switch_cases.unwrap_or(2);
+                let variable = PortValue::parse(required("variable")?);
+                let cases = (1..=k)
+                    .map(|c| required(&format!("case_{c}")).map(PortValue::parse))
+                    .collect::<Result<Vec<_>, _>>()?;
+                (
+                    Box::new(Switch {
+                        variable,
+                        cases,
+                        running: None,
+                        place,
+                        access,
+                    }),
+                    Arity::Exactly(k + 1),
+                )
+            }
+        };
+        self.expect_children(n, id, kids, arity)?;
+        let children = kids
+            .iter()
+            .map(|&k| self.element(k, depth + 1))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Some(Node::boxed_control(name, id, node, children)))
     }
 
     /// A BT.CPP built-in with BT.CPP's semantics ([`crate::btcpp`]), or `None` if `id`
@@ -403,6 +761,7 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
         let mut allowed = vec!["ID", "name"];
         allowed.extend_from_slice(ports);
         self.expect_attributes(n, id, &allowed)?;
+        self.expect_literal(n, id)?;
         self.expect_children(n, id, kids, arity)?;
         let mut children = kids
             .iter()
@@ -486,7 +845,12 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
                         let factory = self.registry.conditions.get(cond_id).ok_or_else(|| {
                             self.bad_attr(n, id, "condition", "names no registered condition")
                         })?;
-                        Node::guard(name, cond_id, factory(), child)
+                        Node::guard(
+                            name,
+                            cond_id,
+                            (factory.1)(PortMap::new(self.place(), Vec::new())),
+                            child,
+                        )
                     }
                 }
             }
@@ -502,7 +866,11 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
         id: &str,
         allowed: &[&str],
     ) -> Result<(), Error> {
-        match n.attributes().find(|a| !allowed.contains(&a.name())) {
+        // Pre- and post-conditions are checked (and used) by `hooks`.
+        match n
+            .attributes()
+            .find(|a| !allowed.contains(&a.name()) && !HOOKS.contains(&a.name()))
+        {
             None => Ok(()),
             Some(a) => Err(self.bad_attr(
                 n,
@@ -527,6 +895,7 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
             Arity::None => (kids.is_empty(), "none"),
             Arity::One => (kids.len() == 1, "exactly 1"),
             Arity::TwoOrThree => ((2..=3).contains(&kids.len()), "2 or 3"),
+            Arity::Exactly(k) => (kids.len() == k, describe(&(k..=k))),
             Arity::AtLeastOne => (!kids.is_empty(), "at least 1"),
         };
         if ok {
@@ -610,6 +979,7 @@ enum Arity {
     None,
     One,
     TwoOrThree,
+    Exactly(usize),
     AtLeastOne,
 }
 
@@ -618,6 +988,11 @@ fn describe(range: &std::ops::RangeInclusive<usize>) -> &'static str {
         (0, 0) => "none",
         (1, 1) => "exactly 1",
         (2, 2) => "exactly 2",
+        (3, 3) => "exactly 3",
+        (4, 4) => "exactly 4",
+        (5, 5) => "exactly 5",
+        (6, 6) => "exactly 6",
+        (7, 7) => "exactly 7",
         (2, 3) => "2 or 3",
         (1, usize::MAX) => "at least 1",
         (2, usize::MAX) => "at least 2",

@@ -30,9 +30,15 @@ use std::collections::BTreeMap;
 use std::fmt::Write;
 
 #[cfg(feature = "xml")]
+mod blackboard_nodes;
+#[cfg(feature = "xml")]
+mod document;
+#[cfg(feature = "xml")]
 mod load;
 #[cfg(feature = "xml")]
 mod ports;
+#[cfg(feature = "xml")]
+pub use blackboard_nodes::PortMap;
 #[cfg(feature = "xml")]
 pub use load::Registry;
 #[cfg(feature = "xml")]
@@ -191,6 +197,9 @@ impl<C> Tree<C> {
                 }
             }
             _ => {}
+        }
+        for (k, v) in self.condition_attributes(id) {
+            let _ = write!(attrs, " {}=\"{}\"", escape(k), escape(v));
         }
         let children = self.children(id);
         if children.is_empty() {

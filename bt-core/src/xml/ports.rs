@@ -7,6 +7,14 @@ use crate::Error;
 pub trait FromPort: Sized {
     /// Parses the attribute text, or says why it cannot.
     fn from_port(text: &str) -> Result<Self, String>;
+
+    /// Converts a blackboard value (default: through its text).
+    fn from_value(value: &crate::Value) -> Result<Self, String> {
+        match value {
+            crate::Value::Double(d) => Self::from_port(&d.to_string()),
+            v => Self::from_port(&v.to_text()),
+        }
+    }
 }
 
 impl FromPort for bool {

@@ -1,0 +1,257 @@
+//! Reading BehaviorTree.CPP documents: BT.CPP's lenient text, `<include path>`, and the
+//! document's trees by ID.
+
+use crate::Error;
+use std::borrow::Cow;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// Most files one load may include, and the size of each.
+const MAX_FILES: usize = 64;
+const MAX_FILE_BYTES: u64 = 16 * 1024 * 1024;
+
+/// BT.CPP (tinyxml2) accepts a raw `&` in attribute values (`a && b` in a script); XML
+/// does not. Every `&` that does not begin an entity reference is escaped. (Columns
+/// after such a `&` on its line shift by four in error positions.)
+pub(crate) fn lenient(text: &str) -> Cow<'_, str> {
+    let is_entity = |rest: &str| {
+        let Some(end) = rest[1..].find(';').map(|e| e + 1) else {
+            return false;
+        };
+        let name = &rest[1..end];
+        matches!(name, "amp" | "lt" | "gt" | "quot" | "apos")
+            || name
+                .strip_prefix("#x")
+                .is_some_and(|h| !h.is_empty() && h.chars().all(|c| c.is_ascii_hexdigit()))
+            || name
+                .strip_prefix('#')
+                .is_some_and(|d| !d.is_empty() && d.chars().all(|c| c.is_ascii_digit()))
+    };
+    if !text.match_indices('&').any(|(i, _)| !is_entity(&text[i..])) {
+        return Cow::Borrowed(text);
+    }
+    let mut out = String::with_capacity(text.len() + 16);
+    let mut last = 0;
+    for (i, _) in text.match_indices('&') {
+        out.push_str(&text[last..i]);
+        out.push_str(if is_entity(&text[i..]) { "&" } else { "&amp;" });
+        last = i + 1;
+    }
+    out.push_str(&text[last..]);
+    Cow::Owned(out)
+}
+
+fn parse(text: &str) -> Result<roxmltree::Document<'_>, Error> {
+    let options = roxmltree::ParsingOptions {
+        allow_dtd: false,
+        ..roxmltree::ParsingOptions::default()
+    };
+    roxmltree::Document::parse_with_options(text, options).map_err(|e| {
+        let pos = e.pos();
+        Error::MalformedXml {
+            line: pos.row,
+            column: pos.col,
+            message: e.to_string(),
+        }
+    })
+}
+
+pub(crate) fn invalid(n: roxmltree::Node, message: String) -> Error {
+    let p = n.document().text_pos_at(n.range().start);
+    Error::InvalidXml {
+        line: p.row,
+        column: p.col,
+        message,
+    }
+}
+
+/// Reads `path` and, recursively, the files its `<include path="…"/>` elements name
+/// (relative to the including file), each once.
+pub(crate) fn read_with_includes(path: &Path) -> Result<Vec<String>, Error> {
+    let mut texts = Vec::new();
+    let mut seen: Vec<PathBuf> = Vec::new();
+    let mut pending = vec![path.to_path_buf()];
+    while let Some(file) = pending.pop() {
+        let canonical = file.canonicalize().map_err(|e| io(&file, e))?;
+        if seen.contains(&canonical) {
+            continue;
+        }
+        if seen.len() == MAX_FILES {
+            return Err(Error::InvalidXml {
+                line: 0,
+                column: 0,
+                message: format!("more than {MAX_FILES} included files"),
+            });
+        }
+        let size = std::fs::metadata(&canonical)
+            .map_err(|e| io(&file, e))?
+            .len();
+        if size > MAX_FILE_BYTES {
+            return Err(Error::InvalidXml {
+                line: 0,
+                column: 0,
+                message: format!(
+                    "{}: {size} bytes, more than {MAX_FILE_BYTES}",
+                    file.display()
+                ),
+            });
+        }
+        let text = std::fs::read_to_string(&canonical).map_err(|e| io(&file, e))?;
+        let text = lenient(&text).into_owned();
+        {
+            let doc = parse(&text)?;
+            let base = canonical
+                .parent()
+                .map(Path::to_path_buf)
+                .unwrap_or_default();
+            for inc in includes(&doc) {
+                if inc.attribute("ros_pkg").is_some() {
+                    return Err(invalid(
+                        inc,
+                        "<include ros_pkg=…> needs ROS's package paths; give a path".into(),
+                    ));
+                }
+                let target = inc
+                    .attribute("path")
+                    .ok_or_else(|| invalid(inc, "<include> without a path".into()))?;
+                pending.push(base.join(target));
+            }
+        }
+        seen.push(canonical);
+        texts.push(text);
+    }
+    Ok(texts)
+}
+
+fn io(path: &Path, e: std::io::Error) -> Error {
+    Error::InvalidXml {
+        line: 0,
+        column: 0,
+        message: format!("{}: {e}", path.display()),
+    }
+}
+
+fn includes<'a, 'i>(
+    doc: &'a roxmltree::Document<'i>,
+) -> impl Iterator<Item = roxmltree::Node<'a, 'i>> {
+    doc.root_element()
+        .children()
+        .filter(|n| n.is_element() && n.tag_name().name() == "include")
+}
+
+/// Parsed documents (the main one first) and their trees by ID.
+pub(crate) struct Document<'i> {
+    docs: Vec<roxmltree::Document<'i>>,
+    trees: HashMap<String, (usize, roxmltree::NodeId)>,
+    /// The tree to load unless one is asked for by ID.
+    pub(crate) main: Option<String>,
+}
+
+impl<'i> Document<'i> {
+    /// Parses the texts; `allow_includes` is false for a document given as text, whose
+    /// includes cannot be resolved.
+    pub(crate) fn parse(texts: &'i [String], allow_includes: bool) -> Result<Self, Error> {
+        let docs = texts
+            .iter()
+            .map(|t| parse(t))
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut trees = HashMap::new();
+        let mut unnamed = 0;
+        for (d, doc) in docs.iter().enumerate() {
+            let root = doc.root_element();
+            if root.tag_name().name() != "root" {
+                return Err(invalid(
+                    root,
+                    format!(
+                        "the document element is <{}>, expected <root>",
+                        root.tag_name().name()
+                    ),
+                ));
+            }
+            if let Some(format) = root.attribute("BTCPP_format") {
+                if format.trim() != "4" {
+                    return Err(invalid(
+                        root,
+                        format!("BTCPP_format=\"{format}\" is not supported, only \"4\""),
+                    ));
+                }
+            }
+            if !allow_includes {
+                if let Some(inc) = includes(doc).next() {
+                    return Err(invalid(inc, "<include> is resolved by Registry::load_file, not in a document given as text".into()));
+                }
+            }
+            for t in root
+                .children()
+                .filter(|n| n.is_element() && n.tag_name().name() == "BehaviorTree")
+            {
+                let id = match t.attribute("ID") {
+                    Some(id) => id.to_string(),
+                    None => {
+                        unnamed += 1;
+                        String::new()
+                    }
+                };
+                if trees.insert(id.clone(), (d, t.id())).is_some() {
+                    return Err(invalid(t, format!("two BehaviorTrees with ID \"{id}\"")));
+                }
+            }
+        }
+        let root = docs[0].root_element();
+        if unnamed > 0 && trees.len() > 1 {
+            return Err(invalid(
+                root,
+                "a <BehaviorTree> without an ID among several".into(),
+            ));
+        }
+        let main = match root.attribute("main_tree_to_execute") {
+            Some(id) if !trees.contains_key(id) => {
+                return Err(invalid(
+                    root,
+                    format!("main_tree_to_execute=\"{id}\" names no BehaviorTree"),
+                ));
+            }
+            Some(id) => Some(id.to_string()),
+            None if trees.len() == 1 => trees.keys().next().cloned(),
+            None => None,
+        };
+        Ok(Document { docs, trees, main })
+    }
+
+    /// The `<BehaviorTree>` with this ID.
+    pub(crate) fn tree(&self, id: &str) -> Option<roxmltree::Node<'_, 'i>> {
+        let &(d, node) = self.trees.get(id)?;
+        self.docs[d].get_node(node)
+    }
+
+    /// The main document's root element.
+    pub(crate) fn root(&self) -> roxmltree::Node<'_, 'i> {
+        self.docs[0].root_element()
+    }
+
+    /// The IDs of every tree, sorted.
+    pub(crate) fn ids(&self) -> Vec<&str> {
+        let mut ids: Vec<&str> = self.trees.keys().map(String::as_str).collect();
+        ids.sort();
+        ids
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::lenient;
+
+    #[test]
+    fn raw_ampersands_are_escaped_and_entities_kept() {
+        assert_eq!(lenient("a && b"), "a &amp;&amp; b");
+        assert_eq!(
+            lenient("x &amp; &lt; &#38; &#x26; y"),
+            "x &amp; &lt; &#38; &#x26; y"
+        );
+        assert_eq!(lenient("&"), "&amp;");
+        assert_eq!(
+            lenient("&bogus; &#; &#xZ;"),
+            "&amp;bogus; &amp;#; &amp;#xZ;"
+        );
+    }
+}
