@@ -234,18 +234,12 @@ fn matches_behaviortree_cpp_4_exactly() {
     );
 }
 
-/// bt-core's export of each tree ticks as BT.CPP's original did. (SubTrees are inlined on
-/// export: each SubTree's own blackboard has no inlined equivalent, so the cases whose
-/// subtrees use the blackboard are left out.)
+/// bt-core's export of each tree (SubTrees and their remapping included) ticks as BT.CPP's
+/// original did.
 #[test]
 fn exports_tick_as_the_original_did() {
     let fixture = fixture();
-    let cases: Vec<&Case> = fixture
-        .cases
-        .iter()
-        .filter(|c| c.variables.is_empty() || !c.xml.contains("<SubTree"))
-        .collect();
-    assert!(cases.len() > 500, "{} cases", cases.len());
+    let cases: Vec<&Case> = fixture.cases.iter().collect();
     let failures: Vec<String> = cases.iter().filter_map(|c| replay(c, true).err()).collect();
     assert!(
         failures.is_empty(),

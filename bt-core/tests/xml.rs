@@ -53,7 +53,7 @@ fn long_form_leaves_subtrees_and_attributes_load() {
     let tree = paper_registry().load_tree(xml).unwrap();
     assert_eq!(
         tree.render_structure(),
-        "[o] Task\n    --> ObjectAtTarget?\n    -^- Timeout\n        /_/ Parallel\n            -^- RetryUntilSuccessful\n                --> PushAlongTrajectory\n            --> MoveAway\n"
+        "[o] Task\n    --> ObjectAtTarget?\n    -^- Timeout\n        /_/ Parallel\n            -^- Push\n                -^- RetryUntilSuccessful\n                    --> PushAlongTrajectory\n            --> MoveAway\n"
     );
     // Built-ins are BT.CPP's own nodes, with their ports.
     let t = tree.find("Timeout").unwrap();

@@ -4,10 +4,15 @@
 //! and an SVG picture, exits 0 on success and 1 with the reason on failure.
 //!
 //! `cargo run --release -p push-examples --example corridor -- [--scenario FILE] [--seed N] [--out DIR]`
+//!
+//! Watch it live in Groot2 (connect to localhost:1667) or with `btview watch --port 1667`:
+//! add `--groot2 1667 --real-time`.
 
+use bt_core::groot2::Groot2Publisher;
 use clap::Parser;
 use push_examples::cli::CorridorCli;
 use std::io::{IsTerminal, Write};
+use std::time::{Duration, Instant};
 
 fn main() {
     let cli = CorridorCli::parse();
@@ -17,13 +22,29 @@ fn main() {
     });
     let out = cli.out.dir("corridor");
     let terminal = std::io::stdout().is_terminal();
-    let started = std::time::Instant::now();
-    let episode = scenario.run(|t, active, distance| {
+    let started = Instant::now();
+    let mut publisher: Option<Groot2Publisher> = None;
+    let progress = |t: f64, active: &str, distance: f64| {
         if terminal {
             print!("\r t = {t:6.1} s  {active:<22} {distance:6.3} m to target ");
             let _ = std::io::stdout().flush();
         } else if (t as u64).is_multiple_of(10) {
             println!("t = {t:6.1} s  {active:<22} {distance:6.3} m to target");
+        }
+    };
+    let episode = scenario.run_with(progress, |t, coordinator, _| {
+        if let Some(port) = cli.groot2 {
+            let p = publisher.get_or_insert_with(|| {
+                Groot2Publisher::new(coordinator.tree(), port).unwrap_or_else(|e| {
+                    eprintln!("cannot serve Groot2: {e}");
+                    std::process::exit(2);
+                })
+            });
+            p.update(coordinator.tree());
+        }
+        if cli.real_time {
+            let ahead = Duration::from_secs_f64(t).saturating_sub(started.elapsed());
+            std::thread::sleep(ahead);
         }
     });
     if terminal {

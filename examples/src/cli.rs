@@ -71,6 +71,13 @@ pub struct CorridorCli {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub out: OutArgs,
+    /// Serve the coordinator's behavior tree live to Groot2 (or `btview`) on this port
+    /// and the next (Nav2 uses 1667).
+    #[arg(long, value_name = "PORT")]
+    pub groot2: Option<u16>,
+    /// Run no faster than real time, to watch it live.
+    #[arg(long)]
+    pub real_time: bool,
 }
 
 /// `adversary`: the paper's Fig. 8 in simulation.

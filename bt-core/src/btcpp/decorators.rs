@@ -330,3 +330,32 @@ impl<C> ControlNode<C> for Delay {
         vec![("delay_msec".into(), self.delay.as_millis().to_string())]
     }
 }
+
+/// BT.CPP `SubTree ID=…`: an instance of another tree, ticked through; when it completes
+/// it is made idle (a leaf at its root starts afresh next time, as in BT.CPP). Its
+/// attributes (the ID, the blackboard remapping) are kept for export and Groot2.
+#[derive(Debug)]
+pub struct SubTree {
+    attributes: Vec<(String, String)>,
+}
+
+impl SubTree {
+    /// An instance of tree `id`, with its remapping attributes (`port="{key}"`, …).
+    pub fn new(id: &str, remapping: Vec<(String, String)>) -> Self {
+        let mut attributes = vec![("ID".to_string(), id.to_string())];
+        attributes.extend(remapping);
+        SubTree { attributes }
+    }
+}
+
+impl<C> ControlNode<C> for SubTree {
+    fn tick(&mut self, ctx: &mut C, children: &mut Children<'_, C>) -> Status {
+        tick_child(ctx, children)
+    }
+    fn child_count(&self) -> RangeInclusive<usize> {
+        ONE
+    }
+    fn attributes(&self) -> Vec<(String, String)> {
+        self.attributes.clone()
+    }
+}

@@ -37,6 +37,7 @@
 //! | `Delay` | `delay_msec` | [`Delay`] |
 //! | `AlwaysSuccess`, `AlwaysFailure` | — | [`Always`] |
 //! | `Sleep` | `msec` | [`Sleep`] |
+//! | `SubTree` | `ID`, remapping, `_autoremap` | [`SubTree`] (the tree it names below it) |
 
 mod conditional;
 mod decorators;
@@ -48,7 +49,7 @@ mod sequence;
 pub use conditional::{IfThenElse, WhileDoElse};
 pub use decorators::{
     Delay, ForceFailure, ForceSuccess, Inverter, KeepRunningUntilFailure, Repeat,
-    RetryUntilSuccessful, RunOnce, Timeout,
+    RetryUntilSuccessful, RunOnce, SubTree, Timeout,
 };
 pub use fallback::{Fallback, ReactiveFallback};
 pub use leaves::{Always, Sleep};

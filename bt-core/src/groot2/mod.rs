@@ -187,30 +187,7 @@ fn record(index: usize, status: u8) -> [u8; 3] {
 
 /// The tree's BT.CPP XML with `_uid` on every node element, as BT.CPP's publisher sends.
 fn tree_xml<C>(tree: &Tree<C>) -> String {
-    let xml = tree.to_btcpp_xml("MainTree");
-    let mut out = String::with_capacity(xml.len() + 12 * tree.len());
-    let mut uid = 0;
-    let mut in_tree = false;
-    for line in xml.lines() {
-        let t = line.trim_start();
-        if t.starts_with("<BehaviorTree") {
-            in_tree = true;
-        } else if t.starts_with("</BehaviorTree") {
-            in_tree = false;
-        } else if in_tree && t.starts_with('<') && !t.starts_with("</") && !t.starts_with("<!--") {
-            uid += 1;
-            // Before the element's end: `/>` or `>`.
-            let cut = line.len() - if line.ends_with("/>") { 2 } else { 1 };
-            out.push_str(&line[..cut]);
-            out.push_str(&format!(" _uid=\"{uid}\""));
-            out.push_str(&line[cut..]);
-            out.push('\n');
-            continue;
-        }
-        out.push_str(line);
-        out.push('\n');
-    }
-    out
+    tree.write_document("MainTree", true)
 }
 
 fn uuid() -> [u8; 16] {

@@ -390,12 +390,23 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
                 }
             }
         }
+        let remapping = n
+            .attributes()
+            .filter(|a| !matches!(a.name(), "ID" | "name"))
+            .map(|a| (a.name().to_string(), a.value().to_string()))
+            .collect();
         let outer = self.scope;
         self.scopes.push(spec);
         self.scope = self.scopes.len() - 1;
-        let node = self.behavior_tree(id, depth);
+        let body = self.behavior_tree(id, depth);
         self.scope = outer;
-        node
+        let name = n.attribute("name").unwrap_or(id);
+        Ok(Node::boxed_control(
+            name,
+            "SubTree",
+            Box::new(btcpp::SubTree::new(id, remapping)),
+            vec![body?],
+        ))
     }
 
     /// The scripted pre- and post-conditions among an element's attributes.

@@ -3,7 +3,8 @@
 //!
 //! **Import** builds BT.CPP's built-ins with BT.CPP's semantics ([`crate::btcpp`], checked
 //! against traces recorded from BehaviorTree.CPP itself), and leaves from the `Registry`;
-//! `SubTree`s are inlined. Beyond BT.CPP: `Guard condition="ID"` is
+//! a `SubTree` becomes a [`btcpp::SubTree`](crate::btcpp::SubTree) node above the tree it
+//! names, with its own blackboard scope. Beyond BT.CPP: `Guard condition="ID"` is
 //! [`Node::guard`](crate::Node::guard) over a registered condition. Every attribute is
 //! either used or refused with a typed error naming its line and column: a port a node
 //! does not have, a blackboard reference (`{key}`) and BT.CPP's scripting pre- and
@@ -21,6 +22,8 @@
 //! | Timeout | `Timeout msec` (whole ms) | BT.CPP fails on the tick after the deadline without ticking the child |
 //! | Guard | `ReactiveSequence` over the condition and the child | — (same ticks, halts and result) |
 //! | [`ControlNode`](crate::ControlNode)s | their type ID with their [`attributes`](crate::ControlNode::attributes) | — |
+//! | [`btcpp::SubTree`](crate::btcpp::SubTree) | `<SubTree ID … remapping/>`, the tree it names as a `BehaviorTree` of its own | — |
+//! | scripted pre- and post-conditions | the same attributes | — |
 //!
 //! Leaves and custom nodes that are not BT.CPP built-ins are declared in the document's
 //! `TreeNodesModel`, so that Groot2 opens it.
@@ -108,6 +111,12 @@ impl<C> Tree<C> {
     /// # }
     /// ```
     pub fn to_btcpp_xml(&self, tree_id: &str) -> String {
+        self.write_document(tree_id, false)
+    }
+
+    /// The document; `uids`: with BT.CPP's `_uid` on every node (its Groot2 publisher's
+    /// form: uids are NodeIds + 1, in pre-order across subtrees, as BT.CPP numbers them).
+    pub(crate) fn write_document(&self, tree_id: &str, uids: bool) -> String {
         let mut out = String::new();
         out.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
         let _ = writeln!(
@@ -115,9 +124,20 @@ impl<C> Tree<C> {
             "<root BTCPP_format=\"4\" main_tree_to_execute=\"{}\">",
             escape(tree_id)
         );
-        let _ = writeln!(out, "  <BehaviorTree ID=\"{}\">", escape(tree_id));
-        self.write_xml_node(self.root(), 2, &mut out);
-        out.push_str("  </BehaviorTree>\n");
+        // SubTree nodes are written as references; each subtree once, after the main one.
+        let mut pending = vec![(tree_id.to_string(), self.root())];
+        let mut written: Vec<String> = Vec::new();
+        while let Some((name, top)) = pending.pop() {
+            if written.contains(&name) {
+                continue;
+            }
+            let _ = writeln!(out, "  <BehaviorTree ID=\"{}\">", escape(&name));
+            let mut subtrees = Vec::new();
+            self.write_xml_node(top, 2, uids, &mut out, &mut subtrees);
+            out.push_str("  </BehaviorTree>\n");
+            written.push(name);
+            pending.extend(subtrees.into_iter().rev());
+        }
         out.push_str("  <TreeNodesModel>\n");
         let mut models: BTreeMap<&str, &'static str> = BTreeMap::new();
         for id in self.ids() {
@@ -151,12 +171,22 @@ impl<C> Tree<C> {
         out
     }
 
-    fn write_xml_node(&self, id: NodeId, depth: usize, out: &mut String) {
+    /// Writes a node and its subtree; a SubTree's body goes to `subtrees` (its ID and
+    /// root) to be written as a `BehaviorTree` of its own.
+    fn write_xml_node(
+        &self,
+        id: NodeId,
+        depth: usize,
+        uids: bool,
+        out: &mut String,
+        subtrees: &mut Vec<(String, NodeId)>,
+    ) {
         let indent = "  ".repeat(depth);
         let kind = self.node_type(id).cloned().unwrap_or(NodeType::Action);
         let mut element = self.type_id(id).unwrap_or("Leaf");
         let mut attrs = format!(" name=\"{}\"", escape(self.name(id).unwrap_or_default()));
         let mut guard = None;
+        let mut children = self.children(id);
         match &kind {
             NodeType::Parallel(p) => {
                 let success = match p.success {
@@ -195,13 +225,25 @@ impl<C> Tree<C> {
                 for (k, v) in attributes {
                     let _ = write!(attrs, " {}=\"{}\"", escape(k), escape(v));
                 }
+                if element == "SubTree" {
+                    let sub = attributes
+                        .iter()
+                        .find(|(k, _)| k == "ID")
+                        .map(|(_, v)| v.clone());
+                    if let (Some(sub), [body]) = (sub, children) {
+                        subtrees.push((sub, *body));
+                        children = &[];
+                    }
+                }
             }
             _ => {}
         }
         for (k, v) in self.condition_attributes(id) {
             let _ = write!(attrs, " {}=\"{}\"", escape(k), escape(v));
         }
-        let children = self.children(id);
+        if uids {
+            let _ = write!(attrs, " _uid=\"{}\"", id.index() + 1);
+        }
         if children.is_empty() {
             let _ = writeln!(out, "{indent}<{element}{attrs}/>");
         } else {
@@ -211,7 +253,7 @@ impl<C> Tree<C> {
                 let _ = writeln!(out, "{indent}  <{c} name=\"{c}\"/>");
             }
             for &child in children {
-                self.write_xml_node(child, depth + 1, out);
+                self.write_xml_node(child, depth + 1, uids, out, subtrees);
             }
             let _ = writeln!(out, "{indent}</{element}>");
         }

@@ -1,0 +1,248 @@
+//! BT.CPP documents as people write them: several trees, `<include>`, unnamed trees,
+//! raw `&&`, and Nav2-style trees with ports, remapping and SubTrees.
+
+use bt_core::{nav2, Action, Blackboard, Error, PortMap, Registry, Status, Value, VirtualClock};
+use std::time::Duration;
+
+fn registry() -> Registry<Blackboard> {
+    let mut r = Registry::new();
+    r.with_blackboard()
+        .register_action_fn("Done", |_: &mut Blackboard| Status::Success)
+        .register_action_fn("Fail", |_: &mut Blackboard| Status::Failure);
+    r
+}
+
+#[test]
+fn a_tree_is_chosen_by_id_or_main_tree_to_execute() {
+    let xml = r#"<root BTCPP_format="4">
+      <BehaviorTree ID="A"><Done/></BehaviorTree>
+      <BehaviorTree ID="B"><Fail/></BehaviorTree>
+    </root>"#;
+    let r = registry();
+    let e = r.load(xml).err().unwrap();
+    assert!(e.to_string().contains("A, B"), "{e}");
+    let mut bb = Blackboard::new();
+    let mut b = bt_core::Tree::new(r.load_id(xml, "B").unwrap()).unwrap();
+    assert_eq!(b.tick(&mut bb), Status::Failure);
+    assert!(r.load_id(xml, "C").is_err());
+    let main = xml.replace(
+        "<root BTCPP_format=\"4\">",
+        "<root BTCPP_format=\"4\" main_tree_to_execute=\"B\">",
+    );
+    assert_eq!(r.load_tree(&main).unwrap().tick(&mut bb), Status::Failure);
+    // A single tree needs no ID.
+    let unnamed = r#"<root BTCPP_format="4"><BehaviorTree><Done/></BehaviorTree></root>"#;
+    assert_eq!(r.load_tree(unnamed).unwrap().tick(&mut bb), Status::Success);
+}
+
+#[test]
+fn raw_ampersands_load_as_bt_cpp_reads_them() {
+    let xml = r#"<root BTCPP_format="4"><BehaviorTree ID="M"><Sequence>
+        <Script code="a := 1; b := 2"/>
+        <ScriptCondition code="a == 1 && b == 2"/>
+    </Sequence></BehaviorTree></root>"#;
+    let mut bb = Blackboard::new();
+    assert_eq!(
+        registry().load_tree(xml).unwrap().tick(&mut bb),
+        Status::Success
+    );
+}
+
+#[test]
+fn includes_are_read_relative_to_the_including_file() {
+    let dir = std::env::temp_dir().join(format!("bt-core-include-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("sub")).unwrap();
+    std::fs::write(
+        dir.join("main.xml"),
+        r#"<root BTCPP_format="4" main_tree_to_execute="Main">
+          <include path="sub/recovery.xml"/>
+          <BehaviorTree ID="Main"><Fallback><Fail/><SubTree ID="Recover"/></Fallback></BehaviorTree>
+        </root>"#,
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("sub/recovery.xml"),
+        r#"<root BTCPP_format="4"><include path="../main.xml"/>
+          <BehaviorTree ID="Recover"><Done/></BehaviorTree></root>"#,
+    )
+    .unwrap();
+    let r = registry();
+    let mut tree = bt_core::Tree::new(r.load_file(dir.join("main.xml"), None).unwrap()).unwrap();
+    assert_eq!(tree.tick(&mut Blackboard::new()), Status::Success);
+    // From text, an include cannot be resolved: a typed error, not a silent drop.
+    let text = std::fs::read_to_string(dir.join("main.xml")).unwrap();
+    assert!(matches!(r.load(&text), Err(Error::InvalidXml { .. })));
+    std::fs::write(
+        dir.join("broken.xml"),
+        r#"<root><include path="missing.xml"/></root>"#,
+    )
+    .unwrap();
+    assert!(r.load_file(dir.join("broken.xml"), None).is_err());
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+/// Nav2's leaves, as a robot stack would register them: ports read and written on the
+/// blackboard.
+struct ComputePath(PortMap);
+
+impl Action<Blackboard> for ComputePath {
+    fn on_start(&mut self, bb: &mut Blackboard) -> Status {
+        let Ok(Some(goal)) = self.0.get::<f64>(bb, "goal") else {
+            return Status::Failure;
+        };
+        let planner: String = self
+            .0
+            .get(bb, "planner_id")
+            .ok()
+            .flatten()
+            .unwrap_or_default();
+        let _ = self
+            .0
+            .set_value(bb, "path", Value::Str(format!("{planner}:0->{goal}")));
+        Status::Success
+    }
+    fn on_running(&mut self, bb: &mut Blackboard) -> Status {
+        self.on_start(bb)
+    }
+}
+
+struct FollowPath(PortMap);
+
+impl Action<Blackboard> for FollowPath {
+    fn on_start(&mut self, bb: &mut Blackboard) -> Status {
+        self.on_running(bb)
+    }
+    fn on_running(&mut self, bb: &mut Blackboard) -> Status {
+        let Ok(Some(path)) = self.0.get::<String>(bb, "path") else {
+            return Status::Failure;
+        };
+        let n = match bb.value("followed") {
+            Some(Value::Int(n)) => n + 1,
+            _ => 1,
+        };
+        bb.set_value("followed", Value::Int(n)).unwrap();
+        bb.set_value("last_path", Value::Str(path)).unwrap();
+        if n >= 25 {
+            Status::Success
+        } else {
+            Status::Running
+        }
+    }
+}
+
+#[test]
+fn a_nav2_style_tree_with_ports_remapping_and_subtrees_runs() {
+    // In the style of Nav2's navigate_to_pose_w_replanning_and_recovery.xml: the goal
+    // reaches the planner through a SubTree's remapping, the path back through an output.
+    let xml = r#"<root BTCPP_format="4" main_tree_to_execute="NavigateToPose">
+  <BehaviorTree ID="NavigateToPose">
+    <RecoveryNode number_of_retries="6" name="NavigateRecovery">
+      <PipelineSequence name="NavigateWithReplanning">
+        <RateController hz="1.0">
+          <SubTree ID="PlanToGoal" target="{goal}" route="{path}" planner="GridBased"/>
+        </RateController>
+        <FollowPath path="{path}" controller_id="FollowPath"/>
+      </PipelineSequence>
+      <RoundRobin name="RecoveryActions">
+        <ClearEntirely/>
+        <Wait wait_duration="5"/>
+      </RoundRobin>
+    </RecoveryNode>
+  </BehaviorTree>
+  <BehaviorTree ID="PlanToGoal">
+    <ComputePathToPose goal="{target}" path="{route}" planner_id="{planner}"
+                       _onSuccess="@plans := @plans + 1"/>
+  </BehaviorTree>
+</root>"#;
+    let mut r = registry();
+    nav2::register(&mut r);
+    r.register_action_with_ports(
+        "ComputePathToPose",
+        &["goal", "path", "planner_id"],
+        ComputePath,
+    )
+    .register_action_with_ports("FollowPath", &["path", "controller_id"], FollowPath)
+    .register_action_fn("ClearEntirely", |_: &mut Blackboard| Status::Success)
+    .register_condition_with_ports(
+        "Wait",
+        &["wait_duration"],
+        |bb: &Blackboard, p: &PortMap| {
+            p.get::<f64>(bb, "wait_duration").ok().flatten() == Some(5.0)
+        },
+    );
+    let clock = VirtualClock::new();
+    let mut tree = r.load_tree(xml).unwrap().with_clock(clock.clone());
+    let mut bb = Blackboard::new();
+    bb.set_value("goal", Value::Double(3.5)).unwrap();
+    bb.set_value("plans", Value::Int(0)).unwrap();
+    let mut status = Status::Running;
+    for _ in 0..100 {
+        status = tree.tick(&mut bb);
+        clock.advance(Duration::from_millis(100));
+        if status != Status::Running {
+            break;
+        }
+    }
+    assert_eq!(status, Status::Success, "{:?}", bb.last_error());
+    // The path came back through the remapping; replanned at 1 Hz while following.
+    assert_eq!(
+        bb.value("path"),
+        Some(Value::Str("GridBased:0->3.5".into()))
+    );
+    assert_eq!(
+        bb.value("last_path"),
+        Some(Value::Str("GridBased:0->3.5".into()))
+    );
+    assert_eq!(
+        bb.value("plans"),
+        Some(Value::Int(3)),
+        "at 0 s, 1 s and 2 s"
+    );
+    // The subtree's own names stayed in its scope.
+    assert!(!bb.contains("target") && !bb.contains("route"));
+}
+
+#[test]
+fn port_errors_are_typed_and_placed() {
+    let mut r = registry();
+    r.register_action_with_ports(
+        "ComputePathToPose",
+        &["goal", "path", "planner_id"],
+        ComputePath,
+    );
+    let e = r
+        .load("<root BTCPP_format=\"4\"><BehaviorTree ID=\"M\">\n  <ComputePathToPose goal=\"{g}\" speed=\"2\"/></BehaviorTree></root>")
+        .err()
+        .unwrap();
+    assert!(
+        matches!(e, Error::BadAttribute { ref attribute, line: 2, column: 3, .. } if attribute == "speed"),
+        "{e:?}"
+    );
+    let e = r
+        .load("<root><BehaviorTree ID=\"M\"><Script code=\"a := 5 % 2\"/></BehaviorTree></root>")
+        .err()
+        .unwrap();
+    assert!(
+        matches!(e, Error::BadAttribute { ref attribute, .. } if attribute == "code"),
+        "{e:?}"
+    );
+    let e = r
+        .load("<root><BehaviorTree ID=\"M\"><Done _skipIf=\"a ==\"/></BehaviorTree></root>")
+        .err()
+        .unwrap();
+    assert!(
+        matches!(e, Error::BadAttribute { ref attribute, .. } if attribute == "_skipIf"),
+        "{e:?}"
+    );
+    // A script that fails at run time fails its node and says why.
+    let mut tree = r
+        .load_tree("<root><BehaviorTree ID=\"M\"><Script code=\"x = 1\"/></BehaviorTree></root>")
+        .unwrap();
+    let mut bb = Blackboard::new();
+    assert_eq!(tree.tick(&mut bb), Status::Failure);
+    assert!(
+        bb.last_error().unwrap().contains("'x'"),
+        "{:?}",
+        bb.last_error()
+    );
+}
