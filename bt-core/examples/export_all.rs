@@ -235,6 +235,19 @@ fn main() {
         std::fs::write(&path, xml).expect("write");
         println!("{path}");
     }
+    // A tree loaded from XML, with BT.CPP's blackboard nodes, scripted conditions and a
+    // remapped SubTree, exported back.
+    let mut registry = bt_core::Registry::<bt_core::Blackboard>::new();
+    registry
+        .with_blackboard()
+        .register_action_fn("Work", |_: &mut bt_core::Blackboard| Status::Success);
+    let loaded = registry
+        .load_tree(SCRIPTED)
+        .expect("loads")
+        .to_btcpp_xml("scripted");
+    std::fs::write(format!("{dir}/scripted.xml"), loaded).expect("write");
+    println!("{dir}/scripted.xml");
+
     // Nav2's nodes are exported too, but BT.CPP loads them only with Nav2's plugins.
     let nav = custom(
         "Nav",
@@ -245,3 +258,24 @@ fn main() {
     let xml = Tree::new(nav).expect("valid tree").to_btcpp_xml("nav2");
     assert!(xml.contains("<Control ID=\"PipelineSequence\"/>"));
 }
+
+const SCRIPTED: &str = r#"<root BTCPP_format="4" main_tree_to_execute="Main">
+  <BehaviorTree ID="Main">
+    <Sequence>
+      <Script code="a := 1; mode := 'go'"/>
+      <SetBlackboard output_key="b" value="2"/>
+      <ScriptCondition code="a < 3 && b == 2"/>
+      <Precondition if="a == 1" else="FAILURE"><Work _onSuccess="a += 1"/></Precondition>
+      <Switch2 variable="{mode}" case_1="go" case_2="stop">
+        <SubTree ID="Go" speed="{a}" _autoremap="false"/>
+        <AlwaysFailure/>
+        <AlwaysSuccess/>
+      </Switch2>
+      <Work _skipIf="a > 5" _while="b == 2" _post="a := 3"/>
+      <UnsetBlackboard key="b"/>
+    </Sequence>
+  </BehaviorTree>
+  <BehaviorTree ID="Go">
+    <ScriptCondition code="speed == 2"/>
+  </BehaviorTree>
+</root>"#;

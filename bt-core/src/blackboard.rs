@@ -62,7 +62,9 @@ impl Value {
             )
         };
         Ok(match (like, &self) {
-            (Value::Str(_), _) => Value::Str(self.to_text()),
+            (Value::Str(_), Value::Str(_)) => self,
+            // BT.CPP converts text to numbers, never numbers to text.
+            (Value::Str(_), _) => return Err(fail(&self)),
             (_, Value::Str(s)) => match like {
                 Value::Int(_) => Value::Int(s.trim().parse().map_err(|_| fail(&self))?),
                 Value::Double(_) => Value::Double(s.trim().parse().map_err(|_| fail(&self))?),

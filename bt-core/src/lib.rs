@@ -97,4 +97,4 @@ pub use render::Symbols;
 pub use status::Status;
 pub use tree::{NodeId, Tree};
 #[cfg(feature = "xml")]
-pub use xml::{PortMap, Registry};
+pub use xml::{Port, PortDirection, PortMap, Registry};

@@ -1,7 +1,9 @@
 //! BT.CPP documents as people write them: several trees, `<include>`, unnamed trees,
 //! raw `&&`, and Nav2-style trees with ports, remapping and SubTrees.
 
-use bt_core::{nav2, Action, Blackboard, Error, PortMap, Registry, Status, Value, VirtualClock};
+use bt_core::{
+    nav2, Action, Blackboard, Error, Port, PortMap, Registry, Status, Value, VirtualClock,
+};
 use std::time::Duration;
 
 fn registry() -> Registry<Blackboard> {
@@ -158,14 +160,22 @@ fn a_nav2_style_tree_with_ports_remapping_and_subtrees_runs() {
     nav2::register(&mut r);
     r.register_action_with_ports(
         "ComputePathToPose",
-        &["goal", "path", "planner_id"],
+        &[
+            Port::input::<f64>("goal"),
+            Port::output("path"),
+            Port::input::<String>("planner_id"),
+        ],
         ComputePath,
     )
-    .register_action_with_ports("FollowPath", &["path", "controller_id"], FollowPath)
+    .register_action_with_ports(
+        "FollowPath",
+        &[Port::input_any("path"), Port::input_any("controller_id")],
+        FollowPath,
+    )
     .register_action_fn("ClearEntirely", |_: &mut Blackboard| Status::Success)
     .register_condition_with_ports(
         "Wait",
-        &["wait_duration"],
+        &[Port::input::<f64>("wait_duration")],
         |bb: &Blackboard, p: &PortMap| {
             p.get::<f64>(bb, "wait_duration").ok().flatten() == Some(5.0)
         },
@@ -207,7 +217,11 @@ fn port_errors_are_typed_and_placed() {
     let mut r = registry();
     r.register_action_with_ports(
         "ComputePathToPose",
-        &["goal", "path", "planner_id"],
+        &[
+            Port::input::<f64>("goal"),
+            Port::output("path"),
+            Port::input::<String>("planner_id"),
+        ],
         ComputePath,
     );
     let e = r

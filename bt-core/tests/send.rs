@@ -12,6 +12,30 @@ fn tree_registry_and_clocks_are_send() {
     assert_send::<Tree<std::rc::Rc<u32>>>(); // the context is borrowed per tick, never owned
     assert_send::<Registry<u32>>();
     assert_send::<VirtualClock>();
+    assert_send::<bt_core::Blackboard>();
+    assert_send::<bt_core::PortMap>();
+    assert_send::<Tree<bt_core::Blackboard>>();
+}
+
+#[test]
+fn an_xml_tree_with_scripts_and_subtrees_ticks_on_another_thread() {
+    let mut registry = Registry::<bt_core::Blackboard>::new();
+    registry.with_blackboard();
+    let mut tree = registry
+        .load_tree(
+            r#"<root BTCPP_format="4" main_tree_to_execute="M">
+      <BehaviorTree ID="M"><Sequence><Script code="n := 1"/><SubTree ID="S" k="{n}"/></Sequence></BehaviorTree>
+      <BehaviorTree ID="S"><Script code="k += 41"/></BehaviorTree></root>"#,
+        )
+        .unwrap();
+    let bb = std::thread::spawn(move || {
+        let mut bb = bt_core::Blackboard::new();
+        assert_eq!(tree.tick(&mut bb), Status::Success);
+        bb
+    })
+    .join()
+    .unwrap();
+    assert_eq!(bb.value("n"), Some(bt_core::Value::Int(42)));
 }
 
 #[test]

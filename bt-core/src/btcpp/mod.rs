@@ -81,4 +81,15 @@ pub const BUILTIN_IDS: &[&str] = &[
     "AlwaysFailure",
     "Sleep",
     "SubTree",
+    // Loaded with a blackboard (`Registry::with_blackboard`).
+    "Script",
+    "ScriptCondition",
+    "SetBlackboard",
+    "UnsetBlackboard",
+    "Precondition",
+    "Switch2",
+    "Switch3",
+    "Switch4",
+    "Switch5",
+    "Switch6",
 ];

@@ -60,7 +60,7 @@ impl PortValue {
 /// written in the node's scope (its SubTree's blackboard, through remapping).
 ///
 /// ```
-/// use bt_core::{Action, Blackboard, PortMap, Registry, Status, Value};
+/// use bt_core::{Action, Blackboard, Port, PortMap, Registry, Status, Value};
 ///
 /// /// Reads `speed`, writes `odometer`.
 /// struct Drive(PortMap);
@@ -78,7 +78,8 @@ impl PortValue {
 /// }
 ///
 /// let mut registry = Registry::<Blackboard>::new();
-/// registry.register_action_with_ports("Drive", &["speed", "odometer"], Drive);
+/// let ports = [Port::input::<f64>("speed"), Port::output("odometer")];
+/// registry.register_action_with_ports("Drive", &ports, Drive);
 /// let mut tree = registry.load_tree(r#"<root BTCPP_format="4"><BehaviorTree ID="M">
 ///   <Drive speed="{v}" odometer="{km}"/></BehaviorTree></root>"#)?;
 /// let mut bb = Blackboard::new();

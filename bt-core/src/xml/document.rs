@@ -10,11 +10,12 @@ use std::path::{Path, PathBuf};
 const MAX_FILES: usize = 64;
 const MAX_FILE_BYTES: u64 = 16 * 1024 * 1024;
 
-/// BT.CPP (tinyxml2) accepts a raw `&` in attribute values (`a && b` in a script); XML
-/// does not. Every `&` that does not begin an entity reference is escaped. (Columns
-/// after such a `&` on its line shift by four in error positions.)
+/// BT.CPP (tinyxml2) accepts a raw `&` anywhere and a raw `<` in attribute values
+/// (`a < 3 && b` in a script); XML does not. Both are escaped where BT.CPP would read
+/// them as text (comments, CDATA and processing instructions are left alone). Columns
+/// after such a character on its line shift in error positions.
 pub(crate) fn lenient(text: &str) -> Cow<'_, str> {
-    let is_entity = |rest: &str| {
+    fn is_entity(rest: &str) -> bool {
         let Some(end) = rest[1..].find(';').map(|e| e + 1) else {
             return false;
         };
@@ -26,19 +27,67 @@ pub(crate) fn lenient(text: &str) -> Cow<'_, str> {
             || name
                 .strip_prefix('#')
                 .is_some_and(|d| !d.is_empty() && d.chars().all(|c| c.is_ascii_digit()))
-    };
-    if !text.match_indices('&').any(|(i, _)| !is_entity(&text[i..])) {
-        return Cow::Borrowed(text);
     }
-    let mut out = String::with_capacity(text.len() + 16);
-    let mut last = 0;
-    for (i, _) in text.match_indices('&') {
-        out.push_str(&text[last..i]);
-        out.push_str(if is_entity(&text[i..]) { "&" } else { "&amp;" });
-        last = i + 1;
+    let mut out = String::new();
+    let mut changed = false;
+    let mut quote: Option<char> = None;
+    let mut in_tag = false;
+    let mut i = 0;
+    while i < text.len() {
+        let rest = &text[i..];
+        let c = rest.chars().next().unwrap_or('\0');
+        if quote.is_none() && !in_tag {
+            if let Some((open, close)) = [
+                ("<!--", "-->"),
+                ("<![CDATA[", "]]>"),
+                ("<?", "?>"),
+                ("<!", ">"),
+            ]
+            .into_iter()
+            .find(|(open, _)| rest.starts_with(open))
+            {
+                let end = rest[open.len()..]
+                    .find(close)
+                    .map_or(rest.len(), |e| open.len() + e + close.len());
+                out.push_str(&rest[..end]);
+                i += end;
+                continue;
+            }
+        }
+        match (c, quote, in_tag) {
+            ('&', _, _) if !is_entity(rest) => {
+                out.push_str("&amp;");
+                changed = true;
+            }
+            ('<', Some(_), _) => {
+                out.push_str("&lt;");
+                changed = true;
+            }
+            ('<', None, false) => {
+                in_tag = true;
+                out.push(c);
+            }
+            ('>', None, true) => {
+                in_tag = false;
+                out.push(c);
+            }
+            ('"' | '\'', None, true) => {
+                quote = Some(c);
+                out.push(c);
+            }
+            (q, Some(open), _) if q == open => {
+                quote = None;
+                out.push(c);
+            }
+            _ => out.push(c),
+        }
+        i += c.len_utf8();
     }
-    out.push_str(&text[last..]);
-    Cow::Owned(out)
+    if changed {
+        Cow::Owned(out)
+    } else {
+        Cow::Borrowed(text)
+    }
 }
 
 fn parse(text: &str) -> Result<roxmltree::Document<'_>, Error> {
@@ -253,5 +302,16 @@ mod tests {
             lenient("&bogus; &#; &#xZ;"),
             "&amp;bogus; &amp;#; &amp;#xZ;"
         );
+    }
+
+    #[test]
+    fn raw_less_than_in_attribute_values_is_escaped() {
+        assert_eq!(
+            lenient(r#"<a code="x < 3 && y > 1" b='<'>t</a>"#),
+            r#"<a code="x &lt; 3 &amp;&amp; y > 1" b='&lt;'>t</a>"#
+        );
+        // Comments and processing instructions are left as they are.
+        let kept = r#"<!-- a < b --><?pi "<"?><a/>"#;
+        assert_eq!(lenient(kept), kept);
     }
 }

@@ -5,7 +5,7 @@ use super::blackboard_nodes::{
     SetBlackboard, Switch,
 };
 use super::document::Document;
-use super::{Ports, MAX_XML_DEPTH, MAX_XML_NODES};
+use super::{Port, Ports, MAX_XML_DEPTH, MAX_XML_NODES};
 use crate::blackboard::{Layout, ScopeSpec};
 use crate::node::ConditionFn;
 use crate::script::Script;
@@ -20,8 +20,8 @@ type ControlFactory<C> =
 type ActionFactory<C> = Box<dyn Fn(PortMap) -> Box<dyn Action<C> + Send> + Send>;
 /// A leaf's declared ports and factory; an action's also says whether its leaves hold
 /// a completed status (BT.CPP's `StatefulActionNode`).
-type ConditionEntry<C> = (Vec<&'static str>, ConditionFactory<C>);
-type ActionEntry<C> = (Vec<&'static str>, ActionFactory<C>, bool);
+type ConditionEntry<C> = (Vec<Port>, ConditionFactory<C>);
+type ActionEntry<C> = (Vec<Port>, ActionFactory<C>, bool);
 
 /// Maps leaf type IDs to builders, so BehaviorTree.CPP XML can be loaded into a tree over
 /// your context type `C`. Built-in control nodes and decorators need no registration.
@@ -129,7 +129,7 @@ impl<C: HasBlackboard + 'static> Registry<C> {
     pub fn register_condition_with_ports(
         &mut self,
         id: impl Into<String>,
-        ports: &[&'static str],
+        ports: &[Port],
         f: impl Fn(&C, &PortMap) -> bool + Clone + Send + 'static,
     ) -> &mut Self {
         self.with_blackboard();
@@ -151,7 +151,7 @@ impl<C: HasBlackboard + 'static> Registry<C> {
     pub fn register_action_with_ports<A: Action<C> + Send + 'static>(
         &mut self,
         id: impl Into<String>,
-        ports: &[&'static str],
+        ports: &[Port],
         factory: impl Fn(PortMap) -> A + Send + 'static,
     ) -> &mut Self {
         self.with_blackboard();
@@ -554,7 +554,7 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
         let want_action = tag != "Condition";
         let conditions = self.registry.conditions.get(id).filter(|_| want_condition);
         let actions = self.registry.actions.get(id).filter(|_| want_action);
-        let ports: &[&str] = match (conditions, actions) {
+        let ports: &[Port] = match (conditions, actions) {
             (Some((ports, _)), _) | (None, Some((ports, _, _))) => ports,
             (None, None) => {
                 let (line, column) = self.pos(n);
@@ -566,16 +566,21 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
             }
         };
         let mut allowed = vec!["ID", "name"];
-        allowed.extend_from_slice(ports);
+        allowed.extend(ports.iter().map(Port::name));
         self.expect_attributes(n, id, &allowed)?;
         self.expect_children(n, id, kids, Arity::None)?;
-        let map = PortMap::new(
-            self.place(),
-            n.attributes()
-                .filter(|a| ports.contains(&a.name()))
-                .map(|a| (a.name().to_string(), PortValue::parse(a.value())))
-                .collect(),
-        );
+        let mut values = Vec::new();
+        for a in n.attributes() {
+            if let Some(port) = ports.iter().find(|p| p.name() == a.name()) {
+                port.check(a.value())
+                    .map_err(|e| self.bad_attr(n, id, a.name(), &e))?;
+                if matches!(PortValue::parse(a.value()), PortValue::Key(_)) {
+                    self.access(n, id)?;
+                }
+                values.push((a.name().to_string(), PortValue::parse(a.value())));
+            }
+        }
+        let map = PortMap::new(self.place(), values);
         let node = match (conditions, actions) {
             (Some((_, make)), _) => Node::boxed_condition(name, make(map)),
             (None, Some((_, make, hold))) => {

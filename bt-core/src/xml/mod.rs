@@ -45,7 +45,7 @@ pub use blackboard_nodes::PortMap;
 #[cfg(feature = "xml")]
 pub use load::Registry;
 #[cfg(feature = "xml")]
-pub use ports::{FromPort, Ports};
+pub use ports::{FromPort, Port, PortDirection, Ports};
 
 /// Deepest element nesting accepted on import.
 pub const MAX_XML_DEPTH: usize = 256;

@@ -103,3 +103,108 @@ impl Ports<'_> {
         }
     }
 }
+
+/// Which way a leaf's port carries values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PortDirection {
+    /// Read by the node.
+    Input,
+    /// Written by the node: a blackboard entry (`{key}` or a bare key name).
+    Output,
+    /// Both.
+    InOut,
+}
+
+/// A port a leaf declares when it is registered ([`Registry::register_action_with_ports`]
+/// and [`Registry::register_condition_with_ports`]): its name, direction, and for typed
+/// inputs the type a literal value must parse as, checked when the tree loads (a typed
+/// error naming the line and column), as BT.CPP's `InputPort<T>`.
+///
+/// [`Registry::register_action_with_ports`]: crate::Registry::register_action_with_ports
+/// [`Registry::register_condition_with_ports`]: crate::Registry::register_condition_with_ports
+///
+/// ```
+/// use bt_core::{Blackboard, Error, Port, PortMap, Registry};
+/// let mut registry = Registry::<Blackboard>::new();
+/// registry.register_condition_with_ports(
+///     "Near",
+///     &[Port::input::<f64>("radius"), Port::input_any("target")],
+///     |_: &Blackboard, _: &PortMap| true,
+/// );
+/// let err = registry.load(r#"<root BTCPP_format="4"><BehaviorTree ID="M">
+///   <Near radius="far" target="{goal}"/></BehaviorTree></root>"#).err().unwrap();
+/// assert!(matches!(err, Error::BadAttribute { line: 2, column: 3, .. }), "{err}");
+/// ```
+#[derive(Debug, Clone, Copy)]
+pub struct Port {
+    pub(crate) name: &'static str,
+    pub(crate) direction: PortDirection,
+    check: Option<fn(&str) -> Result<(), String>>,
+}
+
+fn parses_as<T: FromPort>(text: &str) -> Result<(), String> {
+    T::from_port(text).map(|_| ())
+}
+
+impl Port {
+    /// An input whose literal values must parse as `T`.
+    pub fn input<T: FromPort>(name: &'static str) -> Port {
+        Port {
+            name,
+            direction: PortDirection::Input,
+            check: Some(parses_as::<T>),
+        }
+    }
+    /// An input of any type (read as the node likes).
+    pub fn input_any(name: &'static str) -> Port {
+        Port {
+            name,
+            direction: PortDirection::Input,
+            check: None,
+        }
+    }
+    /// An output: the blackboard entry the node writes.
+    pub fn output(name: &'static str) -> Port {
+        Port {
+            name,
+            direction: PortDirection::Output,
+            check: None,
+        }
+    }
+    /// An input and output of any type.
+    pub fn inout(name: &'static str) -> Port {
+        Port {
+            name,
+            direction: PortDirection::InOut,
+            check: None,
+        }
+    }
+    /// The port's name.
+    pub fn name(&self) -> &'static str {
+        self.name
+    }
+
+    /// Checks an attribute's text against the declaration.
+    pub(crate) fn check(&self, text: &str) -> Result<(), String> {
+        let key = text
+            .trim()
+            .strip_prefix('{')
+            .and_then(|k| k.strip_suffix('}'));
+        match (self.direction, key) {
+            (_, Some(k)) if !k.trim().is_empty() => Ok(()),
+            (PortDirection::Output, _)
+                if text
+                    .trim()
+                    .chars()
+                    .all(|c| c.is_alphanumeric() || c == '_' || c == '@')
+                    && !text.trim().is_empty() =>
+            {
+                Ok(())
+            }
+            (PortDirection::Output, _) => Err(format!(
+                "\"{text}\" is not a blackboard entry ({{key}}) for an output"
+            )),
+            (_, _) => self.check.map_or(Ok(()), |check| check(text)),
+        }
+    }
+}
