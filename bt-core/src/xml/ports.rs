@@ -139,8 +139,11 @@ pub enum PortDirection {
 pub struct Port {
     pub(crate) name: &'static str,
     pub(crate) direction: PortDirection,
-    check: Option<fn(&str) -> Result<(), String>>,
+    check: Option<Check>,
 }
+
+/// Whether a literal value parses as the port's type.
+type Check = fn(&str) -> Result<(), String>;
 
 fn parses_as<T: FromPort>(text: &str) -> Result<(), String> {
     T::from_port(text).map(|_| ())
