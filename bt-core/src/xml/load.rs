@@ -525,7 +525,11 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
             let mut allowed = vec!["ID", "name"];
             allowed.extend_from_slice(ports);
             self.expect_attributes(n, id, &allowed)?;
-            self.expect_literal(n, id)?;
+            if n.attributes().any(|a| {
+                matches!(PortValue::parse(a.value()), PortValue::Key(_)) && a.name() != "name"
+            }) {
+                self.access(n, id)?;
+            }
             let (line, column) = self.pos(n);
             let values = n.attributes().map(|a| (a.name(), a.value())).collect();
             let node = factory(&Ports {
@@ -533,6 +537,7 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
                 values,
                 line,
                 column,
+                place: self.place(),
             })?;
             let accepts = node.child_count();
             if !accepts.contains(&kids.len()) {

@@ -68,17 +68,40 @@ pub struct Ports<'a> {
     pub(crate) values: Vec<(&'a str, &'a str)>,
     pub(crate) line: u32,
     pub(crate) column: u32,
+    pub(crate) place: super::blackboard_nodes::Place,
 }
 
 impl Ports<'_> {
-    /// The port's value, `None` if the attribute is absent.
+    /// The port's literal value, `None` if the attribute is absent; an error if it is a
+    /// blackboard entry (`{key}`: read it on each tick through [`Ports::bind`]).
     pub fn get<T: FromPort>(&self, port: &str) -> Result<Option<T>, Error> {
+        use super::blackboard_nodes::PortValue;
         match self.values.iter().find(|(k, _)| *k == port) {
             None => Ok(None),
-            Some((_, text)) => T::from_port(text)
-                .map(Some)
-                .map_err(|problem| self.error(port, &problem)),
+            Some((_, text)) => match PortValue::parse(text) {
+                PortValue::Key(_) => Err(self.error(
+                    port,
+                    "is a blackboard entry ({key}): read it on each tick through Ports::bind",
+                )),
+                PortValue::Literal(_) => T::from_port(text)
+                    .map(Some)
+                    .map_err(|problem| self.error(port, &problem)),
+            },
         }
+    }
+
+    /// The node's ports bound to its blackboard scope, for a node that reads inputs or
+    /// writes outputs (`{key}`) on each tick (its context must have a blackboard:
+    /// [`Registry::with_blackboard`](crate::Registry::with_blackboard)).
+    pub fn bind(&self) -> super::PortMap {
+        use super::blackboard_nodes::PortValue;
+        let values = self
+            .values
+            .iter()
+            .filter(|(k, _)| !matches!(*k, "ID" | "name"))
+            .map(|(k, v)| (k.to_string(), PortValue::parse(v)))
+            .collect();
+        super::PortMap::new(self.place.clone(), values)
     }
 
     /// The port's value, or `default` if the attribute is absent.
