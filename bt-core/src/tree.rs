@@ -69,12 +69,15 @@ enum Exec<C> {
         result: Option<Status>,
     },
     Guard(ConditionFn<C>),
-    Custom {
-        // Taken out while it ticks, so that it can reach the rest of the tree.
-        node: Option<Box<dyn ControlNode<C>>>,
-        // Which children it ticked on its current tick.
-        ticked: Vec<bool>,
-    },
+    // Boxed: the common nodes' slots stay small.
+    Custom(Box<Custom<C>>),
+}
+
+struct Custom<C> {
+    // Taken out while it ticks, so that it can reach the rest of the tree.
+    node: Option<Box<dyn ControlNode<C>>>,
+    // Which children it ticked on its current tick.
+    ticked: Vec<bool>,
 }
 
 struct Meta {
@@ -249,10 +252,10 @@ impl<C> Tree<C> {
                         found: children.len(),
                     });
                 }
-                let exec = Exec::Custom {
+                let exec = Exec::Custom(Box::new(Custom {
                     node: Some(node),
                     ticked: vec![false; children.len()],
-                };
+                }));
                 (exec, children)
             }
         };
@@ -408,11 +411,10 @@ impl<C> Tree<C> {
         // node's state is cleared.
         for slot in &mut self.slots {
             slot.status = None;
-            if let Exec::Custom {
-                node: Some(node), ..
-            } = &mut slot.exec
-            {
-                node.on_halted(ctx);
+            if let Exec::Custom(custom) = &mut slot.exec {
+                if let Some(node) = custom.node.as_mut() {
+                    node.on_halted(ctx);
+                }
             }
         }
     }
@@ -431,55 +433,6 @@ impl<C> Tree<C> {
         if self.slots[i].hooked {
             return self.tick_hooked(i, ctx, obs);
         }
-        self.tick_body(i, ctx, obs)
-    }
-
-    /// A node with pre- and post-conditions (BT.CPP's `_skipIf`, `_onSuccess`, ...).
-    fn tick_hooked<O: Observer + ?Sized>(&mut self, i: usize, ctx: &mut C, obs: &mut O) -> Status {
-        let Some(mut hooks) = self.hooks[i].take() else {
-            return self.tick_body(i, ctx, obs);
-        };
-        let previous = self.slots[i].status;
-        let status = match hooks.before(ctx, previous) {
-            Pre::Tick => self.tick_body(i, ctx, obs),
-            Pre::Return(status) => self.set_unticked(i, status, obs),
-            Pre::HaltAndSkip => {
-                self.hooks[i] = Some(hooks);
-                self.halt_child(i, ctx, obs);
-                let Some(h) = self.hooks[i].take() else {
-                    return Status::Skipped;
-                };
-                hooks = h;
-                self.set_unticked(i, Status::Skipped, obs)
-            }
-        };
-        hooks.after(ctx, status);
-        self.hooks[i] = Some(hooks);
-        status
-    }
-
-    /// A node's status decided without ticking it (by a pre-condition).
-    fn set_unticked<O: Observer + ?Sized>(
-        &mut self,
-        i: usize,
-        status: Status,
-        obs: &mut O,
-    ) -> Status {
-        let previous = self.slots[i].status;
-        self.slots[i].status = Some(status);
-        if obs.enabled() && previous != Some(status) {
-            obs.on_event(&Event::StatusChanged {
-                tick: self.tick_count,
-                node: NodeId(i as u32),
-                name: self.meta[i].name.as_str(),
-                from: previous,
-                to: Some(status),
-            });
-        }
-        status
-    }
-
-    fn tick_body<O: Observer + ?Sized>(&mut self, i: usize, ctx: &mut C, obs: &mut O) -> Status {
         let previous = self.slots[i].status;
         let status = match &mut self.slots[i].exec {
             Exec::Condition(f) => Status::from(f(ctx)),
@@ -498,7 +451,7 @@ impl<C> Tree<C> {
                 self.tick_fallback(i, memory, ctx, obs)
             }
             Exec::Parallel { .. } => self.tick_parallel(i, ctx, obs),
-            Exec::Custom { .. } => self.tick_custom(i, previous, ctx, obs),
+            Exec::Custom(_) => self.tick_custom(i, previous, ctx, obs),
             _ => self.tick_decorator(i, ctx, obs),
         };
         self.slots[i].status = Some(status);
@@ -522,6 +475,79 @@ impl<C> Tree<C> {
                     to: Some(status),
                 });
             }
+        }
+        status
+    }
+
+    /// The node's own tick, its hooks aside (they are off while it runs).
+    #[cold]
+    #[inline(never)]
+    fn tick_unhooked<O: Observer + ?Sized>(
+        &mut self,
+        i: usize,
+        ctx: &mut C,
+        obs: &mut O,
+    ) -> Status {
+        self.slots[i].hooked = false;
+        let status = self.tick_node(i, ctx, obs);
+        self.slots[i].hooked = true;
+        status
+    }
+
+    /// A node with pre- and post-conditions (BT.CPP's `_skipIf`, `_onSuccess`, ...).
+    #[cold]
+    #[inline(never)]
+    fn tick_hooked<O: Observer + ?Sized>(&mut self, i: usize, ctx: &mut C, obs: &mut O) -> Status {
+        let Some(mut hooks) = self.hooks[i].take() else {
+            return self.tick_unhooked(i, ctx, obs);
+        };
+        let previous = self.slots[i].status;
+        let status = match hooks.before(ctx, previous) {
+            Pre::Tick => self.tick_unhooked(i, ctx, obs),
+            Pre::Return(status) => self.set_unticked(i, status, obs),
+            Pre::HaltAndSkip => {
+                self.hooks[i] = Some(hooks);
+                self.halt_child(i, ctx, obs);
+                let Some(h) = self.hooks[i].take() else {
+                    return Status::Skipped;
+                };
+                hooks = h;
+                self.set_unticked(i, Status::Skipped, obs)
+            }
+        };
+        hooks.after(ctx, status);
+        self.hooks[i] = Some(hooks);
+        status
+    }
+
+    /// A hooked node was halted: its `_onHalted`.
+    #[cold]
+    #[inline(never)]
+    fn halted_hook(&mut self, i: usize, ctx: &mut C) {
+        if let Some(h) = self.hooks[i].as_mut() {
+            h.halted(ctx);
+        }
+    }
+
+    /// A node's status decided without ticking it (by a pre-condition).
+    #[cold]
+    #[inline(never)]
+    fn set_unticked<O: Observer + ?Sized>(
+        &mut self,
+        i: usize,
+        status: Status,
+        obs: &mut O,
+    ) -> Status {
+        let previous = self.slots[i].status;
+        self.slots[i].status = Some(status);
+        if obs.enabled() && previous != Some(status) {
+            obs.on_event(&Event::StatusChanged {
+                tick: self.tick_count,
+                node: NodeId(i as u32),
+                name: self.meta[i].name.as_str(),
+                from: previous,
+                to: Some(status),
+            });
         }
         status
     }
@@ -797,10 +823,11 @@ impl<C> Tree<C> {
         ctx: &mut C,
         obs: &mut O,
     ) -> Status {
-        let Exec::Custom { node, ticked } = &mut self.slots[i].exec else {
+        let Exec::Custom(custom) = &mut self.slots[i].exec else {
             return Status::Failure;
         };
-        let (Some(mut node), mut ticked) = (node.take(), std::mem::take(ticked)) else {
+        let (Some(mut node), mut ticked) = (custom.node.take(), std::mem::take(&mut custom.ticked))
+        else {
             return Status::Failure;
         };
         ticked.fill(false);
@@ -823,13 +850,9 @@ impl<C> Tree<C> {
                 self.halt_child(c, ctx, observer.0);
             }
         }
-        if let Exec::Custom {
-            node: slot,
-            ticked: t,
-        } = &mut self.slots[i].exec
-        {
-            *slot = Some(node);
-            *t = ticked;
+        if let Exec::Custom(custom) = &mut self.slots[i].exec {
+            custom.node = Some(node);
+            custom.ticked = ticked;
         }
         status
     }
@@ -858,16 +881,16 @@ impl<C> Tree<C> {
             }
             match &mut self.slots[i].exec {
                 Exec::Action(a, _) => a.on_halted(ctx),
-                Exec::Custom {
-                    node: Some(node), ..
-                } => node.on_halted(ctx),
+                Exec::Custom(custom) => {
+                    if let Some(node) = custom.node.as_mut() {
+                        node.on_halted(ctx);
+                    }
+                }
                 Exec::Sequence { current, .. } | Exec::Fallback { current, .. } => *current = NONE,
                 _ => {}
             }
             if self.slots[i].hooked {
-                if let Some(h) = self.hooks[i].as_mut() {
-                    h.halted(ctx);
-                }
+                self.halted_hook(i, ctx);
             }
             if obs.enabled() {
                 obs.on_event(&Event::Halted {
@@ -895,14 +918,13 @@ impl<C> Tree<C> {
                 *current = NONE;
                 self.reset_children_from(i, 0, len, ctx, obs);
             }
-            Exec::Custom { .. } => {
+            Exec::Custom(_) => {
                 self.reset_children_from(i, 0, len, ctx, obs);
                 if was_running {
-                    if let Exec::Custom {
-                        node: Some(node), ..
-                    } = &mut self.slots[i].exec
-                    {
-                        node.on_halted(ctx);
+                    if let Exec::Custom(custom) = &mut self.slots[i].exec {
+                        if let Some(node) = custom.node.as_mut() {
+                            node.on_halted(ctx);
+                        }
                     }
                 }
             }
@@ -910,9 +932,7 @@ impl<C> Tree<C> {
         }
         self.slots[i].status = None;
         if was_running && self.slots[i].hooked {
-            if let Some(h) = self.hooks[i].as_mut() {
-                h.halted(ctx);
-            }
+            self.halted_hook(i, ctx);
         }
         if was_running && obs.enabled() {
             obs.on_event(&Event::Halted {
