@@ -35,7 +35,7 @@
 
 use clap::Parser;
 use push_examples::cli::Table1Cli;
-use push_examples::Scenario;
+use push_examples::{MismatchSpec, Scenario};
 use push_mechanics::SideContact;
 use push_mechanics::{
     proper_contact, ContactTolerance, ConvexPolygon, ObjectShape, Pose2, PusherGeometry,
@@ -241,7 +241,12 @@ fn truth(
     Some(true)
 }
 
-fn run_trial(trial: u64, seed: u64, check_every: usize) -> Result<Vec<Check>, String> {
+fn run_trial(
+    trial: u64,
+    seed: u64,
+    check_every: usize,
+    mismatch: &MismatchSpec,
+) -> Result<Vec<Check>, String> {
     let mut rng = SplitMix64::new(seed ^ (trial.wrapping_mul(0x9E37_79B9_7F4A_7C15)));
     // Half the trials have a hand displace the box mid-push by 3–15 cm and up to ±0.6 rad,
     // so that some checks meet a plan that truly is infeasible.
@@ -260,6 +265,7 @@ fn run_trial(trial: u64, seed: u64, check_every: usize) -> Result<Vec<Check>, St
         plant_mu_contact: 0.2 * (0.7 + 0.6 * rng.uniform()),
         plant_mu_ground: 0.35 * (0.7 + 0.6 * rng.uniform()),
         time_limit: 200.0,
+        mismatch: mismatch.clone(),
         ..Scenario::default()
     };
     // The displacement is relative to where the box is then: place it when it falls due.
@@ -511,7 +517,13 @@ fn svg(r: &[Rates]) -> String {
 
 /// Runs `trials` on `threads` threads; the checks sorted by trial and time, so the result
 /// is the same for any thread count.
-fn run_trials(trials: &[u64], seed: u64, check_every: usize, threads: usize) -> Vec<Check> {
+fn run_trials(
+    trials: &[u64],
+    seed: u64,
+    check_every: usize,
+    threads: usize,
+    mismatch: &MismatchSpec,
+) -> Vec<Check> {
     let next = AtomicUsize::new(0);
     let results = Mutex::new(Vec::new());
     let done = AtomicUsize::new(0);
@@ -522,7 +534,7 @@ fn run_trials(trials: &[u64], seed: u64, check_every: usize, threads: usize) -> 
             scope.spawn(|| loop {
                 let i = next.fetch_add(1, Ordering::SeqCst);
                 let Some(&trial) = trials.get(i) else { break };
-                let r = run_trial(trial, seed, check_every);
+                let r = run_trial(trial, seed, check_every, mismatch);
                 if let Ok(mut v) = results.lock() {
                     match r {
                         Ok(c) => v.extend(c),
@@ -568,7 +580,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let (shard, shards) = cli.shard;
         let mine: Vec<u64> = (0..trials).filter(|t| t % shards == shard).collect();
         let started = Instant::now();
-        let checks = run_trials(&mine, seed, check_every, threads);
+        let mismatch = MismatchSpec::from_arg(&cli.mismatch)?;
+        let checks = run_trials(&mine, seed, check_every, threads, &mismatch);
         let elapsed = started.elapsed().as_secs_f64();
         println!(
             "{} trials on {threads} thread(s) in {elapsed:.1} s: {:.3} trials/s",
@@ -672,11 +685,12 @@ mod tests {
     #[test]
     fn the_csv_is_the_same_bytes_for_any_thread_count() {
         let trials = [0, 1, 2, 3];
-        let one = csv(&run_trials(&trials, 5, 10, 1));
+        let ideal = MismatchSpec::default();
+        let one = csv(&run_trials(&trials, 5, 10, 1, &ideal));
         assert!(one.lines().count() > 10, "{one}");
         for threads in [2, 8] {
             assert_eq!(
-                csv(&run_trials(&trials, 5, 10, threads)),
+                csv(&run_trials(&trials, 5, 10, threads, &ideal)),
                 one,
                 "{threads} threads"
             );
@@ -685,7 +699,7 @@ mod tests {
 
     #[test]
     fn one_trial_produces_checks() {
-        let checks = run_trial(0, 7, 10).unwrap();
+        let checks = run_trial(0, 7, 10, &MismatchSpec::default()).unwrap();
         assert!(checks.len() > 5, "{} checks", checks.len());
         assert!(checks.iter().all(|c| c.trial == 0));
     }

@@ -157,6 +157,10 @@ pub struct Table1Cli {
     /// Merge the checks of these CSV files (from shards) instead of running trials
     #[arg(long, value_name = "CSV", num_args = 1.., conflicts_with_all = ["trials", "shard"])]
     pub merge: Vec<PathBuf>,
+    /// How the simulated robot and box differ from the models: `ideal`, `paper`, or a JSON
+    /// file with `ModelMismatch`'s fields
+    #[arg(long, value_name = "PROFILE|FILE", default_value = "ideal")]
+    pub mismatch: String,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub out: OutArgs,

@@ -22,6 +22,7 @@
 //! | `feasibility` | `"dubins"`, `"mpc"` or `"both"` | `"dubins"` |
 //! | `disturbances` | list of `{"kind": "displace", "at": s, "pose": {…}}`, `{"kind": "shove", "at": s, "duration": s, "velocity": [vx, vy], "omega": w}` or `{"kind": "wall", "at": s, "vertices": [[x, y], …]}` (a convex obstacle appears, known from then on) | none |
 //! | `dropouts` | localization dropouts `[[from, to], …]` (s) | none |
+//! | `mismatch` | how the simulated robot and box differ from the models: `"ideal"`, `"paper"` (`ModelMismatch::paper`, a documented guess at the authors' robot), or the fields `{ "delay": s, "v_gain", "omega_gain", "wheel_slip", "mu_contact_factor", "mu_ground_factor", "limit_surface_factor", "noise": {position, heading} }` (missing fields: no mismatch) | `"ideal"` |
 //! | `time_limit` | give up after (s) | 300 |
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
@@ -41,8 +42,8 @@ use push_coordinator::{
     PlanningMode, PushingTask, RunLog, RunRecord, SimConfig, SimWorld,
 };
 use push_mechanics::{
-    ConvexPolygon, ObjectShape, PlantParams, Pose2, PoseNoise, PusherGeometry, Vector2,
-    VelocityLimits,
+    ConvexPolygon, ModelMismatch, ObjectShape, PlantParams, Pose2, PoseNoise, PusherGeometry,
+    Vector2, VelocityLimits,
 };
 use push_planner::{CollisionWorld, OccupancyGrid, Target, AUTHORS_ARENA_RECTANGLES};
 use serde::{Deserialize, Serialize};
@@ -94,8 +95,51 @@ pub struct Scenario {
     pub disturbances: Vec<Disturbance>,
     /// Localization dropouts.
     pub dropouts: Vec<(f64, f64)>,
+    /// Model mismatch of the simulated robot and object.
+    pub mismatch: MismatchSpec,
     /// Time limit (s).
     pub time_limit: f64,
+}
+
+/// A model mismatch in a scenario file: a profile's name, or its fields.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum MismatchSpec {
+    /// `"ideal"` or `"paper"`.
+    Named(String),
+    /// The fields of a `ModelMismatch`.
+    Profile(ModelMismatch),
+}
+
+impl Default for MismatchSpec {
+    fn default() -> Self {
+        MismatchSpec::Named("ideal".into())
+    }
+}
+
+impl MismatchSpec {
+    /// From a command line: a profile's name, or a JSON file of its fields.
+    pub fn from_arg(arg: &str) -> Result<Self, String> {
+        if ModelMismatch::named(arg).is_some() {
+            return Ok(MismatchSpec::Named(arg.into()));
+        }
+        let text = std::fs::read_to_string(arg)
+            .map_err(|e| format!("mismatch '{arg}': not ideal, paper or a readable file ({e})"))?;
+        let m: ModelMismatch =
+            serde_json::from_str(&text).map_err(|e| format!("mismatch file {arg}: {e}"))?;
+        let spec = MismatchSpec::Profile(m);
+        spec.resolve()?;
+        Ok(spec)
+    }
+
+    /// The profile, checked.
+    pub fn resolve(&self) -> Result<ModelMismatch, String> {
+        match self {
+            MismatchSpec::Named(name) => ModelMismatch::named(name)
+                .ok_or_else(|| format!("unknown mismatch profile '{name}' (ideal, paper)")),
+            MismatchSpec::Profile(m) => m.validated().map_err(|e| e.to_string()),
+        }
+    }
 }
 
 /// A robot in a scenario file (robot frame: axle centre, x forward; SI units).
@@ -179,6 +223,7 @@ impl Default for Scenario {
             feasibility: "dubins".into(),
             disturbances: Vec::new(),
             dropouts: Vec::new(),
+            mismatch: MismatchSpec::default(),
             time_limit: 300.0,
         }
     }
@@ -216,7 +261,10 @@ impl Scenario {
 
     /// Reads a scenario from JSON text.
     pub fn from_json(text: &str) -> Result<Self, String> {
-        serde_json::from_str(text).map_err(|e| format!("scenario: {e}"))
+        let s: Self = serde_json::from_str(text).map_err(|e| format!("scenario: {e}"))?;
+        // A bad profile is a bad file, refused when it is read.
+        s.mismatch.resolve().map_err(|e| format!("scenario: {e}"))?;
+        Ok(s)
     }
 
     /// The object: `object_vertices` if given, else the square box.
@@ -321,6 +369,7 @@ impl Scenario {
             object: self.object,
             disturbances: self.disturbances.clone(),
             dropouts: self.dropouts.clone(),
+            mismatch: self.mismatch.resolve().map_err(Error::Config)?,
         })?;
         let target = match self.target.theta {
             Some(theta) => Target::Pose(Pose2::new(self.target.x, self.target.y, theta)?),

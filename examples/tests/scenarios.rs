@@ -195,6 +195,21 @@ fn scenario_files_parse_and_match_the_built_in_task() {
         serde_json::to_value(&built_in).unwrap()
     );
     assert!(Scenario::from_json("{\"bogus\": 1}").is_err());
+    // Model mismatch: a profile's name or its fields; anything else refused on reading.
+    for ok in [
+        r#"{"mismatch": "paper"}"#,
+        r#"{"mismatch": {"delay": 0.1, "omega_gain": 0.8}}"#,
+    ] {
+        assert!(Scenario::from_json(ok).is_ok(), "{ok}");
+    }
+    for bad in [
+        r#"{"mismatch": "real"}"#,
+        r#"{"mismatch": {"delay": -1}}"#,
+        r#"{"mismatch": {"dleay": 0.1}}"#,
+        r#"{"mismatch": {"v_gain": 0}}"#,
+    ] {
+        assert!(Scenario::from_json(bad).is_err(), "{bad}");
+    }
     assert!(Scenario::from_json("{\"feasibility\": \"psychic\"}")
         .unwrap()
         .coordinator_config()

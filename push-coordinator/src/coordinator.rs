@@ -39,7 +39,7 @@ pub struct StepReport {
 ///
 /// ```
 /// use push_coordinator::*;
-/// use push_mechanics::{ConvexPolygon, ObjectShape, PlantParams, Pose2, PusherGeometry, Vector2};
+/// use push_mechanics::{ConvexPolygon, ModelMismatch, ObjectShape, PlantParams, Pose2, PusherGeometry, Vector2};
 /// use push_planner::{Target, AUTHORS_ARENA_RECTANGLES};
 /// use std::time::Duration;
 ///
@@ -55,6 +55,7 @@ pub struct StepReport {
 ///     object: Pose2::new(-0.35, -0.5, 0.0).unwrap(),
 ///     disturbances: vec![],
 ///     dropouts: vec![],
+///     mismatch: ModelMismatch::ideal(),
 /// }).unwrap();
 /// let h = world.handles();
 /// let config = CoordinatorConfig { planning: PlanningMode::Deterministic, ..CoordinatorConfig::default() };

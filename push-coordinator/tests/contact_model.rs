@@ -19,6 +19,7 @@ fn build(shape: ObjectShape, pusher: PusherGeometry, robot: Pose2, object: Pose2
         object,
         disturbances: vec![],
         dropouts: vec![],
+        mismatch: push_mechanics::ModelMismatch::ideal(),
     })
     .unwrap();
     let h = world.handles();

@@ -24,6 +24,7 @@ fn sim_config(dropouts: Vec<(f64, f64)>) -> SimConfig {
         object: Pose2::new(-0.35, -0.5, 0.0).unwrap(),
         disturbances: vec![],
         dropouts,
+        mismatch: push_mechanics::ModelMismatch::ideal(),
     }
 }
 

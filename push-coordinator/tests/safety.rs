@@ -27,6 +27,7 @@ fn sim_config() -> SimConfig {
         object: Pose2::new(-0.35, -0.5, 0.0).unwrap(),
         disturbances: vec![],
         dropouts: vec![],
+        mismatch: push_mechanics::ModelMismatch::ideal(),
     }
 }
 
@@ -391,6 +392,7 @@ mod whole_range {
                 bounds: b,
                 disturbances: vec![Disturbance::Shove { at, duration, velocity: [0.1, 0.0], omega: 0.0 }],
                 dropouts: vec![(from, to)],
+                mismatch: push_mechanics::ModelMismatch::ideal(),
                 ..sim_config()
             };
             if let Ok(mut world) = SimWorld::new(config) {

@@ -37,3 +37,5 @@ pub use rng::SplitMix64;
 
 mod polygon;
 pub use polygon::{separation, ConvexPolygon};
+mod mismatch;
+pub use mismatch::{Actuator, ModelMismatch, MAX_DELAY};

@@ -11,8 +11,8 @@ use robot::SimRobot;
 
 use crate::{Localization, Obstacles, Robot};
 use push_mechanics::{
-    ConvexPolygon, ObjectShape, PlantParams, Pose2, PusherGeometry, QuasiStaticPlant, Unicycle,
-    Vector2,
+    Actuator, ConvexPolygon, ModelMismatch, ObjectShape, PlantParams, Pose2, PusherGeometry,
+    QuasiStaticPlant, Unicycle, Vector2,
 };
 use serde::{Deserialize, Serialize};
 use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
@@ -83,11 +83,16 @@ pub struct SimConfig {
     pub disturbances: Vec<Disturbance>,
     /// Seconds of localization dropout `(from, to)`, for testing the safety stop.
     pub dropouts: Vec<(f64, f64)>,
+    /// How the robot and the object differ from the models: the actuation (delay, gains,
+    /// slip) between the robot's commands and the plant, and the physics and noise applied
+    /// on top of `plant` ([`ModelMismatch::ideal`] for none).
+    pub mismatch: ModelMismatch,
 }
 
 pub(crate) struct Inner {
     pub(crate) plant: QuasiStaticPlant,
-    pub(crate) command: Unicycle,
+    /// Commands on their way to the wheels.
+    pub(crate) actuator: Actuator,
     pub(crate) pending: Vec<Disturbance>,
     pub(crate) dropouts: Vec<(f64, f64)>,
     pub(crate) measured: Option<(Pose2, Pose2, f64)>,
@@ -100,6 +105,25 @@ pub(crate) struct Inner {
 }
 
 impl Inner {
+    /// Steps the plant to time `until`, each stretch under the command the wheels then
+    /// execute (a delayed command takes effect within a step).
+    fn run_until(&mut self, until: f64) -> Result<(), push_mechanics::Error> {
+        loop {
+            let now = self.plant.time();
+            if until - now <= 1e-12 {
+                return Ok(());
+            }
+            let u = self.actuator.executed(now);
+            let stop = self
+                .actuator
+                .next_change()
+                .filter(|&t| t > now + 1e-12 && t < until)
+                .unwrap_or(until);
+            let out = self.plant.step(stop - now, u)?;
+            self.note(out);
+        }
+    }
+
     fn note(&mut self, out: push_mechanics::StepOutcome) {
         for (hit, robot) in [(out.robot_collision, true), (out.object_collision, false)] {
             if hit.is_some() {
@@ -193,10 +217,14 @@ impl SimWorld {
                 });
             }
         }
+        let params = config
+            .mismatch
+            .apply(config.plant, config.shape.limit_surface_c())?;
+        let actuator = Actuator::new(config.mismatch, config.plant.seed)?;
         let mut plant = QuasiStaticPlant::new(
             config.shape,
             config.pusher.clone(),
-            config.plant,
+            params,
             config.robot,
             config.object,
         )?;
@@ -209,7 +237,7 @@ impl SimWorld {
         Ok(SimWorld {
             inner: Arc::new(Mutex::new(Inner {
                 plant,
-                command: Unicycle::STOP,
+                actuator,
                 pending,
                 dropouts: config.dropouts,
                 measured: None,
@@ -250,12 +278,7 @@ impl SimWorld {
         let mut applied = Vec::new();
         while let Some(d) = inner.pending.first().cloned().filter(|d| d.time() < end) {
             inner.pending.remove(0);
-            let until = d.time() - inner.plant.time();
-            if until > 1e-12 {
-                let u = inner.command;
-                let out = inner.plant.step(until, u)?;
-                inner.note(out);
-            }
+            inner.run_until(d.time())?;
             let took_effect = match &d {
                 Disturbance::Displace { pose, .. } => {
                     // An overlapping placement is refused by the plant: the hand misses.
@@ -294,12 +317,7 @@ impl SimWorld {
             inner.applied.push((t, d.clone()));
             applied.push(d);
         }
-        let rest = end - inner.plant.time();
-        if rest > 1e-12 {
-            let u = inner.command;
-            let out = inner.plant.step(rest, u)?;
-            inner.note(out);
-        }
+        inner.run_until(end)?;
         inner.measured = None;
         Ok(applied)
     }
@@ -326,9 +344,12 @@ impl SimWorld {
     pub fn collision_log(&self) -> Vec<(f64, Pose2, Pose2, bool)> {
         lock(&self.inner).collision_log.clone()
     }
-    /// The command the robot is executing.
+    /// The command the robot's wheels are executing (after the mismatch's delay, gains
+    /// and slip).
     pub fn command(&self) -> Unicycle {
-        lock(&self.inner).command
+        let mut i = lock(&self.inner);
+        let now = i.plant.time();
+        i.actuator.executed(now)
     }
     /// Disturbances applied so far, with their times.
     pub fn applied_disturbances(&self) -> Vec<(f64, Disturbance)> {
@@ -364,11 +385,44 @@ pub(crate) mod tests {
             object: Pose2::new(-0.35, -0.5, 0.0).unwrap(),
             disturbances: vec![],
             dropouts: vec![(from, to)],
+            mismatch: push_mechanics::ModelMismatch::ideal(),
         }
     }
 
     pub(crate) fn world() -> SimWorld {
         world_with_dropout(100.0, 101.0)
+    }
+
+    #[test]
+    fn the_mismatch_delays_and_scales_what_the_wheels_do() {
+        // The robot drives straight back, away from everything, for `time` seconds.
+        let run = |mismatch: ModelMismatch, time: f64| {
+            let mut config = config(100.0, 101.0);
+            config.mismatch = mismatch;
+            let mut w = SimWorld::new(config).unwrap();
+            let mut robot = w.handles().robot;
+            robot.send_velocity(Unicycle::new(-0.1, 0.0)).unwrap();
+            w.advance(0.05).unwrap();
+            let early = w.command();
+            w.advance(time - 0.05).unwrap();
+            (early, w.true_poses().0.x + 0.5)
+        };
+        let (early, moved) = run(ModelMismatch::ideal(), 0.85);
+        assert_eq!(early, Unicycle::new(-0.1, 0.0));
+        assert!(moved < -0.07, "{moved}");
+        // 0.15 s late and at 90 %: after 1 s, what the ideal robot did in 0.85 s, × 0.9
+        // (to the plant's acceleration ramp); nothing in the first 0.05 s.
+        let m = ModelMismatch { delay: 0.15, v_gain: 0.9, ..ModelMismatch::ideal() };
+        let (late, moved_late) = run(m, 1.0);
+        assert_eq!(late, Unicycle::STOP);
+        assert!((moved_late - 0.9 * moved).abs() < 2e-3, "{moved_late} vs {moved}");
+        // The physics part reaches the plant.
+        let mut config = config(100.0, 101.0);
+        config.mismatch = ModelMismatch::paper();
+        let w = SimWorld::new(config).unwrap();
+        let params = *w.plant().params();
+        assert!((params.mu_contact - 0.25).abs() < 1e-12);
+        assert_eq!(params.noise.position, 0.0025);
     }
 
     #[test]

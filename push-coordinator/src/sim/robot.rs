@@ -16,11 +16,15 @@ impl Robot for SimRobot {
         let command = command
             .validated()
             .map_err(|e| HardwareError::Other(e.to_string()))?;
-        lock(&self.inner).command = command;
+        let mut i = lock(&self.inner);
+        let now = i.plant.time();
+        i.actuator.command(now, command);
         Ok(())
     }
     fn stop(&mut self) -> Result<(), HardwareError> {
-        lock(&self.inner).command = Unicycle::STOP;
+        let mut i = lock(&self.inner);
+        let now = i.plant.time();
+        i.actuator.command(now, Unicycle::STOP);
         Ok(())
     }
     fn geometry(&self) -> PusherGeometry {
