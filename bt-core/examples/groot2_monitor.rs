@@ -5,83 +5,43 @@
 //! (defaults 1667, 60), then in Groot2 connect to localhost:PORT, or
 //! `btview snapshot --port PORT`.
 
+#[path = "../tests/paper/mod.rs"]
+mod paper;
+
 use bt_core::groot2::Groot2Publisher;
-use bt_core::{Node, Status, Tree};
+use bt_core::Status;
+use paper::PaperCtx;
 use std::time::{Duration, Instant};
 
-/// What the leaves see: the tick number, and a story told by it.
-struct Story {
-    tick: u32,
-}
-
-impl Story {
-    /// In contact and pushing except for a repositioning between ticks 20 and 35.
-    fn contact(&self) -> bool {
-        !(20..35).contains(&(self.tick % 60))
-    }
-}
-
-fn tree() -> Tree<Story> {
-    let phase = |lo: u32, hi: u32| {
-        move |s: &mut Story| {
-            if (lo..hi).contains(&(s.tick % 60)) {
-                Status::Running
-            } else {
-                Status::Success
-            }
+/// The leaves' flags at tick `t` of a one-minute story: plan, push, lose contact and
+/// reposition (move away, align, move in), push again, reach the target.
+fn story(t: u32) -> PaperCtx {
+    let t = t % 60;
+    let running_in = |lo: u32, hi: u32| {
+        if (lo..hi).contains(&t) {
+            Status::Running
+        } else {
+            Status::Success
         }
     };
-    Tree::new(Node::reactive_fallback(
-        "ManipulationTask",
-        vec![
-            Node::condition("ObjectAtTarget?", |s: &Story| s.tick % 60 == 59),
-            Node::reactive_sequence(
-                "Manipulate",
-                vec![
-                    Node::reactive_fallback(
-                        "PlanIsFeasible",
-                        vec![
-                            Node::condition("ReferenceFeasible?", |s: &Story| s.tick % 60 >= 5),
-                            Node::action_fn("ComputePlan!", |_: &mut Story| Status::Running),
-                        ],
-                    ),
-                    Node::reactive_fallback(
-                        "RobotInContact",
-                        vec![
-                            Node::condition("ProperContact?", Story::contact),
-                            Node::sequence_with_memory(
-                                "RepositionRobot",
-                                vec![
-                                    Node::reactive_fallback(
-                                        "Clearance",
-                                        vec![
-                                            Node::condition("FarFromObject?", |s: &Story| {
-                                                s.tick % 60 >= 24
-                                            }),
-                                            Node::action_fn("MoveAway!", |_: &mut Story| {
-                                                Status::Running
-                                            }),
-                                        ],
-                                    ),
-                                    Node::action_fn("AlignWithSide!", phase(24, 30)),
-                                    Node::action_fn("MoveInContact!", phase(30, 35)),
-                                ],
-                            ),
-                        ],
-                    ),
-                    Node::action_fn("PushAlongTrajectory!", |_: &mut Story| Status::Running),
-                ],
-            ),
-        ],
-    ))
-    .expect("valid tree")
+    PaperCtx {
+        at_target: t == 59,
+        feasible: t >= 5,
+        plan: Status::Running,
+        contact: !(20..35).contains(&t),
+        far: t >= 24,
+        move_away: Status::Running,
+        align: running_in(24, 30),
+        move_in: running_in(30, 35),
+        push: Status::Running,
+    }
 }
 
 fn main() {
     let mut args = std::env::args().skip(1);
     let port: u16 = args.next().and_then(|a| a.parse().ok()).unwrap_or(1667);
     let seconds: u64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(60);
-    let mut tree = tree();
+    let mut tree = paper::built();
     let publisher = match Groot2Publisher::new(&tree, port) {
         Ok(p) => p,
         Err(e) => {
@@ -94,12 +54,12 @@ fn main() {
         publisher.port(),
         publisher.port() + 1
     );
-    let mut story = Story { tick: 0 };
     let end = Instant::now() + Duration::from_secs(seconds);
+    let mut t = 0;
     while Instant::now() < end {
-        tree.tick(&mut story);
+        tree.tick(&mut story(t));
         publisher.update(&tree);
-        story.tick += 1;
+        t += 1;
         std::thread::sleep(Duration::from_millis(200));
     }
 }

@@ -87,25 +87,7 @@ impl Repeat {
 
 impl<C> ControlNode<C> for Repeat {
     fn tick(&mut self, ctx: &mut C, children: &mut Children<'_, C>) -> Status {
-        let more = |count: i64, cycles: i64| cycles == -1 || count < cycles;
-        while more(self.count, self.cycles) {
-            let resumed = children.status(0) == Some(Status::Running);
-            match tick_child(ctx, children) {
-                Status::Success => {
-                    self.count += 1;
-                    if !resumed && more(self.count, self.cycles) {
-                        return Status::Running;
-                    }
-                }
-                Status::Failure => {
-                    self.count = 0;
-                    return Status::Failure;
-                }
-                other => return other,
-            }
-        }
-        self.count = 0;
-        Status::Success
+        counting_tick(&mut self.count, self.cycles, Status::Success, ctx, children)
     }
     fn on_halted(&mut self, _ctx: &mut C) {
         self.count = 0;
@@ -116,6 +98,39 @@ impl<C> ControlNode<C> for Repeat {
     fn attributes(&self) -> Vec<(String, String)> {
         vec![("num_cycles".into(), self.cycles.to_string())]
     }
+}
+
+/// BT.CPP's `Repeat` and `RetryUntilSuccessful`, which mirror each other: each `counted`
+/// result of the child (Success for Repeat, Failure for Retry) counts, and the child runs
+/// again until `limit` (−1: never) is reached, which returns `counted`; the other result
+/// returns at once. A child that completes a run begun on an earlier tick is restarted
+/// within the tick; one that completed on the tick it started ends the tick `Running`.
+fn counting_tick<C>(
+    count: &mut i64,
+    limit: i64,
+    counted: Status,
+    ctx: &mut C,
+    children: &mut Children<'_, C>,
+) -> Status {
+    let more = |count: i64| limit == -1 || count < limit;
+    while more(*count) {
+        let resumed = children.status(0) == Some(Status::Running);
+        match tick_child(ctx, children) {
+            s if s == counted => {
+                *count += 1;
+                if !resumed && more(*count) {
+                    return Status::Running;
+                }
+            }
+            s if s.is_completed() => {
+                *count = 0;
+                return s;
+            }
+            other => return other,
+        }
+    }
+    *count = 0;
+    counted
 }
 
 /// BT.CPP `RetryUntilSuccessful num_attempts=N` (−1: forever): succeeds on the child's
@@ -139,25 +154,13 @@ impl RetryUntilSuccessful {
 
 impl<C> ControlNode<C> for RetryUntilSuccessful {
     fn tick(&mut self, ctx: &mut C, children: &mut Children<'_, C>) -> Status {
-        let more = |tries: i64, attempts: i64| attempts == -1 || tries < attempts;
-        while more(self.tries, self.attempts) {
-            let resumed = children.status(0) == Some(Status::Running);
-            match tick_child(ctx, children) {
-                Status::Failure => {
-                    self.tries += 1;
-                    if !resumed && more(self.tries, self.attempts) {
-                        return Status::Running;
-                    }
-                }
-                Status::Success => {
-                    self.tries = 0;
-                    return Status::Success;
-                }
-                other => return other,
-            }
-        }
-        self.tries = 0;
-        Status::Failure
+        counting_tick(
+            &mut self.tries,
+            self.attempts,
+            Status::Failure,
+            ctx,
+            children,
+        )
     }
     fn on_halted(&mut self, _ctx: &mut C) {
         self.tries = 0;

@@ -23,25 +23,13 @@ pub struct Sequence {
 
 impl<C> ControlNode<C> for Sequence {
     fn tick(&mut self, ctx: &mut C, children: &mut Children<'_, C>) -> Status {
-        if children.previous_status() != Some(Status::Running) {
-            self.all_skipped = true;
-        }
-        while self.current < children.len() {
-            let status = children.tick(self.current, ctx);
-            self.all_skipped &= status == Status::Skipped;
-            match status {
-                Status::Running => return Status::Running,
-                Status::Failure => {
-                    children.halt_all(ctx);
-                    self.current = 0;
-                    return Status::Failure;
-                }
-                Status::Success | Status::Skipped => self.current += 1,
-            }
-        }
-        children.halt_all(ctx);
-        self.current = 0;
-        skipped_or(self.all_skipped, Status::Success)
+        memory_tick(
+            &mut self.current,
+            &mut self.all_skipped,
+            Status::Failure,
+            ctx,
+            children,
+        )
     }
     fn on_halted(&mut self, _ctx: &mut C) {
         self.current = 0;
@@ -49,6 +37,37 @@ impl<C> ControlNode<C> for Sequence {
     fn child_count(&self) -> std::ops::RangeInclusive<usize> {
         1..=usize::MAX
     }
+}
+
+/// BT.CPP's `Sequence` and `Fallback`, which mirror each other: ticks from `current`
+/// while children return the opposite of `decisive`; `decisive` (Failure for a sequence,
+/// Success for a fallback) makes every child idle and is returned; running stops the tick.
+pub(super) fn memory_tick<C>(
+    current: &mut usize,
+    all_skipped: &mut bool,
+    decisive: Status,
+    ctx: &mut C,
+    children: &mut Children<'_, C>,
+) -> Status {
+    if children.previous_status() != Some(Status::Running) {
+        *all_skipped = true;
+    }
+    while *current < children.len() {
+        let status = children.tick(*current, ctx);
+        *all_skipped &= status == Status::Skipped;
+        match status {
+            Status::Running => return Status::Running,
+            s if s == decisive => {
+                children.halt_all(ctx);
+                *current = 0;
+                return s;
+            }
+            _ => *current += 1,
+        }
+    }
+    children.halt_all(ctx);
+    *current = 0;
+    skipped_or(*all_skipped, decisive.inverted())
 }
 
 /// BT.CPP `SequenceWithMemory`: as [`Sequence`], except that a failure halts the
@@ -106,31 +125,41 @@ pub struct ReactiveSequence;
 
 impl<C> ControlNode<C> for ReactiveSequence {
     fn tick(&mut self, ctx: &mut C, children: &mut Children<'_, C>) -> Status {
-        let mut all_skipped = true;
-        for k in 0..children.len() {
-            let status = children.tick(k, ctx);
-            all_skipped &= status == Status::Skipped;
-            match status {
-                Status::Running => {
-                    for other in (0..children.len()).filter(|&o| o != k) {
-                        children.halt(other, ctx);
-                    }
-                    return Status::Running;
-                }
-                Status::Failure => {
-                    children.halt_all(ctx);
-                    return Status::Failure;
-                }
-                Status::Success => {}
-                Status::Skipped => children.halt(k, ctx),
-            }
-        }
-        children.halt_all(ctx);
-        skipped_or(all_skipped, Status::Success)
+        reactive_tick(Status::Failure, ctx, children)
     }
     fn child_count(&self) -> std::ops::RangeInclusive<usize> {
         1..=usize::MAX
     }
+}
+
+/// BT.CPP's `ReactiveSequence` and `ReactiveFallback`: [`memory_tick`] restarted at child 0
+/// on every tick; a running child makes every other child idle.
+pub(super) fn reactive_tick<C>(
+    decisive: Status,
+    ctx: &mut C,
+    children: &mut Children<'_, C>,
+) -> Status {
+    let mut all_skipped = true;
+    for k in 0..children.len() {
+        let status = children.tick(k, ctx);
+        all_skipped &= status == Status::Skipped;
+        match status {
+            Status::Running => {
+                for other in (0..children.len()).filter(|&o| o != k) {
+                    children.halt(other, ctx);
+                }
+                return Status::Running;
+            }
+            Status::Skipped => children.halt(k, ctx),
+            s if s == decisive => {
+                children.halt_all(ctx);
+                return s;
+            }
+            _ => {}
+        }
+    }
+    children.halt_all(ctx);
+    skipped_or(all_skipped, decisive.inverted())
 }
 
 pub(super) fn skipped_or(all_skipped: bool, status: Status) -> Status {

@@ -412,10 +412,17 @@ pub(crate) mod tests {
         assert!(moved < -0.07, "{moved}");
         // 0.15 s late and at 90 %: after 1 s, what the ideal robot did in 0.85 s, × 0.9
         // (to the plant's acceleration ramp); nothing in the first 0.05 s.
-        let m = ModelMismatch { delay: 0.15, v_gain: 0.9, ..ModelMismatch::ideal() };
+        let m = ModelMismatch {
+            delay: 0.15,
+            v_gain: 0.9,
+            ..ModelMismatch::ideal()
+        };
         let (late, moved_late) = run(m, 1.0);
         assert_eq!(late, Unicycle::STOP);
-        assert!((moved_late - 0.9 * moved).abs() < 2e-3, "{moved_late} vs {moved}");
+        assert!(
+            (moved_late - 0.9 * moved).abs() < 2e-3,
+            "{moved_late} vs {moved}"
+        );
         // The physics part reaches the plant.
         let mut config = config(100.0, 101.0);
         config.mismatch = ModelMismatch::paper();
