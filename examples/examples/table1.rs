@@ -8,8 +8,9 @@
 //! trials have the box shoved mid-push (3–15 cm, up to ±0.6 rad over 1 s), so that some
 //! checks meet plans that truly are infeasible.
 //!
-//! **Ground truth** of a check: from the true (noise-free) plant state, copied, a rollout
-//! follows the current reference from the tracked sample with the MPC (N = 25), no
+//! **Ground truth** of a check: from the true (noise-free) plant state, copied with the
+//! robot's actuation (`--mismatch`: delay, gains and slip, commands on their way included),
+//! a rollout follows the current reference from the tracked sample with the MPC (N = 25), no
 //! replanning, for 7.5 s (or to the reference's end): the plan was feasible if the plant
 //! reports no obstacle collision, proper contact is never lost for more than 0.5 s, and the
 //! object stays within 5 cm of the reference sample of the same time.
@@ -193,12 +194,13 @@ fn judge(
 fn truth(
     j: &mut Judges,
     plant: &push_mechanics::QuasiStaticPlant,
+    actuator: &push_mechanics::Actuator,
     reference: &ReferenceTrajectory,
     k: usize,
     side: usize,
 ) -> Option<bool> {
     j.truth_mpc.reset();
-    let mut p = plant.clone();
+    let (mut p, mut a) = (plant.clone(), actuator.clone());
     let steps = 75.min(reference.len().saturating_sub(k).max(1));
     let mut lost = 0;
     for i in 0..steps {
@@ -214,10 +216,14 @@ fn truth(
             .solve(state, reference, k + i, &j.obstacles)
             .ok()
             .filter(|s| s.status.is_fresh())?;
-        let Ok(out) = p.step(0.1, sol.command) else {
-            return Some(false);
-        };
-        if out.robot_collision.is_some() || out.object_collision.is_some() {
+        // Through the same actuation as the trial's robot (delay, gains, slip).
+        a.command(p.time(), sol.command);
+        let mut hit = false;
+        let until = p.time() + 0.1;
+        let driven = a.drive(&mut p, until, |out| {
+            hit |= out.robot_collision.is_some() || out.object_collision.is_some();
+        });
+        if driven.is_err() || hit {
             return Some(false);
         }
         let proper = proper_contact(
@@ -305,7 +311,14 @@ fn run_trial(
                     object,
                     coordinator.world(),
                 );
-                let truth = truth(&mut judges, &sim.plant(), reference, k, side);
+                let truth = truth(
+                    &mut judges,
+                    &sim.plant(),
+                    &sim.actuator(),
+                    reference,
+                    k,
+                    side,
+                );
                 checks.push(Check {
                     trial,
                     t,

@@ -5,7 +5,7 @@
 //! parameters; measurement noise replaces the motion capture's.
 
 use crate::error::{at_most, non_negative, positive};
-use crate::{Error, PlantParams, PoseNoise, SplitMix64, Unicycle};
+use crate::{Error, PlantParams, PoseNoise, QuasiStaticPlant, SplitMix64, StepOutcome, Unicycle};
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 
@@ -247,6 +247,29 @@ impl Actuator {
     /// When the executed command next changes (s), if a command is waiting.
     pub fn next_change(&self) -> Option<f64> {
         self.queue.front().map(|&(t, _)| t)
+    }
+
+    /// Steps `plant` to time `until` (s), each stretch under the command the wheels then
+    /// execute: a delayed command takes effect within the step. `each` sees every
+    /// stretch's outcome.
+    pub fn drive(
+        &mut self,
+        plant: &mut QuasiStaticPlant,
+        until: f64,
+        mut each: impl FnMut(StepOutcome),
+    ) -> Result<(), Error> {
+        loop {
+            let now = plant.time();
+            if until - now <= 1e-12 {
+                return Ok(());
+            }
+            let u = self.executed(now);
+            let stop = self
+                .next_change()
+                .filter(|&t| t > now + 1e-12 && t < until)
+                .unwrap_or(until);
+            each(plant.step(stop - now, u)?);
+        }
     }
 
     /// The command the wheels execute at time `now` (commands due by then take effect).

@@ -108,20 +108,14 @@ impl Inner {
     /// Steps the plant to time `until`, each stretch under the command the wheels then
     /// execute (a delayed command takes effect within a step).
     fn run_until(&mut self, until: f64) -> Result<(), push_mechanics::Error> {
-        loop {
-            let now = self.plant.time();
-            if until - now <= 1e-12 {
-                return Ok(());
-            }
-            let u = self.actuator.executed(now);
-            let stop = self
-                .actuator
-                .next_change()
-                .filter(|&t| t > now + 1e-12 && t < until)
-                .unwrap_or(until);
-            let out = self.plant.step(stop - now, u)?;
-            self.note(out);
+        let mut outcomes = Vec::new();
+        let result = self
+            .actuator
+            .drive(&mut self.plant, until, |o| outcomes.push(o));
+        for o in outcomes {
+            self.note(o);
         }
+        result
     }
 
     fn note(&mut self, out: push_mechanics::StepOutcome) {
@@ -325,6 +319,11 @@ impl SimWorld {
     /// Plant time (s).
     pub fn time(&self) -> f64 {
         lock(&self.inner).plant.time()
+    }
+    /// A copy of the robot's actuation in its current state (commands on their way), to
+    /// roll a what-if forward with the same mismatch ([`Actuator::drive`]).
+    pub fn actuator(&self) -> Actuator {
+        lock(&self.inner).actuator.clone()
     }
     /// A copy of the plant in its current (true) state, e.g. to roll a what-if forward.
     pub fn plant(&self) -> QuasiStaticPlant {
