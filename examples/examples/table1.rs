@@ -593,7 +593,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let (shard, shards) = cli.shard;
         let mine: Vec<u64> = (0..trials).filter(|t| t % shards == shard).collect();
         let started = Instant::now();
-        let mismatch = MismatchSpec::from_arg(&cli.mismatch)?;
+        let mismatch = MismatchSpec::from_arg(&cli.mismatch)?.scaled(cli.mismatch_level)?;
         let checks = run_trials(&mine, seed, check_every, threads, &mismatch);
         let elapsed = started.elapsed().as_secs_f64();
         println!(

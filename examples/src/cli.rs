@@ -161,6 +161,9 @@ pub struct Table1Cli {
     /// file with `ModelMismatch`'s fields
     #[arg(long, value_name = "PROFILE|FILE", default_value = "ideal")]
     pub mismatch: String,
+    /// Scale the profile's departure from ideal (0: ideal, 1: the profile, 2: twice it)
+    #[arg(long, value_name = "L", default_value_t = 1.0)]
+    pub mismatch_level: f64,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub out: OutArgs,

@@ -132,6 +132,13 @@ impl MismatchSpec {
         Ok(spec)
     }
 
+    /// The profile with its departure from ideal scaled by `level` (see
+    /// `ModelMismatch::scaled`).
+    pub fn scaled(&self, level: f64) -> Result<Self, String> {
+        let m = self.resolve()?.scaled(level).map_err(|e| e.to_string())?;
+        Ok(MismatchSpec::Profile(m))
+    }
+
     /// The profile, checked.
     pub fn resolve(&self) -> Result<ModelMismatch, String> {
         match self {

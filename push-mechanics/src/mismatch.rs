@@ -108,8 +108,10 @@ impl ModelMismatch {
         }
     }
 
-    /// Every field between `ideal` (0) and this profile (1), or beyond it (2: twice its
-    /// departure from ideal), for sensitivity studies.
+    /// Every field between no mismatch (0) and this profile (1), or beyond it (2: twice its
+    /// departure from ideal), for sensitivity studies. The profile's noise scales too, so
+    /// level 0 is a noise-free, ideal robot (unlike [`ModelMismatch::ideal`], which keeps
+    /// the scenario's noise).
     pub fn scaled(&self, level: f64) -> Result<Self, Error> {
         let level = at_most(
             "mismatch level",
