@@ -53,6 +53,14 @@
 //! Trees, registries and clocks are `Send`: build a tree on one thread and tick it on
 //! another (every leaf closure, action and clock is required to be `Send`).
 //!
+//! ## BehaviorTree.CPP and Nav2 trees
+//!
+//! Trees loaded from BT.CPP 4 XML through a [`Registry`] tick with BT.CPP's semantics
+//! ([`btcpp`], checked against traces recorded from BehaviorTree.CPP itself): ports,
+//! a scoped [`Blackboard`] with SubTree remapping, BT.CPP's scripts and pre/post-conditions
+//! (see [`xml`]). Your own control nodes and decorators implement [`ControlNode`]; Nav2's
+//! are in [`nav2`]. With the `groot2` feature a running tree can be watched in Groot2.
+//!
 //! ## Features
 //!
 //! | feature | default | what it adds | dependencies |
