@@ -343,6 +343,33 @@ fn wilson(k: usize, n: usize) -> (f64, f64, f64) {
     (p, (c - h).max(0.0), (c + h).min(1.0))
 }
 
+/// A 95 % percentile interval of a rate over checks, resampling whole trials (`(count,
+/// total)` per trial): checks within a trial are not independent, and this interval says
+/// how much the rate moves with the trials drawn. 2,000 resamples from a fixed seed, so the
+/// same checks give the same interval.
+fn cluster_bootstrap(per_trial: &[(usize, usize)]) -> (f64, f64) {
+    const RESAMPLES: usize = 2000;
+    let m = per_trial.len();
+    if per_trial.iter().map(|p| p.1).sum::<usize>() == 0 {
+        return (f64::NAN, f64::NAN);
+    }
+    let mut rng = SplitMix64::new(0x0b00_7572_6170);
+    let mut rates: Vec<f64> = (0..RESAMPLES)
+        .filter_map(|_| {
+            let (mut k, mut n) = (0, 0);
+            for _ in 0..m {
+                let (a, b) = per_trial[(rng.next_u64() % m as u64) as usize];
+                k += a;
+                n += b;
+            }
+            (n > 0).then(|| k as f64 / n as f64)
+        })
+        .collect();
+    rates.sort_by(f64::total_cmp);
+    let at = |q: f64| rates[((q * (rates.len() - 1) as f64).round() as usize).min(rates.len() - 1)];
+    (at(0.025), at(0.975))
+}
+
 fn read_csv(path: &str) -> Result<Vec<Check>, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
     let mut out = Vec::new();
@@ -403,6 +430,9 @@ struct Rates {
     fn_trial: (f64, f64, f64),
     fn_check: (f64, f64, f64),
     fp_check: (f64, f64, f64),
+    /// 95 % intervals of the per-check rates from a bootstrap over trials.
+    fn_check_boot: (f64, f64),
+    fp_check_boot: (f64, f64),
     /// Checks with no verdict or no truth (solver failures), left out of the rates.
     no_verdict: usize,
 }
@@ -423,10 +453,31 @@ fn rates(checks: &[Check]) -> Vec<Rates> {
                 .iter()
                 .filter(|&&t| judged.iter().any(|c| c.0 == t && c.2 && !c.1))
                 .count();
+            // Per trial: (false negatives, feasible checks, false positives, infeasible).
+            let per_trial: Vec<[usize; 4]> = trials
+                .iter()
+                .map(|&t| {
+                    let mine = judged.iter().filter(|c| c.0 == t);
+                    mine.fold([0; 4], |[a, b, c, d], j| {
+                        let (verdict, truth) = (j.1, j.2);
+                        [
+                            a + usize::from(truth && !verdict),
+                            b + usize::from(truth),
+                            c + usize::from(!truth && verdict),
+                            d + usize::from(!truth),
+                        ]
+                    })
+                })
+                .collect();
+            let pairs = |k: usize, n: usize| -> Vec<(usize, usize)> {
+                per_trial.iter().map(|r| (r[k], r[n])).collect()
+            };
             Rates {
                 fn_trial: wilson(fn_trials, trials.len()),
                 fn_check: wilson(fn_checks, feasible),
                 fp_check: wilson(fp_checks, judged.len() - feasible),
+                fn_check_boot: cluster_bootstrap(&pairs(0, 1)),
+                fp_check_boot: cluster_bootstrap(&pairs(2, 3)),
                 no_verdict: checks.len() - judged.len(),
             }
         })
@@ -618,7 +669,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         checks.len(),
         checks.len() - truth_feasible - no_truth
     );
-    println!("| condition | paper FN | FN per trial [95 % CI] | FN per check [95 % CI] | FP per check [95 % CI] | no verdict (solver) |");
+    println!("| condition | paper FN | FN per trial [95 % CI] | FN per check [95 % CI] [bootstrap over trials] | FP per check [95 % CI] [bootstrap over trials] | no verdict (solver) |");
     println!("|---|---|---|---|---|---|");
     let r = rates(&checks);
     let pct = |v: (f64, f64, f64)| {
@@ -633,14 +684,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             )
         }
     };
+    let boot = |b: (f64, f64)| {
+        if b.0.is_nan() {
+            String::new()
+        } else {
+            format!(" [{:.1}, {:.1}]", 100.0 * b.0, 100.0 * b.1)
+        }
+    };
     for (i, rate) in r.iter().enumerate() {
         println!(
-            "| {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {}{} | {}{} | {} |",
             CONDITIONS[i],
             PAPER_FN[i],
             pct(rate.fn_trial),
             pct(rate.fn_check),
+            boot(rate.fn_check_boot),
             pct(rate.fp_check),
+            boot(rate.fp_check_boot),
             rate.no_verdict
         );
     }
@@ -652,6 +712,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_bootstrap_over_trials_widens_with_clustering() {
+        // The same 10 failures in 100 checks: spread over 10 trials, or all in one of them.
+        let spread: Vec<(usize, usize)> = (0..10).map(|_| (1, 10)).collect();
+        let clustered: Vec<(usize, usize)> =
+            (0..10).map(|t| (if t == 0 { 10 } else { 0 }, 10)).collect();
+        let (a, b) = cluster_bootstrap(&spread);
+        let (c, d) = cluster_bootstrap(&clustered);
+        assert!(
+            (a - 0.1).abs() < 1e-12 && (b - 0.1).abs() < 1e-12,
+            "{a} {b}"
+        );
+        assert!(c == 0.0 && d >= 0.2, "{c} {d}");
+        assert_eq!(cluster_bootstrap(&clustered), (c, d), "seeded");
+        assert!(cluster_bootstrap(&[(0, 0)]).0.is_nan());
+    }
 
     #[test]
     fn wilson_intervals() {
