@@ -637,6 +637,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         for path in &cli.merge {
             all.extend(read_csv(&path.display().to_string())?);
         }
+        // The shards' checks in the single run's order, whatever order the files came in.
+        all.sort_by(|a: &Check, b: &Check| a.trial.cmp(&b.trial).then(a.t.total_cmp(&b.t)));
         all
     } else {
         let (trials, seed) = (cli.trials, cli.seed);
@@ -785,6 +787,50 @@ mod tests {
                 "{threads} threads"
             );
         }
+    }
+
+    /// Shards run as separate processes, each taking its index from a scheduler's variables
+    /// (`--shard auto/3`: Slurm array tasks counted from 1, a Kubernetes completion index),
+    /// merge to the single process's checks, byte for byte.
+    #[test]
+    fn scheduler_shards_merge_to_the_single_run() {
+        const CHILD: &str = "TABLE1_TEST_SHARD_OUT";
+        const TRIALS: u64 = 3;
+        if let Ok(out) = std::env::var(CHILD) {
+            let cli = Table1Cli::try_parse_from(["table1", "--shard", "auto/3"]).unwrap();
+            let (k, n) = cli.shard;
+            let mine: Vec<u64> = (0..TRIALS).filter(|t| t % n == k).collect();
+            write_csv(&out, &run_trials(&mine, 5, 10, 1, &MismatchSpec::default())).unwrap();
+            return;
+        }
+        let dir = std::env::temp_dir().join(format!("table1-shards-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let schedulers: [&[(&str, &str)]; 3] = [
+            &[("SLURM_ARRAY_TASK_ID", "1"), ("SLURM_ARRAY_TASK_MIN", "1")],
+            &[("JOB_COMPLETION_INDEX", "1")],
+            &[("SLURM_ARRAY_TASK_ID", "3"), ("SLURM_ARRAY_TASK_MIN", "1")],
+        ];
+        let mut merged = Vec::new();
+        for (k, vars) in schedulers.iter().enumerate() {
+            let out = dir.join(format!("shard{k}.csv"));
+            let status = std::process::Command::new(std::env::current_exe().unwrap())
+                .args(["--exact", "tests::scheduler_shards_merge_to_the_single_run"])
+                .env(CHILD, &out)
+                .env_remove("SLURM_ARRAY_TASK_ID")
+                .env_remove("SLURM_ARRAY_TASK_MIN")
+                .env_remove("JOB_COMPLETION_INDEX")
+                .envs(vars.iter().copied())
+                .stdout(std::process::Stdio::null())
+                .status()
+                .unwrap();
+            assert!(status.success(), "shard {k}");
+            merged.extend(read_csv(&out.display().to_string()).unwrap());
+        }
+        merged.sort_by(|a, b| a.trial.cmp(&b.trial).then(a.t.total_cmp(&b.t)));
+        let single = run_trials(&[0, 1, 2], 5, 10, 1, &MismatchSpec::default());
+        assert!(!single.is_empty());
+        assert_eq!(csv(&merged), csv(&single));
+        let _ = std::fs::remove_dir_all(dir);
     }
 
     #[test]

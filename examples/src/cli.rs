@@ -151,7 +151,9 @@ pub struct Table1Cli {
     /// Check the conditions every N ticks of the tree
     #[arg(long, value_name = "N", default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..))]
     pub check_every: u64,
-    /// Run only shard K of N (trials k with k mod N = K), e.g. `--shard 0/4`
+    /// Run only shard K of N (trials k with k mod N = K), e.g. `--shard 0/4`; `auto/N`
+    /// takes K from the scheduler: `SLURM_ARRAY_TASK_ID` (minus `SLURM_ARRAY_TASK_MIN`) or
+    /// `JOB_COMPLETION_INDEX` (a Kubernetes Indexed Job)
     #[arg(long, value_name = "K/N", default_value = "0/1", value_parser = shard)]
     pub shard: (u64, u64),
     /// Merge the checks of these CSV files (from shards) instead of running trials
@@ -223,17 +225,41 @@ fn non_negative(s: &str) -> Result<f64, String> {
 }
 
 fn shard(s: &str) -> Result<(u64, u64), String> {
-    let bad = || format!("'{s}' is not K/N with 0 ≤ K < N");
+    let bad = || format!("'{s}' is not K/N with 0 ≤ K < N (or auto/N)");
     let (k, n) = s.split_once('/').ok_or_else(bad)?;
-    let (k, n) = (
-        k.parse::<u64>().map_err(|_| bad())?,
-        n.parse::<u64>().map_err(|_| bad())?,
-    );
-    if k < n {
-        Ok((k, n))
+    let n = n.parse::<u64>().map_err(|_| bad())?;
+    let k = if k == "auto" {
+        scheduler_index()?
     } else {
-        Err(bad())
+        k.parse::<u64>().map_err(|_| bad())?
+    };
+    if k >= n {
+        return Err(format!("{}: shard {k} of {n}", bad()));
     }
+    Ok((k, n))
+}
+
+/// The shard index a scheduler gives this process: Slurm's array task (counted from the
+/// array's first index) or a Kubernetes Indexed Job's completion index.
+pub fn scheduler_index() -> Result<u64, String> {
+    let var = |name: &str| -> Result<Option<u64>, String> {
+        match std::env::var(name) {
+            Ok(v) => v
+                .trim()
+                .parse::<u64>()
+                .map(Some)
+                .map_err(|_| format!("{name}={v} is not an index")),
+            Err(_) => Ok(None),
+        }
+    };
+    if let Some(task) = var("SLURM_ARRAY_TASK_ID")? {
+        let first = var("SLURM_ARRAY_TASK_MIN")?.unwrap_or(0);
+        return task.checked_sub(first).ok_or_else(|| {
+            format!("SLURM_ARRAY_TASK_ID {task} is below SLURM_ARRAY_TASK_MIN {first}")
+        });
+    }
+    var("JOB_COMPLETION_INDEX")?
+        .ok_or_else(|| "--shard auto/N needs SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX".into())
 }
 
 #[cfg(test)]
