@@ -10,8 +10,10 @@
 //!
 //! **Ground truth** of a check: from the true (noise-free) plant state, copied with the
 //! robot's actuation (`--mismatch`: delay, gains and slip, commands on their way included),
-//! a rollout follows the current reference from the tracked sample with the MPC (N = 25), no
-//! replanning, for 7.5 s (or to the reference's end): the plan was feasible if the plant
+//! rollouts follow the current reference from the tracked sample with the MPC, at N = 25 and
+//! then (if that one fails) at N = 50, no replanning, for 7.5 s (or to the reference's end);
+//! the best of them decides, and a check whose every failing rollout lost contact is
+//! marked so (`contact_lost` in the CSV). A rollout was feasible if the plant
 //! reports no obstacle collision, proper contact is never lost for more than 0.5 s, and the
 //! object stays within 5 cm of the reference sample of the same time.
 //!
@@ -67,6 +69,8 @@ struct Check {
     t: f64,
     verdicts: [Option<bool>; 6],
     truth: Option<bool>,
+    /// Truly infeasible because every rollout lost contact (no collision, no deviation).
+    contact_lost: bool,
 }
 
 /// The MPC condition's verdict from one solve: `None` when there is no fresh prediction.
@@ -91,7 +95,8 @@ struct Judges {
     /// The MPC condition at 2.5, 5.0 and 7.5 s, on side 2's contact model (every side of
     /// the square box has the same one).
     mpc: [LtvMpc; 3],
-    truth_mpc: LtvMpc,
+    /// The ground truth's rollouts: the MPC at N = 25 and at N = 50 (the best of them).
+    truth_mpc: [LtvMpc; 2],
     obstacles: Vec<ConvexPolygon>,
 }
 
@@ -136,7 +141,7 @@ impl Judges {
                 })
                 .collect::<Result<_, _>>()?,
             mpc: [mpc(25)?, mpc(50)?, mpc(75)?],
-            truth_mpc: mpc(25)?,
+            truth_mpc: [mpc(25)?, mpc(50)?],
             obstacles: scenario.obstacle_polygons()?.0,
             shape,
             pusher,
@@ -190,7 +195,17 @@ fn judge(
     ]
 }
 
-/// The ground-truth rollout (see the module docs).
+/// How a ground-truth rollout ended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Rollout {
+    Feasible,
+    Collision,
+    ContactLost,
+    Deviated,
+}
+
+/// The ground truth (see the module docs): the best of the rollouts, `None` if every
+/// rollout's MPC failed; with it, whether every failing rollout lost contact.
 fn truth(
     j: &mut Judges,
     plant: &push_mechanics::QuasiStaticPlant,
@@ -198,8 +213,35 @@ fn truth(
     reference: &ReferenceTrajectory,
     k: usize,
     side: usize,
-) -> Option<bool> {
-    j.truth_mpc.reset();
+) -> (Option<bool>, bool) {
+    let mut outcomes = Vec::new();
+    for m in 0..j.truth_mpc.len() {
+        match rollout(j, m, plant, actuator, reference, k, side) {
+            Some(Rollout::Feasible) => return (Some(true), false),
+            Some(r) => outcomes.push(r),
+            None => {}
+        }
+    }
+    if outcomes.is_empty() {
+        return (None, false);
+    }
+    (
+        Some(false),
+        outcomes.iter().all(|&r| r == Rollout::ContactLost),
+    )
+}
+
+/// One rollout with the `m`-th truth MPC; `None` if its MPC failed.
+fn rollout(
+    j: &mut Judges,
+    m: usize,
+    plant: &push_mechanics::QuasiStaticPlant,
+    actuator: &push_mechanics::Actuator,
+    reference: &ReferenceTrajectory,
+    k: usize,
+    side: usize,
+) -> Option<Rollout> {
+    j.truth_mpc[m].reset();
     let (mut p, mut a) = (plant.clone(), actuator.clone());
     let steps = 75.min(reference.len().saturating_sub(k).max(1));
     let mut lost = 0;
@@ -210,9 +252,8 @@ fn truth(
             theta: p.robot().theta,
         };
         // A failed solve (or a shifted one: the rollout's controller has missed) says
-        // nothing about the plan: no truth.
-        let sol = j
-            .truth_mpc
+        // nothing about the plan: no truth from this rollout.
+        let sol = j.truth_mpc[m]
             .solve(state, reference, k + i, &j.obstacles)
             .ok()
             .filter(|s| s.status.is_fresh())?;
@@ -224,7 +265,7 @@ fn truth(
             hit |= out.robot_collision.is_some() || out.object_collision.is_some();
         });
         if driven.is_err() || hit {
-            return Some(false);
+            return Some(Rollout::Collision);
         }
         let proper = proper_contact(
             p.robot(),
@@ -237,14 +278,14 @@ fn truth(
         .is_ok_and(|c| c.is_proper());
         lost = if proper { 0 } else { lost + 1 };
         if lost > 5 {
-            return Some(false);
+            return Some(Rollout::ContactLost);
         }
         let r = reference.samples()[(k + i + 1).min(reference.len() - 1)].state;
         if p.object().distance(r) > 0.05 {
-            return Some(false);
+            return Some(Rollout::Deviated);
         }
     }
-    Some(true)
+    Some(Rollout::Feasible)
 }
 
 fn run_trial(
@@ -311,7 +352,7 @@ fn run_trial(
                     object,
                     coordinator.world(),
                 );
-                let truth = truth(
+                let (truth, contact_lost) = truth(
                     &mut judges,
                     &sim.plant(),
                     &sim.actuator(),
@@ -324,6 +365,7 @@ fn run_trial(
                     t,
                     verdicts,
                     truth,
+                    contact_lost,
                 });
             },
         )
@@ -375,8 +417,8 @@ fn read_csv(path: &str) -> Result<Vec<Check>, String> {
     let mut out = Vec::new();
     for (i, line) in text.lines().enumerate().skip(1) {
         let f: Vec<&str> = line.split(',').collect();
-        if f.len() != 9 {
-            return Err(format!("{path}:{}: expected 9 fields", i + 1));
+        if f.len() != 10 {
+            return Err(format!("{path}:{}: expected 10 fields", i + 1));
         }
         let b = |s: &str| match s {
             "1" => Ok(Some(true)),
@@ -402,6 +444,16 @@ fn read_csv(path: &str) -> Result<Vec<Check>, String> {
             t: num(f[1])?,
             verdicts: v,
             truth: b(f[8])?,
+            contact_lost: match f[9] {
+                "1" => true,
+                "0" => false,
+                other => {
+                    return Err(format!(
+                        "{path}:{}: contact_lost {other} is not 0 or 1",
+                        i + 1
+                    ))
+                }
+            },
         });
     }
     Ok(out)
@@ -413,11 +465,19 @@ fn csv(checks: &[Check]) -> String {
         Some(false) => "0",
         None => "S",
     };
-    let mut out =
-        String::from("trial,t,dubins,mpc25,mpc50,mpc75,tube_dubins,mpc25_noise_aware,truth\n");
+    let mut out = String::from(
+        "trial,t,dubins,mpc25,mpc50,mpc75,tube_dubins,mpc25_noise_aware,truth,contact_lost\n",
+    );
     for c in checks {
         let v: Vec<&str> = c.verdicts.iter().map(|&b| code(b)).collect();
-        out += &format!("{},{:.1},{},{}\n", c.trial, c.t, v.join(","), code(c.truth));
+        let lost = u8::from(c.contact_lost);
+        out += &format!(
+            "{},{:.1},{},{},{lost}\n",
+            c.trial,
+            c.t,
+            v.join(","),
+            code(c.truth)
+        );
     }
     out
 }
@@ -666,8 +726,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .len();
     let truth_feasible = checks.iter().filter(|c| c.truth == Some(true)).count();
     let no_truth = checks.iter().filter(|c| c.truth.is_none()).count();
+    let lost = checks.iter().filter(|c| c.contact_lost).count();
     println!(
-        "{trials} trials with checks, {} checks ({truth_feasible} truly feasible, {} not, {no_truth} without truth: the rollout's MPC failed)",
+        "{trials} trials with checks, {} checks ({truth_feasible} truly feasible, {} not of which {lost} by contact loss alone, {no_truth} without truth: every rollout's MPC failed)",
         checks.len(),
         checks.len() - truth_feasible - no_truth
     );
@@ -750,6 +811,7 @@ mod tests {
             t: 1.0,
             verdicts: [verdict; 6],
             truth,
+            contact_lost: truth == Some(false) && trial == 1,
         };
         let (yes, no) = (Some(true), Some(false));
         // Trial 0: one unnecessary "infeasible"; trial 1: one dangerous "feasible"; trial 2:
