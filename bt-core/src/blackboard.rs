@@ -117,26 +117,26 @@ pub(crate) struct Layout {
 impl Layout {
     /// Where `key` lives seen from `scope`: the scope and key that hold it (or would
     /// hold it, when `create`), following remapping, autoremap and `@`.
-    fn resolve(
-        &self,
+    fn resolve<'a>(
+        &'a self,
         bb: &Blackboard,
         mut scope: usize,
-        key: &str,
+        key: &'a str,
         create: bool,
-    ) -> Option<(usize, String)> {
+    ) -> Option<(usize, &'a str)> {
         if let Some(root_key) = key.strip_prefix('@') {
-            return Some((0, root_key.to_string()));
+            return Some((0, root_key));
         }
-        let mut key = key.to_string();
+        let mut key = key;
         // Bounded by the depth of the scope tree.
         for _ in 0..=self.scopes.len() {
             let spec = self.scopes.get(scope)?;
-            if bb.local(scope, &key).is_some() || spec.literals.contains_key(&key) {
+            if bb.local(scope, key).is_some() || spec.literals.contains_key(key) {
                 return Some((scope, key));
             }
-            match (spec.parent, spec.remap.get(&key)) {
+            match (spec.parent, spec.remap.get(key)) {
                 (Some(p), Some(parent_key)) => {
-                    key = parent_key.clone();
+                    key = parent_key;
                     scope = p;
                 }
                 (Some(p), None) if spec.autoremap => scope = p,
@@ -148,12 +148,12 @@ impl Layout {
 
     pub(crate) fn value(&self, bb: &Blackboard, scope: usize, key: &str) -> Option<Value> {
         let (s, k) = self.resolve(bb, scope, key, false)?;
-        match bb.local(s, &k) {
+        match bb.local(s, k) {
             Some(Entry::Value(v)) => Some(v.clone()),
             Some(Entry::Other(_)) => None,
             None => self.scopes[s]
                 .literals
-                .get(&k)
+                .get(k)
                 .map(|t| Value::Str(t.clone())),
         }
     }
@@ -165,7 +165,7 @@ impl Layout {
         key: &str,
     ) -> Option<&'b T> {
         let (s, k) = self.resolve(bb, scope, key, false)?;
-        match bb.local(s, &k)? {
+        match bb.local(s, k)? {
             Entry::Other(v) => v.downcast_ref(),
             Entry::Value(_) => None,
         }
@@ -181,19 +181,19 @@ impl Layout {
         let (s, k) = self
             .resolve(bb, scope, key, true)
             .ok_or_else(|| format!("no blackboard scope for '{key}'"))?;
-        let old = match bb.local(s, &k) {
+        let old = match bb.local(s, k) {
             Some(Entry::Value(old)) => Some(old.clone()),
             Some(Entry::Other(_)) => None,
             None => self.scopes[s]
                 .literals
-                .get(&k)
+                .get(k)
                 .map(|t| Value::Str(t.clone())),
         };
         let value = match old {
             Some(old) => value.cast_like(&old)?,
             None => value,
         };
-        bb.insert(s, k, Entry::Value(value));
+        bb.insert(s, k.to_string(), Entry::Value(value));
         Ok(())
     }
 
@@ -205,13 +205,13 @@ impl Layout {
         value: T,
     ) {
         if let Some((s, k)) = self.resolve(bb, scope, key, true) {
-            bb.insert(s, k, Entry::Other(Box::new(value)));
+            bb.insert(s, k.to_string(), Entry::Other(Box::new(value)));
         }
     }
 
     pub(crate) fn remove(&self, bb: &mut Blackboard, scope: usize, key: &str) -> bool {
         match self.resolve(bb, scope, key, false) {
-            Some((s, k)) => bb.scopes.get_mut(s).is_some_and(|m| m.remove(&k).is_some()),
+            Some((s, k)) => bb.scopes.get_mut(s).is_some_and(|m| m.remove(k).is_some()),
             None => false,
         }
     }

@@ -190,6 +190,8 @@ fn tree_xml<C>(tree: &Tree<C>) -> String {
     tree.write_document("MainTree", true)
 }
 
+/// The tree's identity for clients (random per publisher: the clock seeds an identifier,
+/// never a result).
 fn uuid() -> [u8; 16] {
     let state = std::collections::hash_map::RandomState::new();
     let mut out = [0u8; 16];
@@ -318,7 +320,8 @@ fn serve_requests(stream: &mut TcpStream, shared: &Shared) -> io::Result<()> {
     zmtp::handshake(&mut StopAware { stream, shared }, "REP", &["REQ", "DEALER"])?;
     shared.clients.fetch_add(1, Ordering::Relaxed);
     // Statuses are only copied while a client is connected: the first request waits for
-    // the next update (one tick), so that a new client does not see stale ones.
+    // the next update (one tick), so that a new client does not see stale ones. (Wall-clock
+    // time here paces the monitor's reply only; it never reaches the tree or its results.)
     let connected_at = shared.updates.load(Ordering::Acquire);
     let result = (|| loop {
         let frames = next_message(stream, shared)?;

@@ -557,10 +557,15 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
         }
         let want_condition = tag != "Action";
         let want_action = tag != "Condition";
-        let conditions = self.registry.conditions.get(id).filter(|_| want_condition);
-        let actions = self.registry.actions.get(id).filter(|_| want_action);
-        let ports: &[Port] = match (conditions, actions) {
-            (Some((ports, _)), _) | (None, Some((ports, _, _))) => ports,
+        enum Leaf<'f, C> {
+            Condition(&'f ConditionFactory<C>),
+            Action(&'f ActionFactory<C>, bool),
+        }
+        let condition = self.registry.conditions.get(id).filter(|_| want_condition);
+        let action = self.registry.actions.get(id).filter(|_| want_action);
+        let (ports, leaf): (&[Port], Leaf<C>) = match (condition, action) {
+            (Some((ports, make)), _) => (ports, Leaf::Condition(make)),
+            (None, Some((ports, make, hold))) => (ports, Leaf::Action(make, *hold)),
             (None, None) => {
                 let (line, column) = self.pos(n);
                 return Err(Error::UnknownNode {
@@ -586,17 +591,10 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
             }
         }
         let map = PortMap::new(self.place(), values);
-        let node = match (conditions, actions) {
-            (Some((_, make)), _) => Node::boxed_condition(name, make(map)),
-            (None, Some((_, make, hold))) => {
-                let node = Node::boxed_action(name, make(map));
-                if *hold {
-                    node.holding_result()
-                } else {
-                    node
-                }
-            }
-            (None, None) => unreachable!("checked above"),
+        let node = match leaf {
+            Leaf::Condition(make) => Node::boxed_condition(name, make(map)),
+            Leaf::Action(make, true) => Node::boxed_action(name, make(map)).holding_result(),
+            Leaf::Action(make, false) => Node::boxed_action(name, make(map)),
         };
         Ok(node.with_id(id))
     }
@@ -831,7 +829,9 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
                 custom(Box::new(btcpp::Sleep::new(d)), children)
             }
             _ => {
-                let child = children.pop().expect("arity checked");
+                let Some(child) = children.pop() else {
+                    return Err(self.invalid(n, format!("{id} needs a child")));
+                };
                 match id {
                     "Inverter" => custom(Box::new(btcpp::Inverter), vec![child]),
                     "ForceSuccess" => custom(Box::new(btcpp::ForceSuccess), vec![child]),
