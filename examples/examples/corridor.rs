@@ -32,7 +32,7 @@ fn main() {
             println!("t = {t:6.1} s  {active:<22} {distance:6.3} m to target");
         }
     };
-    let episode = scenario.run_with(progress, |t, coordinator, _| {
+    let episode = scenario.run_with(progress, |t, coordinator, _, _| {
         if let Some(port) = cli.groot2 {
             let p = publisher.get_or_insert_with(|| {
                 Groot2Publisher::new(coordinator.tree(), port).unwrap_or_else(|e| {

@@ -148,9 +148,24 @@ pub struct Table1Cli {
     /// Worker threads (the output does not depend on it)
     #[arg(long, value_name = "N", default_value_t = 2, value_parser = clap::value_parser!(u64).range(1..=256))]
     pub threads: u64,
-    /// Check the conditions every N ticks of the tree
-    #[arg(long, value_name = "N", default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..))]
+    /// Which study: `designed` (states chosen independently of any condition), `driving`
+    /// (each condition drives its own trials, as in the paper) or `shadow` (every condition
+    /// on the states the tree met)
+    #[arg(long, value_enum, default_value_t = Table1Mode::Designed)]
+    pub mode: Table1Mode,
+    /// Shadow mode: check the conditions every N ticks of the tree (1: every tick)
+    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=100_000))]
     pub check_every: u64,
+    /// Designed mode: states drawn per episode (one plan each)
+    #[arg(long, value_name = "N", default_value_t = 20, value_parser = clap::value_parser!(u64).range(1..=10_000))]
+    pub states: u64,
+    /// The MPC conditions' control horizon Nc in samples of 0.1 s (inputs held after it;
+    /// 0: free over the whole horizon)
+    #[arg(long, value_name = "NC", default_value_t = 10, value_parser = clap::value_parser!(u64).range(0..=1000))]
+    pub control_horizon: u64,
+    /// Also run at mismatch levels 0 and 2 and draw FN against the level
+    #[arg(long, conflicts_with = "merge")]
+    pub sensitivity: bool,
     /// Run only shard K of N (trials k with k mod N = K), e.g. `--shard 0/4`; `auto/N`
     /// takes K from the scheduler: `SLURM_ARRAY_TASK_ID` (minus `SLURM_ARRAY_TASK_MIN`) or
     /// `JOB_COMPLETION_INDEX` (a Kubernetes Indexed Job)
@@ -169,6 +184,17 @@ pub struct Table1Cli {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub out: OutArgs,
+}
+
+/// The `table1` study's modes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Table1Mode {
+    /// Every condition on the states the tree met while pushing.
+    Shadow,
+    /// Each condition drives its own trials.
+    Driving,
+    /// States independent of any condition.
+    Designed,
 }
 
 /// `families`: success over seeds, one family of trouble at a time.

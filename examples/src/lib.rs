@@ -346,16 +346,19 @@ impl Scenario {
 
     /// Runs the scenario to the end; `progress` is called every simulated second.
     pub fn run(&self, progress: impl FnMut(f64, &str, f64)) -> Result<Episode, Error> {
-        self.run_with(progress, |_, _, _| {})
+        self.run_with(progress, |_, _, _, _| {})
     }
 
-    /// [`Scenario::run`], calling `hook` after every tree tick with the time, the coordinator
-    /// and the simulated world (for studies that look over its shoulder).
-    pub fn run_with(
-        &self,
-        mut progress: impl FnMut(f64, &str, f64),
-        mut hook: impl FnMut(f64, &Coordinator, &SimWorld),
-    ) -> Result<Episode, Error> {
+    /// The task's target (world frame).
+    pub fn target(&self) -> Result<Target, push_mechanics::Error> {
+        Ok(match self.target.theta {
+            Some(theta) => Target::Pose(Pose2::new(self.target.x, self.target.y, theta)?),
+            None => Target::Position(Vector2::new(self.target.x, self.target.y)),
+        })
+    }
+
+    /// The simulated world and the coordinator for this scenario, before the first step.
+    pub fn build(&self) -> Result<(SimWorld, Coordinator), Error> {
         let shape = self.shape()?;
         let pusher = self.pusher_geometry()?;
         let (obstacles, bounds) = self.obstacle_polygons().map_err(Error::InvalidTask)?;
@@ -366,7 +369,7 @@ impl Scenario {
             seed: self.seed,
             ..PlantParams::default()
         };
-        let mut sim = SimWorld::new(SimConfig {
+        let sim = SimWorld::new(SimConfig {
             shape: shape.clone(),
             pusher,
             plant,
@@ -378,20 +381,30 @@ impl Scenario {
             dropouts: self.dropouts.clone(),
             mismatch: self.mismatch.resolve().map_err(Error::Config)?,
         })?;
-        let target = match self.target.theta {
-            Some(theta) => Target::Pose(Pose2::new(self.target.x, self.target.y, theta)?),
-            None => Target::Position(Vector2::new(self.target.x, self.target.y)),
-        };
-        let config = self.coordinator_config().map_err(Error::Config)?;
+        let target = self.target()?;
         let h = sim.handles();
-        let tolerance = config.target_tolerance;
-        let mut coordinator = Coordinator::new(
+        let coordinator = Coordinator::new(
             PushingTask { shape, target },
-            config,
+            self.coordinator_config().map_err(Error::Config)?,
             h.robot,
             h.localization,
             h.obstacles,
         )?;
+        Ok((sim, coordinator))
+    }
+
+    /// [`Scenario::run`], calling `hook` after every tree tick with the time, the coordinator,
+    /// the simulated world and the tick's events (for studies that look over its shoulder).
+    pub fn run_with(
+        &self,
+        mut progress: impl FnMut(f64, &str, f64),
+        mut hook: impl FnMut(f64, &Coordinator, &SimWorld, &[CoordinatorEvent]),
+    ) -> Result<Episode, Error> {
+        let (mut sim, mut coordinator) = self.build()?;
+        let tolerance = self
+            .coordinator_config()
+            .map_err(Error::Config)?
+            .target_tolerance;
         let mut log = RunLog {
             target: Some((Vector2::new(self.target.x, self.target.y), tolerance)),
             ..RunLog::default()
@@ -410,7 +423,7 @@ impl Scenario {
                 }
             }
             if let Some(status) = report.status {
-                hook(t, &coordinator, &sim);
+                hook(t, &coordinator, &sim, &pending_events);
                 let (robot, object) = coordinator.poses();
                 let u = sim.command();
                 log.records.push(RunRecord {

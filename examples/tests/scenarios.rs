@@ -282,7 +282,7 @@ fn a_scenario_file_describes_another_robot_box_and_settings_for_every_consumer()
     let e = s
         .run_with(
             |_, _, _| {},
-            |_, c, _| {
+            |_, c, _, _| {
                 seen.get_or_insert_with(|| {
                     let contact = c.contacts().iter().flatten().next().unwrap();
                     (

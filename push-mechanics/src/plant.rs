@@ -334,6 +334,48 @@ impl QuasiStaticPlant {
         Ok(())
     }
 
+    /// Puts robot and object at `robot` and `object` (world frame) at rest, as a study
+    /// does to start from a chosen state (e.g. the robot placed in contact with a displaced
+    /// object). Fails, leaving both in place, on an invalid pose or if the two overlap each
+    /// other or an obstacle.
+    ///
+    /// ```
+    /// use push_mechanics::*;
+    /// let shape = ObjectShape::square(0.09)?;
+    /// let pusher = PusherGeometry::turtlebot3_burger();
+    /// let mut plant = QuasiStaticPlant::new(shape.clone(), pusher.clone(), PlantParams::default(),
+    ///     Pose2::new(-1.0, 0.0, 0.0)?, Pose2::new(0.5, 0.0, 0.0)?)?;
+    /// let object = Pose2::new(0.2, 0.1, 0.3)?;
+    /// let robot = ideal_robot_pose(object, &shape, 2, &pusher)?;
+    /// plant.place(robot, object)?;
+    /// assert_eq!((plant.robot(), plant.object()), (robot, object));
+    /// assert!(plant.place(object, object).is_err()); // overlapping
+    /// # Ok::<(), push_mechanics::Error>(())
+    /// ```
+    pub fn place(&mut self, robot: Pose2, object: Pose2) -> Result<(), Error> {
+        let mut placed = self.clone();
+        placed.robot = robot.validated()?;
+        placed.object = object.validated()?;
+        placed.place_bodies();
+        if penetration(&placed.robot_world, &placed.object_world) > MARGIN {
+            return Err(Error::Overlap("the robot"));
+        }
+        for body in [&placed.robot_world, &placed.object_world] {
+            if placed
+                .obstacles
+                .iter()
+                .any(|o| overlap(&o.vertices, body, 0.0))
+            {
+                return Err(Error::Overlap("an obstacle"));
+            }
+        }
+        placed.velocity = Unicycle::STOP;
+        placed.contact = ContactState::default();
+        placed.last_mode = None;
+        *self = placed;
+        Ok(())
+    }
+
     /// Shoves the object with a hand: from `start` for `duration` seconds (plant time) its
     /// centre moves at `velocity` (m/s, world frame) and it turns at `omega` (rad/s),
     /// whatever the robot does, except that it stops short of the robot and of obstacles.

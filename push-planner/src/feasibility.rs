@@ -36,11 +36,25 @@ impl CollisionWorld {
         path: &DubinsPath,
         sampling: Sampling,
     ) -> Option<f64> {
-        let margin = if sampling.guaranteed_gap {
+        self.path_clearance_violation(footprint, path, sampling, 0.0)
+    }
+
+    /// [`CollisionWorld::path_collision`] with a required clearance: the arc length of the
+    /// first checked pose where `footprint` comes within `clearance` (m) of an obstacle or
+    /// the map's edge, or `None` if it keeps that clearance all along.
+    pub fn path_clearance_violation(
+        &self,
+        footprint: &Footprint,
+        path: &DubinsPath,
+        sampling: Sampling,
+        clearance: f64,
+    ) -> Option<f64> {
+        let gap = if sampling.guaranteed_gap {
             0.5 * sampling.step * (1.0 + footprint.radius() / path.rho())
         } else {
             0.0
         };
+        let margin = gap + clearance;
         let length = path.length();
         let n = (length / sampling.step).ceil();
         if n.is_nan() || n > MAX_PATH_CHECKS as f64 {
@@ -95,6 +109,10 @@ pub struct FeasibilityConfig {
     /// The on-reference tube tested before the Dubins paths (`None`: the paper's Alg. 1
     /// alone, the default).
     pub tube: Option<ReferenceTube>,
+    /// Clearance (m) every checked pose of a candidate path must keep from obstacles and
+    /// the map's edge: 0, the authors' (touching is free). The knob that trades Alg. 1's
+    /// false negatives against its false positives (`table1`'s curves sweep it).
+    pub clearance: f64,
 }
 
 impl Default for FeasibilityConfig {
@@ -103,6 +121,7 @@ impl Default for FeasibilityConfig {
             sampling: Sampling::default(),
             lookahead: 0.25,
             tube: None,
+            clearance: 0.0,
         }
     }
 }
@@ -213,6 +232,12 @@ impl FeasibilityChecker {
                 value: config.sampling.step,
             });
         }
+        if !(config.clearance.is_finite() && (0.0..=1.0).contains(&config.clearance)) {
+            return Err(Error::BadStep {
+                what: "clearance",
+                value: config.clearance,
+            });
+        }
         if let Some(t) = config.tube {
             if !(t.distance.is_finite()
                 && t.distance >= 0.0
@@ -287,7 +312,12 @@ impl FeasibilityChecker {
             let goal = model.robot_pose(samples[index].state);
             let path = DubinsPath::shortest(robot, goal, self.radius)?;
             if world
-                .path_collision(&self.footprint, &path, self.config.sampling)
+                .path_clearance_violation(
+                    &self.footprint,
+                    &path,
+                    self.config.sampling,
+                    self.config.clearance,
+                )
                 .is_none()
             {
                 return Ok(Feasibility::Feasible {

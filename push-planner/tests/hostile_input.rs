@@ -251,13 +251,14 @@ proptest! {
     /// Alg. 1's settings over the whole f64 range.
     #[test]
     fn feasibility_config_over_the_whole_f64_range(
-        radius in any_f64(), step in any_f64(), lookahead in any_f64(),
+        radius in any_f64(), step in any_f64(), lookahead in any_f64(), clearance in any_f64(),
     ) {
         let config = FeasibilityConfig {
-            lookahead, sampling: Sampling { step, guaranteed_gap: true }, tube: None,
+            lookahead, sampling: Sampling { step, guaranteed_gap: true }, tube: None, clearance,
         };
         if FeasibilityChecker::new(&contact(), radius, config).is_ok() {
             prop_assert!(radius.is_finite() && radius >= 0.40 && step >= 1e-4);
+            prop_assert!((0.0..=1.0).contains(&clearance));
         }
     }
 }

@@ -263,6 +263,35 @@ proptest! {
         }
     }
 
+    /// Alg. 1's clearance is a threshold: feasible at a clearance means feasible at any
+    /// smaller one, and the reported path keeps that clearance at every checked pose.
+    #[test]
+    fn alg1_clearance_is_monotone_and_kept(
+        x in -0.6f64..0.1, y in 0.3f64..0.7, th in -0.4f64..0.4,
+        dx in -0.1f64..0.1, dy in -0.1f64..0.1, dth in -0.6f64..0.6,
+    ) {
+        let shape = ObjectShape::square(0.09).unwrap();
+        let world = CollisionWorld::authors_arena();
+        let reference = reference_from(Pose2::new(x, y, th).unwrap(), 0.0, 120);
+        let contact = push_mechanics::SideContact::new(&shape, 2, &PusherGeometry::turtlebot3_burger(), 0.2).unwrap();
+        let object = Pose2::new(x + dx, y + dy, th + dth).unwrap();
+        let mut was_feasible = true;
+        for clearance in [0.0, 0.01, 0.03, 0.1] {
+            let config = FeasibilityConfig { clearance, ..FeasibilityConfig::default() };
+            let checker = FeasibilityChecker::new(&contact, 0.47, config).unwrap();
+            let verdict = checker.check(&reference, object, &world).unwrap();
+            prop_assert!(was_feasible || !verdict.is_feasible(), "feasible at {} only", clearance);
+            was_feasible = verdict.is_feasible();
+            if let Feasibility::Feasible { path, .. } = verdict {
+                let steps = (path.length() / 0.1).ceil() as usize;
+                for i in 0..=steps {
+                    let pose = path.sample((i as f64 * 0.1).min(path.length()));
+                    prop_assert!(world.clearance(checker.footprint(), pose) >= clearance - 1e-9);
+                }
+            }
+        }
+    }
+
     /// With the guaranteed gap, a path judged free is free at 1 mm sampling too.
     #[test]
     fn guaranteed_gap_misses_nothing(x in -0.6f64..2.1, y in -0.9f64..1.4, th in -3.1f64..3.1, gx in -0.6f64..2.1, gy in -0.9f64..1.4, gth in -3.1f64..3.1) {

@@ -1,0 +1,238 @@
+//! The study's pictures (SVG): rates with intervals as bars, FN against FP as curves, and
+//! FN against the mismatch level.
+
+/// A row of a bar chart: name, note, one `(rate, low, high)` per series.
+pub type BarRow = (String, String, Vec<(f64, f64, f64)>);
+
+/// A line of the sensitivity chart: name, `(level, rate, low, high)` per level.
+pub type Line = (String, Vec<(f64, f64, f64, f64)>);
+
+/// A bar per series for each row, with its 95 % interval and value.
+pub fn bars(title: &str, series: &[&str], rows: &[BarRow]) -> String {
+    const BAR: f64 = 34.0;
+    let group = (BAR + 6.0) * series.len() as f64 + 30.0;
+    let (left, plot_h, top) = (60.0, 260.0, 56.0);
+    let w = (left + group.max(150.0) * rows.len() as f64 + 20.0).max(720.0);
+    let group = group.max(150.0);
+    let h = top + plot_h + 70.0;
+    let y = |p: f64| top + plot_h * (1.0 - p);
+    const COLOURS: [&str; 4] = ["#1f77b4", "#9ecae1", "#d62728", "#2ca02c"];
+    let mut s = header(w, h, title);
+    for (k, name) in series.iter().enumerate() {
+        let x = left + 230.0 * k as f64;
+        s += &format!(
+            r##"<rect x="{x:.1}" y="30" width="14" height="12" fill="{}"/><text x="{:.1}" y="40" fill="#222">{name}</text>"##,
+            COLOURS[k % 4],
+            x + 20.0
+        );
+    }
+    s += &grid(left, w - 20.0, &y, "");
+    for (i, (name, note, values)) in rows.iter().enumerate() {
+        let x0 = left + 12.0 + i as f64 * group;
+        for (j, v) in values.iter().enumerate() {
+            let x = x0 + j as f64 * (BAR + 6.0);
+            if v.0.is_nan() {
+                s += &format!(
+                    r##"<text x="{:.1}" y="{:.1}" text-anchor="middle" fill="#999">n/a</text>"##,
+                    x + BAR / 2.0,
+                    y(0.0) - 4.0
+                );
+                continue;
+            }
+            s += &format!(
+                r#"<rect x="{x:.1}" y="{:.1}" width="{BAR}" height="{:.1}" fill="{}"/>"#,
+                y(v.0).min(y(0.0) - 1.5),
+                (plot_h * v.0).max(1.5),
+                COLOURS[j % 4]
+            );
+            s += &format!(
+                r##"<line x1="{0:.1}" y1="{1:.1}" x2="{0:.1}" y2="{2:.1}" stroke="#000"/><text x="{0:.1}" y="{3:.1}" text-anchor="middle" font-size="10" fill="#222">{4:.0}</text>"##,
+                x + BAR / 2.0,
+                y(v.1),
+                y(v.2),
+                y(v.2) - 4.0,
+                v.0 * 100.0
+            );
+        }
+        let mid = x0 + (group - 30.0) / 2.0;
+        s += &format!(
+            r##"<text x="{mid:.1}" y="{:.1}" text-anchor="middle" fill="#222">{}</text><text x="{mid:.1}" y="{:.1}" text-anchor="middle" font-size="10" fill="#666">{}</text>"##,
+            y(0.0) + 20.0,
+            escape(name),
+            y(0.0) + 36.0,
+            escape(note)
+        );
+    }
+    s + "</svg>\n"
+}
+
+/// One curve per condition: `(name, points (FP, FN, knob), operating point's index)`.
+pub type Curve = (String, Vec<(f64, f64, f64)>, Option<usize>);
+
+/// FN per check (y) against FP per check (x) for each condition as its knob sweeps; the
+/// operating point is the larger marker, labelled with its knob.
+pub fn curves(title: &str, curves: &[Curve]) -> String {
+    const PALETTE: [&str; 7] = [
+        "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
+    ];
+    let (left, top, size) = (70.0, 50.0, 420.0);
+    let (w, h) = (left + size + 300.0, top + size + 60.0);
+    let x = |p: f64| left + size * p;
+    let y = |p: f64| top + size * (1.0 - p);
+    let mut s = header(w, h, title);
+    s += &grid(left, left + size, &y, "FN");
+    for p in [0.0, 0.25, 0.5, 0.75, 1.0] {
+        s += &format!(
+            r##"<line x1="{0:.1}" y1="{1:.1}" x2="{0:.1}" y2="{2:.1}" stroke="#e5e5e5"/><text x="{0:.1}" y="{3:.1}" text-anchor="middle" fill="#333">{4:.0} %</text>"##,
+            x(p),
+            top,
+            top + size,
+            top + size + 16.0,
+            p * 100.0
+        );
+    }
+    s += &format!(
+        r##"<text x="{:.1}" y="{:.1}" text-anchor="middle" fill="#222">false positives per check (truly infeasible judged feasible)</text>"##,
+        left + size / 2.0,
+        top + size + 36.0
+    );
+    for (i, (name, points, op)) in curves.iter().enumerate() {
+        let colour = PALETTE[i % PALETTE.len()];
+        let pts: Vec<String> = points
+            .iter()
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
+            .map(|p| format!("{:.1},{:.1}", x(p.0), y(p.1)))
+            .collect();
+        s += &format!(
+            r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="1.5"/>"#,
+            pts.join(" ")
+        );
+        for (j, p) in points.iter().enumerate() {
+            if !(p.0.is_finite() && p.1.is_finite()) {
+                continue;
+            }
+            let r = if Some(j) == *op { 6.0 } else { 2.5 };
+            s += &format!(
+                r#"<circle cx="{:.1}" cy="{:.1}" r="{r}" fill="{colour}"/>"#,
+                x(p.0),
+                y(p.1)
+            );
+        }
+        let ly = top + 10.0 + 20.0 * i as f64;
+        let knob = op.and_then(|o| points.get(o)).map(|p| p.2);
+        s += &format!(
+            r##"<circle cx="{:.1}" cy="{:.1}" r="6" fill="{colour}"/><text x="{:.1}" y="{:.1}" fill="#222">{}{}</text>"##,
+            left + size + 20.0,
+            ly,
+            left + size + 32.0,
+            ly + 4.0,
+            escape(name),
+            knob.map_or(String::new(), |k| format!(" (at {k})"))
+        );
+    }
+    s += &format!(
+        r##"<text x="{:.1}" y="{:.1}" font-size="10" fill="#666">large marker: operating point</text>"##,
+        left + size + 20.0,
+        top + 10.0 + 20.0 * curves.len() as f64
+    );
+    s + "</svg>\n"
+}
+
+/// FN (y) against the mismatch level (x) per condition.
+pub fn sensitivity(title: &str, lines: &[Line]) -> String {
+    const PALETTE: [&str; 7] = [
+        "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
+    ];
+    let (left, top, pw, ph) = (70.0, 50.0, 420.0, 300.0);
+    let (w, h) = (left + pw + 260.0, top + ph + 60.0);
+    let max_level = lines
+        .iter()
+        .flat_map(|l| l.1.iter().map(|p| p.0))
+        .fold(1.0, f64::max);
+    let x = |l: f64| left + pw * l / max_level;
+    let y = |p: f64| top + ph * (1.0 - p);
+    let mut s = header(w, h, title);
+    s += &grid(left, left + pw, &y, "FN");
+    for l in 0..=(max_level.round() as usize) {
+        s += &format!(
+            r##"<text x="{:.1}" y="{:.1}" text-anchor="middle" fill="#333">{l}×</text>"##,
+            x(l as f64),
+            top + ph + 16.0
+        );
+    }
+    s += &format!(
+        r##"<text x="{:.1}" y="{:.1}" text-anchor="middle" fill="#222">mismatch level (0: ideal, 1: the profile, 2: twice it)</text>"##,
+        left + pw / 2.0,
+        top + ph + 36.0
+    );
+    for (i, (name, points)) in lines.iter().enumerate() {
+        let colour = PALETTE[i % PALETTE.len()];
+        let dx = 3.0 * (i as f64 - lines.len() as f64 / 2.0);
+        let pts: Vec<String> = points
+            .iter()
+            .filter(|p| p.1.is_finite())
+            .map(|p| format!("{:.1},{:.1}", x(p.0) + dx, y(p.1)))
+            .collect();
+        s += &format!(
+            r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="1.5"/>"#,
+            pts.join(" ")
+        );
+        for p in points.iter().filter(|p| p.1.is_finite()) {
+            s += &format!(
+                r#"<line x1="{0:.1}" y1="{1:.1}" x2="{0:.1}" y2="{2:.1}" stroke="{colour}"/><circle cx="{0:.1}" cy="{3:.1}" r="3" fill="{colour}"/>"#,
+                x(p.0) + dx,
+                y(p.2),
+                y(p.3),
+                y(p.1)
+            );
+        }
+        let ly = top + 10.0 + 20.0 * i as f64;
+        s += &format!(
+            r##"<circle cx="{:.1}" cy="{ly:.1}" r="5" fill="{colour}"/><text x="{:.1}" y="{:.1}" fill="#222">{}</text>"##,
+            left + pw + 20.0,
+            left + pw + 32.0,
+            ly + 4.0,
+            escape(name)
+        );
+    }
+    s + "</svg>\n"
+}
+
+fn header(w: f64, h: f64, title: &str) -> String {
+    format!(
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" font-family="Helvetica, Arial, sans-serif" font-size="12"><rect width="100%" height="100%" fill="white"/><text x="10" y="20" font-size="14">{}</text>"##,
+        escape(title)
+    )
+}
+
+/// Horizontal lines at 0–100 % with their labels, `axis` written beside them.
+fn grid(x0: f64, x1: f64, y: &dyn Fn(f64) -> f64, axis: &str) -> String {
+    let mut s = String::new();
+    for p in [0.0, 0.25, 0.5, 0.75, 1.0] {
+        s += &format!(
+            r##"<line x1="{x0}" y1="{0:.1}" x2="{x1:.1}" y2="{0:.1}" stroke="#e5e5e5"/><text x="{1:.1}" y="{2:.1}" text-anchor="end" fill="#333">{3:.0} %</text>"##,
+            y(p),
+            x0 - 6.0,
+            y(p) + 4.0,
+            p * 100.0
+        );
+    }
+    if !axis.is_empty() {
+        s += &format!(
+            r##"<text x="14" y="{:.1}" fill="#222" transform="rotate(-90 14 {:.1})" text-anchor="middle">{axis}</text>"##,
+            y(0.5),
+            y(0.5)
+        );
+    }
+    s += &format!(
+        r##"<line x1="{x0}" y1="{0:.1}" x2="{x1:.1}" y2="{0:.1}" stroke="#333"/>"##,
+        y(0.0)
+    );
+    s
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
