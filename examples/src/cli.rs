@@ -163,6 +163,11 @@ pub struct Table1Cli {
     /// 0: free over the whole horizon)
     #[arg(long, value_name = "NC", default_value_t = 10, value_parser = clap::value_parser!(u64).range(0..=1000))]
     pub control_horizon: u64,
+    /// Driving mode: the MPC condition's convergence tolerance (m; the paper's test passes a
+    /// prediction ending this close to the reference). Designed and shadow modes sweep their
+    /// own knob instead
+    #[arg(long, value_name = "M", default_value_t = 0.01, value_parser = tolerance)]
+    pub mpc_tolerance: f64,
     /// Also run at mismatch levels 0 and 2 and draw FN against the level
     #[arg(long, conflicts_with = "merge")]
     pub sensitivity: bool,
@@ -184,6 +189,15 @@ pub struct Table1Cli {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub out: OutArgs,
+}
+
+fn tolerance(s: &str) -> Result<f64, String> {
+    let v: f64 = s.parse().map_err(|_| format!("'{s}' is not a number"))?;
+    if v.is_finite() && (0.0..=1.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("{v} is not in [0, 1] m"))
+    }
 }
 
 /// The `table1` study's modes.
@@ -339,6 +353,25 @@ mod tests {
         assert!(parse(&["t", "--merge", "a.csv", "--trials", "3"]).is_err());
         let m = parse(&["t", "--merge", "a.csv", "b.csv"]).unwrap();
         assert_eq!(m.merge.len(), 2);
+        let d = parse(&["t"]).unwrap();
+        assert_eq!(
+            (d.mode, d.check_every, d.states, d.control_horizon),
+            (Table1Mode::Designed, 1, 20, 10)
+        );
+        assert_eq!(
+            parse(&["t", "--mode", "driving"]).unwrap().mode,
+            Table1Mode::Driving
+        );
+        for bad in [
+            &["t", "--mode", "both"][..],
+            &["t", "--states", "0"],
+            &["t", "--control-horizon", "-1"],
+            &["t", "--sensitivity", "--merge", "a.csv"],
+            &["t", "--mpc-tolerance", "NaN"],
+            &["t", "--mpc-tolerance", "-0.1"],
+        ] {
+            assert!(parse(bad).is_err(), "{bad:?}");
+        }
     }
 
     #[test]

@@ -12,8 +12,8 @@ pub fn bars(title: &str, series: &[&str], rows: &[BarRow]) -> String {
     const BAR: f64 = 34.0;
     let group = (BAR + 6.0) * series.len() as f64 + 30.0;
     let (left, plot_h, top) = (60.0, 260.0, 56.0);
-    let w = (left + group.max(150.0) * rows.len() as f64 + 20.0).max(720.0);
-    let group = group.max(150.0);
+    let w = (left + group.max(175.0) * rows.len() as f64 + 20.0).max(720.0);
+    let group = group.max(175.0);
     let h = top + plot_h + 70.0;
     let y = |p: f64| top + plot_h * (1.0 - p);
     const COLOURS: [&str; 4] = ["#1f77b4", "#9ecae1", "#d62728", "#2ca02c"];
@@ -55,19 +55,25 @@ pub fn bars(title: &str, series: &[&str], rows: &[BarRow]) -> String {
             );
         }
         let mid = x0 + (group - 30.0) / 2.0;
+        // A parenthetical goes on the note's line, so neighbouring labels never meet.
+        let (name, note) = match name.split_once(" (") {
+            Some((a, b)) => (a.to_string(), format!("({b} · {note}")),
+            None => (name.clone(), note.clone()),
+        };
         s += &format!(
             r##"<text x="{mid:.1}" y="{:.1}" text-anchor="middle" fill="#222">{}</text><text x="{mid:.1}" y="{:.1}" text-anchor="middle" font-size="10" fill="#666">{}</text>"##,
             y(0.0) + 20.0,
-            escape(name),
+            escape(&name),
             y(0.0) + 36.0,
-            escape(note)
+            escape(&note)
         );
     }
     s + "</svg>\n"
 }
 
-/// One curve per condition: `(name, points (FP, FN, knob), operating point's index)`.
-pub type Curve = (String, Vec<(f64, f64, f64)>, Option<usize>);
+/// One curve per condition: `(name, knob, points (FP, FN, knob value), operating point's
+/// index)`.
+pub type Curve = (String, String, Vec<(f64, f64, f64)>, Option<usize>);
 
 /// FN per check (y) against FP per check (x) for each condition as its knob sweeps; the
 /// operating point is the larger marker, labelled with its knob.
@@ -76,11 +82,11 @@ pub fn curves(title: &str, curves: &[Curve]) -> String {
         "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
     ];
     let (left, top, size) = (70.0, 50.0, 420.0);
-    let (w, h) = (left + size + 300.0, top + size + 60.0);
+    let (w, h) = (left + size + 330.0, top + size + 60.0);
     let x = |p: f64| left + size * p;
     let y = |p: f64| top + size * (1.0 - p);
     let mut s = header(w, h, title);
-    s += &grid(left, left + size, &y, "FN");
+    s += &grid(left, left + size, &y, "false negatives per check");
     for p in [0.0, 0.25, 0.5, 0.75, 1.0] {
         s += &format!(
             r##"<line x1="{0:.1}" y1="{1:.1}" x2="{0:.1}" y2="{2:.1}" stroke="#e5e5e5"/><text x="{0:.1}" y="{3:.1}" text-anchor="middle" fill="#333">{4:.0} %</text>"##,
@@ -96,7 +102,7 @@ pub fn curves(title: &str, curves: &[Curve]) -> String {
         left + size / 2.0,
         top + size + 36.0
     );
-    for (i, (name, points, op)) in curves.iter().enumerate() {
+    for (i, (name, knob, points, op)) in curves.iter().enumerate() {
         let colour = PALETTE[i % PALETTE.len()];
         let pts: Vec<String> = points
             .iter()
@@ -118,22 +124,25 @@ pub fn curves(title: &str, curves: &[Curve]) -> String {
                 y(p.1)
             );
         }
-        let ly = top + 10.0 + 20.0 * i as f64;
-        let knob = op.and_then(|o| points.get(o)).map(|p| p.2);
+        let ly = top + 10.0 + 34.0 * i as f64;
+        let at = op
+            .and_then(|o| points.get(o))
+            .map_or(String::new(), |p| format!(", operating point {}", p.2));
         s += &format!(
-            r##"<circle cx="{:.1}" cy="{:.1}" r="6" fill="{colour}"/><text x="{:.1}" y="{:.1}" fill="#222">{}{}</text>"##,
+            r##"<circle cx="{:.1}" cy="{ly:.1}" r="6" fill="{colour}"/><text x="{:.1}" y="{:.1}" fill="#222">{}</text><text x="{:.1}" y="{:.1}" font-size="10" fill="#666">knob: {}{at}</text>"##,
             left + size + 20.0,
-            ly,
             left + size + 32.0,
             ly + 4.0,
             escape(name),
-            knob.map_or(String::new(), |k| format!(" (at {k})"))
+            left + size + 32.0,
+            ly + 17.0,
+            escape(knob),
         );
     }
     s += &format!(
-        r##"<text x="{:.1}" y="{:.1}" font-size="10" fill="#666">large marker: operating point</text>"##,
+        r##"<text x="{:.1}" y="{:.1}" font-size="10" fill="#666">large marker: operating point (the paper's for its conditions)</text>"##,
         left + size + 20.0,
-        top + 10.0 + 20.0 * curves.len() as f64
+        top + 10.0 + 34.0 * curves.len() as f64
     );
     s + "</svg>\n"
 }

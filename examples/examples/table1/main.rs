@@ -175,7 +175,7 @@ fn report_checks(
             points.push((r.fp_check.wilson.0, r.fn_check.wilson.0, x));
         }
         let op = c.sweep.iter().position(|&x| x == c.operating);
-        curves.push((format!("{} — {}", c.name, c.knob), points, op));
+        curves.push((c.name.to_string(), c.knob.to_string(), points, op));
     }
     let svg = charts::curves(
         &format!("FN against FP per check as each condition's knob sweeps ({mode:?} mode)"),
@@ -357,6 +357,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             seed: cli.seed,
             mismatch: base.scaled(level)?,
             control_horizon: (cli.control_horizon > 0).then_some(cli.control_horizon as usize),
+            mpc_tolerance: cli.mpc_tolerance,
             check_every: cli.check_every as usize,
             states: cli.states as usize,
         })
@@ -415,6 +416,7 @@ mod tests {
             seed: 5,
             mismatch: MismatchSpec::default(),
             control_horizon: Some(10),
+            mpc_tolerance: 0.01,
             check_every: 10,
             states: 4,
         }
@@ -450,6 +452,11 @@ mod tests {
             assert!((r.fp_check.wilson.0 - 1.0).abs() < 1e-12);
             assert_eq!(r.no_verdict, 1);
         }
+        // Values with no short decimal form, and equal start and end distances, survive the
+        // CSV exactly (a rounded CSV flipped d1 < d0 verdicts in a merge).
+        checks[1].mpc[0] = Some((0.1 + 0.2, 1.0 / 3.0));
+        checks[1].mpc[1] = Some((1.0 / 3.0, 1.0 / 3.0 + 1e-12));
+        checks[1].tube = f64::INFINITY;
         let path = std::env::temp_dir().join(format!("table1_roundtrip{}.csv", std::process::id()));
         let path = path.to_string_lossy().to_string();
         std::fs::write(&path, study::csv(&checks)).unwrap();

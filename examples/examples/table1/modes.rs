@@ -21,6 +21,8 @@ pub struct Settings {
     pub mismatch: MismatchSpec,
     /// The MPC conditions' control horizon (`None`: inputs free).
     pub control_horizon: Option<usize>,
+    /// Driving: the MPC condition's convergence tolerance (m).
+    pub mpc_tolerance: f64,
     /// Shadow: check every this many ticks.
     pub check_every: usize,
     /// Designed: states per episode.
@@ -171,6 +173,7 @@ pub fn driving_trial(trial: u64, driver: usize, s: &Settings) -> Result<DrivenRu
             scenario.feasibility = "mpc".into();
             c.mpc_horizon = n;
             c.mpc_control_horizon = s.control_horizon.map(|nc| nc.min(n));
+            c.convergence.tolerance = s.mpc_tolerance;
         }
         Driver::TubeDubins => {}
     }

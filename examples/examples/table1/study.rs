@@ -131,6 +131,17 @@ pub const CONDITIONS: [Condition; 7] = [
     },
 ];
 
+/// `f` for each side that can be pushed (`None` for the others), or the first error.
+pub fn per_side<T, E>(
+    contacts: &[Option<SideContact>],
+    f: impl Fn(&SideContact) -> Result<T, E>,
+) -> Result<Vec<Option<T>>, E> {
+    contacts
+        .iter()
+        .map(|c| c.as_ref().map(&f).transpose())
+        .collect()
+}
+
 /// The conditions' machinery for one task, prepared once per trial.
 pub struct Judges {
     contacts: Vec<Option<SideContact>>,
@@ -150,46 +161,32 @@ impl Judges {
         control_horizon: Option<usize>,
         obstacles: Vec<push_mechanics::ConvexPolygon>,
     ) -> Result<Self, Box<dyn std::error::Error>> {
-        let alg1 = contacts
-            .iter()
-            .map(|c| {
-                c.as_ref()
-                    .map(|c| {
-                        CLEARANCES
-                            .iter()
-                            .map(|&clearance| {
-                                let config = FeasibilityConfig {
-                                    clearance,
-                                    ..FeasibilityConfig::default()
-                                };
-                                FeasibilityChecker::new(c, radius, config)
-                            })
-                            .collect::<Result<Vec<_>, _>>()
-                    })
-                    .transpose()
-            })
-            .collect::<Result<_, _>>()?;
-        let mpc = contacts
-            .iter()
-            .map(|c| {
-                c.as_ref()
-                    .map(|c| {
-                        HORIZONS
-                            .iter()
-                            .map(|&n| {
-                                let b = MpcConfig::builder().pushing(c).horizon(n);
-                                match control_horizon {
-                                    Some(nc) => b.control_horizon(nc.min(n)),
-                                    None => b,
-                                }
-                                .build()
-                                .and_then(LtvMpc::new)
-                            })
-                            .collect::<Result<Vec<_>, _>>()
-                    })
-                    .transpose()
-            })
-            .collect::<Result<_, _>>()?;
+        let alg1 = per_side(contacts, |c| {
+            CLEARANCES
+                .iter()
+                .map(|&clearance| {
+                    let config = FeasibilityConfig {
+                        clearance,
+                        ..FeasibilityConfig::default()
+                    };
+                    FeasibilityChecker::new(c, radius, config)
+                })
+                .collect::<Result<Vec<_>, _>>()
+        })?;
+        let mpc = per_side(contacts, |c| {
+            HORIZONS
+                .iter()
+                .map(|&n| {
+                    let b = MpcConfig::builder().pushing(c).horizon(n);
+                    match control_horizon {
+                        Some(nc) => b.control_horizon(nc.min(n)),
+                        None => b,
+                    }
+                    .build()
+                    .and_then(LtvMpc::new)
+                })
+                .collect::<Result<Vec<_>, _>>()
+        })?;
         Ok(Judges {
             contacts: contacts.to_vec(),
             alg1,
@@ -295,7 +292,9 @@ impl Judges {
 /// The checks as CSV: one line each, verdict inputs and truth (`S`: none).
 pub fn csv(checks: &[Check]) -> String {
     let b = |v: bool| if v { "1" } else { "0" };
-    let opt = |v: Option<f64>| v.map_or("S".to_string(), |x| format!("{x:.6}"));
+    // Shortest round-trip form: a merge must give the verdicts of the run (d1 < d0 at
+    // equality to six decimals flipped 2.7 % of the FP verdicts when rounded).
+    let opt = |v: Option<f64>| v.map_or("S".to_string(), |x| format!("{x}"));
     let mut out = String::from(
         "trial,t,alg1_0mm,alg1_5mm,alg1_10mm,alg1_20mm,alg1_30mm,tube,mpc25_d0,mpc25_d1,mpc50_d0,mpc50_d1,mpc75_d0,mpc75_d1,mpc25_clearance,mpc50_clearance,mpc75_clearance,truth,contact_lost\n",
     );
@@ -308,7 +307,7 @@ pub fn csv(checks: &[Check]) -> String {
             .collect();
         let clearance: Vec<String> = c.clearance.iter().map(|&x| opt(x)).collect();
         out += &format!(
-            "{},{:.1},{},{:.6},{},{},{},{}\n",
+            "{},{:.1},{},{},{},{},{},{}\n",
             c.trial,
             c.t,
             alg1.join(","),

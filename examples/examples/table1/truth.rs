@@ -16,6 +16,7 @@
 //! every rollout's MPC failed has no truth; one whose every failing rollout lost contact is
 //! marked (`contact_lost`).
 
+use crate::study::per_side;
 use push_mechanics::{
     proper_contact, Actuator, ContactTolerance, ObjectShape, PusherGeometry, QuasiStaticPlant,
     ReferenceSample, ReferenceTrajectory, SideContact, Unicycle,
@@ -83,22 +84,12 @@ impl GroundTruth {
         Ok(GroundTruth {
             shape: any.shape().clone(),
             pusher: any.pusher().clone(),
-            rejoin: contacts
-                .iter()
-                .map(|c| {
-                    c.as_ref()
-                        .map(|c| FeasibilityChecker::new(c, radius, FeasibilityConfig::default()))
-                        .transpose()
-                })
-                .collect::<Result<_, _>>()?,
-            mpc: contacts
-                .iter()
-                .map(|c| {
-                    c.as_ref()
-                        .map(|c| Ok::<_, push_mpc::Error>([mpc(c, 25)?, mpc(c, 50)?]))
-                        .transpose()
-                })
-                .collect::<Result<_, _>>()?,
+            rejoin: per_side(contacts, |c| {
+                FeasibilityChecker::new(c, radius, FeasibilityConfig::default())
+            })?,
+            mpc: per_side(contacts, |c| {
+                Ok::<_, push_mpc::Error>([mpc(c, 25)?, mpc(c, 50)?])
+            })?,
             contacts: contacts.to_vec(),
             obstacles,
             actuator,
