@@ -41,7 +41,8 @@ impl CollisionWorld {
 
     /// [`CollisionWorld::path_collision`] with a required clearance: the arc length of the
     /// first checked pose where `footprint` comes within `clearance` (m) of an obstacle or
-    /// the map's edge, or `None` if it keeps that clearance all along.
+    /// the map's edge, or `None` if it keeps that clearance all along. A clearance that is
+    /// negative or not finite is answered `Some(0.0)` (refused, as an oversized path is).
     pub fn path_clearance_violation(
         &self,
         footprint: &Footprint,
@@ -49,6 +50,9 @@ impl CollisionWorld {
         sampling: Sampling,
         clearance: f64,
     ) -> Option<f64> {
+        if !(clearance.is_finite() && clearance >= 0.0) {
+            return Some(0.0);
+        }
         let gap = if sampling.guaranteed_gap {
             0.5 * sampling.step * (1.0 + footprint.radius() / path.rho())
         } else {

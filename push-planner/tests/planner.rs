@@ -282,6 +282,11 @@ proptest! {
             let verdict = checker.check(&reference, object, &world).unwrap();
             prop_assert!(was_feasible || !verdict.is_feasible(), "feasible at {} only", clearance);
             was_feasible = verdict.is_feasible();
+            if let Feasibility::Feasible { path, .. } = &verdict {
+                for bad in [f64::NAN, -0.01, f64::INFINITY] {
+                    prop_assert_eq!(world.path_clearance_violation(checker.footprint(), path, Sampling::default(), bad), Some(0.0));
+                }
+            }
             if let Feasibility::Feasible { path, .. } = verdict {
                 let steps = (path.length() / 0.1).ceil() as usize;
                 for i in 0..=steps {

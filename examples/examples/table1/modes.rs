@@ -153,7 +153,8 @@ pub struct DrivenRun {
     /// Replans the condition started (Alg. 1 or the prediction said infeasible).
     pub replans: usize,
     /// …of which the truth judged these, up to the first unnecessary one (the trial's FN
-    /// is decided then; later replans are counted but not rolled out).
+    /// is decided then; later replans are counted but not rolled out). A replan of a plan
+    /// that was never pushed (its reference not yet tracked) is counted, not judged.
     pub judged: usize,
     /// When the first unnecessary replan started (s): the truth found the plan feasible.
     pub unnecessary_at: Option<f64>,
