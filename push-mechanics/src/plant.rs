@@ -18,6 +18,29 @@ pub struct PoseNoise {
     pub heading: f64,
 }
 
+impl PoseNoise {
+    /// `pose` as a motion-capture system would report it: Gaussian noise drawn from `rng`
+    /// on x, y and the heading, in that order.
+    ///
+    /// ```
+    /// use push_mechanics::{Pose2, PoseNoise, SplitMix64};
+    /// let noise = PoseNoise { position: 0.002, heading: 0.02 };
+    /// let pose = Pose2::new(1.0, 2.0, 0.5)?;
+    /// let seen = noise.sample(pose, &mut SplitMix64::new(7));
+    /// assert_eq!(seen, noise.sample(pose, &mut SplitMix64::new(7))); // seeded
+    /// assert!(seen.distance(pose) < 0.02 && seen != pose);
+    /// assert_eq!(PoseNoise::default().sample(pose, &mut SplitMix64::new(7)), pose);
+    /// # Ok::<(), push_mechanics::Error>(())
+    /// ```
+    pub fn sample(&self, pose: Pose2, rng: &mut SplitMix64) -> Pose2 {
+        Pose2 {
+            x: pose.x + self.position * rng.gaussian(),
+            y: pose.y + self.position * rng.gaussian(),
+            theta: normalize_angle(pose.theta + self.heading * rng.gaussian()),
+        }
+    }
+}
+
 /// The plant's own physical parameters: they may differ from those the planner and the
 /// MPC assume (wrong friction, as in the paper's problem statement).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -403,13 +426,8 @@ impl QuasiStaticPlant {
     /// plus Gaussian noise of [`PlantParams::noise`], from the plant's seeded generator.
     pub fn measure(&mut self) -> (Pose2, Pose2) {
         let n = self.params.noise;
-        let noisy = |p: Pose2, rng: &mut SplitMix64| Pose2 {
-            x: p.x + n.position * rng.gaussian(),
-            y: p.y + n.position * rng.gaussian(),
-            theta: normalize_angle(p.theta + n.heading * rng.gaussian()),
-        };
-        let r = noisy(self.robot, &mut self.rng);
-        let o = noisy(self.object, &mut self.rng);
+        let r = n.sample(self.robot, &mut self.rng);
+        let o = n.sample(self.object, &mut self.rng);
         (r, o)
     }
 

@@ -6,7 +6,7 @@ use crate::study::{Check, Judges};
 use crate::truth::GroundTruth;
 use push_coordinator::{CoordinatorEvent, Disturbance, ReplanReason};
 use push_examples::{MismatchSpec, Scenario};
-use push_mechanics::{Actuator, Pose2, PoseNoise, ReferenceTrajectory, SideContact, SplitMix64};
+use push_mechanics::{Actuator, Pose2, ReferenceTrajectory, SideContact, SplitMix64};
 use std::io::IsTerminal;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -270,9 +270,10 @@ pub fn designed_episode(episode: u64, s: &Settings) -> Result<Vec<Check>, String
         .enumerate()
         .flat_map(|(a, act)| (0..act.trajectory.len()).map(move |k| (a, k)))
         .collect();
-    let noise = scenario.mismatch.resolve()?.noise.unwrap_or(scenario.noise);
+    // The simulated plant's noise (the mismatch's, if it sets one) and its robot at rest.
+    let noise = sim.plant().params().noise;
+    let actuator = sim.actuator();
     let world = coordinator.world();
-    let actuator = Actuator::new(scenario.mismatch.resolve()?, scenario.seed).map_err(|x| e(&x))?;
     let mut checks = Vec::new();
     let mut attempts = 0;
     while checks.len() < s.states && attempts < 50 * s.states {
@@ -298,8 +299,8 @@ pub fn designed_episode(episode: u64, s: &Settings) -> Result<Vec<Check>, String
             continue; // the box or the robot would be inside a wall
         }
         let (mr, mo) = (
-            measured(robot, noise, &mut rng),
-            measured(object, noise, &mut rng),
+            noise.sample(robot, &mut rng),
+            noise.sample(object, &mut rng),
         );
         let mut check = judges.judge((episode, checks.len() as f64), reference, k, mr, mo, world);
         let verdict = truth.judge(&plant, &actuator, reference, k, world);
@@ -308,15 +309,6 @@ pub fn designed_episode(episode: u64, s: &Settings) -> Result<Vec<Check>, String
         checks.push(check);
     }
     Ok(checks)
-}
-
-/// A motion-capture measurement of `pose`.
-fn measured(pose: Pose2, noise: PoseNoise, rng: &mut SplitMix64) -> Pose2 {
-    Pose2 {
-        x: pose.x + noise.position * rng.gaussian(),
-        y: pose.y + noise.position * rng.gaussian(),
-        theta: push_mechanics::normalize_angle(pose.theta + noise.heading * rng.gaussian()),
-    }
 }
 
 /// Runs `job` for every item on `threads` threads; the results in the items' order, so

@@ -114,7 +114,7 @@ impl GroundTruth {
             };
         };
         let (mut plant, mut actuator) = (plant.clone(), actuator.clone());
-        if !self.in_contact(&plant, side) {
+        if !in_contact(&self.shape, &self.pusher, &plant, side) {
             let object = plant.object();
             if plant.place(contact.robot_pose(object), object).is_err() {
                 // No room for the robot at the side: the plan cannot be followed.
@@ -151,18 +151,6 @@ impl GroundTruth {
             feasible: Some(false),
             contact_lost: outcomes.iter().all(|&r| r == Rollout::ContactLost),
         }
-    }
-
-    fn in_contact(&self, plant: &QuasiStaticPlant, side: usize) -> bool {
-        proper_contact(
-            plant.robot(),
-            plant.object(),
-            &self.shape,
-            side,
-            &self.pusher,
-            ContactTolerance::default(),
-        )
-        .is_ok_and(|c| c.is_proper())
     }
 
     /// Alg. 1's rejoin path from the true object pose as a reference (at the speed of the
@@ -242,16 +230,11 @@ impl GroundTruth {
             if driven.is_err() || hit {
                 return Some(Rollout::Collision);
             }
-            let proper = proper_contact(
-                p.robot(),
-                p.object(),
-                &self.shape,
-                side,
-                &self.pusher,
-                ContactTolerance::default(),
-            )
-            .is_ok_and(|c| c.is_proper());
-            lost = if proper { 0 } else { lost + 1 };
+            lost = if in_contact(&self.shape, &self.pusher, &p, side) {
+                0
+            } else {
+                lost + 1
+            };
             if lost > 5 {
                 return Some(Rollout::ContactLost);
             }
@@ -266,6 +249,24 @@ impl GroundTruth {
             Rollout::Deviated
         })
     }
+}
+
+/// Robot and object in proper contact on `side`, in the plant's true poses.
+fn in_contact(
+    shape: &ObjectShape,
+    pusher: &PusherGeometry,
+    plant: &QuasiStaticPlant,
+    side: usize,
+) -> bool {
+    proper_contact(
+        plant.robot(),
+        plant.object(),
+        shape,
+        side,
+        pusher,
+        ContactTolerance::default(),
+    )
+    .is_ok_and(|c| c.is_proper())
 }
 
 fn feasible() -> Truth {
