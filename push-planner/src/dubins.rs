@@ -58,8 +58,21 @@ impl DubinsWord {
     }
 }
 
+/// Rounding slack of the words' formulas: a squared length down to `-SQ_SLACK` is 0,
+/// and a turn within `ANGLE_SLACK` rad of a full circle is no turn. Between poses on one
+/// straight line or arc rounding leaves p² ≈ −1e-17 and arcs of −1e-8, which would drop
+/// the word or wrap to full circles (a 10 cm straight push came out as a 3 m loop).
+const SQ_SLACK: f64 = 1e-12;
+const ANGLE_SLACK: f64 = 1e-6;
+
+/// `x` in [0, 2π), a turn within [`ANGLE_SLACK`] of a full circle being none.
 fn mod2pi(x: f64) -> f64 {
-    x - 2.0 * PI * (x / (2.0 * PI)).floor()
+    let m = x - 2.0 * PI * (x / (2.0 * PI)).floor();
+    if m > 2.0 * PI - ANGLE_SLACK {
+        0.0
+    } else {
+        m
+    }
 }
 
 struct Intermediate {
@@ -110,30 +123,30 @@ impl Intermediate {
         match word {
             DubinsWord::Lsl => {
                 let p_sq = 2.0 + d_sq - 2.0 * c_ab + 2.0 * d * (sa - sb);
-                (p_sq >= 0.0).then(|| {
+                (p_sq >= -SQ_SLACK).then(|| {
                     let t1 = (cb - ca).atan2(d + sa - sb);
-                    [mod2pi(t1 - alpha), p_sq.sqrt(), mod2pi(beta - t1)]
+                    [mod2pi(t1 - alpha), p_sq.max(0.0).sqrt(), mod2pi(beta - t1)]
                 })
             }
             DubinsWord::Rsr => {
                 let p_sq = 2.0 + d_sq - 2.0 * c_ab + 2.0 * d * (sb - sa);
-                (p_sq >= 0.0).then(|| {
+                (p_sq >= -SQ_SLACK).then(|| {
                     let t1 = (ca - cb).atan2(d - sa + sb);
-                    [mod2pi(alpha - t1), p_sq.sqrt(), mod2pi(t1 - beta)]
+                    [mod2pi(alpha - t1), p_sq.max(0.0).sqrt(), mod2pi(t1 - beta)]
                 })
             }
             DubinsWord::Lsr => {
                 let p_sq = -2.0 + d_sq + 2.0 * c_ab + 2.0 * d * (sa + sb);
-                (p_sq >= 0.0).then(|| {
-                    let p = p_sq.sqrt();
+                (p_sq >= -SQ_SLACK).then(|| {
+                    let p = p_sq.max(0.0).sqrt();
                     let t0 = (-ca - cb).atan2(d + sa + sb) - (-2.0f64).atan2(p);
                     [mod2pi(t0 - alpha), p, mod2pi(t0 - mod2pi(beta))]
                 })
             }
             DubinsWord::Rsl => {
                 let p_sq = -2.0 + d_sq + 2.0 * c_ab - 2.0 * d * (sa + sb);
-                (p_sq >= 0.0).then(|| {
-                    let p = p_sq.sqrt();
+                (p_sq >= -SQ_SLACK).then(|| {
+                    let p = p_sq.max(0.0).sqrt();
                     let t0 = (ca + cb).atan2(d - sa - sb) - 2.0f64.atan2(p);
                     [mod2pi(alpha - t0), p, mod2pi(beta - t0)]
                 })

@@ -25,6 +25,18 @@ impl Default for Sampling {
     }
 }
 
+impl Sampling {
+    /// The clearance each checked pose of `path` must keep for `footprint` (m):
+    /// `step·(1 + r/ρ)/2` with the guaranteed gap, else 0.
+    pub fn gap(&self, footprint: &Footprint, path: &DubinsPath) -> f64 {
+        if self.guaranteed_gap {
+            0.5 * self.step * (1.0 + footprint.radius() / path.rho())
+        } else {
+            0.0
+        }
+    }
+}
+
 impl CollisionWorld {
     /// The arc length of the first checked pose where `footprint` (carried by `path`'s
     /// poses) collides, or `None` if the path is free. A path that would need more than
@@ -53,12 +65,7 @@ impl CollisionWorld {
         if !(clearance.is_finite() && clearance >= 0.0) {
             return Some(0.0);
         }
-        let gap = if sampling.guaranteed_gap {
-            0.5 * sampling.step * (1.0 + footprint.radius() / path.rho())
-        } else {
-            0.0
-        };
-        let margin = gap + clearance;
+        let margin = sampling.gap(footprint, path) + clearance;
         let length = path.length();
         let n = (length / sampling.step).ceil();
         if n.is_nan() || n > MAX_PATH_CHECKS as f64 {

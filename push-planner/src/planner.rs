@@ -108,7 +108,9 @@ pub struct PlannerConfig {
     pub side_change_cost: f64,
     /// How the robot repositions between pushes (standoff 0.25 m, …).
     pub reposition: RepositionConfig,
-    /// How A* edges are checked.
+    /// How A* edges and escape pushes are checked: every 5 cm, each checked pose clear by
+    /// the guaranteed gap. A push that starts closer than that gap (a box set down beside
+    /// a wall) is checked every 1 cm, with a fifth of the gap, so that it may leave.
     pub sampling: Sampling,
     /// How far ahead along the waypoints one A* edge may reach.
     pub lookahead: usize,
@@ -527,11 +529,7 @@ impl Planner {
                     let Ok(path) = DubinsPath::shortest(start, end, self.radius) else {
                         continue;
                     };
-                    if self
-                        .world
-                        .path_collision(self.pushable(s).1, &path, self.config.sampling)
-                        .is_some()
-                    {
+                    if self.push_collides(s, &path) {
                         continue;
                     }
                     let Ok(trajectory) = self.timed(&[path], s) else {
@@ -563,6 +561,22 @@ impl Planner {
             clearance: self.world.point_clearance_within(object.position(), 1.0),
         }
         .into())
+    }
+
+    /// Whether robot and object pushing `side` along `path` collide, checked as
+    /// [`PlannerConfig::sampling`] says; a push that starts within the guaranteed gap of an
+    /// obstacle is checked five times as densely, with a fifth of the gap, or no push could
+    /// ever leave a box set down beside a wall.
+    fn push_collides(&self, side: usize, path: &DubinsPath) -> bool {
+        let footprint = self.pushable(side).1;
+        let mut sampling = self.config.sampling;
+        let gap = sampling.gap(footprint, path);
+        if gap > 0.0 && self.world.separation(footprint, path.start(), gap) <= gap {
+            sampling.step /= 5.0;
+        }
+        self.world
+            .path_collision(footprint, path, sampling)
+            .is_some()
     }
 
     /// Refuses a target the object cannot be pushed to: not finite, outside the map, in an
@@ -1102,11 +1116,7 @@ impl Planner {
                     if best.get(&k).is_some_and(|&b| b <= total) {
                         continue;
                     }
-                    if self
-                        .world
-                        .path_collision(self.pushable(node.side).1, &path, c.sampling)
-                        .is_some()
-                    {
+                    if self.push_collides(node.side, &path) {
                         continue;
                     }
                     best.insert(k, total);

@@ -142,3 +142,38 @@ fn paths_end_where_asked_and_respect_the_radius() {
     let p = DubinsPath::shortest(a, b, 0.5).unwrap();
     assert!(p.sample_every(0.0).is_err());
 }
+
+/// Between collinear poses rounding leaves a turn of about −1e-17 rad, which wrapped to a
+/// full circle: a 10 cm straight push at heading 0.016 came out as a 3.05 m loop.
+#[test]
+fn regression_a_straight_push_is_not_a_full_circle() {
+    let rho = 0.47;
+    let mut worst: f64 = 0.0;
+    for k in 0..2000 {
+        let heading = -3.1 + 6.2 * k as f64 / 2000.0;
+        let a = Pose2::new(0.575 + 0.1 * k as f64 / 7.0, 0.3497, heading).unwrap();
+        for length in [0.1, 0.25, 0.5] {
+            let b = Pose2::new(
+                a.x + length * heading.cos(),
+                a.y + length * heading.sin(),
+                heading,
+            )
+            .unwrap();
+            let path = DubinsPath::shortest(a, b, rho).unwrap();
+            worst = worst.max(path.length() - length);
+            // An arc of the radius, as the planner's free-end pushes and escapes build it.
+            let phi = length / rho;
+            let (s, c) = heading.sin_cos();
+            let (ahead, aside) = (rho * phi.sin(), rho * (1.0 - phi.cos()));
+            let end = Pose2::new(
+                a.x + c * ahead - s * aside,
+                a.y + s * ahead + c * aside,
+                push_mechanics::normalize_angle(heading + phi),
+            )
+            .unwrap();
+            let arc = DubinsPath::shortest(a, end, rho).unwrap();
+            worst = worst.max(arc.length() - length);
+        }
+    }
+    assert!(worst < 1e-6, "a path {worst} m longer than the push");
+}

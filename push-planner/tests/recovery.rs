@@ -1,5 +1,6 @@
 //! Starts no ordinary plan leaves: a box close to a wall (the RRT* clearance relaxed near
-//! the start), and a box with no room to turn away at the pushing radius (an escape push).
+//! the start, pushes that start within the guaranteed gap checked densely), and a box with
+//! no room to turn away at the pushing radius (an escape push).
 
 use push_mechanics::{Pose2, Vector2};
 use push_planner::*;
@@ -38,6 +39,38 @@ fn regression_a_box_7_cm_from_a_wall_is_planned_from_not_refused_by_rrt_star() {
             !matches!(e, Error::NoPlan(NoPlan::PathBudget { .. })),
             "{e}"
         ),
+    }
+}
+
+#[test]
+fn regression_a_box_whose_robot_starts_within_the_guaranteed_gap_of_a_wall_is_planned_from() {
+    // 6.5 cm from the corridor's floor and 6.5 cm above the outer bottom wall: the robot,
+    // 4.4 cm wider than the box on each side, starts 2 cm from the wall, inside the 3.6 cm
+    // every pose checked at 5 cm had to keep, so every push from there was refused.
+    let world = CollisionWorld::authors_arena();
+    for start in [
+        Pose2::new(0.72, 0.36, 0.0).unwrap(),
+        Pose2::new(-0.28, -0.84, 0.0).unwrap(),
+    ] {
+        let p = planner(PlannerConfig::default());
+        let plan = p.plan(start, TARGET).unwrap();
+        let first = &plan.actions[0];
+        let contact = p.contacts()[first.side].as_ref().unwrap();
+        let footprint = p.contact_footprint(first.side).unwrap();
+        let robot = |s: &push_mechanics::ReferenceSample| contact.model().robot_pose(s.state);
+        let at_start = world.clearance(footprint, robot(&first.trajectory.samples()[0]));
+        assert!(at_start > 0.0 && at_start < 0.036, "{start:?}: {at_start}");
+        // Every sample of every push clear by parry's exact distance.
+        for a in &plan.actions {
+            let c = p.contacts()[a.side].as_ref().unwrap();
+            let f = p.contact_footprint(a.side).unwrap();
+            for s in a.trajectory.samples() {
+                let q = c.model().robot_pose(s.state);
+                assert!(world.clearance(f, q) > 0.0, "{start:?}: collides at {q:?}");
+            }
+        }
+        let end = plan.actions.last().unwrap().trajectory.last().state;
+        assert!((end.position() - Vector2::new(1.9, 1.0)).norm() < 0.05);
     }
 }
 
