@@ -24,7 +24,7 @@ fn the_plain_corridor_always_succeeds_without_contact() {
 
 #[test]
 fn a_mid_push_shove_is_recovered_without_contact() {
-    // Measured: 19 of these 20, 195 of 200.
+    // Measured: 19 of these 20, 199 of 200.
     let c = family(Family::Shove);
     assert!(c.succeeded >= 18 && c.contacts == 0, "{c:?}");
 }
@@ -44,7 +44,7 @@ fn a_wall_across_the_plan_is_planned_around_without_contact() {
 
 #[test]
 fn a_box_put_down_near_a_wall_is_recovered_more_often_than_not_without_contact() {
-    // Measured: 16 of these 20, 148 of 200 — the open case (BENCHMARKS.md): full-side
+    // Measured: 15 of these 20, 145 of 200 — the open case (BENCHMARKS.md): full-side
     // pushes at a 0.47 m radius cannot turn a box away from a wall 5–15 cm off.
     let c = family(Family::NearWall);
     assert!(c.succeeded >= 14 && c.contacts == 0, "{c:?}");
