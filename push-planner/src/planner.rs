@@ -589,14 +589,19 @@ impl Planner {
     /// ever leave a box set down beside a wall.
     fn push_collides(&self, side: usize, path: &DubinsPath) -> bool {
         let footprint = self.pushable(side).1;
-        let mut sampling = self.config.sampling;
-        let gap = sampling.gap(footprint, path);
-        if gap > 0.0 && self.world.separation(footprint, path.start(), gap) <= gap {
-            sampling.step /= 5.0;
+        let sampling = self.config.sampling;
+        match self.world.path_collision(footprint, path, sampling) {
+            // Refused at its first pose: the start is within the gap (or the path is too
+            // long to check, which the denser check refuses too).
+            Some(s) if s == 0.0 && sampling.guaranteed_gap => {
+                let dense = Sampling {
+                    step: sampling.step / 5.0,
+                    ..sampling
+                };
+                self.world.path_collision(footprint, path, dense).is_some()
+            }
+            hit => hit.is_some(),
         }
-        self.world
-            .path_collision(footprint, path, sampling)
-            .is_some()
     }
 
     /// The extra cost of `path`'s turning where the robot has little room
@@ -608,7 +613,9 @@ impl Planner {
         if weight == 0.0 {
             return 0.0;
         }
-        let n = (path.length() / 0.05).ceil().max(1.0) as usize;
+        let n = (path.length() / 0.05)
+            .ceil()
+            .clamp(1.0, crate::MAX_PATH_CHECKS as f64) as usize;
         let ds = path.length() / n as f64;
         let mut sum = 0.0;
         for i in 0..n {
@@ -1155,9 +1162,15 @@ impl Planner {
                     let Ok(path) = DubinsPath::shortest(start_pose, end_pose, self.radius) else {
                         continue;
                     };
-                    let total = cost + path.length() + self.narrow_turning(&path);
+                    // The turning cost is never negative: a state already reached for
+                    // less than the length alone needs no look at the clearance.
                     let k = key(j, node.side, end_heading);
-                    if best.get(&k).is_some_and(|&b| b <= total) {
+                    let beaten = |total: f64| best.get(&k).is_some_and(|&b| b <= total);
+                    if beaten(cost + path.length()) {
+                        continue;
+                    }
+                    let total = cost + path.length() + self.narrow_turning(&path);
+                    if beaten(total) {
                         continue;
                     }
                     if self.push_collides(node.side, &path) {
