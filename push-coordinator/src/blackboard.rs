@@ -207,6 +207,18 @@ impl Blackboard {
         mean_pose(self.recent_objects.iter().rev().take(n)).unwrap_or(self.object)
     }
 
+    /// The object's pose to plan and reposition from: at rest, the mean of the last
+    /// `target_window` measurements (a side's approach pose 0.25 m behind it moves 5 mm
+    /// with each 0.02 rad of heading noise, which beside a wall decides whether it is
+    /// free); while it moves, the latest measurement, which the mean would trail.
+    pub(crate) fn resting_object(&self) -> Pose2 {
+        if self.object_at_rest() {
+            self.filtered_object(self.config.target_window)
+        } else {
+            self.object
+        }
+    }
+
     /// Alg. 1 (with the tube, if configured) on the current action, from the filtered
     /// object pose.
     fn dubins_feasible(&self) -> bool {
@@ -353,7 +365,7 @@ impl Blackboard {
     /// The object's outline where it is now (world frame), for the robot's moves to avoid.
     pub(crate) fn object_outline(&self) -> Option<ConvexPolygon> {
         let shape = self.contacts.iter().flatten().next()?.shape();
-        shape.outline_at(self.object).ok()
+        shape.outline_at(self.resting_object()).ok()
     }
 
     /// Whether `u`, held for one control period, would take the robot (alone) within 5 mm of

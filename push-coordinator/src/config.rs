@@ -112,7 +112,8 @@ pub struct CoordinatorConfig {
     pub planner: PlannerConfig,
     /// How the planner runs: on a thread.
     pub planning: PlanningMode,
-    /// Give up a repositioning move after this long: 30 s.
+    /// Give up a repositioning move after this long: 30 s. With `recovery`, the side then
+    /// counts as unreachable and is replanned, as a side with no path to it is.
     pub move_timeout: Duration,
     /// The tree: `true` (default) the recovery tree ([`recovery_tree`](crate::recovery_tree)),
     /// where a failed plan is retried, then an escape push is sought, and an unreachable

@@ -91,7 +91,8 @@ impl ComputePlan {
             let seed = bb.planner.config().seed.wrapping_add(u64::from(failures));
             bb.planner.reseeded(seed)
         };
-        let (object, target, robot, escape) = (bb.object, bb.target, bb.robot, self.escape);
+        let (object, target, robot, escape) =
+            (bb.resting_object(), bb.target, bb.robot, self.escape);
         let work = move || match escape {
             true => planner.escape_push(object, target),
             false => planner.plan_for_robot(object, target, robot),
@@ -276,9 +277,9 @@ impl Move {
 }
 
 impl Move {
-    /// A move that cannot start or go on. The robot cannot reach the plan's side (no way
-    /// out from beside the object, no free approach pose or no path to it, typically after
-    /// a shove left the box by a wall):
+    /// A move that cannot start, go on or arrive. The robot cannot reach the plan's side (no
+    /// way out from beside the object, no free approach pose or no path to it, or not there
+    /// within `move_timeout`, typically after a shove left the box by a wall):
     /// the plan is judged infeasible, so that ComputePlan! takes over at the next tick
     /// (a new plan may push another side), up to `plan_attempts` times before a push
     /// starts again (with `recovery` off, as in the paper, at once); any other reason fails
@@ -321,8 +322,8 @@ impl Action<Blackboard> for Move {
         if bb.now.saturating_sub(self.started) > bb.config.move_timeout {
             bb.mode = Mode::Idle;
             let limit = bb.config.move_timeout.as_secs_f64();
-            return bb.fail(
-                self.name,
+            return self.cannot_move(
+                bb,
                 format!("did not arrive within move_timeout ({limit} s)"),
             );
         }
@@ -399,7 +400,7 @@ pub(crate) fn align_goals(bb: &Blackboard) -> Result<Vec<Pose2>, String> {
     let r = &bb.config.planner.reposition;
     let contact = bb.contact().ok_or("no side to align with")?;
     let mut why = String::from("no free approach to the side");
-    for goal in r.approach_poses(contact, bb.object, &bb.world, &bb.robot_footprint) {
+    for goal in r.approach_poses(contact, bb.resting_object(), &bb.world, &bb.robot_footprint) {
         match robot_alone(bb, RobotGoal::Pose(goal)) {
             Ok(path) => return Ok(path),
             Err(e) => why = e,
@@ -419,7 +420,7 @@ pub(crate) fn align_done(bb: &Blackboard, planned: &[Pose2]) -> bool {
 /// MoveInContact!: straight on to the ideal contact pose (the approach was checked free).
 pub(crate) fn contact_goals(bb: &Blackboard) -> Result<Vec<Pose2>, String> {
     let contact = bb.contact().ok_or("no side to move into contact with")?;
-    Ok(vec![contact.robot_pose(bb.object)])
+    Ok(vec![contact.robot_pose(bb.resting_object())])
 }
 
 pub(crate) fn contact_done(bb: &Blackboard, _: &[Pose2]) -> bool {

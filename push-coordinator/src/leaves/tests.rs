@@ -224,16 +224,34 @@ fn move_away_drives_back_past_the_standoff_and_owns_its_mode() {
 }
 
 #[test]
-fn a_move_that_takes_too_long_fails() {
+fn a_move_that_takes_too_long_replans_its_side_then_fails() {
     let mut c = corridor();
     let bb = planned(&mut c);
     let mut away = Move::new(names::MOVE_AWAY, move_away_goals, |bb, _| {
         bb.far_from_object()
     });
+    // With recovery, a robot that does not arrive is a side it cannot reach: replanned,
+    // `plan_attempts` times before the leaf fails.
+    for attempt in 0..bb.config.plan_attempts {
+        bb.side_unreachable = false;
+        away.on_start(bb);
+        bb.now += bb.config.move_timeout + Duration::from_millis(1);
+        assert_eq!(away.on_running(bb), Status::Running, "attempt {attempt}");
+        assert!(bb.side_unreachable);
+        assert_eq!(bb.mode, Mode::Idle);
+    }
+    bb.side_unreachable = false;
     away.on_start(bb);
     bb.now += bb.config.move_timeout + Duration::from_millis(1);
     assert_eq!(away.on_running(bb), Status::Failure);
     assert_eq!(bb.mode, Mode::Idle);
+    // As in the paper, without recovery, at once.
+    let mut c = corridor();
+    let bb = planned(&mut c);
+    bb.config.recovery = false;
+    away.on_start(bb);
+    bb.now += bb.config.move_timeout + Duration::from_millis(1);
+    assert_eq!(away.on_running(bb), Status::Failure);
 }
 
 #[test]
@@ -412,4 +430,31 @@ fn compute_plan_waits_for_a_sliding_box_to_come_to_rest_but_not_for_ever() {
         }
     }
     assert_eq!(started, Some(30), "after rest_wait (2 s)");
+}
+
+#[test]
+fn repositioning_aims_at_the_mean_of_an_object_at_rest_and_at_the_latest_pose_of_a_moving_one() {
+    let mut c = corridor();
+    let bb = planned(&mut c);
+    let robot = bb.robot;
+    // At rest, the heading noise alternates ±0.02 rad: the mean of the last 5 is within
+    // 0.005 rad of the truth, the latest sample 0.02 away.
+    for k in 0..10 {
+        bb.now += Duration::from_millis(100);
+        let theta = if k % 2 == 0 { 0.02 } else { -0.02 };
+        bb.measured(robot, Pose2 { theta, ..OBJECT });
+    }
+    assert!(bb.object_at_rest());
+    let resting = bb.resting_object();
+    assert!(resting.theta.abs() < 0.005 && bb.object.theta.abs() > 0.019);
+    let contact = bb.contact().unwrap().clone();
+    assert_eq!(contact_goals(bb).unwrap(), vec![contact.robot_pose(resting)]);
+    // Sliding at 0.5 m/s: the mean would trail it, so the latest pose counts.
+    for k in 1..=10 {
+        bb.now += Duration::from_millis(100);
+        let x = OBJECT.x + 0.05 * k as f64;
+        bb.measured(robot, Pose2 { x, ..OBJECT });
+    }
+    assert!(!bb.object_at_rest());
+    assert_eq!(bb.resting_object(), bb.object);
 }
