@@ -60,6 +60,19 @@ pub enum Error {
         /// The bumper width.
         bumper: f64,
     },
+    /// A contact whose side would overhang the bumper: off its centre by more than half
+    /// the room the side leaves on it.
+    #[error(
+        "side {side} placed {lateral} m off the bumper's centre overhangs it (room: ±{room} m)"
+    )]
+    LateralOffBumper {
+        /// The side.
+        side: usize,
+        /// The lateral placement asked (m).
+        lateral: f64,
+        /// The largest placement either way (m).
+        room: f64,
+    },
     /// A reference trajectory with no samples.
     #[error("reference trajectory is empty")]
     EmptyReference,

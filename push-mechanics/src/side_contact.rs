@@ -12,6 +12,12 @@ use crate::{
 /// its R_min. The planner, Alg. 1, the MPC and the tree all take this one value, so they
 /// cannot disagree about the contact.
 ///
+/// The side lies flat on the bumper, centred ([`SideContact::new`]) or anywhere along it
+/// ([`SideContact::with_lateral`]): a 9 cm side on the 17.8 cm bumper may sit up to 4.4 cm
+/// either way and still be in full-side contact (Fig. 5), which lets the robot push along
+/// a wall without sticking out towards it. Off centre, the cone is lopsided: turning away
+/// from the side's end of the bumper is the tighter bound.
+///
 /// Frames: "robot frame" is the robot's axle centre, x forward; poses given to and returned
 /// by the methods are in the world frame.
 ///
@@ -31,6 +37,7 @@ pub struct SideContact {
     shape: ObjectShape,
     pusher: PusherGeometry,
     mu_contact: f64,
+    lateral: f64,
     offset: Pose2,
     model: StickingModel,
     cone: MotionCone,
@@ -46,16 +53,54 @@ impl SideContact {
         pusher: &PusherGeometry,
         mu_contact: f64,
     ) -> Result<Self, Error> {
+        SideContact::with_lateral(shape, side, pusher, mu_contact, 0.0)
+    }
+
+    /// The contact model of `side` with its midpoint `lateral` (m, robot +y) off the
+    /// bumper's centre. Fails as [`SideContact::new`] does, and with
+    /// [`Error::LateralOffBumper`] where the side would overhang the bumper.
+    ///
+    /// ```
+    /// use push_mechanics::{ObjectShape, PusherGeometry, SideContact};
+    /// let (box9, robot) = (ObjectShape::square(0.09).unwrap(), PusherGeometry::turtlebot3_burger());
+    /// let left = SideContact::with_lateral(&box9, 2, &robot, 0.2, 0.03).unwrap();
+    /// assert!((left.contact_offset().y - 0.03).abs() < 1e-12);
+    /// // R_min = b/μ + y0 turning left, b/μ − y0 turning right.
+    /// assert!((left.cone().radius_left() - 0.43).abs() < 1e-9);
+    /// assert!((left.cone().radius_right() - 0.37).abs() < 1e-9);
+    /// assert!(SideContact::with_lateral(&box9, 2, &robot, 0.2, 0.05).is_err());
+    /// ```
+    pub fn with_lateral(
+        shape: &ObjectShape,
+        side: usize,
+        pusher: &PusherGeometry,
+        mu_contact: f64,
+        lateral: f64,
+    ) -> Result<Self, Error> {
         let mu_contact = positive("pusher-object friction mu_c", mu_contact)?;
-        let offset = contact_offset(shape, side, pusher)?;
+        let lateral = crate::error::finite("lateral contact placement", lateral)?;
+        let centred = contact_offset(shape, side, pusher)?;
+        let room = 0.5 * (pusher.bumper_width() - shape.side(side)?.length);
+        if lateral.abs() > room + 1e-12 {
+            return Err(Error::LateralOffBumper {
+                side,
+                lateral,
+                room,
+            });
+        }
+        let offset = Pose2 {
+            y: centred.y + lateral,
+            ..centred
+        };
         Ok(SideContact {
             side,
             shape: shape.clone(),
             pusher: pusher.clone(),
             mu_contact,
+            lateral,
             offset,
             model: StickingModel::new(offset.x, offset.y)?,
-            cone: MotionCone::for_side(shape, side, pusher, mu_contact, 0.0)?,
+            cone: MotionCone::for_side(shape, side, pusher, mu_contact, lateral)?,
         })
     }
 
@@ -89,6 +134,10 @@ impl SideContact {
     /// The robot.
     pub fn pusher(&self) -> &PusherGeometry {
         &self.pusher
+    }
+    /// Where the side's midpoint sits on the bumper (m, robot +y from its centre).
+    pub fn lateral(&self) -> f64 {
+        self.lateral
     }
     /// The pusher–object friction μ_c the model assumes.
     pub fn mu_contact(&self) -> f64 {
@@ -167,6 +216,42 @@ mod tests {
             c.cone(),
             &MotionCone::for_side(&shape, 1, &pusher, 0.2, 0.0).unwrap()
         );
+    }
+
+    #[test]
+    fn an_off_centre_contact_holds_the_object_where_its_cone_assumes() {
+        let shape = ObjectShape::square(0.09).unwrap();
+        let pusher = PusherGeometry::turtlebot3_burger();
+        let centred = SideContact::new(&shape, 2, &pusher, 0.2).unwrap();
+        for lateral in [-0.043, -0.03, 0.02, 0.043] {
+            let c = SideContact::with_lateral(&shape, 2, &pusher, 0.2, lateral).unwrap();
+            assert_eq!(c.lateral(), lateral);
+            let object = Pose2::new(0.3, -0.2, 0.7).unwrap();
+            let robot = c.robot_pose(object);
+            // The robot shifted along its own −y: the object sits `lateral` to its left.
+            let rel = robot.relative(object);
+            let ideal = centred.robot_pose(object).relative(object);
+            assert!((rel.y - ideal.y - lateral).abs() < 1e-12 && (rel.x - ideal.x).abs() < 1e-12);
+            let r = c.model().robot_pose(c.ideal_pushing_state(object));
+            assert!(r.distance(robot) < 1e-12);
+            // Still full-side contact (Fig. 5), and the cone of that placement.
+            assert!(
+                crate::proper_contact(robot, object, &shape, 2, &pusher, Default::default())
+                    .unwrap()
+                    .is_proper()
+            );
+            assert_eq!(
+                c.cone(),
+                &MotionCone::for_side(&shape, 2, &pusher, 0.2, lateral).unwrap()
+            );
+            assert!((c.min_radius() - (0.4 + lateral.abs())).abs() < 1e-9);
+        }
+        for bad in [0.045, -0.1, f64::NAN, f64::INFINITY] {
+            assert!(
+                SideContact::with_lateral(&shape, 2, &pusher, 0.2, bad).is_err(),
+                "{bad}"
+            );
+        }
     }
 
     #[test]
