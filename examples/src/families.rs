@@ -23,8 +23,15 @@ pub enum Family {
     Shove,
     /// The object put down 5–15 cm from a wall (the left block's side, either corridor
     /// wall, the outer walls near the start), turned by at most [`HEADING_SPREAD`], at
-    /// 15–45 s.
+    /// 15–45 s: anywhere along them, corners beside the start included, wherever the robot
+    /// is then (harsher than a shove, see [`Family::WallShove`]).
     NearWall,
+    /// A shove mid-push (at 15–45 s) that leaves the object 5–15 cm from an obstacle: the
+    /// shortest move from where the undisturbed episode has the object then (its heading
+    /// kept, as the shoves of [`Family::Shove`] keep it) to that gap from the nearest
+    /// obstacle, clear of the robot. The shove's outcome is what is drawn, not its force,
+    /// so that the gap is exact; drawing it runs the undisturbed episode once.
+    WallShove,
     /// The object put down inside the corridor, turned by at most [`HEADING_SPREAD`], at
     /// 15–45 s.
     IntoCorridor,
@@ -34,10 +41,11 @@ pub enum Family {
 
 impl Family {
     /// All of them, in the order above.
-    pub const ALL: [Family; 5] = [
+    pub const ALL: [Family; 6] = [
         Family::Corridor,
         Family::Shove,
         Family::NearWall,
+        Family::WallShove,
         Family::IntoCorridor,
         Family::Wall,
     ];
@@ -48,6 +56,7 @@ impl Family {
             Family::Corridor => "corridor",
             Family::Shove => "shove",
             Family::NearWall => "near-wall",
+            Family::WallShove => "wall-shove",
             Family::IntoCorridor => "into-corridor",
             Family::Wall => "wall",
         }
@@ -63,6 +72,12 @@ impl Family {
         let plant_mu_contact = 0.2 * (0.7 + 0.6 * rng.uniform());
         let plant_mu_ground = 0.35 * (0.7 + 0.6 * rng.uniform());
         let mid_push = 15.0 + 30.0 * rng.uniform();
+        let undisturbed = Scenario {
+            seed,
+            plant_mu_contact,
+            plant_mu_ground,
+            ..Scenario::default()
+        };
         let disturbances = match self {
             Family::Corridor => vec![],
             Family::Shove => {
@@ -79,6 +94,12 @@ impl Family {
                 at: mid_push,
                 pose: near_wall(&mut rng),
             }],
+            Family::WallShove => {
+                let gap = 0.05 + 0.10 * rng.uniform();
+                wall_shove(&undisturbed, mid_push, gap)
+                    .into_iter()
+                    .collect()
+            }
             Family::IntoCorridor => vec![Disturbance::Displace {
                 at: mid_push,
                 pose: Pose2 {
@@ -93,13 +114,87 @@ impl Family {
             }],
         };
         Scenario {
-            seed,
-            plant_mu_contact,
-            plant_mu_ground,
             disturbances,
-            ..Scenario::default()
+            ..undisturbed
         }
     }
+}
+
+/// The displacement of [`Family::WallShove`]: at the first tick from `at` of the
+/// undisturbed episode, the object moved the least distance (over 72 directions, to 1 mm)
+/// that leaves its outline `gap` from the nearest obstacle and clear of the robot by 1 cm.
+/// `None` if the episode cannot run or ends before `at`, or no direction within 1 m has
+/// such a pose.
+fn wall_shove(undisturbed: &Scenario, at: f64, gap: f64) -> Option<Disturbance> {
+    let mut then = None;
+    undisturbed
+        .run_with(
+            |_, _, _| {},
+            |t, coordinator, sim, _| {
+                if then.is_none() && t >= at {
+                    let (robot, object) = sim.true_poses();
+                    then = Some((t, robot, object, coordinator.planner().clone()));
+                }
+            },
+        )
+        .ok()?;
+    let (t, robot, object, planner) = then?;
+    let world = planner.world();
+    let shape = undisturbed.shape().ok()?;
+    let footprint = push_planner::Footprint::object(&shape).ok()?;
+    let robot_footprint = planner.robot_footprint();
+    let at_gap = |s: f64, u: Vector2<f64>| -> Option<Pose2> {
+        let p = Pose2 {
+            x: object.x + s * u.x,
+            y: object.y + s * u.y,
+            theta: object.theta,
+        };
+        let mut alone = push_planner::CollisionWorld::new(-10.0, -10.0, 10.0, 10.0).ok()?;
+        alone.add_obstacle(shape.outline_at(p).ok()?).ok()?;
+        (alone.clearance(robot_footprint, robot) > 0.01).then_some(p)
+    };
+    if world.clearance(&footprint, object) <= gap {
+        return None;
+    }
+    let mut best: Option<(f64, Pose2)> = None;
+    for k in 0..72 {
+        let phi = 2.0 * PI * k as f64 / 72.0;
+        let u = Vector2::new(phi.cos(), phi.sin());
+        let gap_at = |s: f64| {
+            let p = object.position() + s * u;
+            world.clearance(
+                &footprint,
+                Pose2 {
+                    x: p.x,
+                    y: p.y,
+                    ..object
+                },
+            )
+        };
+        // Out from the object in 5 mm steps to the first pose within the gap, then bisect.
+        let Some(far) = (1..=200)
+            .map(|i| 0.005 * i as f64)
+            .find(|&s| gap_at(s) <= gap)
+        else {
+            continue;
+        };
+        let (mut lo, mut hi) = (far - 0.005, far);
+        while hi - lo > 0.001 {
+            let mid = 0.5 * (lo + hi);
+            if gap_at(mid) <= gap {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        if best.is_some_and(|(s, _)| s <= lo) {
+            continue;
+        }
+        if let Some(p) = at_gap(lo, u) {
+            best = Some((lo, p));
+        }
+    }
+    best.map(|(_, pose)| Disturbance::Displace { at: t, pose })
 }
 
 /// Displaced boxes are put down turned by at most this much (rad) from the walls' axes: a
