@@ -43,9 +43,43 @@ fn a_wall_across_the_plan_is_planned_around_without_contact() {
 }
 
 #[test]
-fn a_box_put_down_near_a_wall_is_recovered_more_often_than_not_without_contact() {
-    // Measured: 15 of these 20, 145 of 200 — the open case (BENCHMARKS.md): full-side
-    // pushes at a 0.47 m radius cannot turn a box away from a wall 5–15 cm off.
+fn a_box_put_down_near_a_wall_is_recovered_without_contact() {
+    // Measured: 20 of these 20, 175 of 200 — the open case (BENCHMARKS.md): where two walls
+    // meet no full-side push at a 0.47 m radius leaves.
     let c = family(Family::NearWall);
-    assert!(c.succeeded >= 14 && c.contacts == 0, "{c:?}");
+    assert!(c.succeeded >= 18 && c.contacts == 0, "{c:?}");
+}
+
+#[test]
+fn a_shove_that_leaves_the_box_by_a_wall_is_recovered_without_contact() {
+    // Measured: 19 of these 20, 194 of 200.
+    let c = family(Family::WallShove);
+    assert!(
+        c.succeeded >= 18 && c.contacts == 0 && c.missed_disturbances == 0,
+        "{c:?}"
+    );
+}
+
+#[test]
+fn a_wall_shove_leaves_the_box_5_to_15_cm_from_an_obstacle_beside_where_it_was_pushed() {
+    let world = push_planner::CollisionWorld::authors_arena();
+    let shape = push_mechanics::ObjectShape::square(0.09).unwrap();
+    let footprint = push_planner::Footprint::object(&shape).unwrap();
+    for seed in 0..4 {
+        let s = Family::WallShove.scenario(seed);
+        let [push_coordinator::Disturbance::Displace { at, pose }] = s.disturbances[..] else {
+            panic!("seed {seed}: {:?}", s.disturbances);
+        };
+        assert!((15.0..=45.2).contains(&at), "seed {seed}: at {at}");
+        let gap = world.clearance(&footprint, pose);
+        assert!(
+            (0.049..=0.151).contains(&gap),
+            "seed {seed}: {gap} m at {pose:?}"
+        );
+        // The same scenario again: the draw is a function of the seed.
+        assert_eq!(
+            Family::WallShove.scenario(seed).disturbances,
+            s.disturbances
+        );
+    }
 }

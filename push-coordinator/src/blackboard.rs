@@ -50,10 +50,11 @@ pub struct Blackboard {
     pub(crate) config: CoordinatorConfig,
     pub(crate) world: CollisionWorld,
     pub(crate) planner: Planner,
-    /// Per side: the contact model, Alg. 1 and the MPC (`None`: side not pushable).
+    /// Per side: the contact model, centred (`None`: side not pushable).
     pub(crate) contacts: Vec<Option<SideContact>>,
-    pub(crate) checkers: Vec<Option<FeasibilityChecker>>,
-    pub(crate) mpc: Vec<Option<LtvMpc>>,
+    /// Per contact mode (`Planner::contact_modes`): Alg. 1 and the MPC.
+    pub(crate) checkers: Vec<FeasibilityChecker>,
+    pub(crate) mpc: Vec<LtvMpc>,
     pub(crate) robot_footprint: Footprint,
     pub(crate) object_footprint: Footprint,
     pub(crate) plan: Option<ManipulationPlan>,
@@ -109,15 +110,15 @@ impl Blackboard {
         bt_core::Status::Failure
     }
 
-    /// The side the current action pushes.
-    pub(crate) fn side(&self) -> Option<usize> {
-        let plan = self.plan.as_ref()?;
-        plan.actions.get(self.action).map(|a| a.side)
+    /// The contact mode (`Planner::contact_modes`) the current action pushes with.
+    pub(crate) fn mode(&self) -> Option<usize> {
+        let action = self.plan.as_ref()?.actions.get(self.action)?;
+        self.planner.contact_mode(action.side, action.lateral)
     }
 
     /// The current action's contact model.
     pub(crate) fn contact(&self) -> Option<&SideContact> {
-        self.contacts.get(self.side()?)?.as_ref()
+        self.planner.contact_modes().get(self.mode()?)
     }
 
     /// The current action's reference.
@@ -222,10 +223,10 @@ impl Blackboard {
     /// Alg. 1 (with the tube, if configured) on the current action, from the filtered
     /// object pose.
     fn dubins_feasible(&self) -> bool {
-        let (Some(reference), Some(side)) = (self.reference(), self.side()) else {
+        let (Some(reference), Some(mode)) = (self.reference(), self.mode()) else {
             return false;
         };
-        let Some(Some(checker)) = self.checkers.get(side) else {
+        let Some(checker) = self.checkers.get(mode) else {
             return false;
         };
         checker
@@ -265,7 +266,7 @@ impl Blackboard {
         if self.way_blocked {
             return Some(ReplanReason::ObstaclesChanged);
         }
-        if self.plan_exhausted || self.side().is_none() {
+        if self.plan_exhausted || self.mode().is_none() {
             return Some(ReplanReason::PlanExhausted);
         }
         // Out of proper contact the MPC's prediction is no verdict on the push: Alg. 1
@@ -312,9 +313,10 @@ impl Blackboard {
         }
         if let Some(plan) = &self.plan {
             for (k, action) in plan.actions.iter().enumerate().skip(self.action) {
-                let Some(Ok(footprint)) = self.contacts[action.side]
-                    .as_ref()
-                    .map(Footprint::in_contact)
+                let Some(Ok(footprint)) = self
+                    .planner
+                    .contact_mode(action.side, action.lateral)
+                    .map(|m| Footprint::in_contact(&self.planner.contact_modes()[m]))
                 else {
                     continue;
                 };
@@ -389,7 +391,7 @@ impl Blackboard {
     /// (at the robot's acceleration limits: 2.4 cm from 0.22 m/s at 1 m/s²), since any
     /// next step may stop it.
     fn sweeps_into_obstacle(&self, u: Unicycle, footprint: &Footprint, offset: Pose2) -> bool {
-        const GUARD: f64 = 0.005;
+        const GUARD: f64 = push_planner::GUARD_CLEARANCE;
         let period = self.config.control_period.as_secs_f64();
         let now = self
             .world

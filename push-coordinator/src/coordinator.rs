@@ -106,31 +106,26 @@ impl Coordinator {
         let contacts = SideContact::all_sides(&task.shape, &pusher, config.mu_contact)?;
         let planner = Planner::new(&contacts, world.clone(), config.planner)?;
         planner.check_target(task.target)?;
-        let checkers = contacts
+        // Alg. 1 and the MPC for each contact the planner may push with.
+        let checkers = planner
+            .contact_modes()
             .iter()
-            .map(|c| {
-                c.as_ref()
-                    .map(|c| FeasibilityChecker::new(c, planner.radius(), config.dubins))
-                    .transpose()
-            })
+            .map(|c| FeasibilityChecker::new(c, planner.radius(), config.dubins))
             .collect::<Result<_, _>>()?;
-        let mpc = contacts
+        let mpc = planner
+            .contact_modes()
             .iter()
             .map(|c| {
-                c.as_ref()
-                    .map(|c| {
-                        let builder = MpcConfig::builder()
-                            .pushing(c)
-                            .horizon(config.mpc_horizon)
-                            .sample_time(config.planner.sample_time);
-                        match config.mpc_control_horizon {
-                            Some(nc) => builder.control_horizon(nc),
-                            None => builder,
-                        }
-                        .build()
-                        .and_then(LtvMpc::new)
-                    })
-                    .transpose()
+                let builder = MpcConfig::builder()
+                    .pushing(c)
+                    .horizon(config.mpc_horizon)
+                    .sample_time(config.planner.sample_time);
+                match config.mpc_control_horizon {
+                    Some(nc) => builder.control_horizon(nc),
+                    None => builder,
+                }
+                .build()
+                .and_then(LtvMpc::new)
             })
             .collect::<Result<_, _>>()?;
         let pose_controller = PoseController::new(pusher.limits())?;
@@ -214,12 +209,13 @@ impl Coordinator {
     pub fn contacts(&self) -> &[Option<SideContact>] {
         &self.bb.contacts
     }
-    /// Alg. 1 for each side.
-    pub fn checkers(&self) -> &[Option<FeasibilityChecker>] {
+    /// Alg. 1 for each contact the planner may push with, in the order of
+    /// [`Planner::contact_modes`].
+    pub fn checkers(&self) -> &[FeasibilityChecker] {
         &self.bb.checkers
     }
-    /// The MPC for each side.
-    pub fn controllers(&self) -> &[Option<LtvMpc>] {
+    /// The MPC for each contact, in the order of [`Planner::contact_modes`].
+    pub fn controllers(&self) -> &[LtvMpc] {
         &self.bb.mpc
     }
     /// The latest MPC solution, if any.
@@ -467,8 +463,9 @@ impl Coordinator {
         if let (true, Some(start), Some(action), Some(state)) =
             (wanted, start, action, bb.pushing_state())
         {
-            let (reference, side) = (&action.trajectory, action.side);
-            if let Some(Some(mpc)) = bb.mpc.get_mut(side) {
+            let reference = &action.trajectory;
+            let mode = bb.planner.contact_mode(action.side, action.lateral);
+            if let Some(mpc) = mode.and_then(|m| bb.mpc.get_mut(m)) {
                 // Only the obstacles that can constrain this window (a map may hold thousands).
                 let samples = reference.samples();
                 let last = samples.len() - 1;

@@ -39,27 +39,41 @@ fn build(shape: ObjectShape, pusher: PusherGeometry, robot: Pose2, object: Pose2
     .unwrap()
 }
 
-/// Every consumer's view of side `s` equals the coordinator's one contact model.
+/// Every consumer's view of each contact (each side, centred and off centre) equals the
+/// planner's one contact model.
 fn assert_one_model(c: &Coordinator) {
     let radius = c.planner().radius();
-    let mut pushable = 0;
+    let modes = c.planner().contact_modes();
+    assert_eq!(
+        (c.checkers().len(), c.controllers().len()),
+        (modes.len(), modes.len())
+    );
+    let pushable = c.contacts().iter().flatten().count();
+    assert!(pushable > 0);
     for (s, contact) in c.contacts().iter().enumerate() {
-        let Some(contact) = contact else {
-            assert!(c.checkers()[s].is_none() && c.controllers()[s].is_none());
-            continue;
-        };
-        pushable += 1;
-        assert_eq!(c.planner().contacts()[s].as_ref(), Some(contact));
-        let checker = c.checkers()[s].as_ref().unwrap();
+        assert_eq!(c.planner().contacts()[s].as_ref(), contact.as_ref());
+        // Each pushable side is a mode, centred.
+        assert_eq!(
+            c.planner().contact_mode(s, 0.0).map(|m| &modes[m]),
+            contact.as_ref()
+        );
+    }
+    for (m, contact) in modes.iter().enumerate() {
+        assert_eq!(
+            c.planner().contact_mode(contact.side(), contact.lateral()),
+            Some(m)
+        );
+        let checker = &c.checkers()[m];
         assert_eq!(checker.radius(), radius);
         assert!(radius >= contact.min_radius());
-        let mpc = c.controllers()[s].as_ref().unwrap().config();
+        let mpc = c.controllers()[m].config();
         assert_eq!(mpc.model(), contact.model());
         assert_eq!(mpc.cone(), Some(contact.cone()));
         // The MPC keeps the object's circle where the contact model puts the object.
         assert_eq!(mpc.circles()[0].y, contact.model().offset().y);
     }
-    assert!(pushable > 0);
+    // Off-centre placements besides the centred ones (the default `lateral_contact`).
+    assert!(modes.len() > pushable);
 }
 
 #[test]

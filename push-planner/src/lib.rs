@@ -28,7 +28,7 @@ pub use planner::{
     ManipulationPlan, Planner, PlannerConfig, PushAction, Target, MAX_ESCAPE_PLANS,
     MAX_REFERENCE_SAMPLES,
 };
-pub use reposition::RepositionConfig;
+pub use reposition::{RepositionConfig, GUARD_CLEARANCE};
 pub use robot_motion::{robot_path, RobotGoal, RobotMotionConfig};
 pub use ros_map::{MapMode, MapOptions, RosMapMeta, MAX_MAP_PIXELS};
 pub use svg::{nice_step, render_svg, Mark, SvgFrame, SIDE_COLOURS};

@@ -43,11 +43,16 @@ impl Target {
     }
 }
 
-/// One pushing action: push `side` along `trajectory` (timed pushing states).
+/// One pushing action: push `side`, placed `lateral` along the bumper, along `trajectory`
+/// (timed pushing states).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PushAction {
     /// The side pushed.
     pub side: usize,
+    /// Where the side's midpoint sits on the bumper (m, robot +y from its centre; 0 centred,
+    /// see [`PlannerConfig::lateral_contact`]): with [`Planner::contact_mode`], the action's
+    /// contact model.
+    pub lateral: f64,
     /// The timed reference, a pose every `sample_time` at the pushing speed.
     pub trajectory: ReferenceTrajectory,
 }
@@ -114,6 +119,14 @@ pub struct PlannerConfig {
     pub narrow_turn_weight: f64,
     /// Clearance below which turning costs extra (m): 0.2.
     pub narrow_room: f64,
+    /// Where no plan with every side centred on the bumper exists, the search also places
+    /// sides this far off centre, either way (m): 0.04, capped where the side would overhang
+    /// the bumper; placements whose motion cone needs a tighter turn than the pushing radius
+    /// are left out. A 9 cm box 4 cm off centre on the 17.8 cm bumper leaves the robot 4 mm
+    /// past the box on that side instead of 4.4 cm, so that it can push along a wall 5 cm
+    /// off (boxes set down near a wall recovered: 148 of 200 centred only, 160 at 0.02, 172
+    /// at 0.03, 175 at 0.04). 0: centred only, as in the paper.
+    pub lateral_contact: f64,
     /// How the robot repositions between pushes (standoff 0.25 m, …).
     pub reposition: RepositionConfig,
     /// How A* edges and escape pushes are checked: every 5 cm, each checked pose clear by
@@ -157,6 +170,7 @@ impl Default for PlannerConfig {
             side_change_cost: 1.0,
             narrow_turn_weight: 1.0,
             narrow_room: 0.2,
+            lateral_contact: 0.04,
             reposition: RepositionConfig::default(),
             sampling: Sampling {
                 step: 0.05,
@@ -177,10 +191,12 @@ impl Default for PlannerConfig {
 ///
 /// 1. **RRT\*** over the object's position, cost = length + a clearance term, seeded and
 ///    deterministic, within an iteration budget; the path is then shortcut.
-/// 2. **A\*** over (waypoint, side): each edge is the robot's shortest Dubins path at the
-///    pushing radius between waypoint poses, checked for robot and object in contact; a
-///    side change costs a repositioning, allowed only where the robot alone has room to
-///    back off by the standoff, go round the object and approach the new side.
+/// 2. **A\*** over (waypoint, contact): each edge is the robot's shortest Dubins path at
+///    the pushing radius between waypoint poses, checked for robot and object in contact; a
+///    change of contact costs a repositioning, allowed only where the robot alone has room
+///    to back off by the standoff, go round the object and approach the new side. The
+///    contacts are the sides centred on the bumper; where they give no plan, the search is
+///    run again with the sides also placed off centre ([`PlannerConfig::lateral_contact`]).
 ///
 /// ```
 /// use push_planner::{CollisionWorld, Planner, PlannerConfig, Target};
@@ -198,8 +214,10 @@ pub struct Planner {
     world: CollisionWorld,
     config: PlannerConfig,
     radius: f64,
-    /// Robot + object in contact, per side (`None`: not pushable).
-    footprints: Vec<Option<Footprint>>,
+    /// The contacts the search pushes with: each pushable side centred, then off centre.
+    modes: Vec<SideContact>,
+    /// Robot + object in contact, per mode.
+    footprints: Vec<Footprint>,
     robot: Footprint,
     object: Footprint,
 }
@@ -230,7 +248,7 @@ impl Ord for State {
 #[derive(Debug, Clone, Copy)]
 struct SearchNode {
     waypoint: usize,
-    side: usize,
+    mode: usize,
     heading: f64,
     parent: Option<usize>,
     path: Option<DubinsPath>,
@@ -332,6 +350,11 @@ impl PlannerConfig {
                 positive(c.narrow_room) && c.narrow_room <= 10.0,
                 "narrow_room",
                 "must be in (0, 10] m",
+            ),
+            (
+                non_negative(c.lateral_contact) && c.lateral_contact <= 10.0,
+                "lateral_contact",
+                "must be in [0, 10] m",
             ),
             (
                 non_negative(c.radius_margin) && c.radius_margin <= 10.0,
@@ -448,11 +471,31 @@ impl Planner {
             });
         }
         let radius = config.pushing_radius(contacts)?;
-        let footprints = contacts
+        let mut modes: Vec<SideContact> = contacts.iter().flatten().cloned().collect();
+        if config.lateral_contact > 0.0 {
+            for c in contacts.iter().flatten() {
+                let room = 0.5 * (pusher.bumper_width() - shape.side(c.side())?.length);
+                let lateral = config.lateral_contact.min(room);
+                for lateral in [lateral, -lateral] {
+                    let m = SideContact::with_lateral(
+                        shape,
+                        c.side(),
+                        pusher,
+                        c.mu_contact(),
+                        lateral,
+                    )?;
+                    if lateral != 0.0 && m.min_radius() <= radius {
+                        modes.push(m);
+                    }
+                }
+            }
+        }
+        let footprints = modes
             .iter()
-            .map(|c| c.as_ref().map(Footprint::in_contact).transpose())
+            .map(Footprint::in_contact)
             .collect::<Result<_, _>>()?;
         Ok(Planner {
+            modes,
             robot: Footprint::robot(pusher)?,
             object: Footprint::object(shape)?,
             contacts: contacts.to_vec(),
@@ -470,6 +513,19 @@ impl Planner {
     /// The contact models, one per side.
     pub fn contacts(&self) -> &[Option<SideContact>] {
         &self.contacts
+    }
+    /// Every contact the planner may push with: each pushable side centred (in side order),
+    /// then off centre ([`PlannerConfig::lateral_contact`]). A plan's actions name theirs by
+    /// side and lateral placement ([`Planner::contact_mode`]).
+    pub fn contact_modes(&self) -> &[SideContact] {
+        &self.modes
+    }
+    /// The index in [`Planner::contact_modes`] of `side` placed `lateral` on the bumper, as
+    /// a [`PushAction`] names it.
+    pub fn contact_mode(&self, side: usize, lateral: f64) -> Option<usize> {
+        self.modes
+            .iter()
+            .position(|m| m.side() == side && m.lateral() == lateral)
     }
     /// The robot's footprint alone (robot frame).
     pub fn robot_footprint(&self) -> &Footprint {
@@ -491,23 +547,23 @@ impl Planner {
         planner.config.seed = seed;
         planner
     }
-    /// The robot+object footprint in contact on `side` (robot frame).
+    /// The robot+object footprint in contact on `side`, centred (robot frame).
     pub fn contact_footprint(&self, side: usize) -> Option<&Footprint> {
-        self.footprints.get(side)?.as_ref()
+        self.footprints.get(self.contact_mode(side, 0.0)?)
     }
 
-    /// The contact model and footprint of a pushable side. Unreachable for others: the
-    /// search creates nodes only for the sides `search` filtered as pushable, and `new`
-    /// builds a footprint for exactly the sides that have a contact model.
-    fn pushable(&self, side: usize) -> (&SideContact, &Footprint) {
-        match (&self.contacts[side], &self.footprints[side]) {
-            (Some(c), Some(f)) => (c, f),
-            _ => unreachable!("side {side} is not pushable"),
+    /// The contact model of mode `m` (an index of [`Planner::contact_modes`]).
+    fn contact(&self, m: usize) -> &SideContact {
+        &self.modes[m]
+    }
+
+    /// The action that pushes with mode `m` along `trajectory`.
+    fn action(&self, m: usize, trajectory: ReferenceTrajectory) -> PushAction {
+        PushAction {
+            side: self.modes[m].side(),
+            lateral: self.modes[m].lateral(),
+            trajectory,
         }
-    }
-
-    fn contact(&self, side: usize) -> &SideContact {
-        self.pushable(side).0
     }
 
     /// A plan that starts with an escape push, for a pose no plan leaves (a box shoved
@@ -521,7 +577,7 @@ impl Planner {
     pub fn escape_push(&self, object: Pose2, target: Target) -> Result<ManipulationPlan, Error> {
         let object = object.validated()?;
         let mut candidates: Vec<(f64, usize, DubinsPath, ReferenceTrajectory, Pose2)> = Vec::new();
-        for s in (0..self.contacts.len()).filter(|&s| self.contacts[s].is_some()) {
+        for s in 0..self.modes.len() {
             if !self.can_reposition(object, s) {
                 continue;
             }
@@ -567,11 +623,11 @@ impl Planner {
         }
         // Most room first (a stable sort: ties keep the side, turn and length order).
         candidates.sort_by(|a, b| b.0.total_cmp(&a.0));
-        for (_, side, path, trajectory, to) in candidates.into_iter().take(MAX_ESCAPE_PLANS) {
+        for (_, mode, path, trajectory, to) in candidates.into_iter().take(MAX_ESCAPE_PLANS) {
             let Ok(mut rest) = self.plan_layers(to, target, None) else {
                 continue;
             };
-            rest.actions.insert(0, PushAction { side, trajectory });
+            rest.actions.insert(0, self.action(mode, trajectory));
             rest.object_path.insert(0, object.position());
             rest.length += path.length();
             rest.side_changes = rest.actions.len() - 1;
@@ -583,12 +639,12 @@ impl Planner {
         .into())
     }
 
-    /// Whether robot and object pushing `side` along `path` collide, checked as
+    /// Whether robot and object pushing with mode `m` along `path` collide, checked as
     /// [`PlannerConfig::sampling`] says; a push that starts within the guaranteed gap of an
     /// obstacle is checked five times as densely, with a fifth of the gap, or no push could
     /// ever leave a box set down beside a wall.
-    fn push_collides(&self, side: usize, path: &DubinsPath) -> bool {
-        let footprint = self.pushable(side).1;
+    fn push_collides(&self, m: usize, path: &DubinsPath) -> bool {
+        let footprint = &self.footprints[m];
         let sampling = self.config.sampling;
         match self.world.path_collision(footprint, path, sampling) {
             // Refused at its first pose: the start is within the gap (or the path is too
@@ -765,8 +821,21 @@ impl Planner {
         );
         #[cfg(feature = "tracing")]
         let timer = Instant::now();
+        // Centred contacts first; off-centre ones too where the centred search has no plan
+        // (not where it ran out of budget or time: a larger search would too).
+        let centred: Vec<usize> = (0..self.modes.len())
+            .filter(|&m| self.modes[m].lateral() == 0.0)
+            .collect();
+        let all: Vec<usize> = (0..self.modes.len()).collect();
         let (actions, length, side_changes) =
-            self.search(object, target, &waypoints, robot, began)?;
+            match self.search(object, target, &waypoints, robot, began, &centred) {
+                Err(Error::NoPlan(NoPlan::NoSideSequence { .. } | NoPlan::NoStartingSide))
+                    if all.len() > centred.len() =>
+                {
+                    self.search(object, target, &waypoints, robot, began, &all)?
+                }
+                result => result?,
+            };
         #[cfg(feature = "tracing")]
         tracing::debug!(
             actions = actions.len(),
@@ -1008,15 +1077,15 @@ impl Planner {
         dense
     }
 
-    fn robot_at(&self, object_position: Vector2<f64>, heading: f64, side: usize) -> Pose2 {
-        self.contact(side).model().robot_pose(Pose2 {
+    fn robot_at(&self, object_position: Vector2<f64>, heading: f64, m: usize) -> Pose2 {
+        self.contact(m).model().robot_pose(Pose2 {
             x: object_position.x,
             y: object_position.y,
             theta: normalize_angle(heading),
         })
     }
 
-    /// Can the robot alone reach full contact with side `to` of the object at `object`?
+    /// Can the robot alone reach full contact in mode `to` with the object at `object`?
     /// The tree's AlignWithSide! drives to the same approach pose.
     fn can_reposition(&self, object: Pose2, to: usize) -> bool {
         self.config
@@ -1025,7 +1094,7 @@ impl Planner {
             .is_some()
     }
 
-    /// Whether a robot at `robot` can drive alone to the approach pose of side `to`.
+    /// Whether a robot at `robot` can drive alone to the approach pose of mode `to`.
     fn robot_reaches(&self, object: Pose2, to: usize, robot: Pose2) -> bool {
         let r = &self.config.reposition;
         let Ok(outline) = self.contact(to).shape().outline_at(object) else {
@@ -1054,6 +1123,7 @@ impl Planner {
         waypoints: &[Vector2<f64>],
         robot: Option<Pose2>,
         deadline: Deadline,
+        modes: &[usize],
     ) -> Result<(Vec<PushAction>, f64, usize), Error> {
         let c = &self.config;
         let last = waypoints.len() - 1;
@@ -1068,9 +1138,6 @@ impl Planner {
             };
             (b.y - a.y).atan2(b.x - a.x)
         };
-        let sides: Vec<usize> = (0..self.contacts.len())
-            .filter(|&s| self.contacts[s].is_some())
-            .collect();
         let side_angle = |s: usize| self.contact(s).heading_offset();
         let mut nodes: Vec<SearchNode> = Vec::new();
         let mut heap = BinaryHeap::new();
@@ -1086,7 +1153,7 @@ impl Planner {
                 -m
             }
         };
-        for &s in &sides {
+        for &s in modes {
             let heading = object.theta + side_angle(s);
             // A robot's path to an approach pose implies a free one.
             let reachable = match robot {
@@ -1099,7 +1166,7 @@ impl Planner {
             let id = nodes.len();
             nodes.push(SearchNode {
                 waypoint: 0,
-                side: s,
+                mode: s,
                 heading,
                 parent: None,
                 path: None,
@@ -1140,7 +1207,7 @@ impl Planner {
                 found = Some(id);
                 break;
             }
-            let start_pose = self.robot_at(waypoints[node.waypoint], node.heading, node.side);
+            let start_pose = self.robot_at(waypoints[node.waypoint], node.heading, node.mode);
             // Push along the same side to a later waypoint.
             #[allow(clippy::needless_range_loop)] // j is also the new node's waypoint
             for j in node.waypoint + 1..=(node.waypoint + c.lookahead).min(last) {
@@ -1153,18 +1220,18 @@ impl Planner {
                 for extra in 0..candidates {
                     let end_heading = match (j == last, target) {
                         (true, Target::Pose(_)) if extra > 0 => continue,
-                        (true, Target::Pose(p)) => p.theta + side_angle(node.side),
+                        (true, Target::Pose(p)) => p.theta + side_angle(node.mode),
                         _ if extra == c.extra_headings + 1 => chord,
                         _ if extra == c.extra_headings + 2 => node.heading,
                         _ => direction(j) + offset(extra),
                     };
-                    let end_pose = self.robot_at(waypoints[j], end_heading, node.side);
+                    let end_pose = self.robot_at(waypoints[j], end_heading, node.mode);
                     let Ok(path) = DubinsPath::shortest(start_pose, end_pose, self.radius) else {
                         continue;
                     };
                     // The turning cost is never negative: a state already reached for
                     // less than the length alone needs no look at the clearance.
-                    let k = key(j, node.side, end_heading);
+                    let k = key(j, node.mode, end_heading);
                     let beaten = |total: f64| best.get(&k).is_some_and(|&b| b <= total);
                     if beaten(cost + path.length()) {
                         continue;
@@ -1173,14 +1240,14 @@ impl Planner {
                     if beaten(total) {
                         continue;
                     }
-                    if self.push_collides(node.side, &path) {
+                    if self.push_collides(node.mode, &path) {
                         continue;
                     }
                     best.insert(k, total);
                     let nid = nodes.len();
                     nodes.push(SearchNode {
                         waypoint: j,
-                        side: node.side,
+                        mode: node.mode,
                         heading: end_heading,
                         parent: Some(id),
                         path: Some(path),
@@ -1195,15 +1262,15 @@ impl Planner {
             }
             // Change sides here: the object keeps its orientation, the robot repositions.
             if node.path.is_some() {
-                let object_heading = node.heading - side_angle(node.side);
+                let object_heading = node.heading - side_angle(node.mode);
                 let here = waypoints[node.waypoint];
                 let object_pose = Pose2 {
                     x: here.x,
                     y: here.y,
                     theta: normalize_angle(object_heading),
                 };
-                for &s in &sides {
-                    if s == node.side {
+                for &s in modes {
+                    if s == node.mode {
                         continue;
                     }
                     let heading = object_heading + side_angle(s);
@@ -1219,7 +1286,7 @@ impl Planner {
                     let nid = nodes.len();
                     nodes.push(SearchNode {
                         waypoint: node.waypoint,
-                        side: s,
+                        mode: s,
                         heading,
                         parent: Some(id),
                         path: None,
@@ -1247,12 +1314,12 @@ impl Planner {
                 reached: [waypoints[furthest].x, waypoints[furthest].y],
             }));
         };
-        // Walk back: (side, path) segments in order.
+        // Walk back: (mode, path) segments in order.
         let mut segments: Vec<(usize, DubinsPath)> = Vec::new();
         let mut k = Some(end);
         while let Some(i) = k {
             if let Some(p) = nodes[i].path {
-                segments.push((nodes[i].side, p));
+                segments.push((nodes[i].mode, p));
             }
             k = nodes[i].parent;
         }
@@ -1261,28 +1328,25 @@ impl Planner {
         let mut length = 0.0;
         let mut i = 0;
         while i < segments.len() {
-            let side = segments[i].0;
+            let mode = segments[i].0;
             let mut run = vec![segments[i].1];
-            while i + 1 < segments.len() && segments[i + 1].0 == side {
+            while i + 1 < segments.len() && segments[i + 1].0 == mode {
                 i += 1;
                 run.push(segments[i].1);
             }
             i += 1;
             length += run.iter().map(|p| p.length()).sum::<f64>();
-            actions.push(PushAction {
-                side,
-                trajectory: self.timed(&run, side)?,
-            });
+            actions.push(self.action(mode, self.timed(&run, mode)?));
         }
         let changes = actions.len().saturating_sub(1);
         Ok((actions, length, changes))
     }
 
     /// Samples robot paths at the pushing speed into a timed reference of pushing states.
-    fn timed(&self, paths: &[DubinsPath], side: usize) -> Result<ReferenceTrajectory, Error> {
+    fn timed(&self, paths: &[DubinsPath], m: usize) -> Result<ReferenceTrajectory, Error> {
         let c = &self.config;
         let ds = c.push_speed * c.sample_time;
-        let model = self.contact(side).model();
+        let model = self.contact(m).model();
         let total: f64 = paths.iter().map(|p| p.length() / ds + 2.0).sum();
         if total.is_nan() || total > MAX_REFERENCE_SAMPLES as f64 {
             return Err(Error::TooLarge {
@@ -1321,6 +1385,6 @@ impl Planner {
         if let Some(last) = samples.last_mut() {
             last.u = Unicycle::STOP;
         }
-        Ok(ReferenceTrajectory::new(samples, side)?)
+        Ok(ReferenceTrajectory::new(samples, self.contact(m).side())?)
     }
 }

@@ -37,6 +37,11 @@ impl Default for RepositionConfig {
     }
 }
 
+/// How near an obstacle a moving robot, or the object it pushes, may come while getting
+/// nearer (m): the coordinator's guard stops it there. A straight approach to contact keeps
+/// at least this much all along, or the guard would stall the robot on it.
+pub const GUARD_CLEARANCE: f64 = 0.005;
+
 /// `pose` moved `d` metres straight back along its heading.
 fn backed_off(pose: Pose2, d: f64) -> Pose2 {
     Pose2 {
@@ -114,7 +119,10 @@ impl RepositionConfig {
         // Checked all along the approach, every `motion.check_step`.
         let free = |d: f64| {
             let n = (d / self.motion.check_step).ceil().max(1.0) as usize;
-            (0..=n).all(|k| !world.collides(robot, back(d * k as f64 / n as f64)))
+            (0..=n).all(|k| {
+                let pose = back(d * k as f64 / n as f64);
+                world.separation(robot, pose, GUARD_CLEARANCE) >= GUARD_CLEARANCE
+            })
         };
         let turn = robot.radius() + self.turn_margin;
         let distances = self.approach_shares.map(|share| share * self.standoff);

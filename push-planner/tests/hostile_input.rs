@@ -217,17 +217,29 @@ proptest! {
         step in any_f64(), rewire in any_f64(), clearance in any_f64(),
         standoff in any_f64(), sampling in any_f64(), bias in any_f64(),
         iterations in 0usize..2_000_000, expansions in 0usize..200_000_000,
-        narrow_turn_weight in any_f64(), narrow_room in any_f64(),
+        narrow_turn_weight in any_f64(), narrow_room in any_f64(), lateral in any_f64(),
     ) {
         let config = PlannerConfig {
             radius: Some(radius), push_speed, sample_time, step, rewire_radius: rewire, clearance,
             reposition: RepositionConfig { standoff, ..RepositionConfig::default() },
             sampling: Sampling { step: sampling, guaranteed_gap: true },
             goal_bias: bias, iterations, max_expansions: expansions,
-            narrow_turn_weight, narrow_room,
+            narrow_turn_weight, narrow_room, lateral_contact: lateral,
             ..PlannerConfig::default()
         };
         if config.validate().is_ok() {
+            prop_assert!((0.0..=10.0).contains(&lateral));
+            // Every contact the planner builds lies on the bumper and turns within its radius.
+            let contacts = SideContact::all_sides(
+                &ObjectShape::square(0.09).unwrap(), &PusherGeometry::turtlebot3_burger(), 0.2,
+            ).unwrap();
+            if let Ok(p) = Planner::new(&contacts, CollisionWorld::authors_arena(), config) {
+                prop_assert!(p.contact_modes().len() >= 4);
+                for m in p.contact_modes() {
+                    prop_assert!(m.lateral().abs() <= 0.044 + 1e-12);
+                    prop_assert!(m.min_radius() <= p.radius());
+                }
+            }
             prop_assert!(push_speed * sample_time >= 1e-4);
             prop_assert!((0.0..=100.0).contains(&narrow_turn_weight));
             prop_assert!(narrow_room > 0.0 && narrow_room <= 10.0);

@@ -328,3 +328,41 @@ proptest! {
         let _ = p.plan(Pose2 { x, y, theta: 0.0 }, Target::Position(Vector2::new(tx, ty)));
     }
 }
+
+#[test]
+fn each_side_is_pushed_centred_then_off_centre_where_its_cone_turns_within_the_radius() {
+    let modes = |config: PlannerConfig| -> Vec<(usize, f64)> {
+        planner(config)
+            .contact_modes()
+            .iter()
+            .map(|m| (m.side(), m.lateral()))
+            .collect()
+    };
+    let mut expected: Vec<(usize, f64)> = (0..4).map(|s| (s, 0.0)).collect();
+    expected.extend((0..4).flat_map(|s| [(s, 0.04), (s, -0.04)]));
+    assert_eq!(modes(PlannerConfig::default()), expected);
+    // Capped where the 9 cm side reaches the 17.8 cm bumper's end.
+    let capped = modes(PlannerConfig {
+        lateral_contact: 1.0,
+        ..PlannerConfig::default()
+    });
+    assert!(capped[4..]
+        .iter()
+        .all(|m| (m.1.abs() - 0.044).abs() < 1e-12));
+    // 4 cm off centre the cone's R_min is 0.44 m: at a 0.42 m radius only centred.
+    for config in [
+        PlannerConfig {
+            radius: Some(0.42),
+            ..PlannerConfig::default()
+        },
+        PlannerConfig {
+            lateral_contact: 0.0,
+            ..PlannerConfig::default()
+        },
+    ] {
+        assert_eq!(modes(config), expected[..4]);
+    }
+    let p = planner(PlannerConfig::default());
+    assert_eq!(p.contact_mode(2, -0.04), Some(9));
+    assert_eq!(p.contact_mode(2, 0.03), None);
+}

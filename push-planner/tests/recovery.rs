@@ -55,22 +55,72 @@ fn regression_a_box_whose_robot_starts_within_the_guaranteed_gap_of_a_wall_is_pl
         let p = planner(PlannerConfig::default());
         let plan = p.plan(start, TARGET).unwrap();
         let first = &plan.actions[0];
+        assert_eq!(first.lateral, 0.0, "{start:?}: a centred plan exists");
         let contact = p.contacts()[first.side].as_ref().unwrap();
         let footprint = p.contact_footprint(first.side).unwrap();
         let robot = |s: &push_mechanics::ReferenceSample| contact.model().robot_pose(s.state);
         let at_start = world.clearance(footprint, robot(&first.trajectory.samples()[0]));
         assert!(at_start > 0.0 && at_start < 0.036, "{start:?}: {at_start}");
-        // Every sample of every push clear by parry's exact distance.
-        for a in &plan.actions {
-            let c = p.contacts()[a.side].as_ref().unwrap();
-            let f = p.contact_footprint(a.side).unwrap();
-            for s in a.trajectory.samples() {
-                let q = c.model().robot_pose(s.state);
-                assert!(world.clearance(f, q) > 0.0, "{start:?}: collides at {q:?}");
-            }
+        assert_clear_to_target(&p, &plan, start);
+    }
+}
+
+/// Every sample of every push clear of `p`'s obstacles by parry's exact distance, robot and
+/// object in the action's own contact, and the plan ends at the target.
+fn assert_clear_to_target(p: &Planner, plan: &ManipulationPlan, start: Pose2) {
+    for a in &plan.actions {
+        let m = p.contact_mode(a.side, a.lateral).unwrap();
+        let c = &p.contact_modes()[m];
+        let f = Footprint::in_contact(c).unwrap();
+        for s in a.trajectory.samples() {
+            let q = c.model().robot_pose(s.state);
+            assert!(
+                p.world().clearance(&f, q) > 0.0,
+                "{start:?}: collides at {q:?}"
+            );
         }
-        let end = plan.actions.last().unwrap().trajectory.last().state;
-        assert!((end.position() - Vector2::new(1.9, 1.0)).norm() < 0.05);
+    }
+    let end = plan.actions.last().unwrap().trajectory.last().state;
+    assert!((end.position() - Vector2::new(1.9, 1.0)).norm() < 0.05);
+}
+
+#[test]
+fn regression_a_box_5_cm_from_a_wall_is_pushed_along_it_off_the_bumpers_centre() {
+    // 5 cm from the corridor's floor or ceiling, or from the left block's face: centred on
+    // the bumper, the robot sticks out 4.4 cm towards the wall past the box, so no push
+    // along the wall keeps the gap; 4 cm off centre it sticks out 4 mm.
+    let centred = planner(PlannerConfig {
+        lateral_contact: 0.0,
+        ..PlannerConfig::default()
+    });
+    let p = planner(PlannerConfig::default());
+    for start in [
+        Pose2::new(0.4, 0.345, 0.0).unwrap(),
+        Pose2::new(1.0, 0.345, 0.0).unwrap(),
+        Pose2::new(0.7, 0.655, 0.0).unwrap(),
+        Pose2::new(0.15, -0.4, 0.0).unwrap(),
+    ] {
+        assert!(
+            matches!(centred.plan(start, TARGET), Err(Error::NoPlan(_))),
+            "{start:?}"
+        );
+        let plan = p.plan(start, TARGET).unwrap();
+        let first = &plan.actions[0];
+        assert!(
+            first.lateral.abs() == 0.04,
+            "{start:?}: {:?}",
+            first.lateral
+        );
+        // The box sits at the wall's end of the bumper: the robot stands back from the wall.
+        let c = &p.contact_modes()[p.contact_mode(first.side, first.lateral).unwrap()];
+        let robot = c.model().robot_pose(first.trajectory.samples()[0].state);
+        let centred_robot = p.contacts()[first.side].as_ref().unwrap().robot_pose(start);
+        let alone = p.robot_footprint();
+        assert!(
+            p.world().clearance(alone, robot) > p.world().clearance(alone, centred_robot) + 0.03,
+            "{start:?}"
+        );
+        assert_clear_to_target(&p, &plan, start);
     }
 }
 

@@ -49,6 +49,9 @@ fn trial_scenario(trial: u64, s: &Settings, shove: bool) -> (Scenario, SplitMix6
         mismatch: s.mismatch.clone(),
         ..Scenario::default()
     };
+    // The paper's contact, centred on the bumper: the study's judges and truth model each
+    // side that way.
+    scenario.coordinator.planner.lateral_contact = 0.0;
     if shove && shoved {
         scenario.disturbances.push(Disturbance::Shove {
             at,

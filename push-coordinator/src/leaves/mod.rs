@@ -279,15 +279,14 @@ impl Move {
 impl Move {
     /// A move that cannot start, go on or arrive. The robot cannot reach the plan's side (no
     /// way out from beside the object, no free approach pose or no path to it, or not there
-    /// within `move_timeout`, typically after a shove left the box by a wall):
+    /// within `move_timeout`, its approach blocked by the guard: typically after a shove
+    /// left the box by a wall):
     /// the plan is judged infeasible, so that ComputePlan! takes over at the next tick
     /// (a new plan may push another side), up to `plan_attempts` times before a push
     /// starts again (with `recovery` off, as in the paper, at once); any other reason fails
     /// the leaf.
     fn cannot_move(&mut self, bb: &mut Blackboard, why: String) -> Status {
-        let reachable_side_missing = [names::MOVE_AWAY, names::ALIGN_WITH_SIDE]
-            .contains(&self.name)
-            && bb.contact().is_some();
+        let reachable_side_missing = bb.contact().is_some();
         let r = &mut bb.recovery;
         if bb.config.recovery
             && reachable_side_missing

@@ -448,7 +448,10 @@ fn repositioning_aims_at_the_mean_of_an_object_at_rest_and_at_the_latest_pose_of
     let resting = bb.resting_object();
     assert!(resting.theta.abs() < 0.005 && bb.object.theta.abs() > 0.019);
     let contact = bb.contact().unwrap().clone();
-    assert_eq!(contact_goals(bb).unwrap(), vec![contact.robot_pose(resting)]);
+    assert_eq!(
+        contact_goals(bb).unwrap(),
+        vec![contact.robot_pose(resting)]
+    );
     // Sliding at 0.5 m/s: the mean would trail it, so the latest pose counts.
     for k in 1..=10 {
         bb.now += Duration::from_millis(100);
