@@ -476,18 +476,13 @@ impl Planner {
             for c in contacts.iter().flatten() {
                 let room = 0.5 * (pusher.bumper_width() - shape.side(c.side())?.length);
                 let lateral = config.lateral_contact.min(room);
-                for lateral in [lateral, -lateral] {
-                    let m = SideContact::with_lateral(
-                        shape,
-                        c.side(),
-                        pusher,
-                        c.mu_contact(),
-                        lateral,
-                    )?;
-                    if lateral != 0.0 && m.min_radius() <= radius {
-                        modes.push(m);
-                    }
-                }
+                // A placement whose cone turns tighter than the radius is left out.
+                let placed = [lateral, -lateral].into_iter().filter(|&l| l != 0.0);
+                modes.extend(placed.filter_map(|l| {
+                    SideContact::with_lateral(shape, c.side(), pusher, c.mu_contact(), l)
+                        .ok()
+                        .filter(|m| m.min_radius() <= radius)
+                }));
             }
         }
         let footprints = modes
@@ -568,7 +563,7 @@ impl Planner {
 
     /// A plan that starts with an escape push, for a pose no plan leaves (a box shoved
     /// against a wall, or turned across a corridor, with no room to turn it at the pushing
-    /// radius along the path): for each side the robot can reach, pushes of 50, 40, 30, 20
+    /// radius along the path): for each contact with a free approach, pushes of 50, 40, 30, 20
     /// and 10 cm, straight or turning either way at the pushing radius, whose robot and
     /// object stay free, taken in order of the room (clearance) they leave the object's
     /// centre; the first from whose end [`Planner::plan`] succeeds is that push followed by
