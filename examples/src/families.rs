@@ -142,16 +142,23 @@ fn wall_shove(undisturbed: &Scenario, at: f64, gap: f64) -> Option<Disturbance> 
     let world = planner.world();
     let shape = undisturbed.shape().ok()?;
     let footprint = push_planner::Footprint::object(&shape).ok()?;
-    let robot_footprint = planner.robot_footprint();
+    // The robot's outline then (world frame).
+    let (sn, cs) = robot.theta.sin_cos();
+    let robot_outline: Vec<Vector2<f64>> = undisturbed
+        .pusher_geometry()
+        .ok()?
+        .footprint()
+        .iter()
+        .map(|v| Vector2::new(robot.x + cs * v.x - sn * v.y, robot.y + sn * v.x + cs * v.y))
+        .collect();
     let at_gap = |s: f64, u: Vector2<f64>| -> Option<Pose2> {
         let p = Pose2 {
             x: object.x + s * u.x,
             y: object.y + s * u.y,
             theta: object.theta,
         };
-        let mut alone = push_planner::CollisionWorld::new(-10.0, -10.0, 10.0, 10.0).ok()?;
-        alone.add_obstacle(shape.outline_at(p).ok()?).ok()?;
-        (alone.clearance(robot_footprint, robot) > 0.01).then_some(p)
+        let box_outline = shape.outline_at(p).ok()?;
+        (push_mechanics::separation(box_outline.vertices(), &robot_outline) > 0.01).then_some(p)
     };
     if world.clearance(&footprint, object) <= gap {
         return None;

@@ -464,8 +464,7 @@ impl Coordinator {
             (wanted, start, action, bb.pushing_state())
         {
             let reference = &action.trajectory;
-            let mode = bb.planner.contact_mode(action.side, action.lateral);
-            if let Some(mpc) = mode.and_then(|m| bb.mpc.get_mut(m)) {
+            if let Some(mpc) = bb.mode().and_then(|m| bb.mpc.get_mut(m)) {
                 // Only the obstacles that can constrain this window (a map may hold thousands).
                 let samples = reference.samples();
                 let last = samples.len() - 1;

@@ -80,7 +80,7 @@ impl SideContact {
         let mu_contact = positive("pusher-object friction mu_c", mu_contact)?;
         let lateral = crate::error::finite("lateral contact placement", lateral)?;
         let centred = contact_offset(shape, side, pusher)?;
-        let room = 0.5 * (pusher.bumper_width() - shape.side(side)?.length);
+        let room = lateral_room(shape, side, pusher)?;
         if lateral.abs() > room + 1e-12 {
             return Err(Error::LateralOffBumper {
                 side,
@@ -139,6 +139,11 @@ impl SideContact {
     pub fn lateral(&self) -> f64 {
         self.lateral
     }
+    /// How far off the bumper's centre the side may sit either way and still lie wholly
+    /// on it (m): half the bumper's width left by the side.
+    pub fn lateral_room(&self) -> f64 {
+        lateral_room(&self.shape, self.side, &self.pusher).unwrap_or(0.0)
+    }
     /// The pusher–object friction μ_c the model assumes.
     pub fn mu_contact(&self) -> f64 {
         self.mu_contact
@@ -189,6 +194,11 @@ impl SideContact {
             theta: normalize_angle(object.theta + self.heading_offset()),
         }
     }
+}
+
+/// Half the bumper's width that `side` leaves on it (m).
+fn lateral_room(shape: &ObjectShape, side: usize, pusher: &PusherGeometry) -> Result<f64, Error> {
+    Ok(0.5 * (pusher.bumper_width() - shape.side(side)?.length))
 }
 
 #[cfg(test)]

@@ -474,8 +474,7 @@ impl Planner {
         let mut modes: Vec<SideContact> = contacts.iter().flatten().cloned().collect();
         if config.lateral_contact > 0.0 {
             for c in contacts.iter().flatten() {
-                let room = 0.5 * (pusher.bumper_width() - shape.side(c.side())?.length);
-                let lateral = config.lateral_contact.min(room);
+                let lateral = config.lateral_contact.min(c.lateral_room());
                 // A placement whose cone turns tighter than the radius is left out.
                 let placed = [lateral, -lateral].into_iter().filter(|&l| l != 0.0);
                 modes.extend(placed.filter_map(|l| {
