@@ -4,8 +4,8 @@
 use crate::config::{CoordinatorConfig, FeasibilityCondition};
 use crate::events::{CoordinatorEvent, ReplanReason};
 use push_mechanics::{
-    integrate_arc, proper_contact, ConvexPolygon, Pose2, ReferenceTrajectory, SideContact,
-    Unicycle, Vector2,
+    integrate_arc, proper_contact, ContactFault, ContactTolerance, ConvexPolygon, Pose2,
+    ProperContact, ReferenceTrajectory, SideContact, Unicycle, Vector2,
 };
 use push_mpc::{prediction_converges, LtvMpc, MpcSolution};
 use push_planner::{
@@ -449,6 +449,33 @@ impl Blackboard {
             self.config.contact,
         )
         .is_ok_and(|c| c.is_proper())
+    }
+
+    /// Whether the newest measurement alone shows the push's contact broken by more than
+    /// noise (`contact_break`); also without a contact to push with.
+    pub(crate) fn contact_broken(&self) -> bool {
+        let Some(c) = self.contact() else {
+            return true;
+        };
+        let b = self.config.contact_break;
+        let tol = ContactTolerance {
+            along: b.along,
+            heading: b.heading,
+        };
+        match proper_contact(
+            self.robot,
+            self.object,
+            c.shape(),
+            c.side(),
+            c.pusher(),
+            tol,
+        ) {
+            Ok(ProperContact::Yes) => false,
+            Ok(ProperContact::No(
+                ContactFault::OverhangLeft(o) | ContactFault::OverhangRight(o),
+            )) => o > b.overhang,
+            _ => true,
+        }
     }
 
     /// FarFromObject?

@@ -34,6 +34,37 @@ pub enum PlanningMode {
     Deterministic,
 }
 
+/// When one measurement alone stops a push, at the control rate: the object in the
+/// robot's frame off ProperContact?'s rectangle by more than noise can put it. A shove or
+/// a displacement then stops the robot at the next control step, instead of the MPC
+/// chasing the object into it until the next tick's ProperContact? (on the mean of
+/// `condition_window` measurements) ends the push; the push resumes at the next step if
+/// the measurement was noise after all.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ContactBreak {
+    /// Distance of the side from the ideal contact along the robot's x axis (m): 0.05,
+    /// twice ProperContact?'s.
+    pub along: f64,
+    /// Heading of the side against the bumper (rad): 0.25, ProperContact?'s 0.1 rad and
+    /// five standard deviations of one measurement's relative heading (0.028 rad at
+    /// 0.02 rad on each pose).
+    pub heading: f64,
+    /// Overhang of the side past a bumper's end (m): 0.015, five standard deviations of
+    /// one measurement's relative position (2.8 mm at 2 mm on each pose).
+    pub overhang: f64,
+}
+
+impl Default for ContactBreak {
+    fn default() -> Self {
+        ContactBreak {
+            along: 0.05,
+            heading: 0.25,
+            overhang: 0.015,
+        }
+    }
+}
+
 /// What to do: push `shape` to `target` (world frame).
 #[derive(Debug, Clone)]
 pub struct PushingTask {
@@ -74,6 +105,8 @@ pub struct CoordinatorConfig {
     /// sample's relative heading is off by more than the 0.1 rad tolerance about once in
     /// 2,500 (a lost contact every few pushes at 20 Hz); the mean of three, once in 10⁹.
     pub condition_window: usize,
+    /// When one measurement alone stops a push (at the control rate).
+    pub contact_break: ContactBreak,
     /// A push is done when the object is this close to the action's last pose (m, rad):
     /// 0.01, 0.1.
     pub push_done: (f64, f64),
@@ -149,6 +182,7 @@ impl Default for CoordinatorConfig {
             target_margin: 0.005,
             contact: ContactTolerance::default(),
             condition_window: 3,
+            contact_break: ContactBreak::default(),
             push_done: (0.01, 0.1),
             push_overrun: Duration::from_secs(10),
             align_tolerance: (0.02, 0.06),
@@ -235,6 +269,18 @@ impl CoordinatorConfig {
         }
         if !(1..=100).contains(&self.plan_attempts) || self.escape_pushes > 100 {
             return bad("plan_attempts must be in 1..=100 and escape_pushes at most 100");
+        }
+        let b = self.contact_break;
+        if !(b.along.is_finite()
+            && b.heading.is_finite()
+            && b.overhang.is_finite()
+            && b.along >= self.contact.along
+            && b.heading >= self.contact.heading
+            && b.overhang >= 0.0)
+        {
+            return bad(
+                "contact_break must be finite, at least the contact tolerance, overhang ≥ 0",
+            );
         }
         if self.mpc_horizon == 0 {
             return bad("mpc_horizon must be at least 1");

@@ -498,6 +498,10 @@ impl Coordinator {
         let u = match &mut bb.mode {
             Mode::Idle => return Ok(None),
             Mode::Push => {
+                // The object knocked off the bumper: stop now rather than chase it.
+                if bb.contact_broken() {
+                    return Ok(None);
+                }
                 let u = bb.solution.as_ref().map(|(_, s)| s.command);
                 if u.is_some_and(|u| bb.drives_into_obstacle(u) || bb.pushes_into_obstacle(u)) {
                     bb.push_blocked();

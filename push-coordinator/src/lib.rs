@@ -32,7 +32,9 @@ mod task_clock;
 mod traits;
 
 pub use blackboard::Blackboard;
-pub use config::{CoordinatorConfig, FeasibilityCondition, PlanningMode, PushingTask};
+pub use config::{
+    ContactBreak, CoordinatorConfig, FeasibilityCondition, PlanningMode, PushingTask,
+};
 pub use coordinator::{Coordinator, StepReport};
 pub use error::{Error, HardwareError};
 pub use events::{CoordinatorEvent, ReplanReason};

@@ -408,3 +408,71 @@ fn regression_a_ten_hour_clock_jump_while_moving_away_is_a_pause_not_a_silent_fa
         }
     }
 }
+
+/// Runs the corridor task with the object put down at `displaced` (robot frame, relative to
+/// where the robot is at 15 s) at 15.05 s, between two ticks; returns the command of the
+/// step that first measures it, and the object's true pose then and 2 s later.
+fn knocked_off_the_bumper(
+    displaced: Pose2,
+    contact_break: ContactBreak,
+) -> (Option<Unicycle>, Pose2, Pose2) {
+    let config = CoordinatorConfig {
+        planning: PlanningMode::Deterministic,
+        contact_break,
+        ..CoordinatorConfig::default()
+    };
+    let task = || PushingTask {
+        shape: ObjectShape::square(0.09).unwrap(),
+        target: Target::Position(Vector2::new(1.9, 1.0)),
+    };
+    let run = |disturbances: Vec<Disturbance>, steps: u64| {
+        let mut world = SimWorld::new(SimConfig {
+            disturbances,
+            ..sim_config(vec![])
+        })
+        .unwrap();
+        let h = world.handles();
+        let mut c =
+            Coordinator::new(task(), config.clone(), h.robot, h.localization, h.obstacles)
+                .unwrap();
+        let mut trace = vec![];
+        for k in 0..steps {
+            let r = c.step(Duration::from_millis(100 * k)).unwrap();
+            trace.push((r.active, r.command, world.true_poses()));
+            world.advance(0.1).unwrap();
+        }
+        trace
+    };
+    // Where the robot is at 15 s, undisturbed (runs are deterministic).
+    let before = run(vec![], 151);
+    let (active, _, (robot, _)) = before[150];
+    assert_eq!(active, leaf_names::PUSH, "pushing at 15 s");
+    let pose = robot.compose(displaced);
+    let after = run(vec![Disturbance::Displace { at: 15.05, pose }], 172);
+    (after[151].1, after[151].2 .1, after[171].2 .1)
+}
+
+#[test]
+fn a_box_knocked_off_the_bumper_stops_the_push_at_the_next_control_step() {
+    // Wall-shove seeds 25, 50, 90: a box set down beside the bumper's corner was chased by
+    // the MPC until the next tick ended the push, and knocked 0.2–0.5 rad round, from where
+    // no plan existed. Here: 10 cm to the robot's left (overhanging the bumper's end by
+    // 5.6 cm), its near side 5 cm ahead of the bumper, about 3 cm when first measured (the
+    // robot drives on at 0.18 m/s), more than the 1.6 cm it needs to stop.
+    let displaced = Pose2::new(0.035 + 0.05 + 0.045, 0.10, 0.0).unwrap();
+    let (command, at, later) = knocked_off_the_bumper(displaced, ContactBreak::default());
+    assert_eq!(command, Some(Unicycle::STOP));
+    assert!(
+        at.distance(later) < 0.005 && (at.theta - later.theta).abs() < 0.02,
+        "the box was not touched: {at:?} → {later:?}"
+    );
+    // With no break (only ProperContact? at the tick ends the push), the same box is hit.
+    let never = ContactBreak {
+        along: 100.0,
+        heading: 100.0,
+        overhang: 100.0,
+    };
+    let (command, at, later) = knocked_off_the_bumper(displaced, never);
+    assert_ne!(command, Some(Unicycle::STOP));
+    assert!(at.distance(later) > 0.005 || (at.theta - later.theta).abs() > 0.02);
+}

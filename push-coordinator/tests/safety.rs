@@ -309,6 +309,46 @@ fn invalid_timing_settings_are_refused() {
     }
 }
 
+#[test]
+fn a_contact_break_inside_proper_contacts_rectangle_is_refused() {
+    // It would stop pushes that ProperContact? accepts.
+    let world = sim();
+    for contact_break in [
+        ContactBreak {
+            along: 0.02,
+            ..ContactBreak::default()
+        },
+        ContactBreak {
+            heading: 0.05,
+            ..ContactBreak::default()
+        },
+        ContactBreak {
+            overhang: -0.001,
+            ..ContactBreak::default()
+        },
+        ContactBreak {
+            overhang: f64::NAN,
+            ..ContactBreak::default()
+        },
+    ] {
+        let h = world.handles();
+        let r = Coordinator::new(
+            PushingTask {
+                shape: ObjectShape::square(0.09).unwrap(),
+                target: Target::Position(Vector2::new(1.9, 1.0)),
+            },
+            CoordinatorConfig {
+                contact_break,
+                ..CoordinatorConfig::default()
+            },
+            h.robot,
+            h.localization,
+            h.obstacles,
+        );
+        assert!(matches!(r, Err(Error::Config(_))), "{contact_break:?}");
+    }
+}
+
 mod whole_range {
     use super::*;
     use proptest::prelude::*;
@@ -344,6 +384,7 @@ mod whole_range {
             tolerance in any_f64(), standoff in any_f64(), mu in any_f64(),
             horizon in prop_oneof![5 => 1usize..60, 1 => 0usize..5000],
             radius in any_f64(), x in any_f64(), y in any_f64(),
+            brk in (any_f64(), any_f64(), any_f64()),
         ) {
             let config = CoordinatorConfig {
                 tick_period: tick,
@@ -355,6 +396,7 @@ mod whole_range {
                 target_tolerance: tolerance,
                 mu_contact: mu,
                 mpc_horizon: horizon,
+                contact_break: ContactBreak { along: brk.0, heading: brk.1, overhang: brk.2 },
                 planner: PlannerConfig {
                     radius: Some(radius),
                     reposition: RepositionConfig { standoff, ..RepositionConfig::default() },
