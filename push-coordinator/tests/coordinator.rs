@@ -433,8 +433,7 @@ fn knocked_off_the_bumper(
         .unwrap();
         let h = world.handles();
         let mut c =
-            Coordinator::new(task(), config.clone(), h.robot, h.localization, h.obstacles)
-                .unwrap();
+            Coordinator::new(task(), config.clone(), h.robot, h.localization, h.obstacles).unwrap();
         let mut trace = vec![];
         for k in 0..steps {
             let r = c.step(Duration::from_millis(100 * k)).unwrap();

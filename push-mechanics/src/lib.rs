@@ -36,6 +36,6 @@ pub use plant::{ContactMode, ContactState, PlantParams, PoseNoise, QuasiStaticPl
 pub use rng::SplitMix64;
 
 mod polygon;
-pub use polygon::{separation, ConvexPolygon};
+pub use polygon::{polygon_distance, separation, ConvexPolygon};
 mod mismatch;
 pub use mismatch::{Actuator, ModelMismatch, MAX_DELAY};

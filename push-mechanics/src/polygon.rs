@@ -84,3 +84,39 @@ impl ConvexPolygon {
 pub fn separation(a: &[Vector2<f64>], b: &[Vector2<f64>]) -> f64 {
     crate::collide::separation(a, b)
 }
+
+/// The distance between two convex polygons given counter-clockwise: exact when they are
+/// apart (where [`separation`] only bounds it from below: two corners nearest, turned, can
+/// be centimetres apart at a separating-axis gap of a millimetre); when they overlap, the
+/// separating-axis depth, negative, as [`separation`].
+///
+/// ```
+/// use push_mechanics::{polygon_distance, separation, ConvexPolygon};
+/// let a = ConvexPolygon::rectangle(0.0, 0.0, 1.0, 1.0).unwrap();
+/// // A diamond whose left corner points at a's top-right corner, 0.1 m off along the diagonal.
+/// let d = 0.1 / 2f64.sqrt();
+/// let b = ConvexPolygon::new(&[[1.0 + d, 1.0 + d], [1.5, 0.9], [2.0, 1.5], [1.1, 1.6]]).unwrap();
+/// assert!((polygon_distance(a.vertices(), b.vertices()) - 0.1).abs() < 1e-12);
+/// assert!(separation(a.vertices(), b.vertices()) < 0.1);
+/// ```
+pub fn polygon_distance(a: &[Vector2<f64>], b: &[Vector2<f64>]) -> f64 {
+    let gap = separation(a, b);
+    if gap <= 0.0 {
+        return gap;
+    }
+    // Apart: one of the nearest points is a vertex of one polygon, the other on an edge of
+    // the other.
+    let mut best = f64::INFINITY;
+    for (points, edges) in [(a, b), (b, a)] {
+        let n = edges.len();
+        for p in points {
+            for i in 0..n {
+                let (u, v) = (edges[i], edges[(i + 1) % n]);
+                let e = v - u;
+                let t = ((p - u).dot(&e) / e.norm_squared()).clamp(0.0, 1.0);
+                best = best.min((p - (u + e * t)).norm_squared());
+            }
+        }
+    }
+    best.sqrt()
+}

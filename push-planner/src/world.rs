@@ -6,7 +6,8 @@ use crate::Error;
 use parry2d_f64::math::{Pose as ParryPose, Vector as ParryVector};
 use parry2d_f64::shape::ConvexPolygon as ParryPolygon;
 use push_mechanics::{
-    separation, ConvexPolygon, ObjectShape, Pose2, PusherGeometry, SideContact, Vector2,
+    polygon_distance, separation, ConvexPolygon, ObjectShape, Pose2, PusherGeometry, SideContact,
+    Vector2,
 };
 use std::sync::{Arc, OnceLock};
 
@@ -355,9 +356,24 @@ impl CollisionWorld {
         self.separation(footprint, pose, 0.0) <= 0.0
     }
 
-    /// A lower bound on the distance from `footprint` at `pose` to obstacles and map edges,
-    /// exact enough to decide whether it is at least `margin` (m): stops early once it is
-    /// not. Negative when overlapping.
+    /// The distance from `footprint` at `pose` (world frame) to the nearest obstacle or map
+    /// edge, exact where it is at most `margin` (m; [`push_mechanics::polygon_distance`]),
+    /// negative when overlapping. Where it is more than `margin`, only that: some value
+    /// above `margin` (obstacles farther than `margin` are not measured).
+    ///
+    /// ```
+    /// use push_planner::{CollisionWorld, Footprint};
+    /// use push_mechanics::{ConvexPolygon, Pose2, PusherGeometry};
+    /// let mut world = CollisionWorld::new(-1.0, -1.0, 1.0, 1.0).unwrap();
+    /// world.add_obstacle(ConvexPolygon::rectangle(0.2, -1.0, 0.3, 1.0).unwrap()).unwrap();
+    /// world.add_obstacle(ConvexPolygon::rectangle(0.19, -1.0, 0.3, -0.5).unwrap()).unwrap();
+    /// let robot = Footprint::robot(&PusherGeometry::turtlebot3_burger()).unwrap();
+    /// // Its front (0.035 m ahead of its centre) is 0.165 m from the first block; the
+    /// // second, added later, is 1 cm nearer: the value is the nearest's.
+    /// let pose = Pose2::new(0.0, -0.5, 0.0).unwrap();
+    /// assert!((world.separation(&robot, pose, 0.2) - 0.155).abs() < 1e-9);
+    /// assert!(world.separation(&robot, pose, 0.1) > 0.1);
+    /// ```
     pub fn separation(&self, footprint: &Footprint, pose: Pose2, margin: f64) -> f64 {
         let (s, c) = pose.theta.sin_cos();
         let mut placed = [Vector2::zeros(); MAX_PART_VERTICES];
@@ -375,44 +391,31 @@ impl CollisionWorld {
                     aabb[3].max(dst.y),
                 ];
             }
+            // The map's edges are axis-aligned: the AABB's distance to them is exact.
             let edge = (aabb[0] - b[0])
                 .min(b[2] - aabb[2])
                 .min(aabb[1] - b[1])
                 .min(b[3] - aabb[3]);
             worst = worst.min(edge);
-            if worst <= margin {
-                return worst;
-            }
             let body = &placed[..n];
-            // AABBs farther apart than the margin need no exact test.
-            let gap = |o: &Obstacle| aabb_gap(o.aabb, aabb);
+            // An obstacle whose AABB is farther than the margin, or than the nearest found
+            // so far, cannot be the nearest one within the margin: no exact test.
+            let mut measure = |o: &Obstacle| {
+                if aabb_gap(o.aabb, aabb) <= margin.min(worst) {
+                    worst = worst.min(polygon_distance(body, o.polygon.vertices()));
+                }
+            };
             match &self.grid {
                 // The hot path of small worlds: a plain loop.
-                None => {
-                    for o in self.obstacles.iter() {
-                        if gap(o) > margin {
-                            continue;
-                        }
-                        worst = worst.min(separation(body, o.polygon.vertices()));
-                        if worst <= margin {
-                            return worst;
-                        }
-                    }
-                }
+                None => self.obstacles.iter().for_each(&mut measure),
                 Some(grid) => {
                     let m = margin.max(0.0);
                     let near = [aabb[0] - m, aabb[1] - m, aabb[2] + m, aabb[3] + m];
                     grid.visit_box(near, |id| {
-                        let o = &self.obstacles[id as usize];
-                        if gap(o) <= margin {
-                            worst = worst.min(separation(body, o.polygon.vertices()));
-                        }
-                        worst > margin
+                        measure(&self.obstacles[id as usize]);
+                        true
                     });
                 }
-            }
-            if worst <= margin {
-                return worst;
             }
         }
         worst

@@ -67,3 +67,34 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// Within its margin, `separation` is the exact clearance (parry's) over every
+    /// obstacle, in a scanned and a gridded world, so that two poses' values compare truly
+    /// (the coordinator's guard and the robot-alone planner compare them). It once returned
+    /// the first obstacle found within the margin, not the nearest, and the separating-axis
+    /// gap, a millimetre where turned corners were 6 cm apart: a robot 1.3 cm from a block's
+    /// corner could not leave it.
+    #[test]
+    fn regression_separation_within_its_margin_is_the_nearest_obstacle_not_the_first_found(
+        rects in prop::collection::vec((0.0f64..19.0, 0.0f64..9.0, 0.02f64..1.5, 0.02f64..1.5), 2..120),
+        probes in prop::collection::vec((0.0f64..20.0, 0.0f64..10.0, -3.1f64..3.1), 60),
+        margin in 0.0f64..0.5,
+    ) {
+        let (w, _) = world(&rects);
+        let footprint = Footprint::robot(&PusherGeometry::turtlebot3_burger()).unwrap();
+        for &(x, y, th) in &probes {
+            let pose = Pose2::new(x, y, th).unwrap();
+            let (exact, sep) = (w.clearance(&footprint, pose), w.separation(&footprint, pose, margin));
+            if exact > 1e-9 && exact <= margin {
+                prop_assert!((sep - exact).abs() < 1e-9, "{sep} vs the exact {exact} at {pose:?}");
+            } else if exact > margin {
+                prop_assert!(sep > margin, "{sep} ≤ {margin} < the exact {exact} at {pose:?}");
+            } else {
+                prop_assert!(sep <= 1e-9, "{sep} at the exact {exact}");
+            }
+        }
+    }
+}
