@@ -52,10 +52,10 @@ fn a_box_put_down_near_a_wall_is_recovered_without_contact() {
 
 #[test]
 fn a_shove_that_leaves_the_box_by_a_wall_is_recovered_without_contact() {
-    // Measured: 19 of these 20, 194 of 200.
+    // Measured: 20 of these 20, 199 of 200.
     let c = family(Family::WallShove);
     assert!(
-        c.succeeded >= 18 && c.contacts == 0 && c.missed_disturbances == 0,
+        c.succeeded >= 19 && c.contacts == 0 && c.missed_disturbances == 0,
         "{c:?}"
     );
 }
