@@ -31,6 +31,21 @@ fn sim_config() -> SimConfig {
     }
 }
 
+/// A coordinator of the corridor arena's world with `config`, pushing to `target`.
+fn built(config: CoordinatorConfig, target: Vector2<f64>) -> Result<Coordinator, Error> {
+    let h = sim().handles();
+    Coordinator::new(
+        PushingTask {
+            shape: ObjectShape::square(0.09).unwrap(),
+            target: Target::Position(target),
+        },
+        config,
+        h.robot,
+        h.localization,
+        h.obstacles,
+    )
+}
+
 fn coordinator(
     robot: Box<dyn Robot>,
     localization: Box<dyn Localization>,
@@ -279,7 +294,6 @@ fn a_clock_jump_pauses_the_task_and_it_resumes_on_fresh_poses() {
 
 #[test]
 fn invalid_timing_settings_are_refused() {
-    let world = sim();
     for config in [
         CoordinatorConfig {
             max_clock_jump: Duration::from_millis(50),
@@ -294,17 +308,7 @@ fn invalid_timing_settings_are_refused() {
             ..CoordinatorConfig::default()
         },
     ] {
-        let h = world.handles();
-        let r = Coordinator::new(
-            PushingTask {
-                shape: ObjectShape::square(0.09).unwrap(),
-                target: Target::Position(Vector2::new(1.9, 1.0)),
-            },
-            config,
-            h.robot,
-            h.localization,
-            h.obstacles,
-        );
+        let r = built(config, Vector2::new(1.9, 1.0));
         assert!(matches!(r, Err(Error::Config(_))));
     }
 }
@@ -312,7 +316,6 @@ fn invalid_timing_settings_are_refused() {
 #[test]
 fn a_contact_break_inside_proper_contacts_rectangle_is_refused() {
     // It would stop pushes that ProperContact? accepts.
-    let world = sim();
     for contact_break in [
         ContactBreak {
             along: 0.02,
@@ -331,20 +334,11 @@ fn a_contact_break_inside_proper_contacts_rectangle_is_refused() {
             ..ContactBreak::default()
         },
     ] {
-        let h = world.handles();
-        let r = Coordinator::new(
-            PushingTask {
-                shape: ObjectShape::square(0.09).unwrap(),
-                target: Target::Position(Vector2::new(1.9, 1.0)),
-            },
-            CoordinatorConfig {
-                contact_break,
-                ..CoordinatorConfig::default()
-            },
-            h.robot,
-            h.localization,
-            h.obstacles,
-        );
+        let config = CoordinatorConfig {
+            contact_break,
+            ..CoordinatorConfig::default()
+        };
+        let r = built(config, Vector2::new(1.9, 1.0));
         assert!(matches!(r, Err(Error::Config(_))), "{contact_break:?}");
     }
 }
@@ -405,19 +399,7 @@ mod whole_range {
                 planning: PlanningMode::Deterministic,
                 ..CoordinatorConfig::default()
             };
-            let world = sim();
-            let h = world.handles();
-            let built = Coordinator::new(
-                PushingTask {
-                    shape: ObjectShape::square(0.09).unwrap(),
-                    target: Target::Position(Vector2::new(x, y)),
-                },
-                config,
-                h.robot,
-                h.localization,
-                h.obstacles,
-            );
-            if let Ok(mut c) = built {
+            if let Ok(mut c) = built(config, Vector2::new(x, y)) {
                 prop_assert!(!tick.is_zero() && !control.is_zero() && jump >= tick.max(control));
                 // A step at any time is answered.
                 let _ = c.step(Duration::from_secs(1));
