@@ -12,9 +12,10 @@
 //!
 //! The clearance kept is `margin`, for the tracking error of the pose controller. A robot
 //! that starts (or must end) closer than that, in contact with the object or beside a
-//! wall, may stay as close near there: the clearance asked of a pose ramps up from the
-//! start's (and the goal's) at `ramp` metres per metre travelled away from it, so the
-//! robot must leave the tight spot rather than slide along it.
+//! wall, may stay as close near there: the clearance asked of a pose is the start's (and
+//! the goal's) within `hold` of it, then ramps up at `ramp` metres per metre farther away,
+//! so the robot must leave the tight spot rather than slide along it. The hold lets a robot
+//! parked parallel to a wall, whose turns in place would sweep nearer, drive out along it.
 
 use crate::{CollisionWorld, Error, Footprint, NoPlan};
 use push_mechanics::{normalize_angle, ConvexPolygon, Pose2, Vector2};
@@ -32,8 +33,10 @@ pub struct RobotMotionConfig {
     /// tracking error off a leg (under 2.5 cm in push-mpc's tests; a larger margin leaves
     /// a robot parked near a wall no way out).
     pub margin: f64,
-    /// Near a start or goal closer than `margin`, the clearance asked grows by this much
-    /// per metre away from it: 0.5.
+    /// Near a start or goal closer than `margin`, the clearance asked is its own within
+    /// this distance of it (m): 0.05, one lattice step.
+    pub hold: f64,
+    /// …and beyond, grows by this much per metre farther away: 0.5.
     pub ramp: f64,
     /// Backing up costs this many times driving forwards: 1.5 (the robot sees less behind).
     pub reverse_cost: f64,
@@ -52,6 +55,7 @@ impl Default for RobotMotionConfig {
         RobotMotionConfig {
             resolution: 0.05,
             margin: 0.02,
+            hold: 0.05,
             ramp: 0.5,
             reverse_cost: 1.5,
             turn_cost: 0.1,
@@ -71,6 +75,9 @@ impl RobotMotionConfig {
         }
         if !within(self.margin, 0.0, 1.0) {
             return bad("reposition.motion.margin", "must be in [0, 1] m");
+        }
+        if !within(self.hold, 0.0, 10.0) {
+            return bad("reposition.motion.hold", "must be in [0, 10] m");
         }
         if !within(self.ramp, 0.0, 10.0) {
             return bad("reposition.motion.ramp", "must be in [0, 10]");
@@ -156,7 +163,7 @@ impl Query<'_> {
     fn asked(&self, p: Vector2<f64>) -> f64 {
         self.tight
             .iter()
-            .map(|(at, c)| c + self.config.ramp * (p - at).norm())
+            .map(|(at, c)| c + self.config.ramp * ((p - at).norm() - self.config.hold).max(0.0))
             .fold(self.config.margin, f64::min)
             // Never deeper than 1 mm into what the robot already touches.
             - 1e-3
@@ -679,6 +686,30 @@ mod tests {
     }
 
     #[test]
+    fn regression_a_robot_parked_parallel_in_a_slot_drives_out_along_it() {
+        // Near-wall seed 27: AlignWithSide! left the robot 9 mm from a block's face, parallel
+        // to it, where any turn in place swings its rear corners nearer. The clearance asked
+        // grew as soon as it moved, so no first move was free and no side was reachable.
+        // Here its rear half lies in a slot 9 mm wider than it on each side; driving 4.5 cm
+        // forwards, at 9 mm, leaves the slot.
+        let mut world = CollisionWorld::new(-2.0, -2.0, 2.0, 2.0).unwrap();
+        for (y0, y1) in [(-1.0, -0.098), (0.098, 1.0)] {
+            world
+                .add_obstacle(ConvexPolygon::rectangle(-1.0, y0, -0.06, y1).unwrap())
+                .unwrap();
+        }
+        let start = Pose2::new(0.0, 0.0, 0.0).unwrap();
+        let goal = RobotGoal::Pose(Pose2::new(0.5, 0.4, 1.0).unwrap());
+        let c = RobotMotionConfig::default();
+        let path = robot_path(&world, &robot(), None, start, goal, &c).unwrap();
+        assert!(path[0].theta == 0.0 && path[0].x > 0.04, "{path:?}");
+        assert!(swept_clear(&world, None, start, &path, 0.008), "{path:?}");
+        // Without the hold (the clearance asked grows from the first millimetre) it is stuck.
+        let no_hold = RobotMotionConfig { hold: 0.0, ..c };
+        assert!(robot_path(&world, &robot(), None, start, goal, &no_hold).is_err());
+    }
+
+    #[test]
     fn a_walled_in_goal_is_a_typed_failure_within_the_budget() {
         let mut world = CollisionWorld::new(-2.0, -2.0, 2.0, 2.0).unwrap();
         // A closed box round the goal.
@@ -725,6 +756,10 @@ mod tests {
             },
             RobotMotionConfig {
                 max_expansions: 0,
+                ..Default::default()
+            },
+            RobotMotionConfig {
+                hold: -0.01,
                 ..Default::default()
             },
         ] {
