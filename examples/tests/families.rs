@@ -24,9 +24,9 @@ fn the_plain_corridor_always_succeeds_without_contact() {
 
 #[test]
 fn a_mid_push_shove_is_recovered_without_contact() {
-    // Measured: 19 of these 20, 199 of 200.
+    // Measured: 20 of these 20, 200 of 200.
     let c = family(Family::Shove);
-    assert!(c.succeeded >= 18 && c.contacts == 0, "{c:?}");
+    assert!(c.succeeded >= 19 && c.contacts == 0, "{c:?}");
 }
 
 #[test]
@@ -44,15 +44,16 @@ fn a_wall_across_the_plan_is_planned_around_without_contact() {
 
 #[test]
 fn a_box_put_down_near_a_wall_is_recovered_without_contact() {
-    // Measured: 20 of these 20, 175 of 200 — the open case (BENCHMARKS.md): where two walls
-    // meet no full-side push at a 0.47 m radius leaves.
+    // Measured: 20 of these 20, 179 of 200 — the open case (BENCHMARKS.md): from 13 of the
+    // 200 poses, between the outer bottom wall and the left block, no full-side push at a
+    // 0.47 m radius leaves.
     let c = family(Family::NearWall);
     assert!(c.succeeded >= 18 && c.contacts == 0, "{c:?}");
 }
 
 #[test]
 fn a_shove_that_leaves_the_box_by_a_wall_is_recovered_without_contact() {
-    // Measured: 20 of these 20, 199 of 200.
+    // Measured: 20 of these 20, 200 of 200.
     let c = family(Family::WallShove);
     assert!(
         c.succeeded >= 19 && c.contacts == 0 && c.missed_disturbances == 0,
