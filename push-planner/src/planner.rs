@@ -565,12 +565,14 @@ impl Planner {
     /// radius along the path): for each contact with a free approach, pushes of 50, 40, 30, 20
     /// and 10 cm, straight or turning either way at the pushing radius, whose robot and
     /// object stay free, taken in order of the room (clearance) they leave the object's
-    /// centre; the first from whose end [`Planner::plan`] succeeds is that push followed by
-    /// the plan (at most [`MAX_ESCAPE_PLANS`] plans are tried). [`NoPlan::NoEscapePush`] if
+    /// centre; the first from whose end [`Planner::plan_for_robot`] succeeds, for the robot
+    /// where the push leaves it (so that it can drive to the next push's side), is that push
+    /// followed by the plan (at most [`MAX_ESCAPE_PLANS`] plans are tried). [`NoPlan::NoEscapePush`] if
     /// none leads on.
     pub fn escape_push(&self, object: Pose2, target: Target) -> Result<ManipulationPlan, Error> {
         let object = object.validated()?;
-        let mut candidates: Vec<(f64, usize, DubinsPath, ReferenceTrajectory, Pose2)> = Vec::new();
+        let mut candidates: Vec<(f64, usize, DubinsPath, ReferenceTrajectory, Pose2, Pose2)> =
+            Vec::new();
         for s in 0..self.modes.len() {
             if !self.can_reposition(object, s) {
                 continue;
@@ -611,14 +613,17 @@ impl Planner {
                         ..last
                     };
                     let room = self.world.point_clearance_within(to.position(), 1.0);
-                    candidates.push((room, s, path, trajectory, to));
+                    let robot = self.robot_at(last.position(), last.theta, s);
+                    candidates.push((room, s, path, trajectory, to, robot));
                 }
             }
         }
         // Most room first (a stable sort: ties keep the side, turn and length order).
         candidates.sort_by(|a, b| b.0.total_cmp(&a.0));
-        for (_, mode, path, trajectory, to) in candidates.into_iter().take(MAX_ESCAPE_PLANS) {
-            let Ok(mut rest) = self.plan_layers(to, target, None) else {
+        for (_, mode, path, trajectory, to, robot) in candidates.into_iter().take(MAX_ESCAPE_PLANS)
+        {
+            // The rest starts with a side the robot can reach from where the push leaves it.
+            let Ok(mut rest) = self.plan_layers(to, target, Some(robot)) else {
                 continue;
             };
             rest.actions.insert(0, self.action(mode, trajectory));

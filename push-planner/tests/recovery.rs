@@ -158,6 +158,30 @@ fn an_escape_push_leads_to_a_plan_where_no_plan_leaves_the_start() {
         "{end:?}"
     );
     assert_eq!(plan.object_path[0], start.position());
+    // The next push's side is one the robot can drive to from where the escape leaves it
+    // (the episode of that seed escaped to where the plan's next side was unreachable).
+    let mode = |a: &PushAction| &p.contact_modes()[p.contact_mode(a.side, a.lateral).unwrap()];
+    let (pushed, next) = (mode(&plan.actions[0]), mode(&plan.actions[1]));
+    let object = Pose2 {
+        theta: push_mechanics::normalize_angle(last.theta - pushed.heading_offset()),
+        ..last
+    };
+    let robot = pushed.robot_pose(object);
+    let outline = next.shape().outline_at(object).unwrap();
+    let r = &p.config().reposition;
+    let footprint = p.robot_footprint();
+    assert!(r
+        .approach_poses(next, object, p.world(), footprint)
+        .into_iter()
+        .any(|goal| robot_path(
+            p.world(),
+            footprint,
+            Some(&outline),
+            robot,
+            RobotGoal::Pose(goal),
+            &r.motion
+        )
+        .is_ok()));
 }
 
 #[test]
