@@ -570,11 +570,35 @@ impl Planner {
     /// followed by the plan (at most [`MAX_ESCAPE_PLANS`] plans are tried). [`NoPlan::NoEscapePush`] if
     /// none leads on.
     pub fn escape_push(&self, object: Pose2, target: Target) -> Result<ManipulationPlan, Error> {
+        self.escape_push_with(object, target, None)
+    }
+
+    /// [`Planner::escape_push`] for a robot at `robot` (world frame): only pushes of a side
+    /// it can drive to from there.
+    pub fn escape_push_for_robot(
+        &self,
+        object: Pose2,
+        target: Target,
+        robot: Pose2,
+    ) -> Result<ManipulationPlan, Error> {
+        self.escape_push_with(object, target, Some(robot.validated()?))
+    }
+
+    fn escape_push_with(
+        &self,
+        object: Pose2,
+        target: Target,
+        robot: Option<Pose2>,
+    ) -> Result<ManipulationPlan, Error> {
         let object = object.validated()?;
         let mut candidates: Vec<(f64, usize, DubinsPath, ReferenceTrajectory, Pose2, Pose2)> =
             Vec::new();
         for s in 0..self.modes.len() {
-            if !self.can_reposition(object, s) {
+            let reachable = match robot {
+                Some(r) => self.robot_reaches(object, s, r),
+                None => self.can_reposition(object, s),
+            };
+            if !reachable {
                 continue;
             }
             let offset = self.contact(s).heading_offset();

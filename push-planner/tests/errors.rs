@@ -164,3 +164,30 @@ fn map_errors_name_the_file_line_and_field() {
         matches!(err, Err(Error::Map(MapError::Io { path, .. })) if path == "/nonexistent/map.yaml")
     );
 }
+
+#[test]
+fn a_robot_pose_that_is_not_a_pose_is_refused_by_every_robot_aware_query() {
+    let p = planner(PlannerConfig::default());
+    let object = Pose2::new(-0.35, -0.5, 0.0).unwrap();
+    for robot in [
+        Pose2 {
+            x: f64::NAN,
+            y: 0.0,
+            theta: 0.0,
+        },
+        Pose2 {
+            x: 0.0,
+            y: f64::INFINITY,
+            theta: 0.0,
+        },
+    ] {
+        assert!(matches!(
+            p.plan_for_robot(object, TARGET, robot),
+            Err(Error::Mechanics(_))
+        ));
+        assert!(matches!(
+            p.escape_push_for_robot(object, TARGET, robot),
+            Err(Error::Mechanics(_))
+        ));
+    }
+}

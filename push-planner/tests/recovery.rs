@@ -160,28 +160,58 @@ fn an_escape_push_leads_to_a_plan_where_no_plan_leaves_the_start() {
     assert_eq!(plan.object_path[0], start.position());
     // The next push's side is one the robot can drive to from where the escape leaves it
     // (the episode of that seed escaped to where the plan's next side was unreachable).
-    let mode = |a: &PushAction| &p.contact_modes()[p.contact_mode(a.side, a.lateral).unwrap()];
-    let (pushed, next) = (mode(&plan.actions[0]), mode(&plan.actions[1]));
+    let pushed = mode(&p, &plan.actions[0]);
     let object = Pose2 {
         theta: push_mechanics::normalize_angle(last.theta - pushed.heading_offset()),
         ..last
     };
-    let robot = pushed.robot_pose(object);
-    let outline = next.shape().outline_at(object).unwrap();
+    assert!(reaches(
+        &p,
+        pushed.robot_pose(object),
+        object,
+        &plan.actions[1]
+    ));
+}
+
+#[test]
+fn regression_an_escape_push_for_the_robot_is_of_a_side_it_can_drive_to() {
+    // Near-wall seed 34: the box 12 cm above the bottom wall, the robot up by the corridor's
+    // mouth. The escape push found was of the box's left side, whose approach, 4 cm from
+    // the left wall, the robot has no path to: twice AlignWithSide! could not start.
+    let (start, robot) = (
+        Pose2::new(-0.398, -0.782, 0.169).unwrap(),
+        Pose2::new(-0.206, -0.173, 1.159).unwrap(),
+    );
+    let p = planner(PlannerConfig::default());
+    let blind = p.escape_push(start, TARGET).unwrap();
+    assert!(!reaches(&p, robot, start, &blind.actions[0]));
+    match p.escape_push_for_robot(start, TARGET, robot) {
+        Ok(plan) => assert!(reaches(&p, robot, start, &plan.actions[0])),
+        Err(e) => assert!(
+            matches!(e, Error::NoPlan(NoPlan::NoEscapePush { .. })),
+            "{e}"
+        ),
+    }
+}
+
+/// The contact model of `action`.
+fn mode<'a>(p: &'a Planner, action: &PushAction) -> &'a push_mechanics::SideContact {
+    &p.contact_modes()[p.contact_mode(action.side, action.lateral).unwrap()]
+}
+
+/// Whether a robot at `robot` has a path of its own to an approach pose of `action`'s side
+/// of the object at `object`.
+fn reaches(p: &Planner, robot: Pose2, object: Pose2, action: &PushAction) -> bool {
+    let contact = mode(p, action);
+    let outline = contact.shape().outline_at(object).unwrap();
     let r = &p.config().reposition;
     let footprint = p.robot_footprint();
-    assert!(r
-        .approach_poses(next, object, p.world(), footprint)
+    r.approach_poses(contact, object, p.world(), footprint)
         .into_iter()
-        .any(|goal| robot_path(
-            p.world(),
-            footprint,
-            Some(&outline),
-            robot,
-            RobotGoal::Pose(goal),
-            &r.motion
-        )
-        .is_ok()));
+        .any(|goal| {
+            let goal = RobotGoal::Pose(goal);
+            robot_path(p.world(), footprint, Some(&outline), robot, goal, &r.motion).is_ok()
+        })
 }
 
 #[test]

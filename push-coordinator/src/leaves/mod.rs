@@ -94,7 +94,7 @@ impl ComputePlan {
         let (object, target, robot, escape) =
             (bb.resting_object(), bb.target, bb.robot, self.escape);
         let work = move || match escape {
-            true => planner.escape_push(object, target),
+            true => planner.escape_push_for_robot(object, target, robot),
             false => planner.plan_for_robot(object, target, robot),
         };
         match bb.config.planning {
