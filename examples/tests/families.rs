@@ -44,7 +44,7 @@ fn a_wall_across_the_plan_is_planned_around_without_contact() {
 
 #[test]
 fn a_box_put_down_near_a_wall_is_recovered_without_contact() {
-    // Measured: 20 of these 20, 179 of 200 — the open case (BENCHMARKS.md): from 13 of the
+    // Measured: 20 of these 20, 183 of 200 — the open case (BENCHMARKS.md): from 13 of the
     // 200 poses, between the outer bottom wall and the left block, no full-side push at a
     // 0.47 m radius leaves.
     let c = family(Family::NearWall);
