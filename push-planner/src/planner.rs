@@ -567,8 +567,8 @@ impl Planner {
     /// object stay free, taken in order of the room (clearance) they leave the object's
     /// centre; the first from whose end [`Planner::plan_for_robot`] succeeds, for the robot
     /// where the push leaves it (so that it can drive to the next push's side), is that push
-    /// followed by the plan (at most [`MAX_ESCAPE_PLANS`] plans are tried). [`NoPlan::NoEscapePush`] if
-    /// none leads on.
+    /// followed by the plan (at most [`MAX_ESCAPE_PLANS`] plans are tried).
+    /// [`NoPlan::NoEscapePush`] if none leads on.
     pub fn escape_push(&self, object: Pose2, target: Target) -> Result<ManipulationPlan, Error> {
         self.escape_push_with(object, target, None)
     }
@@ -594,11 +594,7 @@ impl Planner {
         let mut candidates: Vec<(f64, usize, DubinsPath, ReferenceTrajectory, Pose2, Pose2)> =
             Vec::new();
         for s in 0..self.modes.len() {
-            let reachable = match robot {
-                Some(r) => self.robot_reaches(object, s, r),
-                None => self.can_reposition(object, s),
-            };
-            if !reachable {
+            if !self.reaches_side(object, s, robot) {
                 continue;
             }
             let offset = self.contact(s).heading_offset();
@@ -1117,6 +1113,15 @@ impl Planner {
             .is_some()
     }
 
+    /// Whether mode `to` can be taken up: by a robot at `robot` driving there, or, with no
+    /// robot given, from a free approach pose (a robot's path to one implies it is free).
+    fn reaches_side(&self, object: Pose2, to: usize, robot: Option<Pose2>) -> bool {
+        match robot {
+            Some(r) => self.robot_reaches(object, to, r),
+            None => self.can_reposition(object, to),
+        }
+    }
+
     /// Whether a robot at `robot` can drive alone to the approach pose of mode `to`.
     fn robot_reaches(&self, object: Pose2, to: usize, robot: Pose2) -> bool {
         let r = &self.config.reposition;
@@ -1178,12 +1183,7 @@ impl Planner {
         };
         for &s in modes {
             let heading = object.theta + side_angle(s);
-            // A robot's path to an approach pose implies a free one.
-            let reachable = match robot {
-                Some(r) => self.robot_reaches(object, s, r),
-                None => self.can_reposition(object, s),
-            };
-            if !reachable {
+            if !self.reaches_side(object, s, robot) {
                 continue;
             }
             let id = nodes.len();
