@@ -4,7 +4,8 @@
 
 use clap::Parser;
 use push_examples::cli::FamiliesCli;
-use push_examples::families::{run, Family};
+use push_examples::families::{run_guided, Family};
+use push_planner::PathGuide;
 
 fn main() {
     let cli = FamiliesCli::parse();
@@ -19,7 +20,17 @@ fn main() {
     println!("|---|---|---|---|---|---|---|");
     let (mut failures, mut contacts) = (Vec::new(), Vec::new());
     for f in families {
-        let c = run(f, cli.first..cli.first + cli.seeds, cli.threads as usize);
+        let guide = if cli.rrt_star {
+            PathGuide::RrtStar
+        } else {
+            PathGuide::default()
+        };
+        let c = run_guided(
+            f,
+            cli.first..cli.first + cli.seeds,
+            cli.threads as usize,
+            guide,
+        );
         println!(
             "| {} | {} | {} ({:.1} %) | {} | {} | {} | {} |",
             f.name(),

@@ -231,6 +231,9 @@ pub struct FamiliesCli {
     /// Worker threads (the counts do not depend on it)
     #[arg(long, value_name = "N", default_value_t = 2, value_parser = clap::value_parser!(u64).range(1..=256))]
     pub threads: u64,
+    /// Plan the object's path with the paper's RRT* instead of the clearance grid
+    #[arg(long)]
+    pub rrt_star: bool,
 }
 
 /// `bridge`: the coordinator over JSON lines on stdin / stdout.

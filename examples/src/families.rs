@@ -37,17 +37,27 @@ pub enum Family {
     IntoCorridor,
     /// A 0.5 × 0.05 m wall put down across every plan's way at 6–14 s.
     Wall,
+    /// The corridor task with its target moved against a wall: the box to be put down
+    /// 2–12 cm from one of the five walls around the target region, or 2–12 cm from both
+    /// walls of one of its four corners (each of the nine equally likely), within
+    /// [`WALL_TARGET_TOLERANCE`]; no disturbance.
+    WallTarget,
 }
+
+/// The target tolerance of [`Family::WallTarget`] (m): 3 cm, a box put down where it is
+/// meant to stand.
+pub const WALL_TARGET_TOLERANCE: f64 = 0.03;
 
 impl Family {
     /// All of them, in the order above.
-    pub const ALL: [Family; 6] = [
+    pub const ALL: [Family; 7] = [
         Family::Corridor,
         Family::Shove,
         Family::NearWall,
         Family::WallShove,
         Family::IntoCorridor,
         Family::Wall,
+        Family::WallTarget,
     ];
 
     /// Its name on the command line.
@@ -59,6 +69,7 @@ impl Family {
             Family::WallShove => "wall-shove",
             Family::IntoCorridor => "into-corridor",
             Family::Wall => "wall",
+            Family::WallTarget => "wall-target",
         }
     }
 
@@ -112,7 +123,18 @@ impl Family {
                 at: 6.0 + 8.0 * rng.uniform(),
                 vertices: Self::WALL.to_vec(),
             }],
+            Family::WallTarget => vec![],
         };
+        if self == Family::WallTarget {
+            let mut coordinator = undisturbed.coordinator;
+            coordinator.target_tolerance = WALL_TARGET_TOLERANCE;
+            let (x, y) = target_near_wall(&mut rng);
+            return Scenario {
+                target: crate::TargetSpec { x, y, theta: None },
+                coordinator,
+                ..undisturbed
+            };
+        }
         Scenario {
             disturbances,
             ..undisturbed
@@ -232,6 +254,26 @@ fn near_wall(rng: &mut SplitMix64) -> Pose2 {
     Pose2 { x, y, theta }
 }
 
+/// A target of [`Family::WallTarget`]: the centre of a 9 cm box whose side lies 2–12 cm
+/// from a wall around the target region (x 1.25–2.2 m, y −0.95–1.45 m: the right wall, the
+/// top and bottom walls, the two blocks' right faces), or from both walls of a corner there.
+fn target_near_wall(rng: &mut SplitMix64) -> (f64, f64) {
+    let mut gap = || 0.045 + 0.02 + 0.10 * rng.uniform();
+    let (g1, g2) = (gap(), gap());
+    let along = rng.uniform();
+    match (rng.uniform() * 9.0) as usize {
+        0 => (2.2 - g1, -0.6 + 1.7 * along),
+        1 => (1.45 + 0.55 * along, 1.45 - g1),
+        2 => (1.45 + 0.55 * along, -0.95 + g1),
+        3 => (1.25 + g1, 0.9 + 0.4 * along),
+        4 => (1.25 + g1, -0.8 + 0.9 * along),
+        5 => (2.2 - g1, 1.45 - g2),
+        6 => (2.2 - g1, -0.95 + g2),
+        7 => (1.25 + g1, 1.45 - g2),
+        _ => (1.25 + g1, -0.95 + g2),
+    }
+}
+
 /// What a family's seeds came to.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct FamilyCount {
@@ -256,6 +298,16 @@ pub struct FamilyCount {
 
 /// Runs `family` for `seeds` on `threads` worker threads (the count does not depend on it).
 pub fn run(family: Family, seeds: std::ops::Range<u64>, threads: usize) -> FamilyCount {
+    run_guided(family, seeds, threads, push_planner::PathGuide::default())
+}
+
+/// [`run`] with the planner's first layer set to `guide`.
+pub fn run_guided(
+    family: Family,
+    seeds: std::ops::Range<u64>,
+    threads: usize,
+    guide: push_planner::PathGuide,
+) -> FamilyCount {
     let list: Vec<u64> = seeds.collect();
     let next = std::sync::atomic::AtomicUsize::new(0);
     let mut results: Vec<(u64, Outcome)> = std::thread::scope(|scope| {
@@ -268,7 +320,7 @@ pub fn run(family: Family, seeds: std::ops::Range<u64>, threads: usize) -> Famil
                         let Some(&seed) = list.get(k) else {
                             break mine;
                         };
-                        mine.push((seed, outcome(family, seed)));
+                        mine.push((seed, outcome(family, seed, guide)));
                     }
                 })
             })
@@ -307,8 +359,9 @@ struct Outcome {
     escapes: usize,
 }
 
-fn outcome(family: Family, seed: u64) -> Outcome {
-    let s = family.scenario(seed);
+fn outcome(family: Family, seed: u64, guide: push_planner::PathGuide) -> Outcome {
+    let mut s = family.scenario(seed);
+    s.coordinator.planner.guide = guide;
     let planned = s.disturbances.len();
     let e = match s.run(|_, _, _| {}) {
         Ok(e) => e,

@@ -154,8 +154,8 @@ pub struct CoordinatorConfig {
     /// ([`paper_tree`](crate::paper_tree)), where any failure ends the task.
     pub recovery: bool,
     /// The recovery tree plans this many times before it seeks an escape push: 3 (its
-    /// `Retry`). Each attempt plans from the object's pose of that moment, the RRT* sampler
-    /// reseeded (`planner.seed + failures`). It is also how many times in a row an
+    /// `Retry`). Each attempt plans from the object's pose of that moment (with the RRT*
+    /// guide, its sampler reseeded: `planner.seed + failures`). It is also how many times in a row an
     /// unreachable side is replanned.
     pub plan_attempts: u32,
     /// When every attempt has failed with no plan found, EscapePush! seeks a plan that

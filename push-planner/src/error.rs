@@ -136,8 +136,9 @@ pub enum Placement {
         /// What it hits.
         blocker: Blocker,
     },
-    /// Closer to the nearest obstacle than the planner's path clearance: RRT* cannot end
-    /// there. Lower `PlannerConfig::clearance` or move the target.
+    /// Closer to the nearest obstacle than `required`: the object cannot fit there at any
+    /// heading, or (with `PlannerConfig::tight_end_ramp` off, the paper's rule) the path's
+    /// clearance cannot end there.
     #[error(
         "({:.3}, {:.3}) has {clearance:.3} m of clearance, less than the {required:.3} m the path keeps",
         position[0], position[1]
@@ -147,7 +148,7 @@ pub enum Placement {
         position: [f64; 2],
         /// Its distance to the nearest obstacle or edge (m).
         clearance: f64,
-        /// `PlannerConfig::clearance` (m).
+        /// The clearance needed (m).
         required: f64,
     },
 }
@@ -171,8 +172,21 @@ pub enum NoPlan {
         /// Distance from the target of the tree's closest node (m).
         best_distance: f64,
     },
-    /// RRT* passed the (hardware-only) `PlannerConfig::deadline`.
-    #[error("RRT* passed its deadline after {iterations} iterations ({nodes} nodes)")]
+    /// The clearance grid (the default first layer) has no path from the start to the
+    /// target that keeps the clearance asked: none exists at its resolution.
+    #[error(
+        "no path keeping the clearance reaches the target on the guide's grid ({cells} cells of {resolution:.3} m; the closest came {best_distance:.3} m from it)"
+    )]
+    NoGuidePath {
+        /// Cells of the grid.
+        cells: usize,
+        /// Their side (m).
+        resolution: f64,
+        /// Distance from the target of the closest point reached (m).
+        best_distance: f64,
+    },
+    /// The first layer passed the (hardware-only) `PlannerConfig::deadline`.
+    #[error("the guide passed its deadline after {iterations} iterations ({nodes} nodes)")]
     PathDeadline {
         /// Iterations run.
         iterations: usize,

@@ -1,5 +1,6 @@
 //! Plans and checks pushing trajectories: Dubins curves, collision checking on parry2d-f64,
-//! the paper's Alg. 1 `is_reference_feasible`, and the two-layer RRT* + A* planner.
+//! the paper's Alg. 1 `is_reference_feasible`, and the two-layer planner (a guide path —
+//! a clearance-grid search, or the paper's RRT* — then A* over pushes).
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
@@ -25,8 +26,9 @@ pub use feasibility::{
 };
 pub use grid::{OccupancyGrid, MAX_GRID_OBSTACLES};
 pub use planner::{
-    ManipulationPlan, Planner, PlannerConfig, PushAction, Target, MAX_ESCAPE_PLANS,
-    MAX_REFERENCE_SAMPLES,
+    ManipulationPlan, PathGuide, Planner, PlannerConfig, PushAction, Target, FINEST_GUIDE_CELL,
+    MAX_ESCAPE_PLANS, MAX_GUIDE_CELLS, MAX_PLACEMENT_PLANS, MAX_REFERENCE_SAMPLES, MAX_WAYPOINTS,
+    PLACEMENT_LENGTHS,
 };
 pub use reposition::{RepositionConfig, GUARD_CLEARANCE};
 pub use robot_motion::{robot_path, RobotGoal, RobotMotionConfig};

@@ -48,13 +48,17 @@ fn a_target_in_the_upper_block_or_off_the_map_says_which() {
 }
 
 #[test]
-fn a_target_hugging_a_wall_reports_its_clearance() {
-    let err = planner(PlannerConfig::default())
-        .plan(
-            Pose2::new(-0.35, -0.5, 0.0).unwrap(),
-            Target::Position(Vector2::new(2.1, 1.0)),
-        )
-        .unwrap_err();
+fn with_the_papers_rule_a_target_hugging_a_wall_reports_its_clearance() {
+    // By default such a target is planned to (tests/maps.rs).
+    let err = planner(PlannerConfig {
+        tight_end_ramp: None,
+        ..PlannerConfig::default()
+    })
+    .plan(
+        Pose2::new(-0.35, -0.5, 0.0).unwrap(),
+        Target::Position(Vector2::new(2.1, 1.0)),
+    )
+    .unwrap_err();
     match err {
         Error::TargetInvalid(Placement::TooLittleClearance {
             clearance,
@@ -73,7 +77,8 @@ fn with_the_papers_planner_a_start_too_close_to_a_wall_grows_no_tree() {
     // 6 cm from the lower wall (clearance 0.12 m from the start on): no edge can leave it.
     // (By default the clearance ramps up from the start's: tests/recovery.rs.)
     let err = planner(PlannerConfig {
-        start_clearance_ramp: None,
+        tight_end_ramp: None,
+        guide: PathGuide::RrtStar,
         ..PlannerConfig::default()
     })
     .plan(Pose2::new(-0.2, -0.89, 0.0).unwrap(), TARGET)
@@ -88,6 +93,30 @@ fn with_the_papers_planner_a_start_too_close_to_a_wall_grows_no_tree() {
             assert_eq!(nodes, 1, "only the start");
             let d: f64 = (Vector2::new(-0.2, -0.89) - Vector2::new(1.9, 1.0)).norm();
             assert!((best_distance - d).abs() < 1e-9);
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn with_the_papers_rule_the_clearance_grid_leaves_no_start_too_close_to_a_wall() {
+    // The same start, the default guide: no cell around it is reached, and the error says
+    // the grid's size and that the search got no nearer than the start.
+    let err = planner(PlannerConfig {
+        tight_end_ramp: None,
+        ..PlannerConfig::default()
+    })
+    .plan(Pose2::new(-0.2, -0.89, 0.0).unwrap(), TARGET)
+    .unwrap_err();
+    match err {
+        Error::NoPlan(NoPlan::NoGuidePath {
+            cells,
+            resolution,
+            best_distance,
+        }) => {
+            assert!(cells <= 250_000 && (resolution - FINEST_GUIDE_CELL).abs() < 0.01);
+            let d: f64 = (Vector2::new(-0.2, -0.89) - Vector2::new(1.9, 1.0)).norm();
+            assert!((best_distance - d).abs() < 1e-9, "{best_distance} vs {d}");
         }
         other => panic!("{other:?}"),
     }

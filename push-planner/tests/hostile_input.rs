@@ -72,18 +72,33 @@ fn regression_a_million_metre_arena_is_answered_with_a_typed_error() {
     // The nearest-node search no longer grows with the map's area (it scanned rings of
     // grid cells: 398 MB and no answer).
     let world = CollisionWorld::new(-1e6, -1e6, 1e6, 1e6).unwrap();
-    let planner = planner_in(world, PlannerConfig::default()).unwrap();
-    match planner.plan(
+    let (start, far, near) = (
         Pose2::new(0.0, 0.0, 0.0).unwrap(),
         Target::Position(Vector2::new(9e5, -9e5)),
-    ) {
+        Target::Position(Vector2::new(600.0, -800.0)),
+    );
+    // A push of 1,270 km is refused before any search, by its length.
+    let planner = planner_in(world.clone(), PlannerConfig::default()).unwrap();
+    match planner.plan(start, far) {
+        Err(Error::TooLarge { limit, .. }) => assert_eq!(limit, MAX_WAYPOINTS),
+        other => panic!("expected too large, got {other:?}"),
+    }
+    // A 1 km push is planned on the grid's 4 m cells, in bounded effort…
+    let plan = planner.plan(start, near).unwrap();
+    assert!((plan.length - 1000.0).abs() < 1.0, "{}", plan.length);
+    // …and RRT* answers it with its budget.
+    let rrt = PlannerConfig {
+        guide: PathGuide::RrtStar,
+        ..PlannerConfig::default()
+    };
+    match planner_in(world, rrt).unwrap().plan(start, near) {
         Err(Error::NoPlan(NoPlan::PathBudget {
             iterations,
             nodes,
             best_distance,
         })) => {
             assert_eq!(iterations, PlannerConfig::default().iterations);
-            assert!(nodes > 1 && best_distance > 0.0 && best_distance < 9e5 * 2f64.sqrt());
+            assert!(nodes > 1 && best_distance > 0.0 && best_distance < 1000.0);
         }
         other => panic!("expected no plan, got {other:?}"),
     }

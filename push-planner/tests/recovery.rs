@@ -13,15 +13,19 @@ fn regression_a_box_7_cm_from_a_wall_is_planned_from_not_refused_by_rrt_star() {
     // Shoved to 2.5 cm from the left block's face (its centre 7 cm away): with the full
     // 12 cm clearance asked from the start no edge leaves it (a tree of one node).
     let start = Pose2::new(0.18, -0.3, 0.0).unwrap();
-    let paper = planner(PlannerConfig {
-        start_clearance_ramp: None,
+    let rrt = PlannerConfig {
+        guide: PathGuide::RrtStar,
         ..PlannerConfig::default()
+    };
+    let paper = planner(PlannerConfig {
+        tight_end_ramp: None,
+        ..rrt
     });
     assert!(matches!(
         paper.plan(start, TARGET),
         Err(Error::NoPlan(NoPlan::PathBudget { nodes: 1, .. }))
     ));
-    let relaxed = planner(PlannerConfig::default());
+    let relaxed = planner(rrt);
     match relaxed.plan(start, TARGET) {
         Ok(plan) => {
             // Away from the start the path keeps the full clearance.

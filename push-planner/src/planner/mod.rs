@@ -1,0 +1,416 @@
+//! The two-layer planner: a clearance-aware guide path for the object (a clearance-grid
+//! search, or RRT* as in the paper), then A* over pushing trajectories tied to the object's
+//! sides.
+//!
+//! One job per file: [`config`] the settings, [`plan`] what a plan is, [`guide`] the first
+//! layer, [`search`] the A* layer, [`sides`] whether a side can be taken up, [`escape`] the
+//! escape pushes, [`placement`] the final placement push, [`timing`] the timed references.
+
+mod config;
+mod escape;
+mod guide;
+mod placement;
+mod plan;
+mod search;
+mod sides;
+mod timing;
+
+pub use config::PlannerConfig;
+pub use escape::MAX_ESCAPE_PLANS;
+pub use guide::{PathGuide, FINEST_GUIDE_CELL, MAX_GUIDE_CELLS, MAX_WAYPOINTS};
+pub use placement::{MAX_PLACEMENT_PLANS, PLACEMENT_LENGTHS};
+pub use plan::{ManipulationPlan, PushAction, Target};
+pub use timing::MAX_REFERENCE_SAMPLES;
+
+use crate::{Blocker, CollisionWorld, DubinsPath, Error, Footprint, NoPlan, Placement, Sampling};
+use push_mechanics::{
+    ObjectShape, Pose2, PusherGeometry, ReferenceTrajectory, SideContact, Vector2,
+};
+use std::time::{Duration, Instant};
+
+/// The two-layer planner of the paper's framework.
+///
+/// 1. **A guide path** of the object's centre, cost = length + a clearance term, keeping
+///    the clearance asked (the full [`PlannerConfig::clearance`] away from a tight start or
+///    target, that end's own near it): by default an A\* search over a grid laid on the
+///    map ([`PathGuide::ClearanceGrid`]: complete at its resolution, bounded by its cell
+///    count, the same settings on any map), or the paper's RRT\* ([`PathGuide::RrtStar`],
+///    seeded, within an iteration budget); the path is then shortcut.
+/// 2. **A\*** over (waypoint, contact): each edge is the robot's shortest Dubins path at
+///    the pushing radius between waypoint poses, checked for robot and object in contact; a
+///    change of contact costs a repositioning, allowed only where the robot alone has room
+///    to back off by the standoff, go round the object and approach the new side. The
+///    contacts are the sides centred on the bumper; where they give no plan, the search is
+///    run again with the sides also placed off centre ([`PlannerConfig::lateral_contact`]).
+///
+/// ```
+/// use push_planner::{CollisionWorld, Planner, PlannerConfig, Target};
+/// use push_mechanics::*;
+/// let contacts = SideContact::all_sides(&ObjectShape::square(0.09).unwrap(),
+///     &PusherGeometry::turtlebot3_burger(), 0.2).unwrap();
+/// let planner = Planner::new(&contacts, CollisionWorld::authors_arena(), PlannerConfig::default()).unwrap();
+/// assert!((planner.radius() - 0.47).abs() < 1e-9);
+/// let plan = planner.plan(Pose2::new(-0.35, -0.5, 0.0).unwrap(), Target::Position(Vector2::new(1.9, 1.0))).unwrap();
+/// assert!(!plan.actions.is_empty());
+/// ```
+#[derive(Debug, Clone)]
+pub struct Planner {
+    contacts: Vec<Option<SideContact>>,
+    world: CollisionWorld,
+    config: PlannerConfig,
+    radius: f64,
+    /// The contacts the search pushes with: each pushable side centred, then off centre.
+    modes: Vec<SideContact>,
+    /// Robot + object in contact, per mode.
+    footprints: Vec<Footprint>,
+    robot: Footprint,
+    object: Footprint,
+}
+
+/// Wall-clock deadline of one plan, if the caller asked for one.
+#[derive(Clone, Copy)]
+struct Deadline(Option<(Instant, Duration)>);
+
+impl Deadline {
+    fn start(limit: Option<Duration>) -> Self {
+        Deadline(limit.map(|d| (Instant::now(), d)))
+    }
+    fn passed(&self) -> bool {
+        self.0.is_some_and(|(t0, d)| t0.elapsed() > d)
+    }
+}
+
+impl Planner {
+    /// A planner for the object and robot of `contacts` (one per side of the object,
+    /// `None` for sides that cannot be pushed, as [`SideContact::all_sides`] gives) in
+    /// `world`.
+    pub fn new(
+        contacts: &[Option<SideContact>],
+        world: CollisionWorld,
+        config: PlannerConfig,
+    ) -> Result<Self, Error> {
+        config.validate()?;
+        let Some(any) = contacts.iter().flatten().next() else {
+            return Err(Error::Config {
+                field: "contacts",
+                problem: "no side fits on the bumper",
+            });
+        };
+        let (shape, pusher): (&ObjectShape, &PusherGeometry) = (any.shape(), any.pusher());
+        if contacts.len() != shape.sides().len()
+            || contacts.iter().enumerate().any(|(i, c)| {
+                c.as_ref()
+                    .is_some_and(|c| c.side() != i || c.shape() != shape || c.pusher() != pusher)
+            })
+        {
+            return Err(Error::Config {
+                field: "contacts",
+                problem: "must be one per side, in order, of one object and one robot",
+            });
+        }
+        let radius = config.pushing_radius(contacts)?;
+        let mut modes: Vec<SideContact> = contacts.iter().flatten().cloned().collect();
+        if config.lateral_contact > 0.0 {
+            for c in contacts.iter().flatten() {
+                let lateral = config.lateral_contact.min(c.lateral_room());
+                // A placement whose cone turns tighter than the radius is left out.
+                let placed = [lateral, -lateral].into_iter().filter(|&l| l != 0.0);
+                modes.extend(placed.filter_map(|l| {
+                    SideContact::with_lateral(shape, c.side(), pusher, c.mu_contact(), l)
+                        .ok()
+                        .filter(|m| m.min_radius() <= radius)
+                }));
+            }
+        }
+        let footprints = modes
+            .iter()
+            .map(Footprint::in_contact)
+            .collect::<Result<_, _>>()?;
+        Ok(Planner {
+            modes,
+            robot: Footprint::robot(pusher)?,
+            object: Footprint::object(shape)?,
+            contacts: contacts.to_vec(),
+            world,
+            config,
+            radius,
+            footprints,
+        })
+    }
+
+    /// The pushing radius in use (m): [`PlannerConfig::pushing_radius`].
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+    /// The contact models, one per side.
+    pub fn contacts(&self) -> &[Option<SideContact>] {
+        &self.contacts
+    }
+    /// Every contact the planner may push with: each pushable side centred (in side order),
+    /// then off centre ([`PlannerConfig::lateral_contact`]). A plan's actions name theirs by
+    /// side and lateral placement ([`Planner::contact_mode`]).
+    pub fn contact_modes(&self) -> &[SideContact] {
+        &self.modes
+    }
+    /// The index in [`Planner::contact_modes`] of `side` placed `lateral` on the bumper, as
+    /// a [`PushAction`] names it.
+    pub fn contact_mode(&self, side: usize, lateral: f64) -> Option<usize> {
+        self.modes
+            .iter()
+            .position(|m| m.side() == side && m.lateral() == lateral)
+    }
+    /// The distance from the object's centre to its nearest face (m).
+    fn object_inradius(&self) -> f64 {
+        let sides = self.modes[0].shape().sides();
+        sides.iter().map(|s| s.offset).fold(f64::INFINITY, f64::min)
+    }
+    /// The robot's footprint alone (robot frame).
+    pub fn robot_footprint(&self) -> &Footprint {
+        &self.robot
+    }
+
+    /// The collision world.
+    pub fn world(&self) -> &CollisionWorld {
+        &self.world
+    }
+    /// The settings.
+    pub fn config(&self) -> &PlannerConfig {
+        &self.config
+    }
+    /// The same planner with the RRT* sampler seeded with `seed`: another attempt, another
+    /// path (a retry after [`Error::NoPlan`] explores elsewhere, and stays reproducible).
+    pub fn reseeded(&self, seed: u64) -> Planner {
+        let mut planner = self.clone();
+        planner.config.seed = seed;
+        planner
+    }
+    /// The robot+object footprint in contact on `side`, centred (robot frame).
+    pub fn contact_footprint(&self, side: usize) -> Option<&Footprint> {
+        self.footprints.get(self.contact_mode(side, 0.0)?)
+    }
+
+    /// The contact model of mode `m` (an index of [`Planner::contact_modes`]).
+    fn contact(&self, m: usize) -> &SideContact {
+        &self.modes[m]
+    }
+
+    /// The action that pushes with mode `m` along `trajectory`.
+    fn action(&self, m: usize, trajectory: ReferenceTrajectory) -> PushAction {
+        PushAction {
+            side: self.modes[m].side(),
+            lateral: self.modes[m].lateral(),
+            trajectory,
+        }
+    }
+
+    /// Whether robot and object pushing with mode `m` along `path` collide, checked as
+    /// [`PlannerConfig::sampling`] says; a push that starts or ends within the guaranteed
+    /// gap of an obstacle is checked five times as densely, with a fifth of the gap, or no
+    /// push could ever leave a box set down beside a wall, nor put one down there.
+    fn push_collides(&self, m: usize, path: &DubinsPath) -> bool {
+        let footprint = &self.footprints[m];
+        let sampling = self.config.sampling;
+        match self.world.path_collision(footprint, path, sampling) {
+            // Refused at its first or last pose: an end is within the gap (or the path is
+            // too long to check, which the denser check refuses too).
+            Some(s) if (s == 0.0 || s >= path.length()) && sampling.guaranteed_gap => {
+                let dense = Sampling {
+                    step: sampling.step / 5.0,
+                    ..sampling
+                };
+                self.world.path_collision(footprint, path, dense).is_some()
+            }
+            hit => hit.is_some(),
+        }
+    }
+
+    /// Refuses a target the object cannot be pushed to: not finite, outside the map, in an
+    /// obstacle, or (a pose) with the object there overlapping one.
+    pub fn check_target(&self, target: Target) -> Result<(), Error> {
+        let goal = target.position();
+        if !(goal.x.is_finite() && goal.y.is_finite()) {
+            return Err(Error::TargetInvalid(Placement::NotFinite));
+        }
+        let b = self.world.bounds();
+        let position = [goal.x, goal.y];
+        if !(goal.x > b[0] && goal.x < b[2] && goal.y > b[1] && goal.y < b[3]) {
+            return Err(Error::TargetInvalid(Placement::OutsideMap {
+                position,
+                bounds: b,
+            }));
+        }
+        if let Some(blocker) = self.world.what_contains(goal) {
+            return Err(Error::TargetInvalid(Placement::InCollision {
+                position,
+                blocker,
+            }));
+        }
+        // The object fits at no heading where its centre is nearer an obstacle than the
+        // centre is to its nearest face.
+        let fits = self.object_inradius();
+        let clearance = self.world.point_clearance_within(goal, fits);
+        if clearance < fits {
+            return Err(Error::TargetInvalid(Placement::TooLittleClearance {
+                position,
+                clearance,
+                required: fits,
+            }));
+        }
+        if let Target::Pose(p) = target {
+            let p = p.validated()?;
+            if let Some(blocker) = self.world.what_collides(&self.object, p) {
+                return Err(Error::TargetInvalid(Placement::InCollision {
+                    position,
+                    blocker,
+                }));
+            }
+        }
+        Ok(())
+    }
+
+    /// Plans from the object at `object` (world frame) to `target`: from the start, or
+    /// again from wherever the object is after a displacement.
+    pub fn plan(&self, object: Pose2, target: Target) -> Result<ManipulationPlan, Error> {
+        self.plan_with(object, target, None)
+    }
+
+    /// [`Planner::plan`] for a robot at `robot` (world frame): the first push is of a side
+    /// the robot can reach, by a collision-free path of the robot alone to the side's
+    /// approach pose ([`robot_path`](crate::robot_path), the object an obstacle): the model
+    /// the coordinator's AlignWithSide! drives. ([`Planner::plan`] asks only that the
+    /// approach pose be free.)
+    ///
+    /// ```
+    /// use push_planner::{CollisionWorld, Planner, PlannerConfig, Target};
+    /// use push_mechanics::*;
+    /// let contacts = SideContact::all_sides(&ObjectShape::square(0.09).unwrap(),
+    ///     &PusherGeometry::turtlebot3_burger(), 0.2).unwrap();
+    /// let planner = Planner::new(&contacts, CollisionWorld::authors_arena(), PlannerConfig::default()).unwrap();
+    /// let (object, target) = (Pose2::new(-0.35, -0.5, 0.0).unwrap(), Target::Position(Vector2::new(1.9, 1.0)));
+    /// // The robot where the corridor example starts it: the first side is one it can reach.
+    /// let robot = Pose2::new(-0.5, -0.7, 0.0).unwrap();
+    /// let plan = planner.plan_for_robot(object, target, robot).unwrap();
+    /// assert!(!plan.actions.is_empty());
+    /// // A robot boxed in where no side can be reached gets no plan.
+    /// assert!(planner.plan_for_robot(object, target, Pose2::new(9.0, 9.0, 0.0).unwrap()).is_err());
+    /// ```
+    pub fn plan_for_robot(
+        &self,
+        object: Pose2,
+        target: Target,
+        robot: Pose2,
+    ) -> Result<ManipulationPlan, Error> {
+        self.plan_with(object, target, Some(robot.validated()?))
+    }
+
+    fn plan_with(
+        &self,
+        object: Pose2,
+        target: Target,
+        robot: Option<Pose2>,
+    ) -> Result<ManipulationPlan, Error> {
+        #[cfg(feature = "tracing")]
+        let _span = tracing::debug_span!("plan", x = object.x, y = object.y, theta = object.theta)
+            .entered();
+        let result = self.plan_or_place(object, target, robot);
+        #[cfg(feature = "tracing")]
+        match &result {
+            Ok(p) => tracing::info!(
+                actions = p.actions.len(),
+                side_changes = p.side_changes,
+                length = p.length,
+                "plan ready"
+            ),
+            Err(e) => tracing::warn!(kind = e.kind(), error = %e, "no plan"),
+        }
+        result
+    }
+
+    fn plan_layers(
+        &self,
+        object: Pose2,
+        target: Target,
+        robot: Option<Pose2>,
+    ) -> Result<ManipulationPlan, Error> {
+        let began = Deadline::start(self.config.deadline);
+        let object = object.validated()?;
+        let b = self.world.bounds();
+        let inside = |p: Vector2<f64>| p.x > b[0] && p.x < b[2] && p.y > b[1] && p.y < b[3];
+        let position = [object.x, object.y];
+        if !inside(object.position()) {
+            return Err(Error::StartInvalid(Placement::OutsideMap {
+                position,
+                bounds: b,
+            }));
+        }
+        if self.world.collides(&self.object, object) {
+            let blocker = self
+                .world
+                .what_collides(&self.object, object)
+                .unwrap_or(Blocker::MapEdge);
+            return Err(Error::StartInvalid(Placement::InCollision {
+                position,
+                blocker,
+            }));
+        }
+        self.check_target(target)?;
+        let goal = target.position();
+        #[cfg(feature = "tracing")]
+        let timer = Instant::now(); // for the log only: never decides anything
+                                    // The straight line bounds the path from below: refuse a push too long to plan
+                                    // before searching for it.
+        let reach = (goal - object.position()).norm() / self.config.waypoint_spacing;
+        if reach > MAX_WAYPOINTS as f64 {
+            return Err(Error::TooLarge {
+                what: "pushing path (waypoints)",
+                size: reach,
+                limit: MAX_WAYPOINTS,
+            });
+        }
+        let asked = self.asked_between(object.position(), goal)?;
+        let guide = self.guide_path(object.position(), goal, &asked, began)?;
+        let (tree, iterations) = (guide.tree, guide.iterations);
+        let waypoints = self.shortcut(&guide.path, &asked)?;
+        #[cfg(feature = "tracing")]
+        tracing::debug!(
+            iterations,
+            nodes = tree.len() + 1,
+            waypoints = waypoints.len(),
+            elapsed_us = timer.elapsed().as_micros() as u64,
+            "guide path (layer 1)"
+        );
+        #[cfg(feature = "tracing")]
+        let timer = Instant::now();
+        // Centred contacts first; off-centre ones too where the centred search has no plan
+        // (not where it ran out of budget or time: a larger search would too).
+        let centred: Vec<usize> = (0..self.modes.len())
+            .filter(|&m| self.modes[m].lateral() == 0.0)
+            .collect();
+        let all: Vec<usize> = (0..self.modes.len()).collect();
+        let (actions, length, side_changes) =
+            match self.search(object, target, &waypoints, robot, began, &centred) {
+                Err(Error::NoPlan(NoPlan::NoSideSequence { .. } | NoPlan::NoStartingSide))
+                    if all.len() > centred.len() =>
+                {
+                    self.search(object, target, &waypoints, robot, began, &all)?
+                }
+                result => result?,
+            };
+        #[cfg(feature = "tracing")]
+        tracing::debug!(
+            actions = actions.len(),
+            sides = ?actions.iter().map(|a| a.side).collect::<Vec<_>>(),
+            side_changes,
+            elapsed_us = timer.elapsed().as_micros() as u64,
+            "A* pushes (layer 2)"
+        );
+        Ok(ManipulationPlan {
+            actions,
+            object_path: waypoints,
+            tree,
+            length,
+            side_changes,
+            iterations,
+        })
+    }
+}

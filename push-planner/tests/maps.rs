@@ -1,0 +1,188 @@
+//! Default settings on maps the planner was not developed on: Nav2's depot and a generated
+//! shelving warehouse, with starts and targets drawn anywhere in their free space; targets
+//! against walls; the guide's path keeps the clearance it asks.
+
+use push_mechanics::{ConvexPolygon, Pose2, SplitMix64, Vector2};
+use push_planner::*;
+
+mod common;
+use common::contacts;
+
+/// Nav2's depot map (30.2 × 15.4 m at 5 cm), as the examples ship it.
+fn depot() -> CollisionWorld {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/maps/depot.yaml");
+    OccupancyGrid::from_ros_yaml(path, MapOptions::default())
+        .unwrap()
+        .to_world()
+        .unwrap()
+}
+
+/// A 50 × 30 m warehouse: outer walls, and four bays of shelving rows (1 m deep, 8 m long)
+/// with 1.6 m aisles between them and 3 m cross-aisles between the bays.
+fn shelving_warehouse() -> CollisionWorld {
+    let (w, h) = (50.0, 30.0);
+    let mut world = CollisionWorld::new(0.0, 0.0, w, h).unwrap();
+    let mut add = |x0: f64, y0: f64, x1: f64, y1: f64| {
+        world
+            .add_obstacle(ConvexPolygon::rectangle(x0, y0, x1, y1).unwrap())
+            .unwrap();
+    };
+    add(0.0, 0.0, w, 0.2);
+    add(0.0, h - 0.2, w, h);
+    add(0.0, 0.0, 0.2, h);
+    add(w - 0.2, 0.0, w, h);
+    for bay in 0..4 {
+        let x0 = 3.0 + bay as f64 * 11.5;
+        let mut y = 3.0;
+        while y + 1.0 < h - 3.0 {
+            add(x0, y, x0 + 8.0, y + 1.0);
+            y += 2.6;
+        }
+    }
+    world
+}
+
+/// `n` seeded (start, target) pairs at least `apart` metres apart, each where the box's
+/// centre has `room` of clearance: drawn anywhere in the map's free space.
+fn draws(
+    world: &CollisionWorld,
+    n: usize,
+    apart: f64,
+    room: f64,
+    seed: u64,
+) -> Vec<(Pose2, Vector2<f64>)> {
+    let mut rng = SplitMix64::new(seed);
+    let b = world.bounds();
+    let mut free = || loop {
+        let p = Vector2::new(
+            b[0] + rng.uniform() * (b[2] - b[0]),
+            b[1] + rng.uniform() * (b[3] - b[1]),
+        );
+        if world.point_clearance_within(p, room) >= room {
+            return p;
+        }
+    };
+    let mut out = Vec::new();
+    while out.len() < n {
+        let (s, t) = (free(), free());
+        if (s - t).norm() >= apart {
+            out.push((
+                Pose2 {
+                    x: s.x,
+                    y: s.y,
+                    theta: 0.0,
+                },
+                t,
+            ));
+        }
+    }
+    out
+}
+
+/// Plans each draw with the default settings; the failures, with why.
+fn failures(world: CollisionWorld, pairs: &[(Pose2, Vector2<f64>)]) -> Vec<String> {
+    let planner = Planner::new(&contacts(), world, PlannerConfig::default()).unwrap();
+    pairs
+        .iter()
+        .filter_map(
+            |&(start, goal)| match planner.plan(start, Target::Position(goal)) {
+                Ok(plan) => {
+                    let end = plan.actions.last().unwrap().trajectory.last().state;
+                    assert!((end.position() - goal).norm() < 1e-6);
+                    None
+                }
+                Err(e) => Some(format!("{start:?} → {goal:?}: {e}")),
+            },
+        )
+        .collect()
+}
+
+#[test]
+fn depot_with_default_settings_plans_99_of_100_pushes_of_10_m_drawn_anywhere() {
+    let world = depot();
+    let pairs = draws(&world, 100, 10.0, 0.3, 7);
+    let failed = failures(world, &pairs);
+    assert!(
+        failed.len() <= 1,
+        "{} of 100 failed: {failed:#?}",
+        failed.len()
+    );
+}
+
+#[test]
+fn a_generated_shelving_warehouse_with_default_settings_plans_95_percent_of_15_m_pushes() {
+    let world = shelving_warehouse();
+    let pairs = draws(&world, 50, 15.0, 0.3, 11);
+    let failed = failures(world, &pairs);
+    assert!(
+        failed.len() <= 2,
+        "{} of 50 failed: {failed:#?}",
+        failed.len()
+    );
+}
+
+/// The case: a target where the box stands 8 cm from a wall (a 3.5 cm gap) was
+/// refused for having less than the path's 12 cm of clearance.
+#[test]
+fn regression_a_target_eight_centimetres_from_a_wall_is_planned_to_not_refused() {
+    // The arena's right wall is at x = 2.2.
+    let goal = Vector2::new(2.2 - 0.08, 0.2);
+    let start = Pose2::new(-0.35, -0.5, 0.0).unwrap();
+    let planner = common::planner(PlannerConfig::default());
+    let plan = planner.plan(start, Target::Position(goal)).unwrap();
+    let end = plan.actions.last().unwrap().trajectory.last().state;
+    assert!((end.position() - goal).norm() < 1e-6);
+    // The paper's rule (no ramp at either end) refuses it, as before.
+    let paper = common::planner(PlannerConfig {
+        tight_end_ramp: None,
+        ..PlannerConfig::default()
+    });
+    assert!(matches!(
+        paper.plan(start, Target::Position(goal)),
+        Err(Error::TargetInvalid(Placement::TooLittleClearance { .. }))
+    ));
+    // Where the box cannot fit at any heading (its centre 4 cm from the wall, nearer than
+    // its 4.5 cm half side), the target is refused with the room it needs.
+    match planner.plan(start, Target::Position(Vector2::new(2.2 - 0.04, 0.2))) {
+        Err(Error::TargetInvalid(Placement::TooLittleClearance { required, .. })) => {
+            assert!((required - 0.045).abs() < 1e-9)
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+/// Both guides keep what they ask: along the object's path the exact clearance is at least
+/// the full clearance away from the ends, and never below the ramp from a tight end.
+#[test]
+fn the_guide_path_keeps_the_clearance_it_asks_near_tight_ends_and_elsewhere() {
+    let config = PlannerConfig::default();
+    for guide in [PathGuide::default(), PathGuide::RrtStar] {
+        let planner = common::planner(PlannerConfig { guide, ..config });
+        let world = planner.world();
+        for (start, goal) in [
+            (
+                Pose2::new(-0.35, -0.5, 0.0).unwrap(),
+                Vector2::new(1.9, 1.0),
+            ),
+            (
+                Pose2::new(0.18, -0.3, 0.0).unwrap(),
+                Vector2::new(2.13, 1.38),
+            ),
+        ] {
+            let plan = planner.plan(start, Target::Position(goal)).unwrap();
+            let own =
+                |p: Vector2<f64>| (world.point_clearance(p) - 0.01).clamp(0.0, config.clearance);
+            let (from, to) = (own(start.position()), own(goal));
+            for w in plan.object_path.windows(2) {
+                for k in 0..=100 {
+                    let p = w[0] + (w[1] - w[0]) * (k as f64 / 100.0);
+                    let asked = (from + 0.5 * (p - start.position()).norm())
+                        .min(to + 0.5 * (p - goal).norm())
+                        .min(config.clearance);
+                    let c = world.point_clearance(p);
+                    assert!(c >= asked - 1e-9, "{guide:?}: {c} < {asked} at {p:?}");
+                }
+            }
+        }
+    }
+}
