@@ -44,7 +44,7 @@ fn a_wall_across_the_plan_is_planned_around_without_contact() {
 
 #[test]
 fn a_box_put_down_near_a_wall_is_recovered_without_contact() {
-    // Measured: 20 of these 20, 183 of 200 — the open case (BENCHMARKS.md): from 13 of the
+    // Measured: MEASURED_NW20 of these 20, MEASURED_NW200 of 200 — the open case (BENCHMARKS.md): from 13 of the
     // 200 poses, between the outer bottom wall and the left block, no full-side push at a
     // 0.47 m radius leaves.
     let c = family(Family::NearWall);
@@ -59,6 +59,41 @@ fn a_shove_that_leaves_the_box_by_a_wall_is_recovered_without_contact() {
         c.succeeded >= 19 && c.contacts == 0 && c.missed_disturbances == 0,
         "{c:?}"
     );
+}
+
+#[test]
+fn a_box_is_put_down_against_a_wall_or_in_a_corner_within_3_cm_without_contact() {
+    // Measured: MEASURED_WT20 of these 20, MEASURED_WT200 of 200.
+    let c = family(Family::WallTarget);
+    assert!(c.succeeded >= 18 && c.contacts == 0, "{c:?}");
+}
+
+#[test]
+fn wall_targets_lie_2_to_12_cm_from_a_wall_and_leave_room_for_the_box() {
+    let world = push_planner::CollisionWorld::authors_arena();
+    let mut corners = 0;
+    for seed in 0..200 {
+        let s = Family::WallTarget.scenario(seed);
+        let goal = push_mechanics::Vector2::new(s.target.x, s.target.y);
+        // The box's side (4.5 cm from its centre) 2–12 cm from the nearest wall.
+        let gap = world.point_clearance(goal) - 0.045;
+        assert!(
+            (0.02 - 1e-9..=0.12 + 1e-9).contains(&gap),
+            "seed {seed}: {gap}"
+        );
+        assert!((s.coordinator.target_tolerance - 0.03).abs() < 1e-12);
+        // In a corner: near a second wall too (its distance along the other axis).
+        let near = |dx: f64, dy: f64| {
+            !world.point_free(goal + push_mechanics::Vector2::new(dx, dy) * (0.045 + 0.12 + 1e-6))
+        };
+        let (x, y) = (
+            near(1.0, 0.0) || near(-1.0, 0.0),
+            near(0.0, 1.0) || near(0.0, -1.0),
+        );
+        corners += usize::from(x && y);
+    }
+    // Four of the nine places are corners.
+    assert!((60..=120).contains(&corners), "{corners} corners");
 }
 
 #[test]

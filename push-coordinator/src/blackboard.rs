@@ -83,7 +83,7 @@ pub struct Blackboard {
 /// Where the recovery from failed plans stands (the recovery tree's counters).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Recovery {
-    /// Plans failed since the last plan was delivered (reseeds RRT*).
+    /// Plans failed since the last plan was delivered (reseeds the RRT* guide).
     pub failed_plans: u32,
     /// Escape pushes delivered since the last ordinary plan.
     pub escapes: u32,

@@ -35,8 +35,8 @@ pub fn paper_tree() -> Node<Blackboard> {
 
 /// Fig. 6 with a recovery branch in place of the paper's lone ComputePlan! (the
 /// coordinator's default tree), in the manner of Nav2's `RecoveryNode`: planning is retried
-/// `plan_attempts` times (each attempt from the object's pose of that moment, RRT*
-/// reseeded), then a plan that starts with an escape push is sought; only then does the
+/// `plan_attempts` times (each attempt from the object's pose of that moment, the RRT*
+/// guide, when chosen, reseeded), then a plan that starts with an escape push is sought; only then does the
 /// task fail, with the last reasons.
 ///
 /// ```text

@@ -30,7 +30,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t = Instant::now();
     let plan = planner.plan(start, Target::Position(Vector2::new(1.9, 1.0)))?;
     println!(
-        "plan in {:.1} ms: {} actions, {:.2} m, {} side changes, {} RRT* iterations",
+        "plan in {:.1} ms: {} actions, {:.2} m, {} side changes, {} guide iterations",
         t.elapsed().as_secs_f64() * 1e3,
         plan.actions.len(),
         plan.length,

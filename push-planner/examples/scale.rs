@@ -60,7 +60,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         2,
     )?;
     let near = Pose2::new(-0.3, -0.505, 0.02)?;
-    println!("| obstacles | Alg. 1 worst (median) | Alg. 1 typical | full plan median (10 seeds) | plans failed |");
+    println!("| obstacles | Alg. 1 worst (median) | Alg. 1 typical | full plan median (10 plans) | plans failed |");
     println!("|---|---|---|---|---|");
     for n in [0, 100, 300, 1000, 3000, 10_000] {
         let world = scenes::cluttered_arena(n, 7);
@@ -78,7 +78,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let (worst, typical) = (time(&unreachable, object, 51), time(&ahead, near, 501));
         let (start, target) = scenes::corridor_task();
         let (mut plans, mut failed) = (Vec::new(), 0);
-        if n <= 1000 {
+        {
             for seed in 0..10 {
                 let p = scenes::planner(
                     world.clone(),
@@ -108,13 +108,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t = Instant::now();
     let depot = OccupancyGrid::from_ros_yaml(dir, MapOptions::default())?.to_world()?;
     let load = ms(t);
-    let config = PlannerConfig {
-        iterations: 4000,
-        step: 0.4,
-        rewire_radius: 1.2,
-        goal_bias: 0.1,
-        ..PlannerConfig::default()
-    };
+    // The default settings: no planner setting is made per map.
+    let config = PlannerConfig::default();
     let (start, target) = (
         Pose2::new(6.0, 7.5, 0.0)?,
         Target::Position(Vector2::new(21.0, 1.3)),
@@ -184,16 +179,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         OccupancyGrid::from_ros_yaml(tmp.join("big.yaml"), MapOptions::default())?.to_world()?;
     let load = ms(t);
     let peak = peak_rss_mib();
-    let p = scenes::planner(
-        big.clone(),
-        PlannerConfig {
-            iterations: 20_000,
-            step: 1.0,
-            rewire_radius: 3.0,
-            goal_bias: 0.1,
-            ..PlannerConfig::default()
-        },
-    );
+    let p = scenes::planner(big.clone(), PlannerConfig::default());
     let t = Instant::now();
     let planned = p.plan(
         Pose2::new(3.0, 3.0, 0.0)?,

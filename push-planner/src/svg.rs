@@ -352,7 +352,9 @@ pub fn render_svg(
             r##"stroke="#888" stroke-width="1.5" stroke-dasharray="5,4""##,
             "",
         );
-        legend.push((Mark::Line("#ccc", 1.0, false), "RRT* tree".into()));
+        if !plan.tree.is_empty() {
+            legend.push((Mark::Line("#ccc", 1.0, false), "RRT* tree".into()));
+        }
         legend.push((
             Mark::Line("#888", 1.5, true),
             "object path (layer 1)".into(),

@@ -172,17 +172,65 @@ fn the_guide_path_keeps_the_clearance_it_asks_near_tight_ends_and_elsewhere() {
             let plan = planner.plan(start, Target::Position(goal)).unwrap();
             let own =
                 |p: Vector2<f64>| (world.point_clearance(p) - 0.01).clamp(0.0, config.clearance);
-            let (from, to) = (own(start.position()), own(goal));
-            for w in plan.object_path.windows(2) {
+            // A final placement push (its straight push from the pre-placement pose, the
+            // path's last point before the target) keeps the footprints clear, not the
+            // guide's clearance: only the guide's part is checked.
+            let n = plan.object_path.len();
+            let last = plan.actions.last().unwrap();
+            let placed = n >= 2
+                && (last.trajectory.samples()[0].state.position() - plan.object_path[n - 2]).norm()
+                    < 1e-9;
+            let guided = if placed { n - 1 } else { n };
+            // The guide's own end: the target, or the pre-placement pose.
+            let end = plan.object_path[guided - 1];
+            let (from, to) = (own(start.position()), own(end));
+            for w in plan.object_path[..guided].windows(2) {
                 for k in 0..=100 {
                     let p = w[0] + (w[1] - w[0]) * (k as f64 / 100.0);
                     let asked = (from + 0.5 * (p - start.position()).norm())
-                        .min(to + 0.5 * (p - goal).norm())
+                        .min(to + 0.5 * (p - end).norm())
                         .min(config.clearance);
                     let c = world.point_clearance(p);
                     assert!(c >= asked - 1e-9, "{guide:?}: {c} < {asked} at {p:?}");
                 }
             }
+        }
+    }
+}
+
+/// A box to be put down 2 cm from the upper block's right face, across the target region
+/// from the corridor's exit: no push along the guide turns in at 0.47 m there, so the plan
+/// brings the box short of it and pushes it straight in, square to the face.
+#[test]
+fn a_box_is_put_down_2_cm_from_a_block_face_by_a_final_placement_push() {
+    let goal = Vector2::new(1.315, 1.115); // the face is at x = 1.25
+    let planner = common::planner(PlannerConfig::default());
+    let plan = planner
+        .plan(
+            Pose2::new(-0.35, -0.5, 0.0).unwrap(),
+            Target::Position(goal),
+        )
+        .unwrap();
+    assert!(plan.actions.len() >= 2, "{plan:?}");
+    let last = plan.actions.last().unwrap();
+    let samples = last.trajectory.samples();
+    // Straight, as long as the shortest placement push, ending at the target.
+    assert!(samples.iter().all(|s| s.u.omega == 0.0));
+    let (first, end) = (samples[0].state, last.trajectory.last().state);
+    assert!((end.position() - goal).norm() < 1e-6);
+    let length = (end.position() - first.position()).norm();
+    assert!((length - PLACEMENT_LENGTHS[0]).abs() < 1e-6, "{length}");
+    // Square to the face: the box moves in −x.
+    assert!((end.position() - first.position()).normalize().x < -1.0 + 1e-6);
+    // Every pose of every action free of obstacles, for the robot and the box in contact
+    // (parry's exact distance).
+    for action in &plan.actions {
+        let mode = planner.contact_mode(action.side, action.lateral).unwrap();
+        let contact = &planner.contact_modes()[mode];
+        let footprint = Footprint::in_contact(contact).unwrap();
+        for s in action.trajectory.samples() {
+            let robot = contact.model().robot_pose(s.state);
+            assert!(planner.world().clearance(&footprint, robot) > 0.0, "{s:?}");
         }
     }
 }

@@ -51,8 +51,8 @@ pub mod names {
 /// ComputePlan! (and, with `escape`, EscapePush!): the planner from the object's current
 /// pose once it has come to rest, inline or on a thread; one attempt per start. Planning
 /// again after a failure is the tree's business (a `Retry` above it, see
-/// [`recovery_tree`](crate::recovery_tree)): an attempt after a failure reseeds RRT*
-/// (`planner.seed + failures`). EscapePush! seeks a plan that starts with an escape push
+/// [`recovery_tree`](crate::recovery_tree)): an attempt after a failure reseeds the
+/// RRT* guide, when chosen (`planner.seed + failures`). EscapePush! seeks a plan that starts with an escape push
 /// (`Planner::escape_push`), at most `escape_pushes` in a row before an ordinary plan
 /// succeeds.
 #[derive(Default)]

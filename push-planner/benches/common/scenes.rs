@@ -40,6 +40,32 @@ pub fn cluttered_arena(n: usize, seed: u64) -> CollisionWorld {
     world
 }
 
+/// The authors' arena plus `n` 2 cm squares in eight clusters (seeded centres, squares within
+/// 0.15 m of theirs), none within 0.35 m of the task's lane: the same count, piled up.
+pub fn clustered_arena(n: usize, seed: u64) -> CollisionWorld {
+    let mut world = CollisionWorld::authors_arena();
+    let mut rng = SplitMix64::new(seed);
+    let mut centres = Vec::new();
+    while centres.len() < 8 {
+        let p = Vector2::new(-0.55 + 2.6 * rng.uniform(), -0.8 + 2.1 * rng.uniform());
+        if !near_lane(p, 0.5) {
+            centres.push(p);
+        }
+    }
+    let mut added = 0;
+    while added < n {
+        let c = centres[added % 8];
+        let p = c + Vector2::new(rng.uniform() - 0.5, rng.uniform() - 0.5) * 0.3;
+        if near_lane(p, 0.35) {
+            continue;
+        }
+        let square = ConvexPolygon::rectangle(p.x, p.y, p.x + 0.02, p.y + 0.02).expect("a square");
+        world.add_obstacle(square).expect("a valid obstacle");
+        added += 1;
+    }
+    world
+}
+
 /// One contact model per side of the paper's box on the TurtleBot3 Burger.
 pub fn contacts() -> Vec<Option<SideContact>> {
     SideContact::all_sides(

@@ -70,7 +70,8 @@ pub struct PlannerConfig {
     pub reposition: RepositionConfig,
     /// How A* edges and escape pushes are checked: every 5 cm, each checked pose clear by
     /// the guaranteed gap. A push that starts closer than that gap (a box set down beside
-    /// a wall) is checked every 1 cm, with a fifth of the gap, so that it may leave.
+    /// a wall), or that ends at the target closer than it (a box to be put down there), is
+    /// checked every 1 cm, with a fifth of the gap, so that it may leave or arrive.
     pub sampling: Sampling,
     /// Spacing of the A* layer's waypoints along the guide's path (m): 0.6.
     pub waypoint_spacing: f64,
@@ -79,7 +80,8 @@ pub struct PlannerConfig {
     #[serde(alias = "lookahead")]
     pub lookahead_waypoints: usize,
     /// Pushing headings tried at each waypoint: the path's direction and this many more,
-    /// alternating ± multiples of `heading_spread`.
+    /// alternating ± multiples of `heading_spread`: 4. (At a position target, also the
+    /// chord, the heading held, every eighth of a turn and square to the wall beside it.)
     pub extra_headings: usize,
     /// Spacing of the extra headings (rad).
     pub heading_spread: f64,

@@ -69,7 +69,7 @@ impl Planner {
                     let Ok(path) = DubinsPath::shortest(start, end, self.radius) else {
                         continue;
                     };
-                    if self.push_collides(s, &path) {
+                    if self.push_collides(s, &path, false) {
                         continue;
                     }
                     let Ok(trajectory) = self.timed(&[path], s) else {

@@ -204,16 +204,20 @@ impl Planner {
     }
 
     /// Whether robot and object pushing with mode `m` along `path` collide, checked as
-    /// [`PlannerConfig::sampling`] says; a push that starts or ends within the guaranteed
-    /// gap of an obstacle is checked five times as densely, with a fifth of the gap, or no
-    /// push could ever leave a box set down beside a wall, nor put one down there.
-    fn push_collides(&self, m: usize, path: &DubinsPath) -> bool {
+    /// [`PlannerConfig::sampling`] says; a push that starts within the guaranteed gap of
+    /// an obstacle, or that puts the box down at the target (`at_target`) within it, is
+    /// checked five times as densely, with a fifth of the gap, or no push could ever leave
+    /// a box set down beside a wall, nor put one down there. (Between the ends of a plan
+    /// the full gap is kept.)
+    fn push_collides(&self, m: usize, path: &DubinsPath, at_target: bool) -> bool {
         let footprint = &self.footprints[m];
         let sampling = self.config.sampling;
         match self.world.path_collision(footprint, path, sampling) {
-            // Refused at its first or last pose: an end is within the gap (or the path is
-            // too long to check, which the denser check refuses too).
-            Some(s) if (s == 0.0 || s >= path.length()) && sampling.guaranteed_gap => {
+            // Refused at its first pose, or at its last at the target: an end is within the
+            // gap (or the path is too long to check, which the denser check refuses too).
+            Some(s)
+                if (s == 0.0 || (at_target && s >= path.length())) && sampling.guaranteed_gap =>
+            {
                 let dense = Sampling {
                     step: sampling.step / 5.0,
                     ..sampling

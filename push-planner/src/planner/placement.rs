@@ -78,7 +78,7 @@ impl Planner {
                     let Ok(path) = DubinsPath::shortest(start, end, self.radius) else {
                         continue;
                     };
-                    if self.push_collides(m, &path) {
+                    if self.push_collides(m, &path, true) {
                         continue;
                     }
                     let direction = Vector2::new(cos, sin);

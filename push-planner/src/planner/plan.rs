@@ -38,7 +38,7 @@ pub struct PushAction {
     /// The side pushed.
     pub side: usize,
     /// Where the side's midpoint sits on the bumper (m, robot +y from its centre; 0 centred,
-    /// see [`PlannerConfig::lateral_contact`]): with [`Planner::contact_mode`], the action's
+    /// see [`PlannerConfig::lateral_contact`](crate::PlannerConfig::lateral_contact)): with [`Planner::contact_mode`](crate::Planner::contact_mode), the action's
     /// contact model.
     pub lateral: f64,
     /// The timed reference, a pose every `sample_time` at the pushing speed.
@@ -50,14 +50,15 @@ pub struct PushAction {
 pub struct ManipulationPlan {
     /// The actions.
     pub actions: Vec<PushAction>,
-    /// The RRT* path of the object's centre (world frame), start to target.
+    /// The guide's path of the object's centre (world frame), start to target, as the
+    /// A* layer's waypoints.
     pub object_path: Vec<Vector2<f64>>,
-    /// The RRT* tree's edges, for pictures.
+    /// The RRT* tree's edges, for pictures (empty with the clearance grid).
     pub tree: Vec<(Vector2<f64>, Vector2<f64>)>,
     /// Total pushing length (m).
     pub length: f64,
     /// Side changes (repositionings) between actions.
     pub side_changes: usize,
-    /// RRT* iterations used.
+    /// The guide's effort: RRT* iterations, or cells the clearance grid expanded.
     pub iterations: usize,
 }

@@ -215,7 +215,7 @@ impl Planner {
                     if beaten(total) {
                         continue;
                     }
-                    if self.push_collides(node.mode, &path) {
+                    if self.push_collides(node.mode, &path, j == last) {
                         continue;
                     }
                     best.insert(k, total);

@@ -136,10 +136,10 @@ impl Planner {
             }
             (clear[id], spare[id])
         };
-        // Cells where less than the full clearance is asked (near a tight end).
+        // Cells within the ramp's reach of a tight end.
         let tb: Vec<bool> = if asked.from < asked.full || asked.to < asked.full {
             (0..n)
-                .map(|id| asked.at(grid.centre(id)) < asked.full)
+                .map(|id| asked.near_tight_end(grid.centre(id)))
                 .collect()
         } else {
             vec![false; n]
@@ -164,7 +164,7 @@ impl Planner {
             }
             closed[id] = true;
             pops += 1;
-            if pops % 4096 == 0 && deadline.passed() {
+            if pops.is_multiple_of(4096) && deadline.passed() {
                 return Err(Error::NoPlan(NoPlan::PathDeadline {
                     iterations: pops,
                     nodes: n,
@@ -216,15 +216,18 @@ impl Planner {
                     if sa.min(sb) < 0.0 {
                         continue;
                     }
-                    // As the sampled edge check, with the two centres as its samples: the
-                    // clearance can dip d/2 between them, the asked clearance rise ramp·d/2.
-                    // Where that does not prove the edge clear (beside the clearance's
-                    // edge, and near a tight end, where millimetres matter), the sampled
-                    // edge check decides.
-                    if ta || tb[m] || sa.min(sb) < (1.0 + asked.ramp) * 0.5 * d {
+                    // Near a tight end, where millimetres matter, the sampled edge check
+                    // decides.
+                    if ta || tb[m] {
                         if let Some(e) = self.edge_cost(here, grid.centre(m), asked) {
                             edges.push((m, e));
                         }
+                        continue;
+                    }
+                    // Elsewhere as the sampled edge check, with the two centres as its
+                    // samples: the clearance can dip d/2 between them, the asked clearance
+                    // rise ramp·d/2.
+                    if sa.min(sb) < (1.0 + asked.ramp) * 0.5 * d {
                         continue;
                     }
                     let lowest = (ca.min(cb) - 0.5 * d).max(1e-3);

@@ -61,6 +61,17 @@ pub(super) struct AskedClearance {
 }
 
 impl AskedClearance {
+    /// Whether `p` is within the ramp's reach (`full / ramp`) of a tight end.
+    pub(super) fn near_tight_end(&self, p: Vector2<f64>) -> bool {
+        let reach = if self.ramp > 0.0 {
+            self.full / self.ramp
+        } else {
+            0.0
+        };
+        (self.from < self.full && (p - self.start).norm() <= reach)
+            || (self.to < self.full && (p - self.goal).norm() <= reach)
+    }
+
     pub(super) fn at(&self, p: Vector2<f64>) -> f64 {
         let near_start = self.from + self.ramp * (p - self.start).norm();
         let near_goal = self.to + self.ramp * (p - self.goal).norm();
@@ -129,11 +140,11 @@ impl Planner {
     /// A lower bound on the clearance along the segment `a`–`b`, or `None` once it falls
     /// below what `asked` asks: clearance is 1-Lipschitz, so between samples `h` apart it
     /// can drop at most `h/2` below the smaller sampled value (and the asked clearance rise
-    /// at most `ramp·h/2`). Samples are 5 cm apart; where less than the full clearance is
-    /// asked at an end (near a tight start or target, where a few centimetres matter) 1 cm
-    /// apart, along the half (halved again down to 0.5 m) nearer that end. Each sample is
-    /// read as [`Planner::clearance_at`] reads it; near the clearance's edge, sampled more
-    /// densely (`sampled_clearance`).
+    /// at most `ramp·h/2`). Samples are 5 cm apart; where an end is within the ramp's reach
+    /// of a tight start or target (where a few centimetres matter) 1 cm apart, along the
+    /// half (halved again down to 0.5 m) nearer that end. Each sample is
+    /// read as [`Planner::clearance_at`] reads it; near a tight end, where the clearance is
+    /// close to what is asked, sampled more densely (`sampled_clearance`).
     pub(super) fn edge_clearance(
         &self,
         a: Vector2<f64>,
@@ -141,21 +152,28 @@ impl Planner {
         asked: &AskedClearance,
     ) -> Option<f64> {
         let d = (b - a).norm();
-        let tight = asked.at(a).min(asked.at(b)) < asked.full;
+        let tight = asked.near_tight_end(a) || asked.near_tight_end(b);
         if tight && d > 0.5 {
             // Only the part near the tight end needs the dense samples.
             let m = (a + b) * 0.5;
             let first = self.edge_clearance(a, m, asked)?;
             return Some(first.min(self.edge_clearance(m, b, asked)?));
         }
-        let spacing = if tight { 0.01 } else { 0.05 };
-        self.sampled_clearance(a, b, asked, spacing)
+        if tight {
+            self.sampled_clearance(a, b, asked, 0.01)
+        } else {
+            // Away from tight ends a sample that cannot vouch for its neighbourhood refuses
+            // the edge: the path keeps that much more room, where the robot beside the box
+            // needs it.
+            self.sampled_clearance(a, b, asked, 0.05)
+        }
     }
 
     /// The segment `a`–`b` sampled every `spacing` at most: a sample `c` from obstacles
     /// vouches for the points within half a spacing of it (clearance ≥ c − h/2 there).
     /// A sample below what is asked there refuses the edge; one that is not, but cannot
-    /// vouch for its neighbourhood, has it sampled four times as densely, down to 1 mm.
+    /// vouch for its neighbourhood, has it sampled four times as densely, down to 1 mm, near
+    /// a tight end; elsewhere (`spacing` 5 cm) it refuses the edge too.
     fn sampled_clearance(
         &self,
         a: Vector2<f64>,
@@ -177,7 +195,7 @@ impl Planner {
             let c = self.clearance_at(p, cap, need);
             if c >= need {
                 lowest = lowest.min(c - slack);
-            } else if c < here || slack < 5e-4 {
+            } else if c < here || slack < 5e-4 || spacing >= 0.05 {
                 return None;
             } else {
                 let (lo, hi) = (
@@ -190,16 +208,19 @@ impl Planner {
         Some(lowest)
     }
 
-    /// The clearance at `p` up to `cap`, for a test against `need`: the clearance field's
-    /// O(1) lower bound where that already reaches `need`, else the exact distance (the
-    /// bound is up to a few centimetres low, and a start or a passage that has `need` must
-    /// not be refused for it).
+    /// A lower bound on the clearance at `p` up to `cap`, for a test against `need`: the
+    /// clearance field's O(1) bound where that already reaches `need`, else the exact
+    /// distance up to `need` (the bound is up to a few centimetres low, and a start or a
+    /// passage that has `need` must not be refused for it; looking no farther than `need`
+    /// keeps the exact query near `p` however cluttered the map).
     pub(super) fn clearance_at(&self, p: Vector2<f64>, cap: f64, need: f64) -> f64 {
         let bound = self.world.point_clearance_bound(p, cap);
         if bound >= need {
             bound
         } else {
-            self.world.point_clearance_within(p, cap)
+            self.world
+                .point_clearance_within(p, need.min(cap))
+                .max(bound)
         }
     }
 
