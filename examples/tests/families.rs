@@ -44,7 +44,7 @@ fn a_wall_across_the_plan_is_planned_around_without_contact() {
 
 #[test]
 fn a_box_put_down_near_a_wall_is_recovered_without_contact() {
-    // Measured: MEASURED_NW20 of these 20, MEASURED_NW200 of 200 — the open case (BENCHMARKS.md): from 13 of the
+    // Measured: 20 of these 20, 180 of 200 — the open case (BENCHMARKS.md): from 13 of the
     // 200 poses, between the outer bottom wall and the left block, no full-side push at a
     // 0.47 m radius leaves.
     let c = family(Family::NearWall);
@@ -63,7 +63,7 @@ fn a_shove_that_leaves_the_box_by_a_wall_is_recovered_without_contact() {
 
 #[test]
 fn a_box_is_put_down_against_a_wall_or_in_a_corner_within_3_cm_without_contact() {
-    // Measured: MEASURED_WT20 of these 20, MEASURED_WT200 of 200.
+    // Measured: 20 of these 20, 200 of 200.
     let c = family(Family::WallTarget);
     assert!(c.succeeded >= 18 && c.contacts == 0, "{c:?}");
 }

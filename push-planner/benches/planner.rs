@@ -7,8 +7,8 @@ use push_mechanics::{
     ObjectShape, Pose2, PusherGeometry, ReferenceTrajectory, SideContact, Unicycle, Vector2,
 };
 use push_planner::{
-    CollisionWorld, DubinsPath, Feasibility, FeasibilityChecker, FeasibilityConfig, Planner,
-    PlannerConfig, Target,
+    CollisionWorld, DubinsPath, Feasibility, FeasibilityChecker, FeasibilityConfig, PathGuide,
+    Planner, PlannerConfig, Target,
 };
 use std::hint::black_box;
 
@@ -72,6 +72,26 @@ fn bench(c: &mut Criterion) {
                 planner.world().clone(),
                 PlannerConfig {
                     seed,
+                    ..*planner.config()
+                },
+            )
+            .unwrap();
+            black_box(
+                p.plan(object, Target::Position(Vector2::new(1.9, 1.0)))
+                    .map(|p| p.length),
+            )
+        })
+    });
+    // The paper's first layer, in the same run.
+    group.bench_function("authors_arena_rrt_star", |bench| {
+        bench.iter(|| {
+            seed += 1;
+            let p = Planner::new(
+                &contacts,
+                planner.world().clone(),
+                PlannerConfig {
+                    seed,
+                    guide: PathGuide::RrtStar,
                     ..*planner.config()
                 },
             )
