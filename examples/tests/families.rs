@@ -53,7 +53,7 @@ fn a_box_put_down_near_a_wall_is_recovered_without_contact() {
 
 #[test]
 fn a_shove_that_leaves_the_box_by_a_wall_is_recovered_without_contact() {
-    // Measured: 20 of these 20, 200 of 200.
+    // Measured: 20 of these 20, 198 of 200.
     let c = family(Family::WallShove);
     assert!(
         c.succeeded >= 19 && c.contacts == 0 && c.missed_disturbances == 0,
