@@ -102,6 +102,7 @@ fn depot_with_default_settings_plans_99_of_100_pushes_of_10_m_drawn_anywhere() {
     let world = depot();
     let pairs = draws(&world, 100, 10.0, 0.3, 7);
     let failed = failures(world, &pairs);
+    println!("depot: {} of 100 planned", 100 - failed.len());
     assert!(
         failed.len() <= 1,
         "{} of 100 failed: {failed:#?}",
@@ -114,6 +115,7 @@ fn a_generated_shelving_warehouse_with_default_settings_plans_95_percent_of_15_m
     let world = shelving_warehouse();
     let pairs = draws(&world, 50, 15.0, 0.3, 11);
     let failed = failures(world, &pairs);
+    println!("shelving warehouse: {} of 50 planned", 50 - failed.len());
     assert!(
         failed.len() <= 2,
         "{} of 50 failed: {failed:#?}",
