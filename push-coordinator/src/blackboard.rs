@@ -113,7 +113,7 @@ impl Blackboard {
     /// The contact mode (`Planner::contact_modes`) the current action pushes with.
     pub(crate) fn mode(&self) -> Option<usize> {
         let action = self.plan.as_ref()?.actions.get(self.action)?;
-        self.planner.contact_mode(action.side, action.lateral)
+        (action.contact < self.planner.contact_modes().len()).then_some(action.contact)
     }
 
     /// The current action's contact model.
@@ -315,8 +315,9 @@ impl Blackboard {
             for (k, action) in plan.actions.iter().enumerate().skip(self.action) {
                 let Some(Ok(footprint)) = self
                     .planner
-                    .contact_mode(action.side, action.lateral)
-                    .map(|m| Footprint::in_contact(&self.planner.contact_modes()[m]))
+                    .contact_modes()
+                    .get(action.contact)
+                    .map(Footprint::in_contact)
                 else {
                     continue;
                 };

@@ -227,7 +227,11 @@ fn a_box_is_put_down_2_cm_from_a_block_face_by_a_final_placement_push() {
     // Every pose of every action free of obstacles, for the robot and the box in contact
     // (parry's exact distance).
     for action in &plan.actions {
-        let mode = planner.contact_mode(action.side, action.lateral).unwrap();
+        let mode = action.contact;
+        assert_eq!(
+            planner.contact_mode(action.side, action.lateral),
+            Some(mode)
+        );
         let contact = &planner.contact_modes()[mode];
         let footprint = Footprint::in_contact(contact).unwrap();
         for s in action.trajectory.samples() {

@@ -148,7 +148,7 @@ impl Planner {
     }
     /// Every contact the planner may push with: each pushable side centred (in side order),
     /// then off centre ([`PlannerConfig::lateral_contact`]). A plan's actions name theirs by
-    /// side and lateral placement ([`Planner::contact_mode`]).
+    /// index ([`PushAction::contact`]).
     pub fn contact_modes(&self) -> &[SideContact] {
         &self.modes
     }
@@ -197,6 +197,7 @@ impl Planner {
     /// The action that pushes with mode `m` along `trajectory`.
     fn action(&self, m: usize, trajectory: ReferenceTrajectory) -> PushAction {
         PushAction {
+            contact: m,
             side: self.modes[m].side(),
             lateral: self.modes[m].lateral(),
             trajectory,

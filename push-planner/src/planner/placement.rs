@@ -114,11 +114,7 @@ impl Planner {
             let Ok(trajectory) = self.timed(&[path], m) else {
                 continue;
             };
-            let last_mode = plan
-                .actions
-                .last()
-                .and_then(|a| self.contact_mode(a.side, a.lateral));
-            if last_mode != Some(m) {
+            if plan.actions.last().map(|a| a.contact) != Some(m) {
                 plan.side_changes += 1;
             }
             plan.actions.push(self.action(m, trajectory));

@@ -31,15 +31,17 @@ impl Target {
     }
 }
 
-/// One pushing action: push `side`, placed `lateral` along the bumper, along `trajectory`
-/// (timed pushing states).
+/// One pushing action: push with contact `contact` (side `side`, placed `lateral` along the
+/// bumper) along `trajectory` (timed pushing states).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PushAction {
+    /// The action's contact: its index in the planner's
+    /// [`contact_modes`](crate::Planner::contact_modes), an id (no lookup by float).
+    pub contact: usize,
     /// The side pushed.
     pub side: usize,
     /// Where the side's midpoint sits on the bumper (m, robot +y from its centre; 0 centred,
-    /// see [`PlannerConfig::lateral_contact`](crate::PlannerConfig::lateral_contact)): with [`Planner::contact_mode`](crate::Planner::contact_mode), the action's
-    /// contact model.
+    /// see [`PlannerConfig::lateral_contact`](crate::PlannerConfig::lateral_contact)).
     pub lateral: f64,
     /// The timed reference, a pose every `sample_time` at the pushing speed.
     pub trajectory: ReferenceTrajectory,

@@ -42,7 +42,8 @@ impl Default for PathGuide {
 /// pushing reference of [`MAX_REFERENCE_SAMPLES`](super::MAX_REFERENCE_SAMPLES) holds).
 pub const MAX_WAYPOINTS: usize = 10_000;
 
-/// Most cells a [`PathGuide::ClearanceGrid`] may have (4 Mi: 32 MiB of costs).
+/// Most cells a [`PathGuide::ClearanceGrid`] may have (4 Mi: at most ≈ 140 MB of search
+/// state, 34 bytes a cell; the default 250 000 take ≈ 8.5 MB).
 pub const MAX_GUIDE_CELLS: usize = 1 << 22;
 
 /// The clearance the guide asks of the object's centre at a point: near a tight end (a
