@@ -64,44 +64,31 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("full_plan");
     group.sample_size(20);
     let mut seed = 0;
-    group.bench_function("authors_arena", |bench| {
-        bench.iter(|| {
-            seed += 1;
-            let p = Planner::new(
-                &contacts,
-                planner.world().clone(),
-                PlannerConfig {
-                    seed,
-                    ..*planner.config()
-                },
-            )
-            .unwrap();
-            black_box(
-                p.plan(object, Target::Position(Vector2::new(1.9, 1.0)))
-                    .map(|p| p.length),
-            )
-        })
-    });
-    // The paper's first layer, in the same run.
-    group.bench_function("authors_arena_rrt_star", |bench| {
-        bench.iter(|| {
-            seed += 1;
-            let p = Planner::new(
-                &contacts,
-                planner.world().clone(),
-                PlannerConfig {
-                    seed,
-                    guide: PathGuide::RrtStar,
-                    ..*planner.config()
-                },
-            )
-            .unwrap();
-            black_box(
-                p.plan(object, Target::Position(Vector2::new(1.9, 1.0)))
-                    .map(|p| p.length),
-            )
-        })
-    });
+    // The default first layer, and the paper's RRT* in the same run.
+    for (name, guide) in [
+        ("authors_arena", PathGuide::default()),
+        ("authors_arena_rrt_star", PathGuide::RrtStar),
+    ] {
+        group.bench_function(name, |bench| {
+            bench.iter(|| {
+                seed += 1;
+                let p = Planner::new(
+                    &contacts,
+                    planner.world().clone(),
+                    PlannerConfig {
+                        seed,
+                        guide,
+                        ..*planner.config()
+                    },
+                )
+                .unwrap();
+                black_box(
+                    p.plan(object, Target::Position(Vector2::new(1.9, 1.0)))
+                        .map(|p| p.length),
+                )
+            })
+        });
+    }
     group.finish();
 }
 

@@ -11,6 +11,7 @@ mod feasibility;
 mod grid;
 mod kdtree;
 mod obstacle_grid;
+mod open_list;
 mod planner;
 mod reposition;
 mod robot_motion;

@@ -17,6 +17,7 @@
 //! so the robot must leave the tight spot rather than slide along it. The hold lets a robot
 //! parked parallel to a wall, whose turns in place would sweep nearer, drive out along it.
 
+use crate::open_list::Open;
 use crate::{CollisionWorld, Error, Footprint, NoPlan};
 use push_mechanics::{normalize_angle, ConvexPolygon, Pose2, Vector2};
 use serde::{Deserialize, Serialize};
@@ -117,29 +118,6 @@ pub enum RobotGoal {
 
 /// A lattice node: cell (i, j) in the start's frame, heading index k (start heading + k·45°).
 type Node = (i32, i32, u8);
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Open {
-    priority: f64,
-    cost: f64,
-    node: Node,
-}
-
-impl Eq for Open {}
-impl PartialOrd for Open {
-    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for Open {
-    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        // Min-heap on priority; ties broken by the node, so the search is deterministic.
-        other
-            .priority
-            .total_cmp(&self.priority)
-            .then_with(|| other.node.cmp(&self.node))
-    }
-}
 
 /// One motion of the robot: a turn in place or a straight leg (forwards or backwards).
 #[derive(Debug, Clone, Copy)]
@@ -357,7 +335,7 @@ pub fn robot_path(
     open.push(Open {
         priority: heuristic(start),
         cost: 0.0,
-        node: origin,
+        key: origin,
     });
     let mut expansions = 0;
     let mut closest = heuristic(start);
@@ -366,7 +344,7 @@ pub fn robot_path(
     let mut done: Option<(f64, Node, Vec<Motion>)> = None;
     while let Some(Open {
         cost,
-        node,
+        key: node,
         priority,
     }) = open.pop()
     {
@@ -441,7 +419,7 @@ pub fn robot_path(
             open.push(Open {
                 priority: c + heuristic(to),
                 cost: c,
-                node: next,
+                key: next,
             });
         }
     }

@@ -79,10 +79,20 @@ fn draws(
     out
 }
 
-/// Plans each draw with the default settings; the failures, with why.
-fn failures(world: CollisionWorld, pairs: &[(Pose2, Vector2<f64>)]) -> Vec<String> {
+/// Plans `n` draws of pushes at least `apart` metres long in `world` with the default
+/// settings; prints how many planned (BENCHMARKS.md), and fails past `failures_allowed`,
+/// listing each failure with why.
+fn plans_drawn(
+    name: &str,
+    world: CollisionWorld,
+    n: usize,
+    apart: f64,
+    seed: u64,
+    failures_allowed: usize,
+) {
+    let pairs = draws(&world, n, apart, 0.3, seed);
     let planner = Planner::new(&contacts(), world, PlannerConfig::default()).unwrap();
-    pairs
+    let failed: Vec<String> = pairs
         .iter()
         .filter_map(
             |&(start, goal)| match planner.plan(start, Target::Position(goal)) {
@@ -94,33 +104,23 @@ fn failures(world: CollisionWorld, pairs: &[(Pose2, Vector2<f64>)]) -> Vec<Strin
                 Err(e) => Some(format!("{start:?} → {goal:?}: {e}")),
             },
         )
-        .collect()
+        .collect();
+    println!("{name}: {} of {n} planned", n - failed.len());
+    assert!(
+        failed.len() <= failures_allowed,
+        "{} of {n} failed: {failed:#?}",
+        failed.len()
+    );
 }
 
 #[test]
 fn depot_with_default_settings_plans_99_of_100_pushes_of_10_m_drawn_anywhere() {
-    let world = depot();
-    let pairs = draws(&world, 100, 10.0, 0.3, 7);
-    let failed = failures(world, &pairs);
-    println!("depot: {} of 100 planned", 100 - failed.len());
-    assert!(
-        failed.len() <= 1,
-        "{} of 100 failed: {failed:#?}",
-        failed.len()
-    );
+    plans_drawn("depot", depot(), 100, 10.0, 7, 1);
 }
 
 #[test]
 fn a_generated_shelving_warehouse_with_default_settings_plans_95_percent_of_15_m_pushes() {
-    let world = shelving_warehouse();
-    let pairs = draws(&world, 50, 15.0, 0.3, 11);
-    let failed = failures(world, &pairs);
-    println!("shelving warehouse: {} of 50 planned", 50 - failed.len());
-    assert!(
-        failed.len() <= 2,
-        "{} of 50 failed: {failed:#?}",
-        failed.len()
-    );
+    plans_drawn("shelving warehouse", shelving_warehouse(), 50, 15.0, 11, 2);
 }
 
 /// The case: a target where the box stands 8 cm from a wall (a 3.5 cm gap) was

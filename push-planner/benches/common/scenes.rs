@@ -22,6 +22,16 @@ fn near_lane(p: Vector2<f64>, margin: f64) -> bool {
     })
 }
 
+/// Adds a 2 cm square at `p` unless it lies within 0.35 m of the task's lane.
+fn add_square(world: &mut CollisionWorld, p: Vector2<f64>) -> bool {
+    if near_lane(p, 0.35) {
+        return false;
+    }
+    let square = ConvexPolygon::rectangle(p.x, p.y, p.x + 0.02, p.y + 0.02).expect("a square");
+    world.add_obstacle(square).expect("a valid obstacle");
+    true
+}
+
 /// The authors' arena plus `n` 2 cm squares scattered (seeded) over the free space, none
 /// within 0.35 m of the task's lane.
 pub fn cluttered_arena(n: usize, seed: u64) -> CollisionWorld {
@@ -30,12 +40,7 @@ pub fn cluttered_arena(n: usize, seed: u64) -> CollisionWorld {
     let mut added = 0;
     while added < n {
         let p = Vector2::new(-0.7 + 2.9 * rng.uniform(), -0.95 + 2.4 * rng.uniform());
-        if near_lane(p, 0.35) {
-            continue;
-        }
-        let square = ConvexPolygon::rectangle(p.x, p.y, p.x + 0.02, p.y + 0.02).expect("a square");
-        world.add_obstacle(square).expect("a valid obstacle");
-        added += 1;
+        added += usize::from(add_square(&mut world, p));
     }
     world
 }
@@ -56,12 +61,7 @@ pub fn clustered_arena(n: usize, seed: u64) -> CollisionWorld {
     while added < n {
         let c = centres[added % 8];
         let p = c + Vector2::new(rng.uniform() - 0.5, rng.uniform() - 0.5) * 0.3;
-        if near_lane(p, 0.35) {
-            continue;
-        }
-        let square = ConvexPolygon::rectangle(p.x, p.y, p.x + 0.02, p.y + 0.02).expect("a square");
-        world.add_obstacle(square).expect("a valid obstacle");
-        added += 1;
+        added += usize::from(add_square(&mut world, p));
     }
     world
 }

@@ -1,32 +1,10 @@
 //! The A* layer: pushes along the guide's waypoints, one contact per action.
 
 use super::{Deadline, Planner, PushAction, Target};
+use crate::open_list::Open;
 use crate::{DubinsPath, Error, NoPlan};
 use push_mechanics::{normalize_angle, Pose2, SideContact, Vector2};
 use std::collections::{BinaryHeap, HashMap};
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct State {
-    cost: f64,
-    priority: f64,
-    id: usize,
-}
-
-impl Eq for State {}
-impl PartialOrd for State {
-    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for State {
-    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        // Min-heap on priority, ties by id for determinism.
-        other
-            .priority
-            .total_cmp(&self.priority)
-            .then_with(|| other.id.cmp(&self.id))
-    }
-}
 
 #[derive(Debug, Clone, Copy)]
 struct SearchNode {
@@ -144,10 +122,10 @@ impl Planner {
                 cost: c.side_change_cost,
             });
             best.insert(key(0, s, heading), c.side_change_cost);
-            heap.push(State {
-                cost: c.side_change_cost,
+            heap.push(Open {
                 priority: c.side_change_cost + h(0),
-                id,
+                cost: c.side_change_cost,
+                key: id,
             });
         }
         if heap.is_empty() {
@@ -156,7 +134,7 @@ impl Planner {
         let mut found = None;
         let mut expansions = 0usize;
         let mut furthest = 0usize;
-        while let Some(State { cost, id, .. }) = heap.pop() {
+        while let Some(Open { cost, key: id, .. }) = heap.pop() {
             expansions += 1;
             if expansions > c.max_expansions {
                 return Err(Error::NoPlan(NoPlan::SearchBudget {
@@ -228,10 +206,10 @@ impl Planner {
                         path: Some(path),
                         cost: total,
                     });
-                    heap.push(State {
-                        cost: total,
+                    heap.push(Open {
                         priority: total + h(j),
-                        id: nid,
+                        cost: total,
+                        key: nid,
                     });
                 }
             }
@@ -267,10 +245,10 @@ impl Planner {
                         path: None,
                         cost: total,
                     });
-                    heap.push(State {
-                        cost: total,
+                    heap.push(Open {
                         priority: total + h(node.waypoint),
-                        id: nid,
+                        cost: total,
+                        key: nid,
                     });
                 }
             }

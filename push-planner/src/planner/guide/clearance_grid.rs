@@ -7,35 +7,14 @@
 //! per map, as RRT\* needs. The cell path is then pulled tight by line of sight.
 
 use super::{AskedClearance, GuidePath};
+use crate::open_list::Open;
 use crate::planner::{Deadline, Planner};
 use crate::{Error, NoPlan};
 use push_mechanics::Vector2;
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 /// The finest cell of the guide's grid (m): the clearance field's own resolution.
 pub const FINEST_GUIDE_CELL: f64 = crate::clearance_field::FINEST;
-
-/// A cell (or the start or goal) on the open list: min-heap on `priority`, ties by id.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Open {
-    priority: f64,
-    id: usize,
-}
-impl Eq for Open {}
-impl PartialOrd for Open {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for Open {
-    fn cmp(&self, other: &Self) -> Ordering {
-        other
-            .priority
-            .total_cmp(&self.priority)
-            .then_with(|| other.id.cmp(&self.id))
-    }
-}
 
 /// The grid over the map's bounds: `cols × rows` cells of side `h`.
 struct Lattice {
@@ -152,13 +131,14 @@ impl Planner {
         g[start_id] = 0.0;
         heap.push(Open {
             priority: h(start),
-            id: start_id,
+            cost: 0.0,
+            key: start_id,
         });
         let weight = self.config.clearance_weight;
         let mut pops = 0usize;
         let mut best_distance = f64::INFINITY;
         let mut edges: Vec<(usize, f64)> = Vec::with_capacity(10);
-        while let Some(Open { id, .. }) = heap.pop() {
+        while let Some(Open { key: id, .. }) = heap.pop() {
             if closed[id] {
                 continue;
             }
@@ -246,7 +226,8 @@ impl Planner {
                     parent[m] = id;
                     heap.push(Open {
                         priority: total + h(point(m)),
-                        id: m,
+                        cost: total,
+                        key: m,
                     });
                 }
             }
