@@ -38,7 +38,8 @@ impl Planner {
         }
     }
 
-    fn is_tight(&self, p: Vector2<f64>) -> bool {
+    /// Whether `p` is nearer obstacles than the path's clearance.
+    pub(super) fn is_tight(&self, p: Vector2<f64>) -> bool {
         let full = self.config.clearance;
         self.world.point_clearance_within(p, full) < full
     }
