@@ -81,8 +81,7 @@ pub struct PlannerConfig {
     pub lookahead_waypoints: usize,
     /// Pushing headings tried at each waypoint: the path's direction and this many more,
     /// alternating ± multiples of `heading_spread`: 4. (At a position target, also the
-    /// chord and the heading held; at a tight one, every eighth of a turn and square to
-    /// the wall beside it.)
+    /// chord, the heading held, every eighth of a turn and square to the wall beside it.)
     pub extra_headings: usize,
     /// Spacing of the extra headings (rad).
     pub heading_spread: f64,

@@ -38,8 +38,7 @@ impl Planner {
         }
     }
 
-    /// Whether `p` is nearer obstacles than the path's clearance.
-    pub(super) fn is_tight(&self, p: Vector2<f64>) -> bool {
+    fn is_tight(&self, p: Vector2<f64>) -> bool {
         let full = self.config.clearance;
         self.world.point_clearance_within(p, full) < full
     }

@@ -98,16 +98,14 @@ impl Planner {
                 -m
             }
         };
-        // At a tight position target (nearer obstacles than the path's clearance) the object
-        // may arrive at any heading: besides those along the path, every eighth of a turn
-        // and square to the obstacle beside it. (In the open the path's own headings
-        // arrive straighter: an end turned at the pushing radius leaves tracking no slack.)
+        // At a position target the object may arrive at any heading: besides those along
+        // the path, every eighth of a turn and, beside an obstacle, square to it.
         let free_ends: Vec<f64> = match target {
-            Target::Position(_) if self.is_tight(goal) => (0..8)
+            Target::Position(_) => (0..8)
                 .map(|k| k as f64 * std::f64::consts::FRAC_PI_4)
                 .chain(self.square_to_obstacles(goal))
                 .collect(),
-            _ => Vec::new(),
+            Target::Pose(_) => Vec::new(),
         };
         for &s in modes {
             let heading = object.theta + side_angle(s);
