@@ -115,14 +115,8 @@ impl Planner {
             }
             (clear[id], spare[id])
         };
-        // Cells within the ramp's reach of a tight end.
-        let tb: Vec<bool> = if asked.from < asked.full || asked.to < asked.full {
-            (0..n)
-                .map(|id| asked.near_tight_end(grid.centre(id)))
-                .collect()
-        } else {
-            vec![false; n]
-        };
+        // Whether a cell is within the ramp's reach of a tight end.
+        let tight = |id: usize| asked.near_tight_end(grid.centre(id));
         let mut g = vec![f64::INFINITY; n + 2];
         let mut parent = vec![usize::MAX; n + 2];
         let mut closed = vec![false; n + 2];
@@ -170,7 +164,7 @@ impl Planner {
                 }
             } else {
                 let (ca, sa) = look(id);
-                let ta = tb[id];
+                let ta = tight(id);
                 let (i, j) = ((id % grid.cols) as i64, (id / grid.cols) as i64);
                 for (di, dj) in [
                     (1, 0),
@@ -198,7 +192,7 @@ impl Planner {
                     }
                     // Near a tight end, where millimetres matter, the sampled edge check
                     // decides.
-                    if ta || tb[m] {
+                    if ta || tight(m) {
                         if let Some(e) = self.edge_cost(here, grid.centre(m), asked) {
                             edges.push((m, e));
                         }

@@ -183,7 +183,12 @@ impl Planner {
         spacing: f64,
     ) -> Option<f64> {
         let d = (b - a).norm();
-        let n = (d / spacing).ceil().max(1.0) as usize;
+        let n = (d / spacing).ceil().max(1.0);
+        // An edge too long to sample is refused, as a path too long to check is.
+        if n.is_nan() || n > crate::MAX_PATH_CHECKS as f64 {
+            return None;
+        }
+        let n = n as usize;
         let slack = 0.5 * d / n as f64;
         let mut lowest = f64::INFINITY;
         // The cost saturates at 1 m of clearance: no need to look farther.
