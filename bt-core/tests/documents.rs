@@ -83,6 +83,67 @@ fn includes_are_read_relative_to_the_including_file() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
+/// Files a user names are read through a limit: devices and FIFOs are refused without
+/// being read (`/dev/zero` reports a length of 0 and never ends; opening a FIFO blocks),
+/// a text past `MAX_XML_BYTES` is refused before it is parsed, and an include root holds.
+#[test]
+fn special_files_long_texts_and_includes_outside_the_root_are_refused() {
+    let r = registry();
+    let message = |e: Error| e.to_string();
+    #[cfg(unix)]
+    for dev in ["/dev/zero", "/dev/urandom"] {
+        let e = message(r.load_file(dev, None).err().unwrap());
+        assert!(e.contains("not a regular file"), "{dev}: {e}");
+    }
+    let dir = std::env::temp_dir().join(format!("bt-core-bounded-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("inside")).unwrap();
+    #[cfg(unix)]
+    {
+        let fifo = dir.join("fifo.xml");
+        if std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .is_ok_and(|s| s.success())
+        {
+            let e = message(r.load_file(&fifo, None).err().unwrap());
+            assert!(e.contains("not a regular file"), "{e}");
+        }
+    }
+    let e = message(r.load_file(&dir, None).err().unwrap());
+    assert!(e.contains("directory"), "{e}");
+    let long = format!(
+        r#"<root BTCPP_format="4"><BehaviorTree ID="M"><Done name="{}"/></BehaviorTree></root>"#,
+        "x".repeat(bt_core::xml::MAX_XML_BYTES)
+    );
+    assert!(message(r.load(&long).err().unwrap()).contains("more than"));
+    std::fs::write(dir.join("long.xml"), &long).unwrap();
+    assert!(
+        message(r.load_file(dir.join("long.xml"), None).err().unwrap()).contains("longer than")
+    );
+    std::fs::write(
+        dir.join("inside/main.xml"),
+        r#"<root BTCPP_format="4"><include path="../outside.xml"/>
+          <BehaviorTree ID="M"><SubTree ID="O"/></BehaviorTree></root>"#,
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("outside.xml"),
+        r#"<root BTCPP_format="4"><BehaviorTree ID="O"><Done/></BehaviorTree></root>"#,
+    )
+    .unwrap();
+    assert!(r.load_file(dir.join("inside/main.xml"), Some("M")).is_ok());
+    let mut confined = registry();
+    confined.include_root(dir.join("inside"));
+    let e = message(
+        confined
+            .load_file(dir.join("inside/main.xml"), Some("M"))
+            .err()
+            .unwrap(),
+    );
+    assert!(e.contains("outside the include root"), "{e}");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
 /// Nav2's leaves, as a robot stack would register them: ports read and written on the
 /// blackboard.
 struct ComputePath(PortMap);

@@ -43,7 +43,7 @@ use push_coordinator::{
 };
 use push_mechanics::{
     ConvexPolygon, ModelMismatch, ObjectShape, PlantParams, Pose2, PoseNoise, PusherGeometry,
-    Vector2, VelocityLimits,
+    Vector2, VelocityLimits, MAX_SETTINGS_BYTES,
 };
 use push_planner::{CollisionWorld, OccupancyGrid, Target, AUTHORS_ARENA_RECTANGLES};
 use serde::{Deserialize, Serialize};
@@ -123,7 +123,7 @@ impl MismatchSpec {
         if ModelMismatch::named(arg).is_some() {
             return Ok(MismatchSpec::Named(arg.into()));
         }
-        let text = std::fs::read_to_string(arg)
+        let text = push_mechanics::read_user_text(arg.as_ref(), MAX_SETTINGS_BYTES, None)
             .map_err(|e| format!("mismatch '{arg}': not ideal, paper or a readable file ({e})"))?;
         let m: ModelMismatch =
             serde_json::from_str(&text).map_err(|e| format!("mismatch file {arg}: {e}"))?;
@@ -260,7 +260,8 @@ pub struct Episode {
 impl Scenario {
     /// Reads a scenario file (JSON).
     pub fn from_file(path: &str) -> Result<Self, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
+        let text = push_mechanics::read_user_text(path.as_ref(), MAX_SETTINGS_BYTES, None)
+            .map_err(|e| e.to_string())?;
         let mut s = Self::from_json(&text).map_err(|e| format!("{path}: {e}"))?;
         s.base_dir = std::path::Path::new(path).parent().map(|p| p.to_path_buf());
         Ok(s)

@@ -102,6 +102,14 @@ pub enum Error {
         /// Upper bound.
         high: f64,
     },
+    /// A file a user named that was not read ([`read_user_file`](crate::read_user_file)).
+    #[error("{}: {problem}", path.display())]
+    File {
+        /// The path as given.
+        path: std::path::PathBuf,
+        /// Why.
+        problem: crate::FileProblem,
+    },
     /// The object would overlap the robot or an obstacle.
     #[error("the object would overlap {0}")]
     Overlap(&'static str),

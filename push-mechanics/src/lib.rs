@@ -5,10 +5,14 @@
 #![deny(missing_docs)]
 
 mod error;
+mod input_file;
 mod pose;
 mod shape;
 
 pub use error::Error;
+pub use input_file::{
+    read_user_file, read_user_text, FileProblem, MAX_DATA_BYTES, MAX_SETTINGS_BYTES,
+};
 pub use nalgebra::{Isometry2, Vector2};
 pub use pose::{integrate_arc, normalize_angle, Pose2, Unicycle, MAX_COORDINATE};
 pub use shape::{ObjectShape, Side, MAX_REGULAR_SIDES};

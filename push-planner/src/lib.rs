@@ -33,7 +33,7 @@ pub use planner::{
 };
 pub use reposition::{RepositionConfig, GUARD_CLEARANCE};
 pub use robot_motion::{robot_path, RobotGoal, RobotMotionConfig};
-pub use ros_map::{MapMode, MapOptions, RosMapMeta, MAX_MAP_PIXELS};
+pub use ros_map::{MapMode, MapOptions, RosMapMeta, MAX_MAP_PIXELS, MAX_MAP_YAML_BYTES};
 pub use svg::{nice_step, render_svg, Mark, SvgFrame, SIDE_COLOURS};
 pub use world::{
     Blocker, CollisionWorld, Footprint, AUTHORS_ARENA_RECTANGLES, LINEAR_SCAN_LIMIT,

@@ -10,8 +10,11 @@
 //! occupied unless [`MapOptions::unknown_is_occupied`] says otherwise: a pusher should not
 //! plan through what the map has not seen.
 //!
-//! The YAML is read as the flat mapping map_server writes (`key: value` lines, `#`
-//! comments, `origin: [x, y, yaw]`); anything else is refused with the line it is on.
+//! The YAML is read with a YAML parser (block or flow style, quoted or not, comments);
+//! an unknown field or a malformed document is refused with the line it is on. The YAML
+//! and the image are read as [`read_user_file`](push_mechanics::read_user_file) reads:
+//! regular files only, within [`MAX_MAP_YAML_BYTES`] and
+//! [`MAX_DATA_BYTES`](push_mechanics::MAX_DATA_BYTES), under [`MapOptions::root`] if set.
 //!
 //! ```
 //! use push_planner::{MapOptions, OccupancyGrid};
@@ -42,17 +45,20 @@ pub enum MapMode {
     Raw,
 }
 
-/// How to treat what the map leaves open.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// How to treat what the map leaves open, and where its files may be.
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct MapOptions {
     /// Unknown cells count as occupied: `true`.
     pub unknown_is_occupied: bool,
+    /// A folder the YAML and its image must resolve to a path under (none: anywhere).
+    pub root: Option<PathBuf>,
 }
 
 impl Default for MapOptions {
     fn default() -> Self {
         MapOptions {
             unknown_is_occupied: true,
+            root: None,
         }
     }
 }
@@ -102,77 +108,74 @@ fn with_path(e: Error, file: &Path) -> Error {
     }
 }
 
-fn io_error(file: &Path, e: std::io::Error) -> Error {
+fn io_error(file: &Path, e: push_mechanics::Error) -> Error {
+    let reason = match e {
+        push_mechanics::Error::File { problem, .. } => problem.to_string(),
+        other => other.to_string(),
+    };
     Error::Map(MapError::Io {
         path: file.display().to_string(),
-        reason: e.to_string(),
+        reason,
     })
 }
 
+/// The YAML as written: nav2's fields, any YAML style (block or flow, quoted or not).
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MetaFile {
+    image: String,
+    resolution: f64,
+    origin: Vec<f64>,
+    #[serde(default)]
+    negate: Flag,
+    occupied_thresh: Option<f64>,
+    free_thresh: Option<f64>,
+    mode: Option<String>,
+}
+
+/// `negate:` as map_server writes it (0 or 1), or as a YAML boolean.
+#[derive(serde::Deserialize, Default)]
+#[serde(untagged)]
+enum Flag {
+    #[default]
+    Unset,
+    Bool(bool),
+    Int(i64),
+}
+
+/// Largest map YAML read or parsed (bytes): 64 KiB, far above any map_server file.
+pub const MAX_MAP_YAML_BYTES: u64 = 64 << 10;
+
 impl RosMapMeta {
-    /// Parses map_server YAML text; `file` names it in errors.
+    /// Parses map_server YAML text (any YAML style); `file` names it in errors.
     pub fn parse(text: &str, file: &Path) -> Result<Self, Error> {
-        let mut fields: Vec<(String, String, usize)> = Vec::new();
-        for (i, raw) in text.lines().enumerate() {
-            let line = raw.split('#').next().unwrap_or("").trim();
-            if line.is_empty() || line == "---" {
-                continue;
-            }
-            let Some((key, value)) = line.split_once(':') else {
-                return Err(meta_error(file, Some(i + 1), "not `key: value`"));
-            };
-            let (key, value) = (key.trim(), value.trim().trim_matches(['"', '\'']));
-            if fields.iter().any(|f| f.0 == key) {
-                return Err(meta_error(
-                    file,
-                    Some(i + 1),
-                    format!("`{key}` given twice"),
-                ));
-            }
-            fields.push((key.to_string(), value.to_string(), i + 1));
+        if text.len() as u64 > MAX_MAP_YAML_BYTES {
+            return Err(meta_error(
+                file,
+                None,
+                format!("longer than {MAX_MAP_YAML_BYTES} bytes"),
+            ));
         }
-        let get = |key: &str| fields.iter().find(|f| f.0 == key);
-        let number = |key: &str, default: Option<f64>| -> Result<f64, Error> {
-            match get(key) {
-                Some((_, v, line)) => {
-                    v.parse::<f64>()
-                        .ok()
-                        .filter(|x| x.is_finite())
-                        .ok_or_else(|| {
-                            meta_error(
-                                file,
-                                Some(*line),
-                                format!("field `{key}`: `{v}` is not a finite number"),
-                            )
-                        })
-                }
-                None => default
-                    .ok_or_else(|| meta_error(file, None, format!("field `{key}` is missing"))),
+        let raw: MetaFile = serde_saphyr::from_str(text).map_err(|e| {
+            let line = e.location().map(|l| l.line() as usize);
+            meta_error(file, line, e.without_snippet())
+        })?;
+        let image = PathBuf::from(&raw.image);
+        if image.as_os_str().is_empty() {
+            return Err(meta_error(file, None, "field `image` is empty"));
+        }
+        let finite = |key: &str, v: f64| {
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(meta_error(
+                    file,
+                    None,
+                    format!("field `{key}`: {v} is not a finite number"),
+                ))
             }
         };
-        for (key, _, line) in &fields {
-            let known = [
-                "image",
-                "resolution",
-                "origin",
-                "negate",
-                "occupied_thresh",
-                "free_thresh",
-                "mode",
-            ];
-            if !known.contains(&key.as_str()) {
-                return Err(meta_error(
-                    file,
-                    Some(*line),
-                    format!("unknown field `{key}`"),
-                ));
-            }
-        }
-        let image = get("image")
-            .map(|f| PathBuf::from(&f.1))
-            .filter(|p| !p.as_os_str().is_empty())
-            .ok_or_else(|| meta_error(file, None, "field `image` is missing"))?;
-        let resolution = number("resolution", None)?;
+        let resolution = finite("resolution", raw.resolution)?;
         if !(resolution > 0.0 && resolution <= 100.0) {
             return Err(meta_error(
                 file,
@@ -180,53 +183,39 @@ impl RosMapMeta {
                 format!("field `resolution`: {resolution} is not in (0, 100] m"),
             ));
         }
-        let origin = match get("origin") {
-            None => return Err(meta_error(file, None, "field `origin` is missing")),
-            Some((_, v, line)) => {
-                let inner = v
-                    .strip_prefix('[')
-                    .and_then(|v| v.strip_suffix(']'))
-                    .ok_or_else(|| {
-                        meta_error(file, Some(*line), "field `origin`: not `[x, y, yaw]`")
-                    })?;
-                let parts: Vec<f64> = inner
-                    .split(',')
-                    .map(|p| p.trim().parse::<f64>().ok().filter(|x| x.is_finite()))
-                    .collect::<Option<_>>()
-                    .filter(|p: &Vec<f64>| p.len() == 3)
-                    .ok_or_else(|| {
-                        meta_error(
-                            file,
-                            Some(*line),
-                            "field `origin`: not three finite numbers",
-                        )
-                    })?;
-                if parts[2] != 0.0 {
-                    return Err(meta_error(
-                        file,
-                        Some(*line),
-                        format!(
-                            "field `origin`: a rotated map (yaw {}) is not supported",
-                            parts[2]
-                        ),
-                    ));
-                }
-                [parts[0], parts[1], parts[2]]
-            }
-        };
-        let negate = match get("negate").map(|f| (f.1.as_str(), f.2)) {
-            None | Some(("0" | "false", _)) => false,
-            Some(("1" | "true", _)) => true,
-            Some((v, line)) => {
+        let origin: [f64; 3] = match raw.origin[..] {
+            [x, y, yaw] if [x, y, yaw].iter().all(|v| v.is_finite()) => [x, y, yaw],
+            _ => {
                 return Err(meta_error(
                     file,
-                    Some(line),
+                    None,
+                    "field `origin`: not three finite numbers [x, y, yaw]",
+                ))
+            }
+        };
+        if origin[2] != 0.0 {
+            return Err(meta_error(
+                file,
+                None,
+                format!(
+                    "field `origin`: a rotated map (yaw {}) is not supported",
+                    origin[2]
+                ),
+            ));
+        }
+        let negate = match raw.negate {
+            Flag::Unset | Flag::Bool(false) | Flag::Int(0) => false,
+            Flag::Bool(true) | Flag::Int(1) => true,
+            Flag::Int(v) => {
+                return Err(meta_error(
+                    file,
+                    None,
                     format!("field `negate`: `{v}` is not 0 or 1"),
                 ))
             }
         };
-        let occupied_thresh = number("occupied_thresh", Some(0.65))?;
-        let free_thresh = number("free_thresh", Some(0.196))?;
+        let occupied_thresh = finite("occupied_thresh", raw.occupied_thresh.unwrap_or(0.65))?;
+        let free_thresh = finite("free_thresh", raw.free_thresh.unwrap_or(0.196))?;
         if !(0.0..=1.0).contains(&occupied_thresh)
             || !(0.0..=1.0).contains(&free_thresh)
             || free_thresh > occupied_thresh
@@ -237,14 +226,14 @@ impl RosMapMeta {
                 format!("fields `free_thresh` {free_thresh} and `occupied_thresh` {occupied_thresh}: need 0 ≤ free ≤ occupied ≤ 1"),
             ));
         }
-        let mode = match get("mode").map(|f| (f.1.as_str(), f.2)) {
-            None | Some(("trinary", _)) => MapMode::Trinary,
-            Some(("scale", _)) => MapMode::Scale,
-            Some(("raw", _)) => MapMode::Raw,
-            Some((v, line)) => {
+        let mode = match raw.mode.as_deref() {
+            None | Some("trinary") => MapMode::Trinary,
+            Some("scale") => MapMode::Scale,
+            Some("raw") => MapMode::Raw,
+            Some(v) => {
                 return Err(meta_error(
                     file,
-                    Some(line),
+                    None,
                     format!("field `mode`: `{v}` is not trinary, scale or raw"),
                 ))
             }
@@ -261,7 +250,7 @@ impl RosMapMeta {
     }
 
     /// Whether a pixel (luminance `v`, opacity `alpha`, both 0–255) is occupied.
-    fn occupied(&self, v: u8, alpha: u8, options: MapOptions) -> bool {
+    fn occupied(&self, v: u8, alpha: u8, options: &MapOptions) -> bool {
         if alpha == 0 {
             return options.unknown_is_occupied;
         }
@@ -336,14 +325,17 @@ impl OccupancyGrid {
     /// (relative to the YAML's folder). Errors name the file and the field.
     pub fn from_ros_yaml(path: impl AsRef<Path>, options: MapOptions) -> Result<Self, Error> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| io_error(path, e))?;
+        let root = options.root.as_deref();
+        let text = push_mechanics::read_user_text(path, MAX_MAP_YAML_BYTES, root)
+            .map_err(|e| io_error(path, e))?;
         let meta = RosMapMeta::parse(&text, path)?;
         let image = match path.parent() {
             Some(dir) => dir.join(&meta.image),
             None => meta.image.clone(),
         };
-        let bytes = std::fs::read(&image).map_err(|e| io_error(&image, e))?;
-        Self::from_ros_image(&meta, &bytes, &image, options)
+        let bytes = push_mechanics::read_user_file(&image, push_mechanics::MAX_DATA_BYTES, root)
+            .map_err(|e| io_error(&image, e))?;
+        Self::from_ros_image(&meta, &bytes, &image, &options)
     }
 
     /// A map from its metadata and image bytes (PGM or PNG, told apart by content);
@@ -352,7 +344,7 @@ impl OccupancyGrid {
         meta: &RosMapMeta,
         bytes: &[u8],
         file: &Path,
-        options: MapOptions,
+        options: &MapOptions,
     ) -> Result<Self, Error> {
         let (w, h, lum, alpha) = if bytes.starts_with(b"\x89PNG") {
             read_png(bytes, file)?
@@ -416,28 +408,48 @@ mod tests {
     }
 
     #[test]
+    fn block_and_flow_style_yaml_read_as_the_flat_file_does() {
+        let flat = meta(GOOD).unwrap();
+        let block = "# a map\nimage: \"m.pgm\"\nresolution: 0.05\norigin:\n  - -1.5\n  - 2\n  - 0\nnegate: false\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+        let flow = "{image: 'm.pgm', resolution: 0.05, origin: [-1.5, 2.0, 0.0], negate: 0}";
+        assert_eq!(meta(block).unwrap(), flat);
+        assert_eq!(meta(flow).unwrap(), flat);
+    }
+
+    #[test]
+    fn a_yaml_error_names_its_line() {
+        let text = GOOD.to_string() + "colour: red\n";
+        match meta(&text) {
+            Err(Error::Map(MapError::Metadata { line, .. })) => assert_eq!(line, Some(7)),
+            other => panic!("{other:?}"),
+        }
+        assert!(meta(&"#".repeat(MAX_MAP_YAML_BYTES as usize + 1)).is_err());
+    }
+
+    #[test]
     fn trinary_negate_raw_and_unknown_cells() {
         let m = meta(GOOD).unwrap();
         let opts = MapOptions::default();
         let open = MapOptions {
             unknown_is_occupied: false,
+            ..MapOptions::default()
         };
         // 0 black → occupied, 254 → free, 205 (p = 0.196…) → unknown.
-        assert!(m.occupied(0, 255, opts));
-        assert!(!m.occupied(254, 255, opts));
-        assert!(m.occupied(205, 255, opts) && !m.occupied(205, 255, open));
-        assert!(m.occupied(254, 0, opts), "transparent is unknown");
+        assert!(m.occupied(0, 255, &opts));
+        assert!(!m.occupied(254, 255, &opts));
+        assert!(m.occupied(205, 255, &opts) && !m.occupied(205, 255, &open));
+        assert!(m.occupied(254, 0, &opts), "transparent is unknown");
         let neg = RosMapMeta {
             negate: true,
             ..m.clone()
         };
-        assert!(neg.occupied(255, 255, opts) && !neg.occupied(0, 255, opts));
+        assert!(neg.occupied(255, 255, &opts) && !neg.occupied(0, 255, &opts));
         let raw = RosMapMeta {
             mode: MapMode::Raw,
             ..m
         };
-        assert!(raw.occupied(100, 255, opts) && !raw.occupied(10, 255, opts));
-        assert!(!raw.occupied(255, 255, open), "raw 255 is unknown");
+        assert!(raw.occupied(100, 255, &opts) && !raw.occupied(10, 255, &opts));
+        assert!(!raw.occupied(255, 255, &open), "raw 255 is unknown");
     }
 
     #[test]
@@ -461,17 +473,17 @@ mod tests {
             &m,
             &png_bytes,
             Path::new("m.png"),
-            MapOptions::default(),
+            &MapOptions::default(),
         )
         .unwrap();
-        let b = OccupancyGrid::from_ros_image(&m, &pgm, Path::new("m.pgm"), MapOptions::default())
+        let b = OccupancyGrid::from_ros_image(&m, &pgm, Path::new("m.pgm"), &MapOptions::default())
             .unwrap();
         assert_eq!(a, b);
         assert!(OccupancyGrid::from_ros_image(
             &m,
             b"GIF89a",
             Path::new("m.gif"),
-            MapOptions::default()
+            &MapOptions::default()
         )
         .is_err());
     }

@@ -1,14 +1,14 @@
 //! Reading BehaviorTree.CPP documents: BT.CPP's lenient text, `<include path>`, and the
 //! document's trees by ID.
 
+use crate::xml::MAX_XML_BYTES;
 use crate::Error;
 use std::borrow::Cow;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-/// Most files one load may include, and the size of each.
+/// Most files one load may include.
 const MAX_FILES: usize = 64;
-const MAX_FILE_BYTES: u64 = 16 * 1024 * 1024;
 
 /// BT.CPP (tinyxml2) accepts a raw `&` anywhere and a raw `<` in attribute values
 /// (`a < 3 && b` in a script); XML does not. Both are escaped where BT.CPP would read
@@ -116,7 +116,12 @@ pub(crate) fn invalid(n: roxmltree::Node, message: String) -> Error {
 
 /// Reads `path` and, recursively, the files its `<include path="…"/>` elements name
 /// (relative to the including file), each once.
-pub(crate) fn read_with_includes(path: &Path) -> Result<Vec<String>, Error> {
+/// With `root`, every file must resolve to a path under it.
+pub(crate) fn read_with_includes(path: &Path, root: Option<&Path>) -> Result<Vec<String>, Error> {
+    let root = root
+        .map(|r| r.canonicalize().map_err(|e| io(r, e)))
+        .transpose()?;
+    let root = root.as_deref();
     let mut texts = Vec::new();
     let mut seen: Vec<PathBuf> = Vec::new();
     let mut pending = vec![path.to_path_buf()];
@@ -132,20 +137,15 @@ pub(crate) fn read_with_includes(path: &Path) -> Result<Vec<String>, Error> {
                 message: format!("more than {MAX_FILES} included files"),
             });
         }
-        let size = std::fs::metadata(&canonical)
-            .map_err(|e| io(&file, e))?
-            .len();
-        if size > MAX_FILE_BYTES {
-            return Err(Error::InvalidXml {
-                line: 0,
-                column: 0,
-                message: format!(
-                    "{}: {size} bytes, more than {MAX_FILE_BYTES}",
-                    file.display()
-                ),
-            });
+        if let Some(root) = root {
+            if !canonical.starts_with(root) {
+                return Err(io_message(
+                    &file,
+                    format!("outside the include root {}", root.display()),
+                ));
+            }
         }
-        let text = std::fs::read_to_string(&canonical).map_err(|e| io(&file, e))?;
+        let text = read_bounded(&canonical).map_err(|m| io_message(&file, m))?;
         let text = lenient(&text).into_owned();
         {
             let doc = parse(&text)?;
@@ -173,11 +173,57 @@ pub(crate) fn read_with_includes(path: &Path) -> Result<Vec<String>, Error> {
 }
 
 fn io(path: &Path, e: std::io::Error) -> Error {
+    io_message(path, e.to_string())
+}
+
+fn io_message(path: &Path, message: String) -> Error {
     Error::InvalidXml {
         line: 0,
         column: 0,
-        message: format!("{}: {e}", path.display()),
+        message: format!("{}: {message}", path.display()),
     }
+}
+
+/// Reads a regular file through the [`MAX_XML_BYTES`] limit. The reported length is not
+/// trusted (`/dev/zero` reports 0), and the type is checked before opening (opening a
+/// FIFO would block) and on the open handle.
+fn read_bounded(path: &Path) -> Result<String, String> {
+    use std::io::Read;
+    let regular = |m: std::fs::Metadata| {
+        if m.is_file() {
+            Ok(())
+        } else if m.is_dir() {
+            Err("is a directory, not a regular file".to_string())
+        } else {
+            Err("is not a regular file (a FIFO, socket or device)".to_string())
+        }
+    };
+    regular(std::fs::metadata(path).map_err(|e| e.to_string())?)?;
+    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    regular(file.metadata().map_err(|e| e.to_string())?)?;
+    let mut bytes = Vec::new();
+    file.take(MAX_XML_BYTES as u64 + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| e.to_string())?;
+    if bytes.len() > MAX_XML_BYTES {
+        return Err(format!("longer than {MAX_XML_BYTES} bytes"));
+    }
+    String::from_utf8(bytes).map_err(|_| "is not UTF-8 text".to_string())
+}
+
+/// Refuses a document longer than [`MAX_XML_BYTES`] before parsing it.
+pub(crate) fn check_length(text: &str) -> Result<(), Error> {
+    if text.len() > MAX_XML_BYTES {
+        return Err(Error::InvalidXml {
+            line: 0,
+            column: 0,
+            message: format!(
+                "the document is {} bytes, more than {MAX_XML_BYTES}",
+                text.len()
+            ),
+        });
+    }
+    Ok(())
 }
 
 fn includes<'a, 'i>(

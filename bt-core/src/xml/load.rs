@@ -53,6 +53,8 @@ pub struct Registry<C> {
     controls: HashMap<String, (Vec<&'static str>, ControlFactory<C>)>,
     /// Set when `C` has a blackboard: ports, remapping and scripts are then available.
     access: Option<Access<C>>,
+    /// A folder every loaded file and include must resolve under ([`Registry::include_root`]).
+    root: Option<std::path::PathBuf>,
 }
 
 impl<C> Default for Registry<C> {
@@ -62,6 +64,7 @@ impl<C> Default for Registry<C> {
             actions: HashMap::new(),
             controls: HashMap::new(),
             access: None,
+            root: None,
         }
     }
 }
@@ -239,28 +242,40 @@ impl<C: 'static> Registry<C> {
             || self.controls.contains_key(id)
     }
 
+    /// Confines [`Registry::load_file`] to `root`: the file and every `<include>` must
+    /// resolve (links followed) to a path under it, or the load is refused.
+    pub fn include_root(&mut self, root: impl Into<std::path::PathBuf>) -> &mut Self {
+        self.root = Some(root.into());
+        self
+    }
+
     /// Parses a BehaviorTree.CPP v4 document into the description of its main tree
-    /// (`main_tree_to_execute`, or its only `<BehaviorTree>`).
+    /// (`main_tree_to_execute`, or its only `<BehaviorTree>`). A text longer than
+    /// [`MAX_XML_BYTES`](crate::xml::MAX_XML_BYTES) is refused before it is parsed.
     pub fn load(&self, xml: &str) -> Result<Node<C>, Error> {
+        super::document::check_length(xml)?;
         let texts = [super::document::lenient(xml).into_owned()];
         self.load_from(&Document::parse(&texts, false)?, None)
     }
 
     /// [`Registry::load`], choosing the tree by its ID.
     pub fn load_id(&self, xml: &str, tree_id: &str) -> Result<Node<C>, Error> {
+        super::document::check_length(xml)?;
         let texts = [super::document::lenient(xml).into_owned()];
         self.load_from(&Document::parse(&texts, false)?, Some(tree_id))
     }
 
     /// Loads a file, with the files its `<include path="…"/>` elements name (relative to
-    /// the including file; each read once, at most 64 of 16 MiB); `tree_id` chooses the
-    /// tree (default: the main one).
+    /// the including file; each read once, at most 64 regular files of
+    /// [`MAX_XML_BYTES`](crate::xml::MAX_XML_BYTES), read through that limit: a device,
+    /// FIFO or socket is refused without being read); `tree_id` chooses the tree (default:
+    /// the main one).
     pub fn load_file(
         &self,
         path: impl AsRef<std::path::Path>,
         tree_id: Option<&str>,
     ) -> Result<Node<C>, Error> {
-        let texts = super::document::read_with_includes(path.as_ref())?;
+        let texts = super::document::read_with_includes(path.as_ref(), self.root.as_deref())?;
         self.load_from(&Document::parse(&texts, true)?, tree_id)
     }
 

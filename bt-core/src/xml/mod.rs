@@ -49,6 +49,8 @@ pub use ports::{FromPort, Port, PortDirection, Ports};
 
 /// Deepest element nesting accepted on import.
 pub const MAX_XML_DEPTH: usize = 256;
+/// Largest document loaded, as text or as each file (bytes): 16 MiB.
+pub const MAX_XML_BYTES: usize = 16 << 20;
 /// Most nodes an import may produce (after inlining subtrees).
 pub const MAX_XML_NODES: usize = 100_000;
 

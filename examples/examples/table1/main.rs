@@ -248,7 +248,8 @@ fn driven_csv(runs: &[DrivenRun]) -> String {
 }
 
 fn read_driven(path: &str) -> Result<Vec<DrivenRun>, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
+    let text = push_mechanics::read_user_text(path.as_ref(), push_mechanics::MAX_DATA_BYTES, None)
+        .map_err(|e| e.to_string())?;
     let mut runs = Vec::new();
     for (i, line) in text.lines().enumerate().skip(1) {
         let bad = || {

@@ -323,7 +323,8 @@ pub fn csv(checks: &[Check]) -> String {
 
 /// Reads [`csv`]'s output back.
 pub fn read_csv(path: &str) -> Result<Vec<Check>, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
+    let text = push_mechanics::read_user_text(path.as_ref(), push_mechanics::MAX_DATA_BYTES, None)
+        .map_err(|e| e.to_string())?;
     let mut out = Vec::new();
     for (i, line) in text.lines().enumerate().skip(1) {
         let at = |what: &str| format!("{path}:{}: {what}", i + 1);
