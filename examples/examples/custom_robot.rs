@@ -30,9 +30,8 @@ use push_coordinator::{
 use push_examples::cli::CustomRobotCli;
 use push_examples::Scenario;
 use push_mechanics::{
-    ConvexPolygon, PlantParams, Pose2, PusherGeometry, QuasiStaticPlant, Unicycle, Vector2,
+    ConvexPolygon, PlantParams, Pose2, PusherGeometry, QuasiStaticPlant, Unicycle,
 };
-use push_planner::Target;
 use serde::{Deserialize, Serialize};
 use std::net::{SocketAddr, UdpSocket};
 use std::sync::{Arc, Mutex};
@@ -159,9 +158,10 @@ fn fake_robot(
         Ok(o) => o,
         Err(_) => return,
     };
-    let (Ok(shape), Ok(pusher)) = (scenario.shape(), scenario.pusher_geometry()) else {
+    let Ok(shape) = scenario.shape() else {
         return;
     };
+    let pusher = scenario.pusher_geometry();
     let params = PlantParams {
         noise: scenario.noise,
         seed: scenario.seed,
@@ -230,7 +230,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (obstacles, bounds) = scenario.obstacle_polygons()?;
     let task = PushingTask {
         shape: scenario.shape()?,
-        target: Target::Position(Vector2::new(scenario.target.x, scenario.target.y)),
+        target: scenario.target,
     };
     let mut coordinator = Coordinator::new(
         task,
@@ -242,7 +242,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Box::new(UdpRobot {
             socket: commands,
             base: base_addr,
-            geometry: scenario.pusher_geometry()?,
+            geometry: scenario.pusher_geometry(),
         }),
         Box::new(UdpLocalization::spawn(poses, clock)),
         Box::new(Map(obstacles, bounds)),

@@ -11,8 +11,8 @@ use clap::Parser;
 use push_coordinator::SideContact;
 use push_examples::cli::DepotCli;
 use push_examples::Scenario;
-use push_mechanics::{ObjectShape, Pose2, PusherGeometry, Vector2};
-use push_planner::{CollisionWorld, Planner, Target};
+use push_mechanics::Pose2;
+use push_planner::{CollisionWorld, Planner};
 use std::time::Instant;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -35,12 +35,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         loaded.elapsed().as_secs_f64() * 1e3
     );
     let contacts = SideContact::all_sides(
-        &ObjectShape::square(scenario.object_side)?,
-        &PusherGeometry::turtlebot3_burger(),
+        &scenario.shape()?,
+        &scenario.pusher_geometry(),
         scenario.model_mu_contact,
     )?;
     let config = scenario.coordinator_config()?.planner;
-    let target = Target::Position(Vector2::new(scenario.target.x, scenario.target.y));
+    let target = scenario.target;
     let start = Pose2::new(scenario.object.x, scenario.object.y, scenario.object.theta)?;
     let mut times = Vec::new();
     let mut lengths = Vec::new();
@@ -93,7 +93,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             };
             let e = s.run(|_, _, _| {})?;
             // Success on the true pose: the plant's object within the target tolerance.
-            let goal = Vector2::new(s.target.x, s.target.y);
+            let goal = s.target.position();
             let truly = e.success
                 && (e.final_object.position() - goal).norm() <= s.coordinator.target_tolerance;
             successes += usize::from(truly);

@@ -31,8 +31,7 @@ use crate::Scenario;
 use push_coordinator::{
     Coordinator, HardwareError, Localization, Obstacles, PushingTask, Robot, Stamped,
 };
-use push_mechanics::{ConvexPolygon, Pose2, PusherGeometry, Unicycle, Vector2};
-use push_planner::Target;
+use push_mechanics::{ConvexPolygon, Pose2, PusherGeometry, Unicycle};
 use serde::{Deserialize, Serialize};
 use std::io::{BufRead, Write};
 use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
@@ -139,17 +138,11 @@ impl Bridge {
     /// host's business).
     pub fn new(scenario: &Scenario) -> Result<Self, String> {
         let shared = Arc::new(Mutex::new(Shared::default()));
-        let (obstacles, bounds) = scenario.obstacle_polygons()?;
+        let (obstacles, bounds) = scenario.obstacle_polygons().map_err(|e| e.to_string())?;
         let shape = scenario.shape().map_err(|e| e.to_string())?;
-        let pusher = scenario.pusher_geometry().map_err(|e| e.to_string())?;
-        let target = match scenario.target.theta {
-            Some(theta) => Target::Pose(
-                Pose2::new(scenario.target.x, scenario.target.y, theta)
-                    .map_err(|e| e.to_string())?,
-            ),
-            None => Target::Position(Vector2::new(scenario.target.x, scenario.target.y)),
-        };
-        let mut config = scenario.coordinator_config()?;
+        let pusher = scenario.pusher_geometry();
+        let target = scenario.target;
+        let mut config = scenario.coordinator_config().map_err(|e| e.to_string())?;
         // A host's time may run faster than ours: plan on a thread only when it cannot.
         config.planning = push_coordinator::PlanningMode::Deterministic;
         let coordinator = Coordinator::new(

@@ -27,7 +27,7 @@ impl ScenarioArgs {
             .map(|p| p.display().to_string())
             .or_else(|| default.map(|d| format!("{}/scenarios/{d}", env!("CARGO_MANIFEST_DIR"))));
         let mut scenario = match path {
-            Some(path) => Scenario::from_file(&path)?,
+            Some(path) => Scenario::from_file(&path).map_err(|e| e.to_string())?,
             None => Scenario::default(),
         };
         if let Some(seed) = self.seed {

@@ -130,7 +130,7 @@ impl Family {
             coordinator.target_tolerance = WALL_TARGET_TOLERANCE;
             let (x, y) = target_near_wall(&mut rng);
             return Scenario {
-                target: crate::TargetSpec { x, y, theta: None },
+                target: push_planner::Target::Position(Vector2::new(x, y)),
                 coordinator,
                 ..undisturbed
             };
@@ -168,7 +168,6 @@ fn wall_shove(undisturbed: &Scenario, at: f64, gap: f64) -> Option<Disturbance> 
     let (sn, cs) = robot.theta.sin_cos();
     let robot_outline: Vec<Vector2<f64>> = undisturbed
         .pusher_geometry()
-        .ok()?
         .footprint()
         .iter()
         .map(|v| Vector2::new(robot.x + cs * v.x - sn * v.y, robot.y + sn * v.x + cs * v.y))
@@ -375,7 +374,7 @@ fn outcome(family: Family, seed: u64, guide: push_planner::PathGuide) -> Outcome
             }
         }
     };
-    let goal = Vector2::new(s.target.x, s.target.y);
+    let goal = s.target.position();
     let error = (e.final_object.position() - goal).norm();
     let tolerance = s
         .coordinator_config()

@@ -74,7 +74,7 @@ fn wall_targets_lie_2_to_12_cm_from_a_wall_and_leave_room_for_the_box() {
     let mut corners = 0;
     for seed in 0..200 {
         let s = Family::WallTarget.scenario(seed);
-        let goal = push_mechanics::Vector2::new(s.target.x, s.target.y);
+        let goal = s.target.position();
         // The box's side (4.5 cm from its centre) 2–12 cm from the nearest wall.
         let gap = world.point_clearance(goal) - 0.045;
         assert!(

@@ -28,7 +28,7 @@ fn corridor_succeeds_for_95_percent_of_50_seeds_with_noise_and_friction_error() 
         );
         if e.success {
             // Success holds on the true pose, not just on a noisy measurement.
-            let goal = push_mechanics::Vector2::new(s.target.x, s.target.y);
+            let goal = s.target.position();
             let error = (e.final_object.position() - goal).norm();
             assert!(error <= 0.10, "seed {seed}: true error {error:.4} m");
             successes += 1;
@@ -164,7 +164,7 @@ fn a_wall_across_the_plan_mid_push_stops_the_robot_and_the_tree_replans_around_i
                     )),
             "seed {seed}: no replan"
         );
-        let goal = push_mechanics::Vector2::new(s.target.x, s.target.y);
+        let goal = s.target.position();
         if !e.success || (e.final_object.position() - goal).norm() > 0.10 {
             failures.push((seed, e.reason));
             continue;
@@ -188,8 +188,11 @@ fn a_wall_across_the_plan_mid_push_stops_the_robot_and_the_tree_replans_around_i
 
 #[test]
 fn scenario_files_parse_and_match_the_built_in_task() {
-    let file = Scenario::from_json(include_str!("../scenarios/corridor.json")).unwrap();
+    let mut file = Scenario::from_json(include_str!("../scenarios/corridor.json")).unwrap();
     let built_in = Scenario::default();
+    // The file names the 9 cm box; the built-in task takes it by default.
+    assert_eq!(file.shape().unwrap(), built_in.shape().unwrap());
+    file.object_side = None;
     assert_eq!(
         serde_json::to_value(&file).unwrap(),
         serde_json::to_value(&built_in).unwrap()

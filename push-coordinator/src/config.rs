@@ -78,13 +78,16 @@ pub struct PushingTask {
 /// `docs/ARCHITECTURE.md`). Every knob is defined once: the standoff and the pushing
 /// radius are the planner's (`planner.reposition.standoff`, `planner.radius`), used by
 /// the tree's moves and by Alg. 1 alike. Serde: any field may be left out (its default
-/// applies), unknown fields are refused; durations are `{secs, nanos}`.
+/// applies), unknown fields are refused; durations are seconds (`0.2`), a string with a
+/// unit (`"200 ms"`) or `{secs, nanos}` ([`push_mechanics::seconds`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CoordinatorConfig {
     /// Tree period: 200 ms.
+    #[serde(with = "push_mechanics::seconds")]
     pub tick_period: Duration,
     /// Control (MPC) period: 100 ms.
+    #[serde(with = "push_mechanics::seconds")]
     pub control_period: Duration,
     /// ObjectAtTarget? distance (m): 0.10.
     pub target_tolerance: f64,
@@ -112,6 +115,7 @@ pub struct CoordinatorConfig {
     pub push_done: (f64, f64),
     /// Past the reference's end the MPC holds its final pose; after this much more the
     /// push is done whatever the distance: 10 s.
+    #[serde(with = "push_mechanics::seconds")]
     pub push_overrun: Duration,
     /// AlignWithSide! is done within this of its goal (m, rad): 0.02, 0.06.
     pub align_tolerance: (f64, f64),
@@ -130,16 +134,20 @@ pub struct CoordinatorConfig {
     /// Metric of `prediction_converges`.
     pub convergence: ConvergenceMetric,
     /// The MPC condition uses a prediction at most this old: 0.5 s.
+    #[serde(with = "push_mechanics::seconds")]
     pub max_prediction_age: Duration,
     /// Pusher–object friction the models assume (the plant's may differ): 0.2.
     pub mu_contact: f64,
     /// Poses older than this stop the robot: 0.5 s.
+    #[serde(with = "push_mechanics::seconds")]
     pub max_pose_age: Duration,
     /// Poses stamped later than `now` by more than this stop the robot: 50 ms (clock
     /// offsets between the pose source and the coordinator must stay below it).
+    #[serde(with = "push_mechanics::seconds")]
     pub max_pose_lead: Duration,
     /// A step whose `now` is more than this after the last one's is a clock jump: the
     /// robot is stopped and the gap counts as one control period of pause: 1 s.
+    #[serde(with = "push_mechanics::seconds")]
     pub max_clock_jump: Duration,
     /// Planner settings, with the standoff and the pushing radius.
     pub planner: PlannerConfig,
@@ -147,6 +155,7 @@ pub struct CoordinatorConfig {
     pub planning: PlanningMode,
     /// Give up a repositioning move after this long: 30 s. With `recovery`, the side then
     /// counts as unreachable and is replanned, as a side with no path to it is.
+    #[serde(with = "push_mechanics::seconds")]
     pub move_timeout: Duration,
     /// The tree: `true` (default) the recovery tree ([`recovery_tree`](crate::recovery_tree)),
     /// where a failed plan is retried, then an escape push is sought, and an unreachable
@@ -168,6 +177,7 @@ pub struct CoordinatorConfig {
     /// motion-capture noise fakes…
     pub rest_speed: f64,
     /// …but at most this long: 2 s (a box that keeps moving is planned from anyway).
+    #[serde(with = "push_mechanics::seconds")]
     pub rest_wait: Duration,
 }
 

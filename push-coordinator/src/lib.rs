@@ -27,6 +27,7 @@ mod leaves;
 mod log;
 mod paper_tree;
 mod safety;
+pub mod scenario;
 mod sim;
 mod task_clock;
 mod traits;
@@ -42,18 +43,21 @@ pub use leaves::names as leaf_names;
 pub use log::{RunLog, RunRecord};
 pub use paper_tree::{paper_tree, recovery_tree};
 pub use safety::{PoseGuard, SafeRobot, SafetyCause};
+pub use scenario::{Episode, GridSpec, MismatchSpec, Scenario};
 pub use sim::{Disturbance, SimConfig, SimHandles, SimWorld};
 pub use traits::{Localization, Obstacles, Robot, Stamped};
 
 pub use bt_core::Status;
 pub use push_mechanics::{
-    ContactTolerance, ConvexPolygon, ObjectShape, PlantParams, Pose2, PoseNoise, PusherGeometry,
-    QuasiStaticPlant, SideContact, Unicycle, Vector2, VelocityLimits,
+    read_user_file, read_user_text, seconds, Actuator, ContactTolerance, ConvexPolygon,
+    FileProblem, ModelMismatch, ObjectShape, PlantParams, Pose2, PoseNoise, PusherGeometry,
+    QuasiStaticPlant, SideContact, Unicycle, Vector2, VelocityLimits, MAX_DATA_BYTES,
+    MAX_SETTINGS_BYTES,
 };
 pub use push_mpc::{ConvergenceMetric, WaypointTolerance};
 pub use push_planner::{
-    FeasibilityConfig, PlannerConfig, ReferenceTube, RepositionConfig, Target,
-    AUTHORS_ARENA_RECTANGLES,
+    CollisionWorld, FeasibilityConfig, MapOptions, OccupancyGrid, PathGuide, PlannerConfig,
+    ReferenceTube, RepositionConfig, Target, AUTHORS_ARENA_RECTANGLES, MAX_MAP_EXTENT,
 };
 
 /// This crate's README, its examples compiled and run as doctests.

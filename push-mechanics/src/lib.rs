@@ -7,6 +7,7 @@
 mod error;
 mod input_file;
 mod pose;
+pub mod seconds;
 mod shape;
 
 pub use error::Error;

@@ -35,8 +35,11 @@ pub fn normalize_angle(angle: f64) -> f64 {
 /// let iso = p.to_isometry();
 /// assert_eq!(Pose2::from_isometry(&iso), p);
 /// assert!(Pose2::new(f64::NAN, 0.0, 0.0).is_err());
+/// // In files, `{x, y, theta}`; positions past ±MAX_COORDINATE are refused when read.
+/// assert!(serde_json::from_str::<Pose2>(r#"{"x": 1e300, "y": 0, "theta": 0}"#).is_err());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(try_from = "PoseFile")]
 pub struct Pose2 {
     /// x position (m).
     pub x: f64,
@@ -44,6 +47,27 @@ pub struct Pose2 {
     pub y: f64,
     /// Heading (rad), in (−π, π] when made by this crate.
     pub theta: f64,
+}
+
+/// A pose as a file writes it, checked when read (finite, within ±[`MAX_COORDINATE`]; the
+/// heading kept as written, so that a log reads back to the same bytes).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PoseFile {
+    x: f64,
+    y: f64,
+    theta: f64,
+}
+
+impl TryFrom<PoseFile> for Pose2 {
+    type Error = Error;
+    fn try_from(f: PoseFile) -> Result<Self, Error> {
+        Ok(Pose2 {
+            x: at_most("pose x", f.x, MAX_COORDINATE)?,
+            y: at_most("pose y", f.y, MAX_COORDINATE)?,
+            theta: finite("pose theta", f.theta)?,
+        })
+    }
 }
 
 /// Largest position magnitude a validated pose may have (m): 10⁹, where an f64 still

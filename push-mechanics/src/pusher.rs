@@ -51,12 +51,74 @@ impl VelocityLimits {
 /// // Axle centre to object centre in contact: the authors' b = 0.08 m.
 /// assert!((robot.contact_distance(box9.side(2).unwrap()) - 0.08).abs() < 1e-12);
 /// ```
-#[derive(Debug, Clone, PartialEq)]
+///
+/// In a settings file (serde): `"turtlebot3_burger"`, or the fields
+/// `{"bumper_x": m, "bumper_width": m, "footprint": [[x, y], …], "limits": {"v_max",
+/// "omega_max", "accel_max", "alpha_max"}}`, checked as [`PusherGeometry::new`] checks them.
+///
+/// ```
+/// use push_mechanics::PusherGeometry;
+/// let named: PusherGeometry = serde_json::from_str(r#""turtlebot3_burger""#).unwrap();
+/// assert_eq!(named, PusherGeometry::turtlebot3_burger());
+/// let text = serde_json::to_string(&named).unwrap();
+/// assert_eq!(serde_json::from_str::<PusherGeometry>(&text).unwrap(), named);
+/// let past_bumper = r#"{"bumper_x": 0.03, "bumper_width": 0.2,
+///     "footprint": [[-0.1, -0.1], [0.05, -0.1], [0.05, 0.1], [-0.1, 0.1]],
+///     "limits": {"v_max": 0.2, "omega_max": 2, "accel_max": 1, "alpha_max": 5}}"#;
+/// assert!(serde_json::from_str::<PusherGeometry>(past_bumper).is_err());
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "PusherFile", into = "PusherFile")]
 pub struct PusherGeometry {
     bumper_x: f64,
     bumper_width: f64,
     footprint: Vec<Vector2<f64>>,
     limits: VelocityLimits,
+}
+
+/// A robot as a settings file writes it.
+#[derive(Serialize, Deserialize)]
+#[serde(untagged)]
+enum PusherFile {
+    Named(String),
+    Fields {
+        bumper_x: f64,
+        bumper_width: f64,
+        footprint: Vec<[f64; 2]>,
+        limits: VelocityLimits,
+    },
+}
+
+impl TryFrom<PusherFile> for PusherGeometry {
+    type Error = String;
+    fn try_from(f: PusherFile) -> Result<Self, String> {
+        match f {
+            PusherFile::Named(name) if name == "turtlebot3_burger" => {
+                Ok(PusherGeometry::turtlebot3_burger())
+            }
+            PusherFile::Named(name) => Err(format!(
+                "unknown robot \"{name}\" (turtlebot3_burger, or the fields bumper_x, bumper_width, footprint, limits)"
+            )),
+            PusherFile::Fields {
+                bumper_x,
+                bumper_width,
+                footprint,
+                limits,
+            } => PusherGeometry::new(bumper_x, bumper_width, &footprint, limits)
+                .map_err(|e| e.to_string()),
+        }
+    }
+}
+
+impl From<PusherGeometry> for PusherFile {
+    fn from(p: PusherGeometry) -> Self {
+        PusherFile::Fields {
+            bumper_x: p.bumper_x,
+            bumper_width: p.bumper_width,
+            footprint: p.footprint.iter().map(|v| [v.x, v.y]).collect(),
+            limits: p.limits,
+        }
+    }
 }
 
 impl PusherGeometry {

@@ -43,13 +43,93 @@ impl Side {
 /// assert!((box9.limit_surface_c() / 0.09 - 0.3826).abs() < 1e-4);
 /// assert_eq!(box9.side(0).unwrap().normal.x, 1.0);
 /// ```
-#[derive(Debug, Clone, PartialEq)]
+///
+/// In a settings file (serde), one of `{"square": a}`, `{"rectangle": [length_x,
+/// width_y]}`, `{"regular": {"sides": n, "circumradius": r}}` or `{"vertices": [[x, y],
+/// …]}` (m, object frame), with an optional `"limit_surface_c"` (m); written back as its
+/// vertices and c.
+///
+/// ```
+/// use push_mechanics::ObjectShape;
+/// let box9: ObjectShape = serde_json::from_str(r#"{"square": 0.09}"#).unwrap();
+/// assert_eq!(box9, ObjectShape::square(0.09).unwrap());
+/// let back: ObjectShape = serde_json::from_str(&serde_json::to_string(&box9).unwrap()).unwrap();
+/// assert_eq!(back.vertices(), box9.vertices());
+/// assert!(serde_json::from_str::<ObjectShape>(r#"{"square": 0.09, "regular": {"sides": 5, "circumradius": 0.1}}"#).is_err());
+/// assert!(serde_json::from_str::<ObjectShape>(r#"{"square": -1}"#).is_err());
+/// ```
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(try_from = "ShapeFile", into = "ShapeFile")]
 pub struct ObjectShape {
     vertices: Vec<Vector2<f64>>,
     sides: Vec<Side>,
     area: f64,
     c: f64,
     radius: f64,
+}
+
+/// An object as a settings file writes it: exactly one of the outlines.
+#[derive(Default, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ShapeFile {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    square: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    rectangle: Option<[f64; 2]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    regular: Option<RegularFile>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    vertices: Option<Vec<[f64; 2]>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    limit_surface_c: Option<f64>,
+}
+
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RegularFile {
+    sides: usize,
+    circumradius: f64,
+}
+
+impl TryFrom<ShapeFile> for ObjectShape {
+    type Error = String;
+    fn try_from(f: ShapeFile) -> Result<Self, String> {
+        let given = [
+            f.square.is_some(),
+            f.rectangle.is_some(),
+            f.regular.is_some(),
+            f.vertices.is_some(),
+        ];
+        if given.iter().filter(|&&g| g).count() != 1 {
+            return Err(
+                "an object is exactly one of square, rectangle, regular or vertices".into(),
+            );
+        }
+        let shape = if let Some(a) = f.square {
+            ObjectShape::square(a)
+        } else if let Some([x, y]) = f.rectangle {
+            ObjectShape::rectangle(x, y)
+        } else if let Some(r) = f.regular {
+            ObjectShape::regular(r.sides, r.circumradius)
+        } else {
+            ObjectShape::from_vertices(f.vertices.as_deref().unwrap_or_default())
+        };
+        let shape = shape.map_err(|e| e.to_string())?;
+        match f.limit_surface_c {
+            Some(c) => shape.with_limit_surface_c(c).map_err(|e| e.to_string()),
+            None => Ok(shape),
+        }
+    }
+}
+
+impl From<ObjectShape> for ShapeFile {
+    fn from(s: ObjectShape) -> Self {
+        ShapeFile {
+            vertices: Some(s.vertices.iter().map(|v| [v.x, v.y]).collect()),
+            limit_surface_c: Some(s.c),
+            ..ShapeFile::default()
+        }
+    }
 }
 
 /// Most sides [`ObjectShape::regular`] builds.

@@ -37,5 +37,5 @@ pub use ros_map::{MapMode, MapOptions, RosMapMeta, MAX_MAP_PIXELS, MAX_MAP_YAML_
 pub use svg::{nice_step, render_svg, Mark, SvgFrame, SIDE_COLOURS};
 pub use world::{
     Blocker, CollisionWorld, Footprint, AUTHORS_ARENA_RECTANGLES, LINEAR_SCAN_LIMIT,
-    MAX_PART_VERTICES,
+    MAX_MAP_EXTENT, MAX_PART_VERTICES,
 };

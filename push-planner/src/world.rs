@@ -47,6 +47,11 @@ struct Obstacle {
 /// Most vertices a footprint part may have (placed on the stack in the hot path).
 pub const MAX_PART_VERTICES: usize = 16;
 
+/// Longest side a map may have (m): 10 km, a campus. Every grid the planner lays on the
+/// map has a bounded cell count, so its cells grow with the map; past this they would be
+/// too coarse (the guide's 250 k cells are 20 m wide here) to plan a pushing path through.
+pub const MAX_MAP_EXTENT: f64 = 10_000.0;
+
 /// A rigid body (or several) moving with one pose: convex parts in the body frame.
 #[derive(Debug, Clone)]
 pub struct Footprint {
@@ -153,18 +158,26 @@ pub struct CollisionWorld {
 }
 
 impl CollisionWorld {
-    /// An empty map `x ∈ [x0, x1]`, `y ∈ [y0, y1]` (world frame, m).
+    /// An empty map `x ∈ [x0, x1]`, `y ∈ [y0, y1]` (world frame, m): finite, each side at
+    /// most [`MAX_MAP_EXTENT`], within ±[`MAX_COORDINATE`](push_mechanics::MAX_COORDINATE).
     pub fn new(x0: f64, y0: f64, x1: f64, y1: f64) -> Result<Self, Error> {
-        if !(x0.is_finite()
-            && y0.is_finite()
-            && x1.is_finite()
-            && y1.is_finite()
+        let c = push_mechanics::MAX_COORDINATE;
+        if !([x0, y0, x1, y1]
+            .iter()
+            .all(|v| v.is_finite() && v.abs() <= c)
             && x0 < x1
             && y0 < y1)
         {
             return Err(Error::Config {
                 field: "map bounds",
-                problem: "must be finite with x0 < x1 and y0 < y1",
+                problem: "must be finite, within ±1e9 m, with x0 < x1 and y0 < y1",
+            });
+        }
+        if x1 - x0 > MAX_MAP_EXTENT || y1 - y0 > MAX_MAP_EXTENT {
+            return Err(Error::TooLarge {
+                what: "map side (m)",
+                size: (x1 - x0).max(y1 - y0),
+                limit: MAX_MAP_EXTENT as usize,
             });
         }
         Ok(CollisionWorld {

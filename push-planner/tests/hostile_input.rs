@@ -69,15 +69,24 @@ fn regression_huge_radius_is_refused_not_a_150_s_plan() {
 
 #[test]
 fn regression_a_million_metre_arena_is_answered_with_a_typed_error() {
-    // The nearest-node search no longer grows with the map's area (it scanned rings of
-    // grid cells: 398 MB and no answer).
-    let world = CollisionWorld::new(-1e6, -1e6, 1e6, 1e6).unwrap();
+    // A map wider than MAX_MAP_EXTENT is refused when it is made (a ±1e300 arena was
+    // accepted, then five control steps took 23–38 s)…
+    for half in [1e6, 1e300] {
+        match CollisionWorld::new(-half, -half, half, half) {
+            Err(Error::TooLarge { .. } | Error::Config { .. }) => {}
+            other => panic!("±{half}: expected a refusal, got {other:?}"),
+        }
+    }
+    // …and one at the limit answers in bounded effort. (The nearest-node search does not
+    // grow with the map's area: it scanned rings of grid cells, 398 MB and no answer.)
+    let h = 0.5 * MAX_MAP_EXTENT;
+    let world = CollisionWorld::new(-h, -h, h, h).unwrap();
     let (start, far, near) = (
         Pose2::new(0.0, 0.0, 0.0).unwrap(),
-        Target::Position(Vector2::new(9e5, -9e5)),
+        Target::Position(Vector2::new(0.98 * h, -0.98 * h)),
         Target::Position(Vector2::new(600.0, -800.0)),
     );
-    // A push of 1,270 km is refused before any search, by its length.
+    // A push of 6.9 km is refused before any search, by its length.
     let planner = planner_in(world.clone(), PlannerConfig::default()).unwrap();
     match planner.plan(start, far) {
         Err(Error::TooLarge { limit, .. }) => assert_eq!(limit, MAX_WAYPOINTS),

@@ -4,14 +4,16 @@
 //! thread, and this thread, which keeps a handle on the base to advance its physics and
 //! watch it.
 //!
+//! The task (robot, box, arena, target, settings) is read from `task.yaml`, written by
+//! hand, through push-coordinator's scenario format.
+//!
 //! The two threads run in lockstep on virtual time (a channel per direction), so the run
 //! is the same on any machine; on hardware, the coordinator's thread would read a
 //! monotonic clock and the driver would run by itself.
 
 use push_coordinator::{
-    ConvexPolygon, Coordinator, CoordinatorConfig, HardwareError, Localization, ObjectShape,
-    Obstacles, PlanningMode, PlantParams, Pose2, PusherGeometry, PushingTask, QuasiStaticPlant,
-    Robot, Stamped, Status, Target, Unicycle, Vector2, AUTHORS_ARENA_RECTANGLES,
+    ConvexPolygon, Coordinator, HardwareError, Localization, Obstacles, PlantParams, Pose2,
+    PusherGeometry, PushingTask, QuasiStaticPlant, Robot, Scenario, Stamped, Status, Unicycle,
 };
 use std::sync::mpsc;
 use std::sync::{Arc, Mutex};
@@ -22,6 +24,7 @@ struct Base {
     plant: QuasiStaticPlant,
     command: Unicycle,
     obstacles: Vec<ConvexPolygon>,
+    bounds: [f64; 4],
 }
 
 impl Robot for Base {
@@ -52,7 +55,7 @@ impl Obstacles for Base {
         self.obstacles.clone()
     }
     fn bounds(&self) -> [f64; 4] {
-        [-0.75, -1.0, 2.25, 1.5]
+        self.bounds
     }
 }
 
@@ -66,17 +69,15 @@ impl Base {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let shape = ObjectShape::square(0.09)?;
-    let obstacles = AUTHORS_ARENA_RECTANGLES
-        .iter()
-        .map(|r| ConvexPolygon::rectangle(r[0], r[1], r[2], r[3]))
-        .collect::<Result<Vec<_>, _>>()?;
+    let scenario = Scenario::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/task.yaml"))?;
+    let shape = scenario.shape()?;
+    let (obstacles, bounds) = scenario.obstacle_polygons()?;
     let mut plant = QuasiStaticPlant::new(
         shape.clone(),
-        PusherGeometry::turtlebot3_burger(),
+        scenario.pusher_geometry(),
         PlantParams::default(),
-        Pose2::new(-0.5, -0.7, 0.0)?,
-        Pose2::new(-0.35, -0.5, 0.0)?,
+        scenario.robot,
+        scenario.object,
     )?;
     for o in &obstacles {
         let v: Vec<[f64; 2]> = o.vertices().iter().map(|p| [p.x, p.y]).collect();
@@ -86,17 +87,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         plant,
         command: Unicycle::STOP,
         obstacles,
+        bounds,
     }));
 
-    let target = Vector2::new(1.9, 1.0);
-    let task = PushingTask {
-        shape,
-        target: Target::Position(target),
-    };
-    let config = CoordinatorConfig {
-        planning: PlanningMode::Deterministic,
-        ..CoordinatorConfig::default()
-    };
+    let target = scenario.target;
+    let task = PushingTask { shape, target };
+    // Deterministic planning: the scenario's settings, as in simulation.
+    let config = scenario.coordinator_config()?;
     // Three clones of one handle: the blanket impls make each an `Arc<Mutex<Base>>` robot,
     // localization and obstacle source.
     let mut coordinator = Coordinator::new(
@@ -141,7 +138,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     let b = base.lock().map_err(|_| "base poisoned")?;
     let object = b.plant.object();
-    let miss = (Vector2::new(object.x, object.y) - target).norm();
+    let miss = (object.position() - target.position()).norm();
     println!(
         "outcome {outcome:?} at t = {:.1} s: object at ({:.3}, {:.3}), {:.3} m from the target",
         b.plant.time(),

@@ -352,11 +352,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let cli = Table1Cli::parse();
     let out = cli.out.dir("table1");
     std::fs::create_dir_all(&out)?;
-    let base = MismatchSpec::from_arg(&cli.mismatch)?;
+    let base = MismatchSpec::from_arg(&cli.mismatch).map_err(|e| e.to_string())?;
     let settings = |level: f64| -> Result<Settings, String> {
         Ok(Settings {
             seed: cli.seed,
-            mismatch: base.scaled(level)?,
+            mismatch: base.scaled(level).map_err(|e| e.to_string())?,
             control_horizon: (cli.control_horizon > 0).then_some(cli.control_horizon as usize),
             mpc_tolerance: cli.mpc_tolerance,
             check_every: cli.check_every as usize,

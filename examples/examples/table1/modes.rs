@@ -72,7 +72,7 @@ struct Machinery {
 
 fn machinery(scenario: &Scenario, s: &Settings) -> Result<Machinery, Box<dyn std::error::Error>> {
     let shape = scenario.shape()?;
-    let pusher = scenario.pusher_geometry()?;
+    let pusher = scenario.pusher_geometry();
     let contacts = SideContact::all_sides(&shape, &pusher, scenario.model_mu_contact)?;
     let config = scenario.coordinator_config()?;
     let radius = config.planner.pushing_radius(&contacts)?;
@@ -262,7 +262,7 @@ pub fn designed_episode(episode: u64, s: &Settings) -> Result<Vec<Check>, String
         contacts,
     } = machinery(&scenario, s).map_err(|x| e(&*x))?;
     let (sim, coordinator) = scenario.build().map_err(|x| e(&x))?;
-    let target = scenario.target().map_err(|x| e(&x))?;
+    let target = scenario.target;
     let plan = coordinator
         .planner()
         .plan(scenario.object, target)

@@ -91,6 +91,7 @@ pub struct PlannerConfig {
     /// A wall-clock deadline for one plan, **for hardware only** (default `None`). With a
     /// deadline the result depends on the machine's speed and load; when it passes,
     /// `plan` fails with [`Error::NoPlan`] naming it.
+    #[serde(with = "push_mechanics::seconds::option")]
     pub deadline: Option<Duration>,
     /// Seed of the RRT* sampler.
     pub seed: u64,

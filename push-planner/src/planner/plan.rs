@@ -3,12 +3,62 @@
 use push_mechanics::{normalize_angle, Pose2, ReferenceTrajectory, Vector2};
 
 /// Where the object must go (world frame).
-#[derive(Debug, Clone, Copy, PartialEq)]
+///
+/// In a settings file (serde): `{"x": m, "y": m}` for a position, `{"x", "y", "theta":
+/// rad}` for a pose (finite; the heading is normalised to (−π, π]).
+///
+/// ```
+/// use push_planner::Target;
+/// let t: Target = serde_json::from_str(r#"{"x": 1.9, "y": 1.0}"#).unwrap();
+/// assert!(matches!(t, Target::Position(p) if p.x == 1.9));
+/// let p: Target = serde_json::from_str(r#"{"x": 1.9, "y": 1.0, "theta": 4.0}"#).unwrap();
+/// assert!(matches!(p, Target::Pose(q) if q.theta < 0.0));
+/// assert!(serde_json::from_str::<Target>(r#"{"x": 1e999, "y": 0}"#).is_err());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(try_from = "TargetFile", into = "TargetFile")]
 pub enum Target {
     /// A position, any orientation (the authors' check).
     Position(Vector2<f64>),
     /// A full pose.
     Pose(Pose2),
+}
+
+/// A target as a settings file writes it.
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TargetFile {
+    x: f64,
+    y: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    theta: Option<f64>,
+}
+
+impl TryFrom<TargetFile> for Target {
+    type Error = push_mechanics::Error;
+    fn try_from(f: TargetFile) -> Result<Self, Self::Error> {
+        match f.theta {
+            Some(theta) => Ok(Target::Pose(Pose2::new(f.x, f.y, theta)?)),
+            None => {
+                Pose2::new(f.x, f.y, 0.0)?;
+                Ok(Target::Position(Vector2::new(f.x, f.y)))
+            }
+        }
+    }
+}
+
+impl From<Target> for TargetFile {
+    fn from(t: Target) -> Self {
+        let p = t.position();
+        TargetFile {
+            x: p.x,
+            y: p.y,
+            theta: match t {
+                Target::Position(_) => None,
+                Target::Pose(q) => Some(q.theta),
+            },
+        }
+    }
 }
 
 impl Target {

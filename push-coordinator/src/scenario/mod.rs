@@ -1,0 +1,395 @@
+//! Scenario files: a simulated pushing task written by hand, and an episode driver.
+//!
+//! A scenario (JSON, or YAML for a `.yaml`/`.yml` file) describes the arena, the object and robot, friction (the models' and
+//! the plant's), the target, motion-capture noise and disturbances. Field by field:
+//!
+//! | field | meaning | default |
+//! |---|---|---|
+//! | `bounds` | map `[x0, y0, x1, y1]` (m, world frame; each side at most `MAX_MAP_EXTENT`) | the authors' arena |
+//! | `obstacles` | convex polygons, each a list of `[x, y]` (m) | the authors' walls and blocks |
+//! | `map` | a ROS `map_server` YAML (path relative to the scenario file): with it, the bounds and obstacles come from the map (unknown cells occupied) | — |
+//! | `grid` | optional occupancy grid instead: `{ "rows": ["#..", …] (top row first, `#` occupied), "resolution": m, "origin": [x, y] }` | — |
+//! | `shape` | the object: `{"square": a}`, `{"rectangle": [x, y]}`, `{"regular": {"sides", "circumradius"}}` or `{"vertices": [[x, y], …]}` (m, its frame; see `ObjectShape`) | — |
+//! | `object_side` | or: side of the square box (m) | 0.09 |
+//! | `object_vertices` | or: a convex object by its vertices `[[x, y], …]` (m, its frame) | — |
+//! | `pusher` | the robot: `"turtlebot3_burger"` or `{ "bumper_x": m, "bumper_width": m, "footprint": [[x, y], …], "limits": { "v_max", "omega_max", "accel_max", "alpha_max" } }` (robot frame: axle centre, x forward; see `PusherGeometry`) | the TurtleBot3 Burger |
+//! | `coordinator` | any of the coordinator's settings (`CoordinatorConfig`, fields as its docs, durations in seconds or `"200 ms"`), except those the scenario sets itself: `mu_contact` (`model_mu_contact`), `feasibility`, `planner.seed` (`seed`) and `planning` (always deterministic in simulation) are refused there | its defaults |
+//! | `object` / `robot` | start poses `{x, y, theta}` | (−0.35, −0.5, 0) / (−0.5, −0.7, 0) (the authors' (−0.65, −0.6) overlaps the 5 cm wall) |
+//! | `target` | `{x, y}` or `{x, y, theta}` | (1.9, 1.0) |
+//! | `model_mu_contact` | pusher–object friction the planner and MPC assume | 0.2 |
+//! | `plant_mu_contact`, `plant_mu_ground` | the simulated physics | 0.2, 0.35 |
+//! | `noise` | motion-capture σ `{position (m), heading (rad)}` | 0.002, 0.02 |
+//! | `seed` | noise and planner seed | 1 |
+//! | `feasibility` | `"dubins"`, `"mpc"` or `"both"` | `"dubins"` |
+//! | `disturbances` | list of `{"kind": "displace", "at": s, "pose": {…}}`, `{"kind": "shove", "at": s, "duration": s, "velocity": [vx, vy], "omega": w}` or `{"kind": "wall", "at": s, "vertices": [[x, y], …]}` (a convex obstacle appears, known from then on) | none |
+//! | `dropouts` | localization dropouts `[[from, to], …]` (s) | none |
+//! | `mismatch` | how the simulated robot and box differ from the models: `"ideal"`, `"paper"` (`ModelMismatch::paper`, a documented guess at the authors' robot), or the fields `{ "delay": s, "v_gain", "omega_gain", "wheel_slip", "mu_contact_factor", "mu_ground_factor", "limit_surface_factor", "noise": {position, heading} }` (missing fields: no mismatch) | `"ideal"` |
+//! | `time_limit` | give up after (s) | 300 |
+//!
+//! ```
+//! use push_coordinator::Scenario;
+//! let yaml = "
+//! pusher: turtlebot3_burger
+//! shape: {square: 0.09}
+//! object: {x: -0.35, y: -0.5, theta: 0}
+//! target: {x: 1.9, y: 1.0}
+//! coordinator: {tick_period: 200 ms}
+//! ";
+//! let scenario = Scenario::from_yaml(yaml).unwrap();
+//! assert_eq!(scenario.shape().unwrap().sides().len(), 4);
+//! // A setting the scenario sets itself is refused where it would be overwritten.
+//! assert!(Scenario::from_yaml("coordinator: {mu_contact: 0.5}").is_err());
+//! ```
+
+mod episode;
+
+pub use episode::Episode;
+
+use crate::{CoordinatorConfig, Disturbance, Error, FeasibilityCondition, PlanningMode};
+use push_mechanics::{
+    ConvexPolygon, ModelMismatch, ObjectShape, Pose2, PoseNoise, PusherGeometry, Vector2,
+    MAX_SETTINGS_BYTES,
+};
+use push_planner::{CollisionWorld, MapOptions, OccupancyGrid, Target, AUTHORS_ARENA_RECTANGLES};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// A scenario, as read from a file (see the module docs for the fields).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Scenario {
+    /// Map bounds `[x0, y0, x1, y1]` (m, world frame).
+    pub bounds: [f64; 4],
+    /// Obstacles (world frame).
+    pub obstacles: Vec<Vec<[f64; 2]>>,
+    /// Optional ROS map file (relative to the scenario file's folder).
+    pub map: Option<String>,
+    /// Optional occupancy grid.
+    pub grid: Option<GridSpec>,
+    /// The folder `map` is relative to (the scenario file's; the working folder if the
+    /// scenario came from text).
+    #[serde(skip)]
+    pub base_dir: Option<PathBuf>,
+    /// The object.
+    pub shape: Option<ObjectShape>,
+    /// Or: the side of a square box (m).
+    pub object_side: Option<f64>,
+    /// Or: an object by its vertices (its frame, m).
+    pub object_vertices: Option<Vec<[f64; 2]>>,
+    /// The robot (default: the TurtleBot3 Burger).
+    pub pusher: Option<PusherGeometry>,
+    /// The coordinator's settings.
+    pub coordinator: CoordinatorConfig,
+    /// Object start (world frame).
+    pub object: Pose2,
+    /// Robot start (world frame).
+    pub robot: Pose2,
+    /// Target (world frame).
+    pub target: Target,
+    /// Friction the models assume.
+    pub model_mu_contact: f64,
+    /// Plant friction at the bumper.
+    pub plant_mu_contact: f64,
+    /// Plant floor friction.
+    pub plant_mu_ground: f64,
+    /// Motion-capture noise.
+    pub noise: PoseNoise,
+    /// Seed.
+    pub seed: u64,
+    /// Feasibility condition.
+    pub feasibility: String,
+    /// Disturbances.
+    pub disturbances: Vec<Disturbance>,
+    /// Localization dropouts `(from, to)` (s).
+    pub dropouts: Vec<(f64, f64)>,
+    /// Model mismatch of the simulated robot and object.
+    pub mismatch: MismatchSpec,
+    /// Time limit (s).
+    pub time_limit: f64,
+}
+
+/// A model mismatch in a scenario file: a profile's name, or its fields.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum MismatchSpec {
+    /// `"ideal"` or `"paper"`.
+    Named(String),
+    /// The fields of a `ModelMismatch`.
+    Profile(ModelMismatch),
+}
+
+impl Default for MismatchSpec {
+    fn default() -> Self {
+        MismatchSpec::Named("ideal".into())
+    }
+}
+
+impl MismatchSpec {
+    /// From a command line: a profile's name, or a JSON file of its fields.
+    pub fn from_arg(arg: &str) -> Result<Self, Error> {
+        if ModelMismatch::named(arg).is_some() {
+            return Ok(MismatchSpec::Named(arg.into()));
+        }
+        let text = push_mechanics::read_user_text(arg.as_ref(), MAX_SETTINGS_BYTES, None).map_err(
+            |e| {
+                Error::Config(format!(
+                    "mismatch '{arg}': not ideal, paper or a readable file ({e})"
+                ))
+            },
+        )?;
+        let m: ModelMismatch = serde_json::from_str(&text)
+            .map_err(|e| Error::Config(format!("mismatch file {arg}: {e}")))?;
+        let spec = MismatchSpec::Profile(m);
+        spec.resolve()?;
+        Ok(spec)
+    }
+
+    /// The profile with its departure from ideal scaled by `level` (see
+    /// `ModelMismatch::scaled`).
+    pub fn scaled(&self, level: f64) -> Result<Self, Error> {
+        Ok(MismatchSpec::Profile(self.resolve()?.scaled(level)?))
+    }
+
+    /// The profile, checked.
+    pub fn resolve(&self) -> Result<ModelMismatch, Error> {
+        match self {
+            MismatchSpec::Named(name) => ModelMismatch::named(name).ok_or_else(|| {
+                Error::Config(format!("unknown mismatch profile '{name}' (ideal, paper)"))
+            }),
+            MismatchSpec::Profile(m) => Ok(m.validated()?),
+        }
+    }
+}
+
+/// An occupancy grid in a scenario file.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GridSpec {
+    /// Rows, top first; `#` is occupied.
+    pub rows: Vec<String>,
+    /// Metres per cell.
+    pub resolution: f64,
+    /// World position of the bottom-left cell's corner.
+    pub origin: [f64; 2],
+}
+
+impl Default for Scenario {
+    /// The paper's corridor task in the authors' arena.
+    fn default() -> Self {
+        Scenario {
+            bounds: [-0.75, -1.0, 2.25, 1.5],
+            obstacles: AUTHORS_ARENA_RECTANGLES
+                .iter()
+                .map(|r| vec![[r[0], r[1]], [r[2], r[1]], [r[2], r[3]], [r[0], r[3]]])
+                .collect(),
+            map: None,
+            grid: None,
+            base_dir: None,
+            shape: None,
+            object_side: None,
+            object_vertices: None,
+            pusher: None,
+            coordinator: CoordinatorConfig::default(),
+            object: Pose2 {
+                x: -0.35,
+                y: -0.5,
+                theta: 0.0,
+            },
+            // The authors start the robot at (−0.65, −0.6); with the map's 5 cm walls its
+            // footprint would overlap the left wall, so it starts where it has room to turn.
+            robot: Pose2 {
+                x: -0.5,
+                y: -0.7,
+                theta: 0.0,
+            },
+            target: Target::Position(Vector2::new(1.9, 1.0)),
+            model_mu_contact: 0.2,
+            plant_mu_contact: 0.2,
+            plant_mu_ground: 0.35,
+            noise: PoseNoise {
+                position: 0.002,
+                heading: 0.02,
+            },
+            seed: 1,
+            feasibility: "dubins".into(),
+            disturbances: Vec::new(),
+            dropouts: Vec::new(),
+            mismatch: MismatchSpec::default(),
+            time_limit: 300.0,
+        }
+    }
+}
+
+/// The coordinator settings a scenario sets itself, refused in its `coordinator` section
+/// (they would be overwritten): the field there, and the scenario's field that sets it.
+const SET_BY_THE_SCENARIO: [(&str, &str); 3] = [
+    ("mu_contact", "model_mu_contact"),
+    ("feasibility", "feasibility"),
+    ("planning", "— (simulation always plans deterministically)"),
+];
+
+/// The `coordinator` section as written, to refuse the settings the scenario sets.
+#[derive(Deserialize)]
+struct Section {
+    #[serde(default)]
+    coordinator: serde_json::Map<String, serde_json::Value>,
+}
+
+impl Scenario {
+    /// Reads a scenario file: YAML if its name ends in `.yaml` or `.yml`, else JSON
+    /// (a regular file, at most [`MAX_SETTINGS_BYTES`]).
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Self, Error> {
+        let path = path.as_ref();
+        let text = push_mechanics::read_user_text(path, MAX_SETTINGS_BYTES, None)?;
+        let yaml = matches!(
+            path.extension().and_then(|e| e.to_str()),
+            Some("yaml" | "yml")
+        );
+        let named = |e: Error| Error::Config(format!("{}: {e}", path.display()));
+        let mut s = if yaml {
+            Self::from_yaml(&text)
+        } else {
+            Self::from_json(&text)
+        }
+        .map_err(named)?;
+        s.base_dir = path.parent().map(Path::to_path_buf);
+        Ok(s)
+    }
+
+    /// Reads a scenario from JSON text.
+    pub fn from_json(text: &str) -> Result<Self, Error> {
+        Self::checked_text(text)?;
+        let parse = |e: serde_json::Error| Error::Config(format!("scenario: {e}"));
+        let s: Self = serde_json::from_str(text).map_err(parse)?;
+        s.checked(&serde_json::from_str(text).map_err(parse)?)
+    }
+
+    /// Reads a scenario from YAML text (the same fields as JSON).
+    pub fn from_yaml(text: &str) -> Result<Self, Error> {
+        Self::checked_text(text)?;
+        let parse =
+            |e: serde_saphyr::Error| Error::Config(format!("scenario: {}", e.without_snippet()));
+        let s: Self = serde_saphyr::from_str(text).map_err(parse)?;
+        s.checked(&serde_saphyr::from_str(text).map_err(parse)?)
+    }
+
+    fn checked_text(text: &str) -> Result<(), Error> {
+        if text.len() as u64 > MAX_SETTINGS_BYTES {
+            return Err(Error::Config(format!(
+                "scenario: {} bytes, more than {MAX_SETTINGS_BYTES}",
+                text.len()
+            )));
+        }
+        Ok(())
+    }
+
+    /// Refuses what would be overwritten or cannot run: settings the scenario sets itself
+    /// given in `coordinator`, more than one object, a bad mismatch profile, bounds.
+    fn checked(self, section: &Section) -> Result<Self, Error> {
+        let given = &section.coordinator;
+        for (field, instead) in SET_BY_THE_SCENARIO {
+            if given.contains_key(field) {
+                return Err(Error::Config(format!(
+                    "scenario: coordinator.{field} is set by the scenario (use {instead})"
+                )));
+            }
+        }
+        if given.get("planner").and_then(|p| p.get("seed")).is_some() {
+            return Err(Error::Config(
+                "scenario: coordinator.planner.seed is set by the scenario (use seed)".into(),
+            ));
+        }
+        let objects = [
+            self.shape.is_some(),
+            self.object_side.is_some(),
+            self.object_vertices.is_some(),
+        ];
+        if objects.iter().filter(|&&o| o).count() > 1 {
+            return Err(Error::Config(
+                "scenario: give the object once (shape, object_side or object_vertices)".into(),
+            ));
+        }
+        // A bad profile or map is a bad file, refused when it is read.
+        self.mismatch.resolve()?;
+        let b = self.bounds;
+        CollisionWorld::new(b[0], b[1], b[2], b[3])?;
+        Ok(self)
+    }
+
+    /// The object: `shape`, `object_vertices` or `object_side`, else the 9 cm box.
+    pub fn shape(&self) -> Result<ObjectShape, Error> {
+        Ok(
+            match (&self.shape, &self.object_vertices, self.object_side) {
+                (Some(s), _, _) => s.clone(),
+                (_, Some(v), _) => ObjectShape::from_vertices(v)?,
+                (_, _, side) => ObjectShape::square(side.unwrap_or(0.09))?,
+            },
+        )
+    }
+
+    /// The robot: `pusher` if given, else the TurtleBot3 Burger.
+    pub fn pusher_geometry(&self) -> PusherGeometry {
+        self.pusher
+            .clone()
+            .unwrap_or_else(PusherGeometry::turtlebot3_burger)
+    }
+
+    /// The obstacles as polygons and the map bounds (from the map or grid if one is given).
+    pub fn obstacle_polygons(&self) -> Result<(Vec<ConvexPolygon>, [f64; 4]), Error> {
+        if let Some(map) = &self.map {
+            let path = match &self.base_dir {
+                Some(dir) => dir.join(map),
+                None => PathBuf::from(map),
+            };
+            let grid = OccupancyGrid::from_ros_yaml(&path, MapOptions::default())
+                .map_err(|e| Error::InvalidTask(format!("field `map`: {e}")))?;
+            let world = grid
+                .to_world()
+                .map_err(|e| Error::InvalidTask(format!("field `map`: {e}")))?;
+            return Ok((world.obstacles().cloned().collect(), world.bounds()));
+        }
+        if let Some(g) = &self.grid {
+            let rows: Vec<Vec<bool>> = g
+                .rows
+                .iter()
+                .map(|r| r.chars().map(|c| c == '#').collect())
+                .collect();
+            let grid = OccupancyGrid::from_rows(&rows, g.resolution, (g.origin[0], g.origin[1]))?;
+            let world = grid.to_world()?;
+            return Ok((world.obstacles().cloned().collect(), world.bounds()));
+        }
+        let polys = self
+            .obstacles
+            .iter()
+            .map(|p| ConvexPolygon::new(p))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok((polys, self.bounds))
+    }
+
+    /// The coordinator's settings for this scenario (deterministic planning).
+    pub fn coordinator_config(&self) -> Result<CoordinatorConfig, Error> {
+        if !(self.time_limit.is_finite() && self.time_limit > 0.0 && self.time_limit <= 1e7) {
+            return Err(Error::Config(format!(
+                "time_limit must be in (0, 1e7] s, got {}",
+                self.time_limit
+            )));
+        }
+        let mut c = CoordinatorConfig {
+            mu_contact: self.model_mu_contact,
+            planning: PlanningMode::Deterministic,
+            ..self.coordinator.clone()
+        };
+        c.planner.seed = self.seed;
+        c.feasibility = match self.feasibility.as_str() {
+            "dubins" => FeasibilityCondition::Dubins,
+            "mpc" => FeasibilityCondition::MpcPrediction,
+            "both" => FeasibilityCondition::Both,
+            other => {
+                return Err(Error::Config(format!(
+                    "unknown feasibility condition '{other}' (dubins, mpc, both)"
+                )))
+            }
+        };
+        Ok(c)
+    }
+}
