@@ -213,7 +213,7 @@ fn fake_robot(
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let cli = CustomRobotCli::parse();
     let (scale, drop_link) = (cli.time_scale, cli.drop_link_at);
-    let scenario = Scenario::default();
+    let scenario = cli.scenario.load(None)?;
     let clock = Clock {
         start: Instant::now(),
         scale,

@@ -9,7 +9,7 @@ use std::path::PathBuf;
 /// Which scenario to run, shared by every example.
 #[derive(Debug, Clone, Args)]
 pub struct ScenarioArgs {
-    /// Scenario file (JSON; fields in push-examples' crate docs) [default: the example's own]
+    /// Scenario file (JSON, or YAML if named .yaml/.yml; fields in push_coordinator::scenario) [default: the example's own]
     #[arg(long, value_name = "FILE")]
     pub scenario: Option<PathBuf>,
     /// Seed of the motion-capture noise and the planner, overriding the scenario's
@@ -58,6 +58,7 @@ impl OutArgs {
 /// `corridor`: the paper's first task in simulation.
 #[derive(Debug, Parser)]
 #[command(
+    version,
     name = "corridor",
     about = "Push the 9 cm box through the 0.5 m corridor of the authors' arena, in simulation",
     long_about = "Push the 9 cm box through the 0.5 m corridor of the authors' arena, in \
@@ -83,6 +84,7 @@ pub struct CorridorCli {
 /// `adversary`: the paper's Fig. 8 in simulation.
 #[derive(Debug, Parser)]
 #[command(
+    version,
     name = "adversary",
     about = "Fig. 8 in simulation: the object is displaced mid-push (realign), then again (replan)"
 )]
@@ -98,6 +100,7 @@ pub struct AdversaryCli {
 /// `depot`: long pushes across Nav2's depot map.
 #[derive(Debug, Parser)]
 #[command(
+    version,
     name = "depot",
     about = "Long pushes across a real ROS map (Nav2's depot): plan times, seeded episodes, one picture"
 )]
@@ -105,11 +108,12 @@ pub struct DepotCli {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub scenario: ScenarioArgs,
-    /// Seeds to plan, for the plan-time percentiles
-    #[arg(long, value_name = "N", default_value_t = 20)]
+    /// Seeds to plan, for the plan-time percentiles (1 to 100000)
+    #[arg(long, value_name = "N", default_value_t = 20, value_parser = clap::value_parser!(u64).range(1..=100_000))]
     pub plans: u64,
-    /// Seeded episodes to simulate (success on the true pose, obstacle contacts)
-    #[arg(long, value_name = "N", default_value_t = 0)]
+    /// Seeded episodes to simulate (success on the true pose, obstacle contacts; at most
+    /// 100000)
+    #[arg(long, value_name = "N", default_value_t = 0, value_parser = clap::value_parser!(u64).range(0..=100_000))]
     pub episodes: u64,
     #[command(flatten)]
     #[allow(missing_docs)]
@@ -119,10 +123,14 @@ pub struct DepotCli {
 /// `custom_robot`: a robot reached over UDP on loopback.
 #[derive(Debug, Parser)]
 #[command(
+    version,
     name = "custom_robot",
     about = "Bring your own hardware: the coordinator drives a fake robot over UDP on loopback"
 )]
 pub struct CustomRobotCli {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub scenario: ScenarioArgs,
     /// How much faster than real time the fake robot and the coordinator's clock run
     #[arg(long, value_name = "X", default_value_t = 10.0, value_parser = time_scale)]
     pub time_scale: f64,
@@ -135,12 +143,13 @@ pub struct CustomRobotCli {
 /// `table1`: the Table I feasibility study.
 #[derive(Debug, Parser)]
 #[command(
+    version,
     name = "table1",
     about = "Table I: false negatives and positives of the feasibility conditions over seeded trials"
 )]
 pub struct Table1Cli {
-    /// Trials to run (split over the shards)
-    #[arg(long, value_name = "N", default_value_t = 500)]
+    /// Trials to run (split over the shards; 1 to 1000000)
+    #[arg(long, value_name = "N", default_value_t = 500, value_parser = clap::value_parser!(u64).range(1..=MAX_TRIALS))]
     pub trials: u64,
     /// First seed; trial k uses seed + k
     #[arg(long, value_name = "N", default_value_t = 1)]
@@ -183,12 +192,27 @@ pub struct Table1Cli {
     /// file with `ModelMismatch`'s fields
     #[arg(long, value_name = "PROFILE|FILE", default_value = "ideal")]
     pub mismatch: String,
-    /// Scale the profile's departure from ideal (0: ideal, 1: the profile, 2: twice it)
-    #[arg(long, value_name = "L", default_value_t = 1.0)]
+    /// Scale the profile's departure from ideal (0: ideal, 1: the profile, 2: twice it;
+    /// at most 10)
+    #[arg(long, value_name = "L", default_value_t = 1.0, value_parser = mismatch_level)]
     pub mismatch_level: f64,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub out: OutArgs,
+}
+
+/// Most trials one `table1` run takes (its results are held in memory).
+pub const MAX_TRIALS: u64 = 1_000_000;
+/// Largest first seed of `families` (so that first + seeds never overflows).
+pub const MAX_FIRST_SEED: u64 = 1 << 48;
+
+fn mismatch_level(s: &str) -> Result<f64, String> {
+    let v: f64 = s.parse().map_err(|_| format!("'{s}' is not a number"))?;
+    if v.is_finite() && (0.0..=10.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("{v} is not a level in [0, 10]"))
+    }
 }
 
 fn tolerance(s: &str) -> Result<f64, String> {
@@ -214,6 +238,7 @@ pub enum Table1Mode {
 /// `families`: success over seeds, one family of trouble at a time.
 #[derive(Debug, Parser)]
 #[command(
+    version,
     name = "families",
     about = "Run scenario families (the corridor task with one kind of trouble each) over many \
 seeds and count successes on the true pose, obstacle contacts and failures with their reasons"
@@ -225,8 +250,8 @@ pub struct FamiliesCli {
     /// Seeds per family
     #[arg(long, value_name = "N", default_value_t = 200, value_parser = clap::value_parser!(u64).range(1..=100_000))]
     pub seeds: u64,
-    /// First seed; the family's seeds are first, first + 1, …
-    #[arg(long, value_name = "N", default_value_t = 0)]
+    /// First seed; the family's seeds are first, first + 1, … (at most 2⁴⁸)
+    #[arg(long, value_name = "N", default_value_t = 0, value_parser = clap::value_parser!(u64).range(0..=MAX_FIRST_SEED))]
     pub first: u64,
     /// Worker threads (the counts do not depend on it)
     #[arg(long, value_name = "N", default_value_t = 2, value_parser = clap::value_parser!(u64).range(1..=256))]
@@ -239,6 +264,7 @@ pub struct FamiliesCli {
 /// `bridge`: the coordinator over JSON lines on stdin / stdout.
 #[derive(Debug, Parser)]
 #[command(
+    version,
     name = "bridge",
     about = "Drive the pushing coordinator from another process over JSON lines on stdin / stdout \
 (protocol: push_examples::bridge)"
@@ -372,8 +398,33 @@ mod tests {
             &["t", "--sensitivity", "--merge", "a.csv"],
             &["t", "--mpc-tolerance", "NaN"],
             &["t", "--mpc-tolerance", "-0.1"],
+            // Regressions: 10¹² trials aborted at 1 GB; a NaN level exited 1, not 2.
+            &["t", "--trials", "1000000000000"],
+            &["t", "--trials", "0"],
+            &["t", "--mismatch-level", "nan"],
+            &["t", "--mismatch-level", "inf"],
+            &["t", "--mismatch-level", "-1"],
         ] {
             assert!(parse(bad).is_err(), "{bad:?}");
+        }
+    }
+
+    /// Regression: `families --first 18446744073709551615` exited 0 printing `NaN %`.
+    #[test]
+    fn every_count_flag_is_capped() {
+        let families = |args: &[&str]| FamiliesCli::try_parse_from(args);
+        assert!(families(&["f", "--first", "18446744073709551615"]).is_err());
+        assert!(families(&["f", "--first", &MAX_FIRST_SEED.to_string()]).is_ok());
+        assert!(families(&["f", "--seeds", "0"]).is_err());
+        let depot = |args: &[&str]| DepotCli::try_parse_from(args);
+        assert!(depot(&["d", "--plans", "0"]).is_err());
+        assert!(depot(&["d", "--episodes", "100001"]).is_err());
+        for version in [
+            CorridorCli::try_parse_from(["c", "--version"]).unwrap_err(),
+            FamiliesCli::try_parse_from(["f", "--version"]).unwrap_err(),
+            BridgeCli::try_parse_from(["b", "--version"]).unwrap_err(),
+        ] {
+            assert_eq!(version.kind(), clap::error::ErrorKind::DisplayVersion);
         }
     }
 

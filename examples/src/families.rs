@@ -22,17 +22,17 @@ pub enum Family {
     /// at 15–45 s.
     Shove,
     /// The object put down 5–15 cm from a wall (the left block's side, either corridor
-    /// wall, the outer walls near the start), turned by at most [`HEADING_SPREAD`], at
+    /// wall, the outer walls near the start), turned by at most 0.3 rad (HEADING_SPREAD), at
     /// 15–45 s: anywhere along them, corners beside the start included, wherever the robot
-    /// is then (harsher than a shove, see [`Family::WallShove`]).
+    /// is then (harsher than a shove, see wall-shove).
     NearWall,
     /// A shove mid-push (at 15–45 s) that leaves the object 5–15 cm from an obstacle: the
     /// shortest move from where the undisturbed episode has the object then (its heading
-    /// kept, as the shoves of [`Family::Shove`] keep it) to that gap from the nearest
+    /// kept, as the shoves of the shove family keep it) to that gap from the nearest
     /// obstacle, clear of the robot. The shove's outcome is what is drawn, not its force,
     /// so that the gap is exact; drawing it runs the undisturbed episode once.
     WallShove,
-    /// The object put down inside the corridor, turned by at most [`HEADING_SPREAD`], at
+    /// The object put down inside the corridor, turned by at most 0.3 rad (HEADING_SPREAD), at
     /// 15–45 s.
     IntoCorridor,
     /// A 0.5 × 0.05 m wall put down across every plan's way at 6–14 s.
@@ -40,7 +40,7 @@ pub enum Family {
     /// The corridor task with its target moved against a wall: the box to be put down
     /// 2–12 cm from one of the five walls around the target region, or 2–12 cm from both
     /// walls of one of its four corners (each of the nine equally likely), within
-    /// [`WALL_TARGET_TOLERANCE`]; no disturbance.
+    /// WALL_TARGET_TOLERANCE (3 cm); no disturbance.
     WallTarget,
 }
 
