@@ -103,6 +103,11 @@ pub use observer::{Event, NoObserver, Observer, TickRecord, TickTrace};
 pub use recorder::JsonLinesRecorder;
 pub use render::Symbols;
 pub use status::Status;
+
+/// This crate's README, its example compiled and run as a doctest.
+#[doc = include_str!("../README.md")]
+#[cfg(all(doctest, feature = "xml"))]
+pub struct ReadmeDoctests;
 pub use tree::{NodeId, Tree};
 #[cfg(feature = "xml")]
 pub use xml::{Port, PortDirection, PortMap, Registry};

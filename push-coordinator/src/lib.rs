@@ -1,20 +1,4 @@
-//! Composes the paper's behavior tree (Fig. 6) from bt-core, push-planner and push-mpc
-//! through `Robot`, `Localization` and `Obstacles` traits; runs it at its rates behind
-//! safety wrappers; a simulated world over push-mechanics' plant; logs and pictures of a
-//! run.
-//!
-//! Everything needed to drive the coordinator is re-exported here, so a robot stack needs
-//! this one dependency: poses and commands (`Pose2`, `Unicycle`), the robot and the object
-//! (`PusherGeometry`, `VelocityLimits`, `ObjectShape`, `ConvexPolygon`), the target
-//! (`Target`), and the settings of the layers below (`PlannerConfig`, `RepositionConfig`,
-//! `FeasibilityConfig`, `ReferenceTube`, `ContactTolerance`, `ConvergenceMetric`,
-//! `WaypointTolerance`, `PlantParams`, `PoseNoise`), and the plant `SimWorld` runs on
-//! (`QuasiStaticPlant`) for a simulated base of your own.
-//!
-//! `Robot`, `Localization` and `Obstacles` are `Send`, and so is the `Coordinator`: run it
-//! on its own thread and keep a handle on your base through an `Arc<Mutex<_>>` (each trait
-//! is implemented for it). `examples/downstream/` in the repository is such a robot stack,
-//! a crate of its own that depends on this one alone.
+#![doc = include_str!("../README.md")]
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
@@ -60,7 +44,3 @@ pub use push_planner::{
     ReferenceTube, RepositionConfig, Target, AUTHORS_ARENA_RECTANGLES, MAX_MAP_EXTENT,
 };
 
-/// This crate's README, its examples compiled and run as doctests.
-#[doc = include_str!("../README.md")]
-#[cfg(doctest)]
-pub struct ReadmeDoctests;

@@ -1,6 +1,4 @@
-//! The physics of flat-bumper pushing: object polygons and sides, contact geometry, the
-//! stable-pushing motion cone, sticking-contact kinematics, the proper-contact test, and a
-//! quasi-static plant to simulate it.
+#![doc = include_str!("../README.md")]
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 

@@ -1,6 +1,4 @@
-//! The LTV-MPC that makes a pushed object track its reference under no-slip (motion-cone)
-//! and obstacle constraints on clarabel, its prediction, and the prediction-based
-//! feasibility check of the paper; plus a controller for repositioning moves.
+#![doc = include_str!("../README.md")]
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 

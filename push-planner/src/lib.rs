@@ -1,6 +1,4 @@
-//! Plans and checks pushing trajectories: Dubins curves, collision checking on parry2d-f64,
-//! the paper's Alg. 1 `is_reference_feasible`, and the two-layer planner (a guide path —
-//! a clearance-grid search, or the paper's RRT* — then A* over pushes).
+#![doc = include_str!("../README.md")]
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
