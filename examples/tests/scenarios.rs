@@ -213,10 +213,8 @@ fn scenario_files_parse_and_match_the_built_in_task() {
     ] {
         assert!(Scenario::from_json(bad).is_err(), "{bad}");
     }
-    assert!(Scenario::from_json("{\"feasibility\": \"psychic\"}")
-        .unwrap()
-        .coordinator_config()
-        .is_err());
+    // A setting that cannot run is refused when the file is read.
+    assert!(Scenario::from_json("{\"feasibility\": \"psychic\"}").is_err());
 }
 
 #[test]

@@ -89,10 +89,12 @@ impl RobotMotionConfig {
         if !within(self.turn_cost, 0.0, 100.0) {
             return bad("reposition.motion.turn_cost", "must be in [0, 100] m/rad");
         }
-        if !within(self.check_step, 1e-4, self.resolution) {
+        // At most 100 checks per move, so that a search's effort is bounded by its budget:
+        // max_expansions × 8 moves × 100 footprint checks.
+        if !within(self.check_step, self.resolution / 100.0, self.resolution) {
             return bad(
                 "reposition.motion.check_step",
-                "must be in [0.0001 m, resolution]",
+                "must be in [resolution / 100, resolution]",
             );
         }
         if !(1..=10_000_000).contains(&self.max_expansions) {

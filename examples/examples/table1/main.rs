@@ -228,8 +228,11 @@ fn report_driven(
     Ok(out_fn)
 }
 
+/// The first line of a driving-mode CSV.
+const DRIVEN_HEADER: &str = "trial,driver,success,time,replans,judged,unnecessary_at,unknown";
+
 fn driven_csv(runs: &[DrivenRun]) -> String {
-    let mut out = String::from("trial,driver,success,time,replans,judged,unnecessary_at,unknown\n");
+    let mut out = format!("{DRIVEN_HEADER}\n");
     for r in runs {
         out += &format!(
             "{},{},{},{:.1},{},{},{},{}\n",
@@ -250,6 +253,9 @@ fn driven_csv(runs: &[DrivenRun]) -> String {
 fn read_driven(path: &str) -> Result<Vec<DrivenRun>, String> {
     let text = push_mechanics::read_user_text(path.as_ref(), push_mechanics::MAX_DATA_BYTES, None)
         .map_err(|e| e.to_string())?;
+    if text.lines().next() != Some(DRIVEN_HEADER) {
+        return Err(format!("{path}: not a driving-mode CSV (its first line is not the header)"));
+    }
     let mut runs = Vec::new();
     for (i, line) in text.lines().enumerate().skip(1) {
         let bad = || {

@@ -289,15 +289,16 @@ impl Judges {
     }
 }
 
+/// The first line of [`csv`]'s output.
+pub const CSV_HEADER: &str = "trial,t,alg1_0mm,alg1_5mm,alg1_10mm,alg1_20mm,alg1_30mm,tube,mpc25_d0,mpc25_d1,mpc50_d0,mpc50_d1,mpc75_d0,mpc75_d1,mpc25_clearance,mpc50_clearance,mpc75_clearance,truth,contact_lost";
+
 /// The checks as CSV: one line each, verdict inputs and truth (`S`: none).
 pub fn csv(checks: &[Check]) -> String {
     let b = |v: bool| if v { "1" } else { "0" };
     // Shortest round-trip form: a merge must give the verdicts of the run (d1 < d0 at
     // equality to six decimals flipped 2.7 % of the FP verdicts when rounded).
     let opt = |v: Option<f64>| v.map_or("S".to_string(), |x| format!("{x}"));
-    let mut out = String::from(
-        "trial,t,alg1_0mm,alg1_5mm,alg1_10mm,alg1_20mm,alg1_30mm,tube,mpc25_d0,mpc25_d1,mpc50_d0,mpc50_d1,mpc75_d0,mpc75_d1,mpc25_clearance,mpc50_clearance,mpc75_clearance,truth,contact_lost\n",
-    );
+    let mut out = format!("{CSV_HEADER}\n");
     for c in checks {
         let alg1: Vec<&str> = c.alg1.iter().map(|&v| b(v)).collect();
         let mpc: Vec<String> = c
@@ -325,6 +326,10 @@ pub fn csv(checks: &[Check]) -> String {
 pub fn read_csv(path: &str) -> Result<Vec<Check>, String> {
     let text = push_mechanics::read_user_text(path.as_ref(), push_mechanics::MAX_DATA_BYTES, None)
         .map_err(|e| e.to_string())?;
+    // A shard is recognised by its header: anything else is not one, even if it has no rows.
+    if text.lines().next() != Some(CSV_HEADER) {
+        return Err(format!("{path}: not a table1 checks CSV (its first line is not the header)"));
+    }
     let mut out = Vec::new();
     for (i, line) in text.lines().enumerate().skip(1) {
         let at = |what: &str| format!("{path}:{}: {what}", i + 1);

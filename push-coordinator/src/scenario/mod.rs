@@ -245,7 +245,10 @@ impl Scenario {
             path.extension().and_then(|e| e.to_str()),
             Some("yaml" | "yml")
         );
-        let named = |e: Error| Error::Config(format!("{}: {e}", path.display()));
+        let named = |e: Error| match e {
+            Error::Config(m) => Error::Config(format!("{}: {m}", path.display())),
+            other => other,
+        };
         let mut s = if yaml {
             Self::from_yaml(&text)
         } else {
@@ -309,10 +312,11 @@ impl Scenario {
                 "scenario: give the object once (shape, object_side or object_vertices)".into(),
             ));
         }
-        // A bad profile or map is a bad file, refused when it is read.
+        // A bad profile, bounds or setting is a bad file, refused when it is read.
         self.mismatch.resolve()?;
         let b = self.bounds;
         CollisionWorld::new(b[0], b[1], b[2], b[3])?;
+        self.coordinator_config()?.validate()?;
         Ok(self)
     }
 

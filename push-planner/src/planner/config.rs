@@ -29,7 +29,7 @@ pub struct PlannerConfig {
     pub guide: PathGuide,
     /// RRT\* samples ([`PathGuide::RrtStar`] only): 1500.
     pub iterations: usize,
-    /// RRT\* steering step (m; [`PathGuide::RrtStar`] only): 0.15.
+    /// RRT\* steering step (m, in [0.01, 1000]; [`PathGuide::RrtStar`] only): 0.15.
     pub step: f64,
     /// Probability of sampling the target ([`PathGuide::RrtStar`] only): 0.05.
     pub goal_bias: f64,
@@ -161,9 +161,10 @@ impl PlannerConfig {
                 "must be at least 0.1 mm (a reference sample every 0.1 mm or more)",
             ),
             (
-                positive(c.step) && c.step <= 1e3,
+                // Regression: 1e-300 was accepted and one coordinator step took 25 s.
+                c.step.is_finite() && (0.01..=1e3).contains(&c.step),
                 "step",
-                "must be in (0, 1000] m",
+                "must be in [0.01, 1000] m",
             ),
             (
                 positive(c.rewire_radius) && c.rewire_radius <= 1e4,
