@@ -2,7 +2,7 @@
 //! against PyPI's `btview` (an independent Groot2-protocol client) when it is installed
 //! (CI sets `BT_CORE_BTVIEW=require` and installs it).
 
-use bt_core::groot2::Groot2Publisher;
+use bt_core::groot2::{Groot2Options, Groot2Publisher};
 use bt_core::{Node, Status, Tree};
 use std::io::{Read, Write};
 use std::net::TcpStream;
@@ -52,6 +52,11 @@ struct Req(TcpStream);
 
 impl Req {
     fn connect(port: u16) -> Req {
+        Req::connect_as(port, b"REQ", b"REP")
+    }
+
+    /// Connects as a ZMTP socket of type `ours` (three letters) to one of type `peer`.
+    fn connect_as(port: u16, ours: &[u8; 3], peer: &[u8]) -> Req {
         let mut s = TcpStream::connect(("127.0.0.1", port)).unwrap();
         s.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
         let mut greeting = [0u8; 64];
@@ -64,7 +69,8 @@ impl Req {
         let mut theirs = [0u8; 64];
         s.read_exact(&mut theirs).unwrap();
         assert_eq!((theirs[0], theirs[9], theirs[10]), (0xFF, 0x7F, 3));
-        let mut ready = b"\x05READY\x0bSocket-Type\x00\x00\x00\x03REQ".to_vec();
+        let mut ready = b"\x05READY\x0bSocket-Type\x00\x00\x00\x03".to_vec();
+        ready.extend_from_slice(ours);
         ready.insert(0, ready.len() as u8);
         ready.insert(0, 0x04);
         s.write_all(&ready).unwrap();
@@ -72,7 +78,7 @@ impl Req {
         let (flags, body) = req.frame();
         assert_eq!(flags & 0x04, 0x04, "a command");
         assert!(body.starts_with(b"\x05READY"));
-        assert!(body.windows(3).any(|w| w == b"REP"));
+        assert!(body.windows(3).any(|w| w == peer));
         req
     }
 
@@ -240,4 +246,65 @@ fn btview_shows_the_running_tree() {
     assert!(line("Ready? [Ready]").contains("SUCCESS"), "{text}");
     assert!(line("Push! [Push]").contains("RUNNING"), "{text}");
     assert!(text.contains("5 nodes"), "{text}");
+}
+
+/// Regression: the publisher had 16 slots and no deadline, so 200 silent connections locked
+/// real Groot2 clients out. Now silent newcomers are dropped at the handshake deadline, a
+/// client silent for a second gives its slot to a newcomer, and the tree keeps ticking.
+#[test]
+fn two_hundred_silent_connections_do_not_lock_a_real_client_out() {
+    let (port, stop, handle) = serve(tree());
+    // Every slot of both ports taken by clients that finish the handshake, then say nothing…
+    let idle: Vec<Req> = (0..16).map(|_| Req::connect(port)).collect();
+    let idle_subscribers: Vec<Req> = (0..16)
+        .map(|_| Req::connect_as(port + 1, b"SUB", b"PUB"))
+        .collect();
+    // …and 200 more on each port that never even greet.
+    let silent: Vec<TcpStream> = (0..400)
+        .filter_map(|k| TcpStream::connect(("127.0.0.1", port + (k % 2) as u16)).ok())
+        .collect();
+    assert!(silent.len() >= 300, "{} connections made", silent.len());
+    std::thread::sleep(Duration::from_millis(1200));
+    // A real client is served, on both ports, with fresh statuses.
+    let mut real = Req::connect(port);
+    let statuses = real.request(&[&header(b'S')]);
+    assert_eq!(statuses[1].len(), 15);
+    let _subscriber = Req::connect_as(port + 1, b"SUB", b"PUB");
+    assert_eq!(real.request(&[&header(b'S')])[1].len(), 15);
+    drop((idle, idle_subscribers, silent));
+    stop.store(true, Ordering::Relaxed);
+    handle.join().unwrap();
+}
+
+#[test]
+fn a_client_that_does_not_greet_or_ask_in_time_is_dropped() {
+    let t = tree();
+    let options = Groot2Options {
+        handshake_timeout: Duration::from_millis(200),
+        idle_timeout: Duration::from_millis(300),
+        ..Groot2Options::default()
+    };
+    let publisher = Groot2Publisher::bind_with(&t, ("127.0.0.1", 0), options).unwrap();
+    // No greeting: our greeting comes, then the end of the stream.
+    let mut mute = TcpStream::connect(("127.0.0.1", publisher.port())).unwrap();
+    mute.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
+    let mut got = Vec::new();
+    let _ = mute.read_to_end(&mut got);
+    assert_eq!(got.len(), 64, "the server's greeting, then closed");
+    // A handshake, then no request: closed after the idle timeout.
+    let mut quiet = Req::connect(publisher.port());
+    let mut byte = [0u8; 1];
+    assert!(matches!(quiet.0.read(&mut byte), Ok(0) | Err(_)));
+    for bad in [
+        Groot2Options {
+            max_clients: 0,
+            ..Groot2Options::default()
+        },
+        Groot2Options {
+            idle_timeout: Duration::ZERO,
+            ..Groot2Options::default()
+        },
+    ] {
+        assert!(Groot2Publisher::bind_with(&t, ("127.0.0.1", 0), bad).is_err());
+    }
 }

@@ -43,4 +43,3 @@ pub use push_planner::{
     CollisionWorld, FeasibilityConfig, MapOptions, OccupancyGrid, PathGuide, PlannerConfig,
     ReferenceTube, RepositionConfig, Target, AUTHORS_ARENA_RECTANGLES, MAX_MAP_EXTENT,
 };
-

@@ -11,6 +11,12 @@
 //!
 //! The tree is not shared with the server threads: call [`Groot2Publisher::update`]
 //! after each tick. With no client connected it returns after one atomic load.
+//!
+//! Connections are bounded ([`Groot2Options`]): a handshake deadline, an idle timeout on
+//! the request port, and slots that a client silent for a second gives up to a newcomer,
+//! so that silent or abandoned connections cannot lock Groot2 out (a test holds 400 of
+//! them). [`Groot2Publisher::bind`] takes the address to serve on (`127.0.0.1`: this
+//! machine only); [`Groot2Publisher::new`] serves every interface, as BT.CPP does.
 
 mod zmtp;
 
@@ -21,18 +27,71 @@ use std::net::{SocketAddr, TcpListener, TcpStream, ToSocketAddrs};
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 /// Groot2's protocol id (`BT::Monitor::kProtocolID`).
 const PROTOCOL_ID: u8 = 2;
-/// Most clients served at once per port; more are refused.
-const MAX_CLIENTS: usize = 16;
+/// How long a client must have sent nothing before it gives its slot to a newcomer on a
+/// full port (a monitoring Groot2 asks for statuses several times a second).
+const GIVE_WAY_AFTER: Duration = Duration::from_secs(1);
 /// How long a new client's first status request waits for the tree's next update.
 const FRESH_WAIT: Duration = Duration::from_millis(500);
 /// How often idle threads look at the stop flag.
 const POLL: Duration = Duration::from_millis(50);
 
+/// How the publisher treats its clients: bounds that keep silent or slow connections from
+/// locking real clients out. The defaults are written once, here.
+///
+/// ```
+/// use bt_core::groot2::Groot2Options;
+/// let o = Groot2Options::default();
+/// assert_eq!((o.max_clients, o.idle_timeout.as_secs(), o.handshake_timeout.as_secs()), (16, 30, 2));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Groot2Options {
+    /// Clients served at once per port: 16. On a full port a newcomer takes the slot of
+    /// the client silent longest, if it has sent nothing for a second; else it is refused.
+    pub max_clients: usize,
+    /// A request-port client that sends no request for this long is dropped: 30 s.
+    /// (Subscribers on the PUB port send nothing after subscribing and are never timed out.)
+    pub idle_timeout: Duration,
+    /// A client must finish the ZMTP greeting and handshake within this: 2 s.
+    pub handshake_timeout: Duration,
+}
+
+impl Default for Groot2Options {
+    fn default() -> Self {
+        Groot2Options {
+            max_clients: 16,
+            idle_timeout: Duration::from_secs(30),
+            handshake_timeout: Duration::from_secs(2),
+        }
+    }
+}
+
+/// One connection's slot: when it last sent a whole message (or connected), and whether it
+/// must give way to a newcomer.
+struct Client {
+    last_active: Mutex<Instant>,
+    give_way: AtomicBool,
+}
+
+impl Client {
+    fn idle_for(&self) -> Duration {
+        self.last_active
+            .lock()
+            .map(|t| t.elapsed())
+            .unwrap_or_default()
+    }
+    fn touch(&self) {
+        if let Ok(mut t) = self.last_active.lock() {
+            *t = Instant::now();
+        }
+    }
+}
+
 struct Shared {
+    options: Groot2Options,
     xml: String,
     uuid: [u8; 16],
     /// Status records, 3 bytes per node: uid (u16, little-endian) and status.
@@ -78,9 +137,26 @@ impl Groot2Publisher {
         Groot2Publisher::bind(tree, ("0.0.0.0", port))
     }
 
-    /// Serves `tree` on `address` (its port, and the next one for the PUB socket); port 0
-    /// picks a free pair.
+    /// Serves `tree` on `address` (its port, and the next one for the PUB socket; bind
+    /// `127.0.0.1` to serve this machine only); port 0 picks a free pair.
     pub fn bind<C>(tree: &Tree<C>, address: impl ToSocketAddrs) -> Result<Self, Error> {
+        Groot2Publisher::bind_with(tree, address, Groot2Options::default())
+    }
+
+    /// [`Groot2Publisher::bind`] with `options`.
+    pub fn bind_with<C>(
+        tree: &Tree<C>,
+        address: impl ToSocketAddrs,
+        options: Groot2Options,
+    ) -> Result<Self, Error> {
+        if options.max_clients == 0
+            || options.idle_timeout.is_zero()
+            || options.handshake_timeout.is_zero()
+        {
+            return Err(Error::Monitor(
+                "Groot2Options: max_clients and both timeouts must be positive".into(),
+            ));
+        }
         let address = address
             .to_socket_addrs()
             .map_err(|e| io_error("address", e))?
@@ -100,6 +176,7 @@ impl Groot2Publisher {
         }
         let statuses = (0..tree.len()).flat_map(|i| record(i, 0)).collect();
         let shared = Arc::new(Shared {
+            options,
             xml: tree_xml(tree),
             uuid: uuid(),
             statuses: Mutex::new(statuses),
@@ -227,71 +304,99 @@ fn bind_pair(address: SocketAddr) -> Result<(TcpListener, TcpListener), Error> {
     Err(Error::Monitor("no free pair of consecutive ports".into()))
 }
 
-type Serve = fn(&mut TcpStream, &Shared) -> io::Result<()>;
+type Serve = fn(&mut TcpStream, &Shared, &Client) -> io::Result<()>;
 
 fn spawn_listener(listener: TcpListener, shared: Arc<Shared>, serve: Serve) -> JoinHandle<()> {
     std::thread::spawn(move || {
         if listener.set_nonblocking(true).is_err() {
             return;
         }
-        let active = Arc::new(AtomicUsize::new(0));
-        let mut clients: Vec<JoinHandle<()>> = Vec::new();
+        let mut clients: Vec<(Arc<Client>, JoinHandle<()>)> = Vec::new();
         while !shared.stop.load(Ordering::Relaxed) {
-            clients.retain(|c| !c.is_finished());
-            match listener.accept() {
-                Ok((mut stream, _)) if active.load(Ordering::Relaxed) < MAX_CLIENTS => {
-                    let (shared, active) = (shared.clone(), active.clone());
-                    active.fetch_add(1, Ordering::Relaxed);
-                    clients.push(std::thread::spawn(move || {
-                        let _ = stream
-                            .set_nonblocking(false)
-                            .and_then(|_| stream.set_read_timeout(Some(POLL)))
-                            .and_then(|_| stream.set_write_timeout(Some(Duration::from_secs(2))))
-                            .and_then(|_| serve(&mut stream, &shared));
-                        active.fetch_sub(1, Ordering::Relaxed);
-                    }));
+            clients.retain(|(_, t)| !t.is_finished());
+            let (mut stream, _) = match listener.accept() {
+                Ok(accepted) => accepted,
+                Err(_) => {
+                    std::thread::sleep(POLL);
+                    continue;
                 }
-                Ok(_) => {} // too many clients: dropped
-                Err(e) if e.kind() == io::ErrorKind::WouldBlock => std::thread::sleep(POLL),
-                Err(_) => std::thread::sleep(POLL),
+            };
+            let serving: Vec<&Arc<Client>> = clients
+                .iter()
+                .map(|(c, _)| c)
+                .filter(|c| !c.give_way.load(Ordering::Relaxed))
+                .collect();
+            if serving.len() >= shared.options.max_clients {
+                // Full: the client silent longest gives way, if silent long enough; else
+                // every client is active and the newcomer is dropped.
+                match serving.into_iter().max_by_key(|c| c.idle_for()) {
+                    Some(c) if c.idle_for() >= GIVE_WAY_AFTER => {
+                        c.give_way.store(true, Ordering::Relaxed)
+                    }
+                    _ => continue,
+                }
             }
+            let client = Arc::new(Client {
+                last_active: Mutex::new(Instant::now()),
+                give_way: AtomicBool::new(false),
+            });
+            let (shared, mine) = (shared.clone(), client.clone());
+            let thread = std::thread::spawn(move || {
+                let _ = stream
+                    .set_nonblocking(false)
+                    .and_then(|_| stream.set_read_timeout(Some(POLL)))
+                    .and_then(|_| stream.set_write_timeout(Some(Duration::from_secs(2))))
+                    .and_then(|_| serve(&mut stream, &shared, &mine));
+            });
+            clients.push((client, thread));
         }
-        for c in clients {
-            let _ = c.join();
+        for (_, t) in clients {
+            let _ = t.join();
         }
     })
 }
 
-/// Reads until a whole message arrives, giving up when the publisher stops.
-fn next_message(stream: &mut TcpStream, shared: &Shared) -> io::Result<Vec<Vec<u8>>> {
-    loop {
-        match zmtp::read_message(&mut StopAware { stream, shared }) {
-            Err(e)
-                if matches!(
-                    e.kind(),
-                    io::ErrorKind::WouldBlock | io::ErrorKind::TimedOut
-                ) =>
-            {
-                // A timeout before the first byte of a message: just keep waiting.
-                continue;
-            }
-            other => return other,
-        }
-    }
+/// Reads until a whole message arrives, giving up when the publisher stops, the client
+/// must give way, or `deadline` passes.
+fn next_message(
+    stream: &mut TcpStream,
+    shared: &Shared,
+    client: &Client,
+    deadline: Option<Instant>,
+) -> io::Result<Vec<Vec<u8>>> {
+    let message = zmtp::read_message(&mut Bounded {
+        stream,
+        shared,
+        client,
+        deadline,
+    })?;
+    client.touch();
+    Ok(message)
 }
 
-/// A stream whose reads retry timeouts until the publisher stops (so a message that
-/// arrives in pieces is not cut).
-struct StopAware<'a> {
+/// A stream whose reads retry timeouts (so that a message arriving in pieces is not cut)
+/// until the publisher stops, the client must give way, or the deadline passes.
+struct Bounded<'a> {
     stream: &'a mut TcpStream,
     shared: &'a Shared,
+    client: &'a Client,
+    deadline: Option<Instant>,
 }
 
-impl io::Read for StopAware<'_> {
+impl io::Read for Bounded<'_> {
     fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
         loop {
-            if self.shared.stop.load(Ordering::Relaxed) {
-                return Err(io::Error::new(io::ErrorKind::ConnectionAborted, "stopped"));
+            let why = if self.shared.stop.load(Ordering::Relaxed) {
+                Some("publisher stopped")
+            } else if self.client.give_way.load(Ordering::Relaxed) {
+                Some("gave way to a newcomer")
+            } else if self.deadline.is_some_and(|d| Instant::now() >= d) {
+                Some("deadline passed")
+            } else {
+                None
+            };
+            if let Some(why) = why {
+                return Err(io::Error::new(io::ErrorKind::ConnectionAborted, why));
             }
             match self.stream.read(buf) {
                 Err(e)
@@ -305,7 +410,7 @@ impl io::Read for StopAware<'_> {
     }
 }
 
-impl io::Write for StopAware<'_> {
+impl io::Write for Bounded<'_> {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
         self.stream.write(buf)
     }
@@ -314,17 +419,41 @@ impl io::Write for StopAware<'_> {
     }
 }
 
+/// The ZMTP handshake, within the handshake timeout.
+fn handshake(
+    stream: &mut TcpStream,
+    shared: &Shared,
+    client: &Client,
+    ours: &str,
+    theirs: &[&str],
+) -> io::Result<()> {
+    let deadline = Some(Instant::now() + shared.options.handshake_timeout);
+    zmtp::handshake(
+        &mut Bounded {
+            stream,
+            shared,
+            client,
+            deadline,
+        },
+        ours,
+        theirs,
+    )?;
+    client.touch();
+    Ok(())
+}
+
 /// The REP socket: one reply per request, the REQ envelope (frames up to the empty
 /// delimiter) echoed first.
-fn serve_requests(stream: &mut TcpStream, shared: &Shared) -> io::Result<()> {
-    zmtp::handshake(&mut StopAware { stream, shared }, "REP", &["REQ", "DEALER"])?;
+fn serve_requests(stream: &mut TcpStream, shared: &Shared, client: &Client) -> io::Result<()> {
+    handshake(stream, shared, client, "REP", &["REQ", "DEALER"])?;
     shared.clients.fetch_add(1, Ordering::Relaxed);
     // Statuses are only copied while a client is connected: the first request waits for
     // the next update (one tick), so that a new client does not see stale ones. (Wall-clock
     // time here paces the monitor's reply only; it never reaches the tree or its results.)
     let connected_at = shared.updates.load(Ordering::Acquire);
     let result = (|| loop {
-        let frames = next_message(stream, shared)?;
+        let idle = Some(Instant::now() + shared.options.idle_timeout);
+        let frames = next_message(stream, shared, client, idle)?;
         let split = frames
             .iter()
             .position(|f| f.is_empty())
@@ -348,10 +477,10 @@ fn serve_requests(stream: &mut TcpStream, shared: &Shared) -> io::Result<()> {
 }
 
 /// The PUB socket: after the handshake, subscriptions are read and ignored.
-fn serve_subscriber(stream: &mut TcpStream, shared: &Shared) -> io::Result<()> {
-    zmtp::handshake(&mut StopAware { stream, shared }, "PUB", &["SUB", "XSUB"])?;
+fn serve_subscriber(stream: &mut TcpStream, shared: &Shared, client: &Client) -> io::Result<()> {
+    handshake(stream, shared, client, "PUB", &["SUB", "XSUB"])?;
     loop {
-        next_message(stream, shared)?;
+        next_message(stream, shared, client, None)?;
     }
 }
 

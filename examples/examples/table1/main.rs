@@ -254,7 +254,9 @@ fn read_driven(path: &str) -> Result<Vec<DrivenRun>, String> {
     let text = push_mechanics::read_user_text(path.as_ref(), push_mechanics::MAX_DATA_BYTES, None)
         .map_err(|e| e.to_string())?;
     if text.lines().next() != Some(DRIVEN_HEADER) {
-        return Err(format!("{path}: not a driving-mode CSV (its first line is not the header)"));
+        return Err(format!(
+            "{path}: not a driving-mode CSV (its first line is not the header)"
+        ));
     }
     let mut runs = Vec::new();
     for (i, line) in text.lines().enumerate().skip(1) {

@@ -328,7 +328,9 @@ pub fn read_csv(path: &str) -> Result<Vec<Check>, String> {
         .map_err(|e| e.to_string())?;
     // A shard is recognised by its header: anything else is not one, even if it has no rows.
     if text.lines().next() != Some(CSV_HEADER) {
-        return Err(format!("{path}: not a table1 checks CSV (its first line is not the header)"));
+        return Err(format!(
+            "{path}: not a table1 checks CSV (its first line is not the header)"
+        ));
     }
     let mut out = Vec::new();
     for (i, line) in text.lines().enumerate().skip(1) {
