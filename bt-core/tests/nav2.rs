@@ -94,13 +94,13 @@ fn recovery_node_alternates_and_counts_retries() {
     expect(
         &run(&mut tree, 5),
         &[
-            // The first failure hands over to the recovery on the next tick.
-            ("R", "nav"),
+            // The failure hands over to the recovery in the same tick.
+            ("R", "nav clear"),
             ("R", "clear"),
-            ("R", "clear"),
-            // After one recovery the action is tried again; it fails: no retries left.
-            ("F", "nav"),
-            // A new run starts afresh.
+            // The recovery succeeds: the action is retried at once, fails, no retries left.
+            ("F", "clear nav"),
+            // A new run starts afresh, with its one recovery, all in one tick.
+            ("F", "nav clear nav"),
             ("S", "nav"),
         ],
     );
@@ -115,9 +115,17 @@ fn recovery_node_succeeds_when_the_action_does_after_recovering() {
         vec![leaf("nav", "FRRS"), leaf("clear", "SSSS")],
     ))
     .unwrap();
+    // Within one tick the action fails, the recovery succeeds and the action is retried,
+    // six times over (the action fails throughout tick 0); a new run then succeeds.
+    let six = "nav clear ".repeat(6) + "nav";
     expect(
         &run(&mut tree, 4),
-        &[("R", "nav"), ("R", "clear"), ("R", "nav"), ("S", "nav")],
+        &[
+            ("F", six.as_str()),
+            ("R", "nav"),
+            ("R", "nav"),
+            ("S", "nav"),
+        ],
     );
 }
 
@@ -208,9 +216,9 @@ fn speed_controller_rate_follows_the_speed() {
         }
         clock.advance(Duration::from_millis(100));
     }
-    // First period at the mean rate (1/0.55 Hz = 1.82 s), then 1 Hz at full speed until
-    // t = 10 s, then 0.1 Hz when stopped.
-    assert_eq!(&at[..4], &[0, 19, 29, 39]);
+    // First period at max_rate (1 s, as Nav2 main), then 1 Hz at full speed until t = 10 s,
+    // then 0.1 Hz when stopped; the timer restarts each time the period elapses.
+    assert_eq!(&at[..4], &[0, 10, 20, 30]);
     let stopped: Vec<_> = at.iter().filter(|&&t| t > 110).collect();
     let gaps: Vec<_> = stopped.windows(2).map(|w| w[1] - w[0]).collect();
     assert!(gaps.iter().all(|&g| g == 100), "{at:?}");

@@ -160,9 +160,21 @@ impl RosMapMeta {
             let line = e.location().map(|l| l.line() as usize);
             meta_error(file, line, e.without_snippet())
         })?;
+        // The line a field is written on, for errors found after parsing.
+        let line_of = |key: &str| {
+            text.lines()
+                .position(|l| {
+                    l.split(['{', ',']).any(|part| {
+                        let part = part.trim_start();
+                        part.strip_prefix(key)
+                            .is_some_and(|rest| rest.trim_start().starts_with(':'))
+                    })
+                })
+                .map(|i| i + 1)
+        };
         let image = PathBuf::from(&raw.image);
         if image.as_os_str().is_empty() {
-            return Err(meta_error(file, None, "field `image` is empty"));
+            return Err(meta_error(file, line_of("image"), "field `image` is empty"));
         }
         let finite = |key: &str, v: f64| {
             if v.is_finite() {
@@ -170,7 +182,7 @@ impl RosMapMeta {
             } else {
                 Err(meta_error(
                     file,
-                    None,
+                    line_of(key),
                     format!("field `{key}`: {v} is not a finite number"),
                 ))
             }
@@ -179,7 +191,7 @@ impl RosMapMeta {
         if !(resolution > 0.0 && resolution <= 100.0) {
             return Err(meta_error(
                 file,
-                None,
+                line_of("resolution"),
                 format!("field `resolution`: {resolution} is not in (0, 100] m"),
             ));
         }
@@ -188,7 +200,7 @@ impl RosMapMeta {
             _ => {
                 return Err(meta_error(
                     file,
-                    None,
+                    line_of("origin"),
                     "field `origin`: not three finite numbers [x, y, yaw]",
                 ))
             }
@@ -196,7 +208,7 @@ impl RosMapMeta {
         if origin[2] != 0.0 {
             return Err(meta_error(
                 file,
-                None,
+                line_of("origin"),
                 format!(
                     "field `origin`: a rotated map (yaw {}) is not supported",
                     origin[2]
@@ -209,7 +221,7 @@ impl RosMapMeta {
             Flag::Int(v) => {
                 return Err(meta_error(
                     file,
-                    None,
+                    line_of("negate"),
                     format!("field `negate`: `{v}` is not 0 or 1"),
                 ))
             }
@@ -222,7 +234,7 @@ impl RosMapMeta {
         {
             return Err(meta_error(
                 file,
-                None,
+                line_of("free_thresh"),
                 format!("fields `free_thresh` {free_thresh} and `occupied_thresh` {occupied_thresh}: need 0 ≤ free ≤ occupied ≤ 1"),
             ));
         }
@@ -233,7 +245,7 @@ impl RosMapMeta {
             Some(v) => {
                 return Err(meta_error(
                     file,
-                    None,
+                    line_of("mode"),
                     format!("field `mode`: `{v}` is not trinary, scale or raw"),
                 ))
             }

@@ -1,6 +1,9 @@
 //! Nav2's gating decorators: the child is ticked the first time through, whenever its
 //! trigger fires (a period elapsed, a distance travelled), and on every tick while it
-//! runs; between triggers the decorator runs without ticking it.
+//! runs; between triggers the decorator runs without ticking it. A child that completes
+//! is made idle at once (BehaviorTree.CPP 4's `DecoratorNode` resets a completed child),
+//! so that the next trigger runs it afresh: a stateful action (a BT.CPP `StatefulAction`,
+//! a registered action) is started again, not answered with its held status.
 
 use crate::{Children, ControlNode, Status};
 use std::ops::RangeInclusive;
@@ -12,12 +15,16 @@ fn starting<C>(children: &Children<'_, C>) -> bool {
 }
 
 /// Ticks the child if `due` or running, else keeps running; also says whether the child
-/// succeeded.
+/// succeeded. A completed child is made idle.
 fn gate<C>(due: bool, ctx: &mut C, children: &mut Children<'_, C>) -> (Status, bool) {
     if !(due || children.status(0) == Some(Status::Running)) {
         return (Status::Running, false);
     }
-    match children.tick(0, ctx) {
+    let status = children.tick(0, ctx);
+    if status != Status::Running {
+        children.halt(0, ctx);
+    }
+    match status {
         Status::Running => (Status::Running, false),
         Status::Success => (Status::Success, true),
         _ => (Status::Failure, false),
@@ -159,8 +166,11 @@ pub type SpeedFn<C> = Box<dyn Fn(&C) -> f64 + Send>;
 
 /// Nav2 `SpeedController`: a [`RateController`] whose rate follows the robot's speed,
 /// linearly from `min_rate` at `min_speed` to `max_rate` at `max_speed` (clamped; below
-/// `min_speed` it is `min_rate`). The first period is at the mean rate; the period is
-/// re-read from the speed each time it elapses.
+/// `min_speed` it is `min_rate`). As in Nav2 (`speed_controller.cpp`,
+/// ros-navigation/navigation2@a852208): the first period is at `max_rate`; each time the
+/// period elapses it is re-read from the speed and the timer restarts (not on the child's
+/// success). Nav2 also restarts when the blackboard's `goal` or `goals` change; here the
+/// decorator has no goal, so restart it by halting it.
 pub struct SpeedController<C> {
     rates: [f64; 2],
     speeds: [f64; 2],
@@ -178,7 +188,7 @@ impl<C> SpeedController<C> {
             rates,
             speeds,
             speed,
-            period: 2.0 / (rates[0] + rates[1]),
+            period: 1.0 / rates[1],
             start: Duration::ZERO,
             first: true,
         }
@@ -198,21 +208,20 @@ impl<C> ControlNode<C> for SpeedController<C> {
     fn tick(&mut self, ctx: &mut C, children: &mut Children<'_, C>) -> Status {
         let now = children.now();
         if starting(children) {
-            self.period = 2.0 / (self.rates[0] + self.rates[1]);
+            self.period = 1.0 / self.rates[1];
             self.start = now;
             self.first = true;
         }
         let elapsed = now.saturating_sub(self.start).as_secs_f64();
         let expired = elapsed >= self.period;
         let due = std::mem::take(&mut self.first) || expired;
-        if expired && (due || children.status(0) == Some(Status::Running)) {
+        if expired {
+            // Nav2 re-reads the period and restarts the timer whenever it has elapsed
+            // (the child is then due, so this is always a tick of the child).
             self.period = self.period_at((self.speed)(ctx));
-        }
-        let (status, succeeded) = gate(due, ctx, children);
-        if succeeded {
             self.start = now;
         }
-        status
+        gate(due, ctx, children).0
     }
     fn child_count(&self) -> RangeInclusive<usize> {
         1..=1

@@ -1,11 +1,13 @@
 use crate::{Children, ControlNode, Status};
 
-/// Nav2 `RecoveryNode number_of_retries=N` (two children: an action, its recovery):
-/// ticks the first child; if it fails and fewer than N recoveries have been made, the
-/// second child (the recovery) is ticked from the next tick until it completes: on
-/// success the first child is tried again, on failure the node fails. It succeeds when
-/// the first child does, and fails when the first child fails after N recoveries.
-/// A skipped first child skips the node; a skipped recovery fails it (not counted).
+/// Nav2 `RecoveryNode number_of_retries=N` (two children: an action, its recovery), as
+/// Nav2 humble through main run it (`recovery_node.cpp`; its unit tests at
+/// ros-navigation/navigation2@4074d04 are transcribed in `tests/nav2_upstream.rs`): ticks
+/// the action; when it fails and fewer than N recoveries have been made, the recovery is
+/// ticked **in the same tick**, and when the recovery succeeds the action is retried, again
+/// in the same tick. The node succeeds when the action does, and fails when the action
+/// fails after N recoveries or the recovery fails. A skipped action skips the node; a
+/// skipped recovery fails it (not counted as a retry).
 #[derive(Debug)]
 pub struct RecoveryNode {
     retries: u32,
@@ -38,37 +40,32 @@ impl Default for RecoveryNode {
 
 impl<C> ControlNode<C> for RecoveryNode {
     fn tick(&mut self, ctx: &mut C, children: &mut Children<'_, C>) -> Status {
-        let status = children.tick(self.current, ctx);
-        if self.current == 0 {
-            match status {
-                Status::Running => Status::Running,
-                Status::Failure if self.retry_count < self.retries => {
+        loop {
+            let status = children.tick(self.current, ctx);
+            match (self.current, status) {
+                (_, Status::Running) => return Status::Running,
+                (0, Status::Failure) if self.retry_count < self.retries => {
                     children.halt(0, ctx);
                     self.current = 1;
-                    Status::Running
                 }
-                done => {
+                (0, done) => {
                     self.reset(ctx, children);
-                    done
+                    return done;
                 }
-            }
-        } else {
-            match status {
-                Status::Running => Status::Running,
-                Status::Skipped => {
-                    self.current = 0;
-                    children.halt(1, ctx);
-                    Status::Failure
-                }
-                Status::Success => {
+                (_, Status::Success) => {
                     children.halt(1, ctx);
                     self.retry_count += 1;
                     self.current = 0;
-                    Status::Running
                 }
-                Status::Failure => {
+                (_, Status::Skipped) => {
+                    // No recovery is possible: fail, keeping the count of real retries.
+                    self.current = 0;
+                    children.halt(1, ctx);
+                    return Status::Failure;
+                }
+                (_, Status::Failure) => {
                     self.reset(ctx, children);
-                    Status::Failure
+                    return Status::Failure;
                 }
             }
         }

@@ -119,11 +119,10 @@ impl Scenario {
                 let (_, object) = sim.true_poses();
                 progress(t, report.active, (object.position() - goal).norm());
             }
-            if let Some(status) = coordinator.finished() {
-                let success = status == bt_core::Status::Success;
-                let reason = if success {
-                    "object at target".to_string()
-                } else {
+            let verdict = match coordinator.finished() {
+                Some(bt_core::Status::Success) => Some((true, "object at target".to_string())),
+                Some(_) => Some((
+                    false,
                     log.events()
                         .iter()
                         .rev()
@@ -133,23 +132,18 @@ impl Scenario {
                             }
                             _ => None,
                         })
-                        .unwrap_or_else(|| "the tree failed".into())
-                };
+                        .unwrap_or_else(|| "the tree failed".into()),
+                )),
+                None if t > self.time_limit => Some((
+                    false,
+                    format!("time limit of {} s reached", self.time_limit),
+                )),
+                None => None,
+            };
+            if let Some((success, reason)) = verdict {
                 return Ok(Episode {
                     success,
                     reason,
-                    time: t,
-                    collisions: sim.collisions(),
-                    collision_log: sim.collision_log(),
-                    log,
-                    world: coordinator.world().clone(),
-                    final_object: sim.true_poses().1,
-                });
-            }
-            if t > self.time_limit {
-                return Ok(Episode {
-                    success: false,
-                    reason: format!("time limit of {} s reached", self.time_limit),
                     time: t,
                     collisions: sim.collisions(),
                     collision_log: sim.collision_log(),
