@@ -116,6 +116,22 @@ fn settings_the_scenario_sets_itself_are_refused_in_its_coordinator_section() {
         assert!(e.contains("is set by the scenario"), "{bad}: {e}");
     }
     assert!(Scenario::from_yaml("coordinator:\n  planner:\n    seed: 7\n").is_err());
+    // Settings that would be read by nothing are refused too: RRT*'s with the grid guide,
+    // bounds and obstacles beside a map or grid.
+    for ignored in [
+        r#"{"coordinator": {"planner": {"iterations": 4000}}}"#,
+        r#"{"coordinator": {"planner": {"step": 0.4, "goal_bias": 0.1}}}"#,
+        r#"{"grid": {"rows": ["..", ".."], "resolution": 1, "origin": [0, 0]}, "bounds": [0, 0, 2, 2]}"#,
+        r#"{"map": "m.yaml", "obstacles": []}"#,
+        r#"{"map": "m.yaml", "grid": {"rows": [".."], "resolution": 1, "origin": [0, 0]}}"#,
+    ] {
+        assert!(Scenario::from_json(ignored).is_err(), "{ignored}");
+    }
+    let rrt = Scenario::from_json(
+        r#"{"coordinator": {"planner": {"guide": "rrt_star", "iterations": 4000}}}"#,
+    )
+    .unwrap();
+    assert_eq!(rrt.coordinator_config().unwrap().planner.iterations, 4000);
     // What it does not set is taken.
     let s = Scenario::from_json(r#"{"coordinator": {"planner": {"clearance": 0.1}}}"#).unwrap();
     assert_eq!(s.coordinator_config().unwrap().planner.clearance, 0.1);

@@ -228,12 +228,20 @@ const SET_BY_THE_SCENARIO: [(&str, &str); 3] = [
     ("planning", "— (simulation always plans deterministically)"),
 ];
 
-/// The `coordinator` section as written, to refuse the settings the scenario sets.
+/// What the file wrote, as written: to refuse settings that would be overwritten or
+/// ignored (a default cannot tell whether a field was given).
 #[derive(Deserialize)]
 struct Section {
     #[serde(default)]
     coordinator: serde_json::Map<String, serde_json::Value>,
+    #[serde(default)]
+    bounds: Option<serde::de::IgnoredAny>,
+    #[serde(default)]
+    obstacles: Option<serde::de::IgnoredAny>,
 }
+
+/// RRT*'s settings, read only when the guide is RRT*.
+const RRT_STAR_ONLY: [&str; 4] = ["iterations", "step", "rewire_radius", "goal_bias"];
 
 impl Scenario {
     /// Reads a scenario file: YAML if its name ends in `.yaml` or `.yml`, else JSON
@@ -297,9 +305,33 @@ impl Scenario {
                 )));
             }
         }
-        if given.get("planner").and_then(|p| p.get("seed")).is_some() {
+        let planner = given.get("planner").and_then(|p| p.as_object());
+        if planner.is_some_and(|p| p.contains_key("seed")) {
             return Err(Error::Config(
                 "scenario: coordinator.planner.seed is set by the scenario (use seed)".into(),
+            ));
+        }
+        // Settings that would be accepted and then ignored are refused.
+        let rrt_star = self.coordinator.planner.guide == push_planner::PathGuide::RrtStar;
+        if let Some(field) = RRT_STAR_ONLY
+            .iter()
+            .find(|f| !rrt_star && planner.is_some_and(|p| p.contains_key(**f)))
+        {
+            return Err(Error::Config(format!(
+                "scenario: coordinator.planner.{field} is read by RRT* only, and the guide is the clearance grid (set guide: rrt_star)"
+            )));
+        }
+        if self.map.is_some() && self.grid.is_some() {
+            return Err(Error::Config(
+                "scenario: give the arena once (map or grid)".into(),
+            ));
+        }
+        if (self.map.is_some() || self.grid.is_some())
+            && (section.bounds.is_some() || section.obstacles.is_some())
+        {
+            return Err(Error::Config(
+                "scenario: bounds and obstacles come from the map or grid; give one or the other"
+                    .into(),
             ));
         }
         let objects = [
