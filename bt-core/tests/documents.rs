@@ -83,6 +83,57 @@ fn includes_are_read_relative_to_the_including_file() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
+/// BT.CPP's `registerBehaviorTreeFromText` more than once (what BT.CPP 4.10's examples
+/// t06 and t11 need): SubTrees resolve across the registered documents, from a later load
+/// too, and a repeated ID is refused with its place, leaving the registry as it was.
+#[test]
+fn several_documents_register_and_resolve_across_each_other() {
+    let mut r = registry();
+    r.register_trees(
+        r#"<root BTCPP_format="4">
+  <BehaviorTree ID="Recover"><Done/></BehaviorTree>
+</root>"#,
+    )
+    .unwrap();
+    r.register_trees(
+        r#"<root BTCPP_format="4" main_tree_to_execute="Mission">
+  <BehaviorTree ID="Mission"><Fallback><Fail/><SubTree ID="Recover"/></Fallback></BehaviorTree>
+  <BehaviorTree ID="Idle"><Fail/></BehaviorTree>
+</root>"#,
+    )
+    .unwrap();
+    assert_eq!(r.registered_trees(), ["Idle", "Mission", "Recover"]);
+    let mut bb = Blackboard::new();
+    let mut mission = bt_core::Tree::new(r.load_registered("Mission").unwrap()).unwrap();
+    assert_eq!(mission.tick(&mut bb), Status::Success);
+    // A later document's only tree is its main one, and may use the registered ones.
+    let text = r#"<root BTCPP_format="4"><BehaviorTree ID="Main"><SubTree ID="Mission"/></BehaviorTree></root>"#;
+    assert_eq!(r.load_tree(text).unwrap().tick(&mut bb), Status::Success);
+    // A repeated ID: refused, with the line it is on; the registry is unchanged.
+    let e = r
+        .register_trees("<root BTCPP_format=\"4\">\n  <BehaviorTree ID=\"Idle\"><Done/></BehaviorTree>\n</root>")
+        .err()
+        .unwrap();
+    match e {
+        Error::InvalidXml { line, message, .. } => {
+            assert!(
+                message.contains("two BehaviorTrees with ID \"Idle\""),
+                "{message}"
+            );
+            assert!(line >= 2, "{line}");
+        }
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(r.registered_trees(), ["Idle", "Mission", "Recover"]);
+    assert!(r.load_registered("Nowhere").is_err());
+    assert!(registry().load_registered("Mission").is_err());
+    // A text cannot include; a malformed one is refused.
+    assert!(r
+        .register_trees(r#"<root BTCPP_format="4"><include path="x.xml"/></root>"#)
+        .is_err());
+    assert!(r.register_trees("<root><BehaviorTree").is_err());
+}
+
 /// Files a user names are read through a limit: devices and FIFOs are refused without
 /// being read (`/dev/zero` reports a length of 0 and never ends; opening a FIFO blocks),
 /// a text past `MAX_XML_BYTES` is refused before it is parsed, and an include root holds.

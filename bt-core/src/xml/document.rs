@@ -243,15 +243,17 @@ pub(crate) struct Document<'i> {
 }
 
 impl<'i> Document<'i> {
-    /// Parses the texts; `allow_includes` is false for a document given as text, whose
-    /// includes cannot be resolved.
-    pub(crate) fn parse(texts: &'i [String], allow_includes: bool) -> Result<Self, Error> {
+    /// Parses the texts (the main one first); `main_is_text` when the main one was given as
+    /// text, whose includes cannot be resolved (the others are registered documents, whose
+    /// includes were resolved, or refused, when they were registered).
+    pub(crate) fn parse(texts: &'i [String], main_is_text: bool) -> Result<Self, Error> {
         let docs = texts
             .iter()
             .map(|t| parse(t))
             .collect::<Result<Vec<_>, _>>()?;
         let mut trees = HashMap::new();
-        let mut unnamed = 0;
+        // Per document: trees, and those without an ID.
+        let mut counts = vec![(0usize, 0usize); docs.len()];
         for (d, doc) in docs.iter().enumerate() {
             let root = doc.root_element();
             if root.tag_name().name() != "root" {
@@ -271,7 +273,7 @@ impl<'i> Document<'i> {
                     ));
                 }
             }
-            if !allow_includes {
+            if main_is_text && d == 0 {
                 if let Some(inc) = includes(doc).next() {
                     return Err(invalid(inc, "<include> is resolved by Registry::load_file, not in a document given as text".into()));
                 }
@@ -280,10 +282,11 @@ impl<'i> Document<'i> {
                 .children()
                 .filter(|n| n.is_element() && n.tag_name().name() == "BehaviorTree")
             {
+                counts[d].0 += 1;
                 let id = match t.attribute("ID") {
                     Some(id) => id.to_string(),
                     None => {
-                        unnamed += 1;
+                        counts[d].1 += 1;
                         String::new()
                     }
                 };
@@ -293,9 +296,12 @@ impl<'i> Document<'i> {
             }
         }
         let root = docs[0].root_element();
-        if unnamed > 0 && trees.len() > 1 {
+        if let Some(d) = counts
+            .iter()
+            .position(|&(all, unnamed)| unnamed > 0 && all > 1)
+        {
             return Err(invalid(
-                root,
+                docs[d].root_element(),
                 "a <BehaviorTree> without an ID among several".into(),
             ));
         }
@@ -307,7 +313,11 @@ impl<'i> Document<'i> {
                 ));
             }
             Some(id) => Some(id.to_string()),
-            None if trees.len() == 1 => trees.keys().next().cloned(),
+            // The main document's only tree (registered documents may hold others).
+            None if counts[0].0 == 1 => trees
+                .iter()
+                .find(|(_, &(d, _))| d == 0)
+                .map(|(id, _)| id.clone()),
             None => None,
         };
         Ok(Document { docs, trees, main })
