@@ -54,9 +54,9 @@ pub struct Registry<C> {
     /// Set when `C` has a blackboard: ports, remapping and scripts are then available.
     access: Option<Access<C>>,
     /// A folder every loaded file and include must resolve under ([`Registry::include_root`]).
-    root: Option<std::path::PathBuf>,
+    pub(super) root: Option<std::path::PathBuf>,
     /// Documents registered for later loads ([`Registry::register_trees`]), lenient-escaped.
-    documents: Vec<String>,
+    pub(super) documents: Vec<String>,
 }
 
 impl<C> Default for Registry<C> {
@@ -269,77 +269,11 @@ impl<C: 'static> Registry<C> {
     }
 
     /// `xml` (checked and lenient-escaped) followed by the registered documents.
-    fn with_registered(&self, xml: &str) -> Result<Vec<String>, Error> {
+    pub(super) fn with_registered(&self, xml: &str) -> Result<Vec<String>, Error> {
         super::document::check_length(xml)?;
         let mut texts = vec![super::document::lenient(xml).into_owned()];
         texts.extend(self.documents.iter().cloned());
         Ok(texts)
-    }
-
-    /// BT.CPP's `registerBehaviorTreeFromText`: keeps the document's trees, so that later
-    /// loads may name them as SubTrees and [`Registry::load_registered`] may load them by
-    /// ID. Any number of documents may be registered; one whose text is malformed, has an
-    /// `<include>`, or repeats a tree ID already registered is refused (a typed error with
-    /// its line and column) and leaves the registry as it was.
-    ///
-    /// ```
-    /// use bt_core::{Registry, Status};
-    /// let mut registry = Registry::<()>::new();
-    /// registry.register_action_fn("Dock", |_: &mut ()| Status::Success);
-    /// registry.register_trees(r#"<root BTCPP_format="4">
-    ///   <BehaviorTree ID="Docking"><Dock/></BehaviorTree></root>"#)?;
-    /// registry.register_trees(r#"<root BTCPP_format="4">
-    ///   <BehaviorTree ID="Mission"><Sequence><SubTree ID="Docking"/></Sequence></BehaviorTree>
-    /// </root>"#)?;
-    /// let mut tree = bt_core::Tree::new(registry.load_registered("Mission")?)?;
-    /// assert_eq!(tree.tick(&mut ()), Status::Success);
-    /// assert_eq!(registry.registered_trees(), ["Docking", "Mission"]);
-    /// // The same ID twice is refused.
-    /// assert!(registry.register_trees(r#"<root BTCPP_format="4">
-    ///   <BehaviorTree ID="Docking"><Dock/></BehaviorTree></root>"#).is_err());
-    /// # Ok::<(), bt_core::Error>(())
-    /// ```
-    pub fn register_trees(&mut self, xml: &str) -> Result<&mut Self, Error> {
-        let texts = self.with_registered(xml)?;
-        Document::parse(&texts, true)?;
-        self.documents.extend(texts.into_iter().next());
-        Ok(self)
-    }
-
-    /// BT.CPP's `registerBehaviorTreeFromFile`: [`Registry::register_trees`] for a file and
-    /// the files it includes (read as [`Registry::load_file`] reads them).
-    pub fn register_trees_file(
-        &mut self,
-        path: impl AsRef<std::path::Path>,
-    ) -> Result<&mut Self, Error> {
-        let mut texts = super::document::read_with_includes(path.as_ref(), self.root.as_deref())?;
-        let added = texts.len();
-        texts.extend(self.documents.iter().cloned());
-        Document::parse(&texts, false)?;
-        texts.truncate(added);
-        self.documents.extend(texts);
-        Ok(self)
-    }
-
-    /// BT.CPP's `createTree(id)`: the registered tree `tree_id`, its SubTrees resolved
-    /// among every registered document.
-    pub fn load_registered(&self, tree_id: &str) -> Result<Node<C>, Error> {
-        if self.documents.is_empty() {
-            return Err(Error::InvalidXml {
-                line: 0,
-                column: 0,
-                message: format!("no document is registered, so no tree \"{tree_id}\""),
-            });
-        }
-        self.load_from(&Document::parse(&self.documents, false)?, Some(tree_id))
-    }
-
-    /// The IDs of the registered trees, sorted.
-    pub fn registered_trees(&self) -> Vec<String> {
-        match Document::parse(&self.documents, false) {
-            Ok(doc) => doc.ids().into_iter().map(str::to_string).collect(),
-            Err(_) => Vec::new(),
-        }
     }
 
     /// Loads a file, with the files its `<include path="…"/>` elements name (relative to
@@ -357,7 +291,11 @@ impl<C: 'static> Registry<C> {
         self.load_from(&Document::parse(&texts, false)?, tree_id)
     }
 
-    fn load_from(&self, doc: &Document<'_>, tree_id: Option<&str>) -> Result<Node<C>, Error> {
+    pub(super) fn load_from(
+        &self,
+        doc: &Document<'_>,
+        tree_id: Option<&str>,
+    ) -> Result<Node<C>, Error> {
         let main = match tree_id.map(str::to_string).or_else(|| doc.main.clone()) {
             Some(id) => id,
             None if doc.ids().is_empty() => {

@@ -41,6 +41,8 @@ mod load;
 #[cfg(feature = "xml")]
 mod ports;
 #[cfg(feature = "xml")]
+mod registered;
+#[cfg(feature = "xml")]
 pub use blackboard_nodes::PortMap;
 #[cfg(feature = "xml")]
 pub use load::Registry;

@@ -223,9 +223,9 @@ impl Default for Scenario {
 /// The coordinator settings a scenario sets itself, refused in its `coordinator` section
 /// (they would be overwritten): the field there, and the scenario's field that sets it.
 const SET_BY_THE_SCENARIO: [(&str, &str); 3] = [
-    ("mu_contact", "model_mu_contact"),
-    ("feasibility", "feasibility"),
-    ("planning", "— (simulation always plans deterministically)"),
+    ("mu_contact", "use model_mu_contact"),
+    ("feasibility", "use feasibility"),
+    ("planning", "simulation always plans deterministically"),
 ];
 
 /// What the file wrote, as written: to refuse settings that would be overwritten or
@@ -301,7 +301,7 @@ impl Scenario {
         for (field, instead) in SET_BY_THE_SCENARIO {
             if given.contains_key(field) {
                 return Err(Error::Config(format!(
-                    "scenario: coordinator.{field} is set by the scenario (use {instead})"
+                    "scenario: coordinator.{field} is set by the scenario ({instead})"
                 )));
             }
         }
