@@ -88,6 +88,28 @@ impl RepositionConfig {
         )
     }
 
+    /// Whether a robot (footprint `robot`) in full contact on `contact`'s side of the object
+    /// at `object` can back straight off to MoveAway!'s goal, keeping
+    /// [`GUARD_CLEARANCE`] all along (checked every `motion.check_step`): the planner's
+    /// promise that a side change can begin, as [`RepositionConfig::approach_pose`] is
+    /// its promise that it can end. (MoveAway! may find other ways out; this one it always
+    /// has.)
+    pub fn can_back_off(
+        &self,
+        contact: &SideContact,
+        object: Pose2,
+        world: &CollisionWorld,
+        robot: &Footprint,
+    ) -> bool {
+        let at_contact = contact.robot_pose(object);
+        let d = at_contact.distance(self.move_away_goal(at_contact, object));
+        let n = (d / self.motion.check_step).ceil().clamp(1.0, 1e5) as usize;
+        (0..=n).all(|k| {
+            let pose = backed_off(at_contact, d * k as f64 / n as f64);
+            world.separation(robot, pose, GUARD_CLEARANCE) >= GUARD_CLEARANCE
+        })
+    }
+
     /// The aligned pose behind `contact`'s side of the object at `object` from which the
     /// robot (footprint `robot`) drives straight into contact: the first share of the
     /// standoff whose straight approach is free and that leaves room to turn in place,
@@ -186,6 +208,28 @@ mod tests {
                 Some(d) => assert!((at.distance(p.unwrap()) - d).abs() < 1e-12, "{p:?}"),
                 None => assert!(p.is_none(), "{p:?}"),
             }
+        }
+    }
+
+    #[test]
+    fn a_robot_backs_off_only_where_the_way_back_is_free() {
+        let config = RepositionConfig::default();
+        let object = Pose2::new(0.0, 0.0, 0.0).unwrap();
+        // In contact at x = −0.08, the footprint reaching 0.105 m behind the axle: backing
+        // 0.22 m to MoveAway!'s goal (0.30 m from the object) needs the floor clear to
+        // x = −0.405, and 5 mm more.
+        for (wall, free) in [(-0.42, true), (-0.40, false)] {
+            let mut world = CollisionWorld::new(-5.0, -5.0, 5.0, 5.0).unwrap();
+            world
+                .add_obstacle(
+                    push_mechanics::ConvexPolygon::rectangle(-1.0, -1.0, wall, 1.0).unwrap(),
+                )
+                .unwrap();
+            assert_eq!(
+                config.can_back_off(&contact(), object, &world, &robot()),
+                free,
+                "wall at {wall}"
+            );
         }
     }
 

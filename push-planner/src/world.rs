@@ -1,7 +1,7 @@
 //! The collision world: convex obstacles in a bounded map, footprints, and their queries.
 
-use crate::clearance_field::ClearanceField;
-use crate::obstacle_grid::ObstacleGrid;
+use crate::index::clearance_field::ClearanceField;
+use crate::index::obstacle_grid::ObstacleGrid;
 use crate::Error;
 use parry2d_f64::math::{Pose as ParryPose, Vector as ParryVector};
 use parry2d_f64::shape::ConvexPolygon as ParryPolygon;

@@ -93,8 +93,10 @@ fn regression_a_box_5_cm_from_a_wall_is_pushed_along_it_off_the_bumpers_centre()
     // 5 cm from the corridor's floor or ceiling, or from the left block's face: centred on
     // the bumper, the robot sticks out 4.4 cm towards the wall past the box, so no push
     // along the wall keeps the gap; 4 cm off centre it sticks out 4 mm.
+    // (Without the lattice, whose pushes off the guide find other ways out.)
     let centred = planner(PlannerConfig {
         lateral_contact: 0.0,
+        lattice_reach: 0.0,
         ..PlannerConfig::default()
     });
     let p = planner(PlannerConfig::default());
@@ -138,17 +140,18 @@ fn an_escape_push_leads_to_a_plan_where_no_plan_leaves_the_start() {
         -0.12736555925519252,
     )
     .unwrap();
+    let joins_only = PlannerConfig {
+        lattice_reach: 0.0,
+        ..PlannerConfig::default()
+    };
     for seed in 1..=3 {
-        let p = planner(PlannerConfig {
-            seed,
-            ..PlannerConfig::default()
-        });
+        let p = planner(PlannerConfig { seed, ..joins_only });
         assert!(
             matches!(p.plan(start, TARGET), Err(Error::NoPlan(_))),
             "seed {seed}"
         );
     }
-    let p = planner(PlannerConfig::default());
+    let p = planner(joins_only);
     let plan = p.escape_push(start, TARGET).unwrap();
     // The escape is one push of at most 50 cm, then an ordinary plan to the target.
     let escape = &plan.actions[0].trajectory;
@@ -175,6 +178,34 @@ fn an_escape_push_leads_to_a_plan_where_no_plan_leaves_the_start() {
         object,
         &plan.actions[1]
     ));
+}
+
+#[test]
+fn regression_near_wall_seed_28_the_lattice_leaves_a_start_no_join_leaves() {
+    // The start of the escape test above: the joins along the guide leave it for no
+    // contact, the lattice's pushes (along the wall, then away) do, in one plan.
+    let start = Pose2::new(
+        -0.29517533917228506,
+        -0.7880157904787715,
+        -0.12736555925519252,
+    )
+    .unwrap();
+    let joins_only = planner(PlannerConfig {
+        lattice_reach: 0.0,
+        ..PlannerConfig::default()
+    });
+    assert!(matches!(
+        joins_only.plan(start, TARGET),
+        Err(Error::NoPlan(NoPlan::NoSideSequence {
+            reached_waypoint: 0,
+            ..
+        }))
+    ));
+    let p = planner(PlannerConfig::default());
+    let plan = p.plan(start, TARGET).unwrap();
+    let first = plan.actions[0].trajectory.samples()[0].state;
+    assert!((first.position() - start.position()).norm() < 1e-9);
+    assert_clear_to_target(&p, &plan, start);
 }
 
 #[test]

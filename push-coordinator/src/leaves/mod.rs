@@ -7,7 +7,7 @@ use crate::config::PlanningMode;
 use crate::events::CoordinatorEvent;
 use bt_core::{Action, Status};
 use push_mechanics::{normalize_angle, Pose2};
-use push_planner::{robot_path, ManipulationPlan, RobotGoal};
+use push_planner::{robot_path, ManipulationPlan, RobotGoal, GUARD_CLEARANCE};
 use std::sync::mpsc;
 use std::time::Duration;
 
@@ -362,8 +362,8 @@ fn robot_alone(bb: &Blackboard, goal: RobotGoal) -> Result<Vec<Pose2>, String> {
 
 /// MoveAway!: back off (or, where that is blocked, any free way) past the standoff. Where
 /// the lattice finds no way out (a robot parked closer to a wall than its cells), it backs
-/// straight off, as the paper's robot does, if that is free (checked every 1 cm); else the
-/// lattice's reason.
+/// straight off, as the paper's robot does, if that keeps the guard's clearance (or, nearer
+/// than that already, gets no closer; checked every 1 cm); else the lattice's reason.
 pub(crate) fn move_away_goals(bb: &Blackboard) -> Result<Vec<Pose2>, String> {
     let r = &bb.config.planner.reposition;
     let away = RobotGoal::AwayFrom {
@@ -375,6 +375,11 @@ pub(crate) fn move_away_goals(bb: &Blackboard) -> Result<Vec<Pose2>, String> {
         // At most standoff + margin away (MoveAway! runs only nearer than the standoff);
         // capped all the same, so that no pose can make this loop long.
         let steps = (bb.robot.distance(goal) / 0.01).ceil().clamp(1.0, 1000.0) as usize;
+        // Never within the guard's clearance of an obstacle, nor closer than the robot
+        // already is (regression: near-wall seed 180, a robot turned 0.13 rad towards a
+        // wall 3 mm off, backed into it).
+        let room = |p: Pose2| bb.world.separation(&bb.robot_footprint, p, GUARD_CLEARANCE);
+        let keep = room(bb.robot).min(GUARD_CLEARANCE);
         let free = (0..=steps).all(|k| {
             let f = k as f64 / steps as f64;
             let p = Pose2 {
@@ -382,7 +387,7 @@ pub(crate) fn move_away_goals(bb: &Blackboard) -> Result<Vec<Pose2>, String> {
                 y: bb.robot.y + (goal.y - bb.robot.y) * f,
                 theta: bb.robot.theta,
             };
-            !bb.world.collides(&bb.robot_footprint, p)
+            room(p) >= keep
         });
         if free {
             Ok(vec![goal])

@@ -85,6 +85,16 @@ pub struct PlannerConfig {
     pub extra_headings: usize,
     /// Spacing of the extra headings (rad).
     pub heading_spread: f64,
+    /// Length of one push of the search's lattice off the guide's path (m): 0.1. Where no
+    /// push along the guide's waypoints leaves a pose (a box set down beside a wall, whose
+    /// side the path's heading cannot take up), the search also takes pushes of this length,
+    /// straight or turning at the pushing radius, from wherever pushes end; poses closer
+    /// than half of it (and headings within half its turn) count as one.
+    pub lattice_step: f64,
+    /// Most lattice pushing from where the search left the guide's path (m): 1.0. Room
+    /// enough to push a box along a wall and turn it away at the pushing radius; it bounds
+    /// the lattice's share of the search to the neighbourhood of the poses no join leaves.
+    pub lattice_reach: f64,
     /// Most A* node expansions for one plan (the search's budget: a count, so that a
     /// seeded plan is the same on any machine under any load).
     pub max_expansions: usize,
@@ -125,6 +135,8 @@ impl Default for PlannerConfig {
             lookahead_waypoints: 5,
             extra_headings: 4,
             heading_spread: 0.35,
+            lattice_step: 0.1,
+            lattice_reach: 1.0,
             max_expansions: 200_000,
             deadline: None,
             seed: 1,
@@ -248,6 +260,16 @@ impl PlannerConfig {
                 },
                 "guide.clearance_grid.cells",
                 "must be in 1000..=4194304",
+            ),
+            (
+                c.lattice_step.is_finite() && (0.01..=10.0).contains(&c.lattice_step),
+                "lattice_step",
+                "must be in [0.01, 10] m",
+            ),
+            (
+                c.lattice_reach.is_finite() && (0.0..=100.0).contains(&c.lattice_reach),
+                "lattice_reach",
+                "must be in [0, 100] m",
             ),
             (
                 (1..=100_000_000).contains(&c.max_expansions),

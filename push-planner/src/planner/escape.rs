@@ -1,5 +1,6 @@
 //! Escape pushes: a short push out of a pose no plan leaves.
 
+use super::primitives::along_arc;
 use super::{ManipulationPlan, Planner, Target};
 use crate::{DubinsPath, Error, NoPlan};
 use push_mechanics::{normalize_angle, Pose2, ReferenceTrajectory};
@@ -50,22 +51,7 @@ impl Planner {
             let start = self.robot_at(object.position(), heading, s);
             for turn in [0.0, 1.0, -1.0] {
                 for length in [0.5, 0.4, 0.3, 0.2, 0.1] {
-                    // Along an arc of the pushing radius (or straight), in the robot's frame.
-                    let phi = turn * length / self.radius;
-                    let (ahead, aside) = if turn == 0.0 {
-                        (length, 0.0)
-                    } else {
-                        (
-                            self.radius * phi.abs().sin(),
-                            turn * self.radius * (1.0 - phi.cos()),
-                        )
-                    };
-                    let (sin, cos) = start.theta.sin_cos();
-                    let end = Pose2 {
-                        x: start.x + cos * ahead - sin * aside,
-                        y: start.y + sin * ahead + cos * aside,
-                        theta: normalize_angle(start.theta + phi),
-                    };
+                    let end = along_arc(start, self.radius, turn, length);
                     let Ok(path) = DubinsPath::shortest(start, end, self.radius) else {
                         continue;
                     };

@@ -3,14 +3,16 @@
 //! sides.
 //!
 //! One job per file: [`config`] the settings, [`plan`] what a plan is, [`guide`] the first
-//! layer, [`search`] the A* layer, [`sides`] whether a side can be taken up, [`escape`] the
+//! layer, [`primitives`] the ways of pushing, [`search`] the A* layer, [`sides`] whether a side can be taken up, [`escape`] the
 //! escape pushes, [`placement`] the final placement push, [`timing`] the timed references.
 
 mod config;
 mod escape;
 mod guide;
+mod layers;
 mod placement;
 mod plan;
+mod primitives;
 mod search;
 mod sides;
 mod timing;
@@ -20,12 +22,11 @@ pub use escape::MAX_ESCAPE_PLANS;
 pub use guide::{PathGuide, FINEST_GUIDE_CELL, MAX_GUIDE_CELLS, MAX_WAYPOINTS};
 pub use placement::{MAX_PLACEMENT_PLANS, PLACEMENT_LENGTHS};
 pub use plan::{ManipulationPlan, PushAction, Target};
+pub use primitives::{Primitive, SidePush};
 pub use timing::MAX_REFERENCE_SAMPLES;
 
-use crate::{Blocker, CollisionWorld, DubinsPath, Error, Footprint, NoPlan, Placement, Sampling};
-use push_mechanics::{
-    ObjectShape, Pose2, PusherGeometry, ReferenceTrajectory, SideContact, Vector2,
-};
+use crate::{CollisionWorld, DubinsPath, Error, Footprint, Placement, Sampling};
+use push_mechanics::{ObjectShape, Pose2, PusherGeometry, ReferenceTrajectory, SideContact};
 use std::time::{Duration, Instant};
 
 /// The two-layer planner of the paper's framework.
@@ -36,12 +37,15 @@ use std::time::{Duration, Instant};
 ///    map ([`PathGuide::ClearanceGrid`]: complete at its resolution, bounded by its cell
 ///    count, the same settings on any map), or the paper's RRT\* ([`PathGuide::RrtStar`],
 ///    seeded, within an iteration budget); the path is then shortcut.
-/// 2. **A\*** over (waypoint, contact): each edge is the robot's shortest Dubins path at
-///    the pushing radius between waypoint poses, checked for robot and object in contact; a
-///    change of contact costs a repositioning, allowed only where the robot alone has room
-///    to back off by the standoff, go round the object and approach the new side. The
-///    contacts are the sides centred on the bumper; where they give no plan, the search is
-///    run again with the sides also placed off centre ([`PlannerConfig::lateral_contact`]).
+/// 2. **A\*** over pushing states (object pose, contact): each edge is a
+///    [`Primitive`]'s motion, checked for robot and object in contact: a join (the
+///    shortest Dubins path at the pushing radius) to a waypoint pose ahead; a change of
+///    contact costs a repositioning, allowed only where the robot alone has room to back
+///    off by the standoff, go round the object and approach the new side. The contacts are
+///    the sides centred on the bumper; where they give no plan, the search is run again
+///    with the sides also placed off centre ([`PlannerConfig::lateral_contact`]), and then
+///    again with the primitives' lattice steps from the states no join leaves (free end
+///    poses, [`PlannerConfig::lattice_step`], within [`PlannerConfig::lattice_reach`]).
 ///
 /// ```
 /// use push_planner::{CollisionWorld, Planner, PlannerConfig, Target};
@@ -61,8 +65,8 @@ pub struct Planner {
     radius: f64,
     /// The contacts the search pushes with: each pushable side centred, then off centre.
     modes: Vec<SideContact>,
-    /// Robot + object in contact, per mode.
-    footprints: Vec<Footprint>,
+    /// The primitive of each mode (same index).
+    primitives: Vec<std::sync::Arc<dyn Primitive>>,
     robot: Footprint,
     object: Footprint,
 }
@@ -122,9 +126,12 @@ impl Planner {
                 }));
             }
         }
-        let footprints = modes
+        let primitives = modes
             .iter()
-            .map(Footprint::in_contact)
+            .map(|m| {
+                SidePush::new(m.clone(), radius, config.lattice_step)
+                    .map(|p| std::sync::Arc::new(p) as std::sync::Arc<dyn Primitive>)
+            })
             .collect::<Result<_, _>>()?;
         Ok(Planner {
             modes,
@@ -134,7 +141,7 @@ impl Planner {
             world,
             config,
             radius,
-            footprints,
+            primitives,
         })
     }
 
@@ -151,6 +158,11 @@ impl Planner {
     /// index ([`PushAction::contact`]).
     pub fn contact_modes(&self) -> &[SideContact] {
         &self.modes
+    }
+    /// The primitive that pushes with contact mode `m` (an index of
+    /// [`Planner::contact_modes`]), if there is one.
+    pub fn primitive(&self, m: usize) -> Option<&dyn Primitive> {
+        self.primitives.get(m).map(|p| p.as_ref())
     }
     /// The index in [`Planner::contact_modes`] of `side` placed `lateral` on the bumper, as
     /// a [`PushAction`] names it.
@@ -186,7 +198,7 @@ impl Planner {
     }
     /// The robot+object footprint in contact on `side`, centred (robot frame).
     pub fn contact_footprint(&self, side: usize) -> Option<&Footprint> {
-        self.footprints.get(self.contact_mode(side, 0.0)?)
+        Some(self.primitives[self.contact_mode(side, 0.0)?].footprint())
     }
 
     /// The contact model of mode `m` (an index of [`Planner::contact_modes`]).
@@ -211,7 +223,7 @@ impl Planner {
     /// a box set down beside a wall, nor put one down there. (Between the ends of a plan
     /// the full gap is kept.)
     fn push_collides(&self, m: usize, path: &DubinsPath, at_target: bool) -> bool {
-        let footprint = &self.footprints[m];
+        let footprint = self.primitives[m].footprint();
         let sampling = self.config.sampling;
         match self.world.path_collision(footprint, path, sampling) {
             // Refused at its first pose, or at its last at the target: an end is within the
@@ -329,93 +341,5 @@ impl Planner {
             Err(e) => tracing::warn!(kind = e.kind(), error = %e, "no plan"),
         }
         result
-    }
-
-    fn plan_layers(
-        &self,
-        object: Pose2,
-        target: Target,
-        robot: Option<Pose2>,
-    ) -> Result<ManipulationPlan, Error> {
-        let began = Deadline::start(self.config.deadline);
-        let object = object.validated()?;
-        let b = self.world.bounds();
-        let inside = |p: Vector2<f64>| p.x > b[0] && p.x < b[2] && p.y > b[1] && p.y < b[3];
-        let position = [object.x, object.y];
-        if !inside(object.position()) {
-            return Err(Error::StartInvalid(Placement::OutsideMap {
-                position,
-                bounds: b,
-            }));
-        }
-        if self.world.collides(&self.object, object) {
-            let blocker = self
-                .world
-                .what_collides(&self.object, object)
-                .unwrap_or(Blocker::MapEdge);
-            return Err(Error::StartInvalid(Placement::InCollision {
-                position,
-                blocker,
-            }));
-        }
-        self.check_target(target)?;
-        let goal = target.position();
-        #[cfg(feature = "tracing")]
-        let timer = Instant::now(); // for the log only: never decides anything
-                                    // The straight line bounds the path from below: refuse a push too long to plan
-                                    // before searching for it.
-        let reach = (goal - object.position()).norm() / self.config.waypoint_spacing;
-        if reach > MAX_WAYPOINTS as f64 {
-            return Err(Error::TooLarge {
-                what: "pushing path (waypoints)",
-                size: reach,
-                limit: MAX_WAYPOINTS,
-            });
-        }
-        let asked = self.asked_between(object.position(), goal)?;
-        let guide = self.guide_path(object.position(), goal, &asked, began)?;
-        let (tree, iterations) = (guide.tree, guide.iterations);
-        let waypoints = self.shortcut(&guide.path, &asked)?;
-        #[cfg(feature = "tracing")]
-        tracing::debug!(
-            iterations,
-            nodes = tree.len() + 1,
-            waypoints = waypoints.len(),
-            elapsed_us = timer.elapsed().as_micros() as u64,
-            "guide path (layer 1)"
-        );
-        #[cfg(feature = "tracing")]
-        let timer = Instant::now();
-        // Centred contacts first; off-centre ones too where the centred search has no plan
-        // (not where it ran out of budget or time: a larger search would too).
-        let centred: Vec<usize> = (0..self.modes.len())
-            .filter(|&m| self.modes[m].lateral() == 0.0)
-            .collect();
-        let all: Vec<usize> = (0..self.modes.len()).collect();
-        let (actions, length, side_changes) =
-            match self.search(object, target, &waypoints, robot, began, &centred) {
-                Err(Error::NoPlan(NoPlan::NoSideSequence { .. } | NoPlan::NoStartingSide))
-                    if all.len() > centred.len() =>
-                {
-                    self.search(object, target, &waypoints, robot, began, &all)?
-                }
-                result => result?,
-            };
-        #[cfg(feature = "tracing")]
-        tracing::debug!(
-            actions = actions.len(),
-            sides = ?actions.iter().map(|a| a.side).collect::<Vec<_>>(),
-            side_changes,
-            elapsed_us = timer.elapsed().as_micros() as u64,
-            "A* pushes (layer 2)"
-        );
-        Ok(ManipulationPlan {
-            actions,
-            object_path: waypoints,
-            tree,
-            length,
-            side_changes,
-            iterations,
-        })
     }
 }

@@ -19,21 +19,30 @@ pub const MAX_PLACEMENT_PLANS: usize = 12;
 impl Planner {
     /// [`Planner::plan_layers`], and where its pushes cannot reach a tight target (one
     /// nearer obstacles than the path's clearance), a plan that ends with a final
-    /// placement push; the first error if that finds none either.
+    /// placement push, and failing that the lattice's pushes into it; the first error if
+    /// none reaches it. (The placement comes first at a tight target: a box squared on the
+    /// bumper by a straight push is put down more surely than by a turn into the gap.)
     pub(super) fn plan_or_place(
         &self,
         object: Pose2,
         target: Target,
         robot: Option<Pose2>,
     ) -> Result<ManipulationPlan, Error> {
-        match self.plan_layers(object, target, robot) {
+        if !self.is_tight(target.position()) {
+            return self.plan_layers(object, target, robot, true);
+        }
+        match self.plan_layers(object, target, robot, false) {
             Err(Error::NoPlan(
                 why @ (NoPlan::NoSideSequence { .. }
                 | NoPlan::SearchBudget { .. }
                 | NoPlan::NoGuidePath { .. }),
-            )) if self.is_tight(target.position()) => self
+            )) => self
                 .placement(object, target, robot)
-                .ok_or(Error::NoPlan(why)),
+                .map(Ok)
+                .unwrap_or_else(|| match why {
+                    NoPlan::NoSideSequence { .. } => self.plan_layers(object, target, robot, true),
+                    why => Err(Error::NoPlan(why)),
+                }),
             result => result,
         }
     }
@@ -108,7 +117,7 @@ impl Planner {
             new
         });
         for (_, m, path, pre) in candidates.into_iter().take(MAX_PLACEMENT_PLANS) {
-            let Ok(mut plan) = self.plan_layers(object, Target::Pose(pre), robot) else {
+            let Ok(mut plan) = self.plan_layers(object, Target::Pose(pre), robot, true) else {
                 continue;
             };
             let Ok(trajectory) = self.timed(&[path], m) else {

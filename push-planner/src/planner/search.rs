@@ -1,4 +1,5 @@
-//! The A* layer: pushes along the guide's waypoints, one contact per action.
+//! The A* layer: pushing states joined along the guide's waypoints, and off it by the
+//! primitives' lattice steps where no join leaves; one contact per action.
 
 use super::{Deadline, Planner, PushAction, Target};
 use crate::open_list::Open;
@@ -6,21 +7,35 @@ use crate::{DubinsPath, Error, NoPlan};
 use push_mechanics::{normalize_angle, Pose2, SideContact, Vector2};
 use std::collections::{BinaryHeap, HashMap};
 
+/// A pushing state of the search: the object at a guide waypoint, or off the guide where a
+/// lattice push ended, pushed in one contact mode.
 #[derive(Debug, Clone, Copy)]
 struct SearchNode {
-    waypoint: usize,
+    /// The guide waypoint the object stands on; `None` off the guide.
+    waypoint: Option<usize>,
+    /// The last waypoint reached: joins go to the ones after it.
+    progress: usize,
+    /// The object's centre (world frame).
+    position: Vector2<f64>,
     mode: usize,
+    /// The robot's heading (rad).
     heading: f64,
+    /// Lattice pushing since the guide was left (m).
+    off_guide: f64,
     parent: Option<usize>,
     path: Option<DubinsPath>,
     cost: f64,
 }
 
+/// The closed set's cells: a waypoint, mode and heading (to 0.1 mrad), or off the guide a
+/// cell of the lattice (half a step wide, half a step's turn in heading) and a mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+enum Cell {
+    Waypoint(usize, usize, i64),
+    Free(usize, i64, i64, i64),
+}
+
 impl Planner {
-    /// The extra cost of `path`'s turning where the robot has little room
-    /// ([`PlannerConfig::narrow_turn_weight`]): every 5 cm of arc whose robot position is
-    /// `c` from obstacles, `c` below `narrow_room`, costs `weight · (1 − c/room)` times its
-    /// length.
     /// The direction in which the clearance at `p` grows (rad), where `p` is nearer an
     /// obstacle than the path's clearance: the normal of the wall beside it, or the
     /// bisector of the corner.
@@ -38,6 +53,30 @@ impl Planner {
         (g.norm() > 1e-6).then(|| g.y.atan2(g.x))
     }
 
+    /// Whether a lattice step with mode `m` along `path` collides: checked as a join is,
+    /// except that a step starting within the guaranteed gap of an obstacle (a box beside
+    /// a wall) is checked densely only if it ends farther from obstacles than it starts.
+    /// A join from a tight start is one push that leaves it; lattice steps chain, and
+    /// without this a plan could run along a wall inside the gap for the lattice's whole
+    /// reach, closer than the controller tracks.
+    fn lattice_step_collides(&self, m: usize, path: &DubinsPath) -> bool {
+        let footprint = self.primitives[m].footprint();
+        let sampling = self.config.sampling;
+        match self.world.path_collision(footprint, path, sampling) {
+            None => false,
+            Some(s) if s == 0.0 && sampling.guaranteed_gap => {
+                let gap = sampling.gap(footprint, path);
+                let room = |q| self.world.separation(footprint, q, gap);
+                room(path.end()) <= room(path.start()) || self.push_collides(m, path, false)
+            }
+            Some(_) => true,
+        }
+    }
+
+    /// The extra cost of `path`'s turning where the robot has little room
+    /// (`PlannerConfig::narrow_turn_weight`): every 5 cm of arc whose robot position is `c`
+    /// from obstacles, `c` below `narrow_room`, costs `weight · (1 − c/room)` times its
+    /// length.
     pub(super) fn narrow_turning(&self, path: &DubinsPath) -> f64 {
         let (weight, room) = (self.config.narrow_turn_weight, self.config.narrow_room);
         if weight == 0.0 {
@@ -60,7 +99,15 @@ impl Planner {
         weight * sum
     }
 
-    #[allow(clippy::type_complexity)]
+    /// A* over pushing states from `object` to the guide's last waypoint, pushing with
+    /// `modes`. Edges join a state to the waypoints ahead of it (each primitive's join, at
+    /// a few headings), or change the contact where the robot can reposition. With
+    /// `lattice`, a state no join leaves (and every state off the guide) also takes each
+    /// primitive's lattice steps, with free end poses, up to
+    /// [`PlannerConfig::lattice_reach`](super::PlannerConfig::lattice_reach) from where it
+    /// left the guide: pushes along a wall before turning away from it. The heuristic is
+    /// the straight line to the target, or with `lattice` the guide's length still to go.
+    #[allow(clippy::type_complexity, clippy::too_many_arguments)]
     pub(super) fn search(
         &self,
         object: Pose2,
@@ -69,6 +116,7 @@ impl Planner {
         robot: Option<Pose2>,
         deadline: Deadline,
         modes: &[usize],
+        lattice: bool,
     ) -> Result<(Vec<PushAction>, f64, usize), Error> {
         let c = &self.config;
         let last = waypoints.len() - 1;
@@ -83,12 +131,48 @@ impl Planner {
             };
             (b.y - a.y).atan2(b.x - a.x)
         };
+        // The guide's length from each waypoint to the last.
+        let mut to_go = vec![0.0; waypoints.len()];
+        for i in (0..last).rev() {
+            to_go[i] = to_go[i + 1] + (waypoints[i + 1] - waypoints[i]).norm();
+        }
+        let h = |n: &SearchNode| -> f64 {
+            match (lattice, n.waypoint) {
+                (false, _) => (n.position - goal).norm(),
+                (true, Some(w)) => to_go[w],
+                (true, None) => {
+                    let next = (n.progress + 1).min(last);
+                    (n.position - waypoints[next]).norm() + to_go[next]
+                }
+            }
+        };
         let side_angle = |s: usize| self.contact(s).heading_offset();
+        let (cell_size, cell_turn) = (0.5 * c.lattice_step, 0.5 * c.lattice_step / self.radius);
+        let cell = |n: &SearchNode| match n.waypoint {
+            Some(w) => Cell::Waypoint(w, n.mode, (normalize_angle(n.heading) * 1e4).round() as i64),
+            None => Cell::Free(
+                n.mode,
+                (n.position.x / cell_size).round() as i64,
+                (n.position.y / cell_size).round() as i64,
+                (normalize_angle(n.heading) / cell_turn).round() as i64,
+            ),
+        };
         let mut nodes: Vec<SearchNode> = Vec::new();
         let mut heap = BinaryHeap::new();
-        let mut best: HashMap<(usize, usize, i64), f64> = HashMap::new();
-        let key = |w: usize, s: usize, h: f64| (w, s, (normalize_angle(h) * 1e4).round() as i64);
-        let h = |w: usize| (waypoints[w] - goal).norm();
+        let mut best: HashMap<Cell, f64> = HashMap::new();
+        // Keeps `node` if it is the cheapest way to its cell so far.
+        let open = |node: SearchNode,
+                    nodes: &mut Vec<SearchNode>,
+                    heap: &mut BinaryHeap<Open<usize>>,
+                    best: &mut HashMap<Cell, f64>| {
+            best.insert(cell(&node), node.cost);
+            heap.push(Open {
+                priority: node.cost + h(&node),
+                cost: node.cost,
+                key: nodes.len(),
+            });
+            nodes.push(node);
+        };
         // 0, +s, −s, +2s, −2s, …
         let offset = |k: usize| {
             let m = k.div_ceil(2) as f64 * c.heading_spread;
@@ -108,25 +192,21 @@ impl Planner {
             Target::Pose(_) => Vec::new(),
         };
         for &s in modes {
-            let heading = object.theta + side_angle(s);
             if !self.reaches_side(object, s, robot) {
                 continue;
             }
-            let id = nodes.len();
-            nodes.push(SearchNode {
-                waypoint: 0,
+            let node = SearchNode {
+                waypoint: Some(0),
+                progress: 0,
+                position: object.position(),
                 mode: s,
-                heading,
+                heading: object.theta + side_angle(s),
+                off_guide: 0.0,
                 parent: None,
                 path: None,
                 cost: c.side_change_cost,
-            });
-            best.insert(key(0, s, heading), c.side_change_cost);
-            heap.push(Open {
-                priority: c.side_change_cost + h(0),
-                cost: c.side_change_cost,
-                key: id,
-            });
+            };
+            open(node, &mut nodes, &mut heap, &mut best);
         }
         if heap.is_empty() {
             return Err(Error::NoPlan(NoPlan::NoStartingSide));
@@ -151,18 +231,20 @@ impl Planner {
             if cost > node.cost + 1e-12 {
                 continue;
             }
-            furthest = furthest.max(node.waypoint);
-            if node.waypoint == last {
+            furthest = furthest.max(node.progress);
+            if node.waypoint == Some(last) {
                 found = Some(id);
                 break;
             }
-            let start_pose = self.robot_at(waypoints[node.waypoint], node.heading, node.mode);
-            // Push along the same side to a later waypoint.
+            let primitive = self.primitives[node.mode].as_ref();
+            let start_pose = self.robot_at(node.position, node.heading, node.mode);
+            let mut joined = false;
+            // Push with the same contact to a later waypoint.
             #[allow(clippy::needless_range_loop)] // j is also the new node's waypoint
-            for j in node.waypoint + 1..=(node.waypoint + c.lookahead_waypoints).min(last) {
+            for j in node.progress + 1..=(node.progress + c.lookahead_waypoints).min(last) {
                 // At a position target any heading will do: also try arriving along the
                 // chord from here and with the heading we have (short final hops).
-                let here = waypoints[node.waypoint];
+                let here = node.position;
                 let chord = (waypoints[j].y - here.y).atan2(waypoints[j].x - here.x);
                 let free_end = j == last && matches!(target, Target::Position(_));
                 let candidates =
@@ -179,77 +261,100 @@ impl Planner {
                         _ => direction(j) + offset(extra),
                     };
                     let end_pose = self.robot_at(waypoints[j], end_heading, node.mode);
-                    let Ok(path) = DubinsPath::shortest(start_pose, end_pose, self.radius) else {
+                    let Some(path) = primitive.join(start_pose, end_pose) else {
                         continue;
+                    };
+                    let child = SearchNode {
+                        waypoint: Some(j),
+                        progress: j,
+                        position: waypoints[j],
+                        heading: end_heading,
+                        off_guide: 0.0,
+                        parent: Some(id),
+                        path: Some(path),
+                        cost: cost + path.length(),
+                        ..node
                     };
                     // The turning cost is never negative: a state already reached for
                     // less than the length alone needs no look at the clearance.
-                    let k = key(j, node.mode, end_heading);
+                    let k = cell(&child);
                     let beaten = |total: f64| best.get(&k).is_some_and(|&b| b <= total);
-                    if beaten(cost + path.length()) {
+                    if beaten(child.cost) {
+                        joined = true;
                         continue;
                     }
-                    let total = cost + path.length() + self.narrow_turning(&path);
+                    let total = child.cost + self.narrow_turning(&path);
                     if beaten(total) {
+                        joined = true;
                         continue;
                     }
                     if self.push_collides(node.mode, &path, j == last) {
                         continue;
                     }
-                    best.insert(k, total);
-                    let nid = nodes.len();
-                    nodes.push(SearchNode {
-                        waypoint: j,
-                        mode: node.mode,
-                        heading: end_heading,
-                        parent: Some(id),
-                        path: Some(path),
+                    joined = true;
+                    let child = SearchNode {
                         cost: total,
-                    });
-                    heap.push(Open {
-                        priority: total + h(j),
-                        cost: total,
-                        key: nid,
-                    });
+                        ..child
+                    };
+                    open(child, &mut nodes, &mut heap, &mut best);
                 }
             }
-            // Change sides here: the object keeps its orientation, the robot repositions.
+            // Off the guide: the primitive's lattice steps, where no join leaves.
+            if lattice && (node.waypoint.is_none() || !joined) {
+                for path in primitive.steps(start_pose) {
+                    let off_guide = node.off_guide + path.length();
+                    if off_guide > c.lattice_reach + 1e-9 {
+                        continue;
+                    }
+                    let end = path.end();
+                    let child = SearchNode {
+                        waypoint: None,
+                        position: self.contact(node.mode).model().object_state(end).position(),
+                        heading: end.theta,
+                        off_guide,
+                        parent: Some(id),
+                        path: Some(path),
+                        cost: cost + path.length() + self.narrow_turning(&path),
+                        ..node
+                    };
+                    let k = cell(&child);
+                    if best.get(&k).is_some_and(|&b| b <= child.cost) {
+                        continue;
+                    }
+                    if self.lattice_step_collides(node.mode, &path) {
+                        continue;
+                    }
+                    open(child, &mut nodes, &mut heap, &mut best);
+                }
+            }
+            // Change contact here: the object keeps its orientation, the robot repositions.
             if node.path.is_some() {
                 let object_heading = node.heading - side_angle(node.mode);
-                let here = waypoints[node.waypoint];
                 let object_pose = Pose2 {
-                    x: here.x,
-                    y: here.y,
+                    x: node.position.x,
+                    y: node.position.y,
                     theta: normalize_angle(object_heading),
                 };
                 for &s in modes {
                     if s == node.mode {
                         continue;
                     }
-                    let heading = object_heading + side_angle(s);
-                    let total = cost + c.side_change_cost;
-                    let k = key(node.waypoint, s, heading);
-                    if best.get(&k).is_some_and(|&b| b <= total) {
-                        continue;
-                    }
-                    if !self.can_reposition(object_pose, s) {
-                        continue;
-                    }
-                    best.insert(k, total);
-                    let nid = nodes.len();
-                    nodes.push(SearchNode {
-                        waypoint: node.waypoint,
+                    let child = SearchNode {
                         mode: s,
-                        heading,
+                        heading: object_heading + side_angle(s),
                         parent: Some(id),
                         path: None,
-                        cost: total,
-                    });
-                    heap.push(Open {
-                        priority: total + h(node.waypoint),
-                        cost: total,
-                        key: nid,
-                    });
+                        cost: cost + c.side_change_cost,
+                        ..node
+                    };
+                    let k = cell(&child);
+                    if best.get(&k).is_some_and(|&b| b <= child.cost) {
+                        continue;
+                    }
+                    if !self.can_change_contact(object_pose, node.mode, s) {
+                        continue;
+                    }
+                    open(child, &mut nodes, &mut heap, &mut best);
                 }
             }
         }

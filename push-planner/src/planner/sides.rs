@@ -21,6 +21,14 @@ impl Planner {
             .is_some()
     }
 
+    /// Can the robot, pushing in mode `from` with the object at `object`, leave it (back
+    /// straight off) and reach full contact in mode `to`?
+    pub(super) fn can_change_contact(&self, object: Pose2, from: usize, to: usize) -> bool {
+        let r = &self.config.reposition;
+        r.can_back_off(self.contact(from), object, &self.world, &self.robot)
+            && self.can_reposition(object, to)
+    }
+
     /// Whether mode `to` can be taken up: by a robot at `robot` driving there, or, with no
     /// robot given, from a free approach pose (a robot's path to one implies it is free).
     pub(super) fn reaches_side(&self, object: Pose2, to: usize, robot: Option<Pose2>) -> bool {

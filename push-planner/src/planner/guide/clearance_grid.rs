@@ -14,7 +14,7 @@ use push_mechanics::Vector2;
 use std::collections::BinaryHeap;
 
 /// The finest cell of the guide's grid (m): the clearance field's own resolution.
-pub const FINEST_GUIDE_CELL: f64 = crate::clearance_field::FINEST;
+pub const FINEST_GUIDE_CELL: f64 = crate::index::clearance_field::FINEST;
 
 /// The grid over the map's bounds: `cols × rows` cells of side `h`.
 struct Lattice {

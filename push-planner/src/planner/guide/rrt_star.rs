@@ -2,7 +2,7 @@
 //! `PlannerConfig::step`, rewired within a shrinking radius, within an iteration budget.
 
 use super::{AskedClearance, GuidePath};
-use crate::kdtree::PointTree;
+use crate::index::kdtree::PointTree;
 use crate::planner::{Deadline, Planner};
 use crate::{Error, NoPlan};
 use push_mechanics::{SplitMix64, Vector2};

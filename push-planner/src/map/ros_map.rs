@@ -361,7 +361,8 @@ impl OccupancyGrid {
         let (w, h, lum, alpha) = if bytes.starts_with(b"\x89PNG") {
             read_png(bytes, file)?
         } else if bytes.starts_with(b"P5") || bytes.starts_with(b"P2") {
-            let (w, h, pixels) = crate::grid::read_pgm(bytes).map_err(|e| with_path(e, file))?;
+            let (w, h, pixels) =
+                crate::map::occupancy_grid::read_pgm(bytes).map_err(|e| with_path(e, file))?;
             (w, h, pixels, None)
         } else {
             return Err(image_error(file, "not a PGM (P2, P5) or PNG image"));
