@@ -465,15 +465,30 @@ impl CollisionWorld {
         hit.map(|index| Blocker::Obstacle { index })
     }
 
-    /// What the point `p` lies in, for diagnostics: an obstacle (the first by index), the
-    /// outside of the map, or `None` if it is free.
+    /// What the point `p` lies in: an obstacle (the first by index), the outside of the
+    /// map, or `None` if it is free. Past [`LINEAR_SCAN_LIMIT`] obstacles it asks only
+    /// those whose bucket holds `p` (every plan checks its target with it).
     pub fn what_contains(&self, p: Vector2<f64>) -> Option<Blocker> {
         let b = self.bounds;
-        if let Some(index) = self
-            .obstacles
-            .iter()
-            .position(|o| o.polygon.distance(p) <= 0.0)
-        {
+        let holds = |o: &Obstacle| {
+            let a = o.aabb;
+            a[0] <= p.x && p.x <= a[2] && a[1] <= p.y && p.y <= a[3] && o.polygon.distance(p) <= 0.0
+        };
+        let first = match &self.grid {
+            None => self.obstacles.iter().position(holds),
+            Some(grid) => {
+                let mut first: Option<usize> = None;
+                grid.visit_box([p.x, p.y, p.x, p.y], |id| {
+                    let i = id as usize;
+                    if first.is_none_or(|f| i < f) && holds(&self.obstacles[i]) {
+                        first = Some(i);
+                    }
+                    true
+                });
+                first
+            }
+        };
+        if let Some(index) = first {
             return Some(Blocker::Obstacle { index });
         }
         (!(p.x > b[0] && p.x < b[2] && p.y > b[1] && p.y < b[3])).then_some(Blocker::MapEdge)

@@ -36,6 +36,10 @@ proptest! {
             prop_assert!((w.point_clearance(p) - scan).abs() < 1e-12);
             prop_assert!((w.point_clearance_within(p, 0.3) - scan.min(0.3)).abs() < 1e-12);
             prop_assert_eq!(w.point_free(p), scan > 0.0 || (edge > 0.0 && polys.iter().all(|q| q.distance(p) > 0.0)));
+            // The first obstacle holding the point, by index, as a scan finds it.
+            let first = polys.iter().position(|q| q.distance(p) <= 0.0);
+            let expected = first.map(|index| Blocker::Obstacle { index });
+            prop_assert_eq!(w.what_contains(p).filter(|b| *b != Blocker::MapEdge), expected);
             // Collision against parry's exact distance over every obstacle.
             let pose = Pose2::new(x, y, th).unwrap();
             let exact = w.clearance(&footprint, pose);
