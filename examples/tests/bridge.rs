@@ -95,6 +95,46 @@ fn bad_lines_get_an_error_and_a_stop() {
     }
 }
 
+#[test]
+fn the_bridge_honours_the_scenarios_time_limit_with_a_verdict_in_its_reply() {
+    // A host whose box never moves (the robot's commands go nowhere): at the scenario's
+    // time limit the reply says failure, stops the robot and names the bound.
+    let s = Scenario {
+        time_limit: 5.0,
+        ..Scenario::default()
+    };
+    let mut b = Bridge::new(&s).unwrap();
+    let mut last = serde_json::Value::Null;
+    let mut events = Vec::new();
+    for step in 0..100 {
+        let t = step as f64 * 0.1;
+        let line = format!(
+            r#"{{"t": {t}, "robot": {{"x": -0.5, "y": -0.7, "theta": 0.0}}, "object": {{"x": -0.35, "y": -0.5, "theta": 0.0}}}}"#
+        );
+        last = serde_json::from_str(&b.handle_line(&line)).unwrap();
+        events.extend(last["events"].as_array().unwrap().iter().cloned());
+        if last["status"] != "running" {
+            assert!((t - 5.0).abs() < 0.2 + 1e-9, "ended at {t}");
+            break;
+        }
+    }
+    assert_eq!(last["status"], "failure", "{last}");
+    assert_eq!(last["stopped"], true);
+    assert_eq!(
+        (last["v"].as_f64(), last["omega"].as_f64()),
+        (Some(0.0), Some(0.0))
+    );
+    let bound = events
+        .iter()
+        .find(|e| e["event"] == "bound_reached")
+        .expect("a bound_reached event");
+    assert_eq!(bound["cause"], "time_limit");
+    assert_eq!(bound["limit"], 5.0);
+    assert!(events
+        .iter()
+        .any(|e| e["event"] == "task_failed" && e["reason"] == "time limit of 5 s reached"));
+}
+
 /// The reply's keys, to compare shapes.
 fn keys(reply: &str) -> Vec<String> {
     let v: serde_json::Value = serde_json::from_str(reply).unwrap();

@@ -179,6 +179,9 @@ pub struct CoordinatorConfig {
     /// …but at most this long: 2 s (a box that keeps moving is planned from anyway).
     #[serde(with = "push_mechanics::seconds")]
     pub rest_wait: Duration,
+    /// When a task that is not getting nearer its target ends with a verdict: after 120 s
+    /// without 5 cm of progress along its plans, or at a time limit.
+    pub progress: crate::ProgressBound,
 }
 
 impl Default for CoordinatorConfig {
@@ -218,6 +221,7 @@ impl Default for CoordinatorConfig {
             escape_pushes: 2,
             rest_speed: 0.02,
             rest_wait: Duration::from_secs(2),
+            progress: crate::ProgressBound::default(),
         }
     }
 }
@@ -296,6 +300,7 @@ impl CoordinatorConfig {
             return bad("mpc_horizon must be at least 1");
         }
         self.waypoints.validate()?;
+        self.progress.validate()?;
         self.contact.validated()?;
         self.planner.validate()?;
         Ok(())

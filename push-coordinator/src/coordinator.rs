@@ -6,6 +6,7 @@ use crate::config::{CoordinatorConfig, FeasibilityCondition, PushingTask};
 use crate::events::CoordinatorEvent;
 use crate::leaves::names;
 use crate::paper_tree::{paper_tree, recovery_tree};
+use crate::progress::{BoundCause, ProgressWatch};
 use crate::safety::{PoseGuard, SafeRobot, SafetyCause};
 use crate::task_clock::TaskClock;
 use crate::{Error, Localization, Obstacles, Robot};
@@ -83,6 +84,8 @@ pub struct Coordinator {
     /// The cause of the safety stop in force, if any.
     fault: Option<SafetyCause>,
     finished: Option<Status>,
+    /// The task's bound: progress along the plans, the recoveries, the time limit.
+    progress: ProgressWatch,
 }
 
 impl Coordinator {
@@ -166,6 +169,7 @@ impl Coordinator {
             realign: false,
             recovery: Default::default(),
         };
+        let progress = bb.config.progress;
         Ok(Coordinator {
             tree: Tree::new(if bb.config.recovery {
                 recovery_tree(bb.config.plan_attempts)
@@ -182,6 +186,7 @@ impl Coordinator {
             clock,
             fault: None,
             finished: None,
+            progress: ProgressWatch::new(progress),
         })
     }
 
@@ -404,6 +409,16 @@ impl Coordinator {
         }
         report.active = self.active;
         report.events.append(&mut self.bb.events);
+        self.progress.count(&report.events);
+        if report.status == Some(Status::Running) {
+            let to_go = crate::progress::distance_to_go(&self.bb);
+            if let Some(verdict) =
+                self.progress
+                    .judge(self.clock.now(), self.bb.plan_version, to_go)
+            {
+                self.end_by_bound(verdict, &mut report);
+            }
+        }
         match fault {
             Some(cause) => self.safety_stop(cause, &mut report),
             None => {
@@ -413,6 +428,41 @@ impl Coordinator {
             }
         }
         Ok(report)
+    }
+
+    /// Ends the task with the bound's verdict: the robot stops now, the report says why.
+    fn end_by_bound(&mut self, verdict: CoordinatorEvent, report: &mut StepReport) {
+        let reason = match &verdict {
+            CoordinatorEvent::BoundReached {
+                cause: BoundCause::Stalled { since },
+                best_to_go,
+                recoveries: r,
+            } => format!(
+                "no progress since {since:.1} s (best distance to go {}; {} replans, {} contact losses, {} escape pushes, {} blocked pushes, {} setbacks)",
+                best_to_go.map_or("none: no plan".to_string(), |d| format!("{d:.3} m")),
+                r.replans,
+                r.contact_losses,
+                r.escape_pushes,
+                r.blocked_pushes,
+                r.setbacks
+            ),
+            CoordinatorEvent::BoundReached {
+                cause: BoundCause::TimeLimit { limit },
+                ..
+            } => format!("time limit of {limit} s reached"),
+            _ => String::new(),
+        };
+        self.finished = Some(Status::Failure);
+        self.bb.mode = Mode::Idle;
+        report.status = Some(Status::Failure);
+        report.stopped = true;
+        if self.robot.stop().is_ok() {
+            report.command = Some(Unicycle::STOP);
+        }
+        report.events.push(verdict);
+        report
+            .events
+            .push(CoordinatorEvent::TaskFailed { leaf: "", reason });
     }
 
     /// Rereads the obstacles when their version changed: a new world for the planner,

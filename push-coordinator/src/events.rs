@@ -106,6 +106,17 @@ pub enum CoordinatorEvent {
         /// Whether it blocks what is under way.
         blocks_plan: bool,
     },
+    /// The task's bound ended it ([`ProgressBound`](crate::ProgressBound)): it stopped
+    /// getting nearer the target, or its time ran out. A `TaskFailed` follows.
+    BoundReached {
+        /// Which bound, and its figure.
+        #[serde(flatten)]
+        cause: crate::progress::BoundCause,
+        /// The best distance to go along a plan (m), if a plan was ever delivered.
+        best_to_go: Option<f64>,
+        /// What the task tried meanwhile.
+        recoveries: crate::progress::Recoveries,
+    },
     /// The task ended in failure: the action leaf whose failure ended it, and why.
     TaskFailed {
         /// The leaf (its paper name; empty if no action failed).

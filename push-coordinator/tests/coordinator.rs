@@ -475,3 +475,53 @@ fn a_box_knocked_off_the_bumper_stops_the_push_at_the_next_control_step() {
     assert_ne!(command, Some(Unicycle::STOP));
     assert!(at.distance(later) > 0.005 || (at.theta - later.theta).abs() > 0.02);
 }
+
+#[test]
+fn a_task_that_makes_no_progress_ends_with_a_verdict_within_its_bound() {
+    // A hand puts the box back at its start every 15 s: the robot replans and pushes again
+    // and again, never beyond what its first 15 s achieved.
+    let start = Scenario::default().object;
+    let scenario = Scenario {
+        disturbances: (1..40)
+            .map(|k| Disturbance::Displace {
+                at: 15.0 * k as f64,
+                pose: start,
+            })
+            .collect(),
+        ..Scenario::default()
+    };
+    let episode = scenario.run(|_, _, _| {}).unwrap();
+    assert!(!episode.success);
+    let stall = CoordinatorConfig::default()
+        .progress
+        .stall
+        .unwrap()
+        .as_secs_f64();
+    let events = episode.log.events();
+    let (t, bound) = events
+        .iter()
+        .find(|(_, e)| matches!(e, CoordinatorEvent::BoundReached { .. }))
+        .expect("the bound ended it");
+    let CoordinatorEvent::BoundReached {
+        cause: BoundCause::Stalled { since },
+        best_to_go: Some(best),
+        recoveries,
+    } = bound
+    else {
+        panic!("{bound:?}");
+    };
+    // The best was reached within the first cycles (the first push starts only after the
+    // robot has aligned), and the verdict came one stall later, naming what was tried.
+    assert!(
+        *since < 45.0 && (t - since - stall).abs() < 0.2 + 1e-9,
+        "{since} {t}"
+    );
+    assert!(*best > 1.0, "{best}");
+    assert!(recoveries.contact_losses >= 4, "{recoveries:?}");
+    assert!(
+        episode.reason.starts_with("no progress since"),
+        "{}",
+        episode.reason
+    );
+    assert!((episode.time - t).abs() < 0.2 + 1e-9);
+}

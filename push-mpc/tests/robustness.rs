@@ -23,11 +23,19 @@ proptest! {
         let o = ConvexPolygon::rectangle(obstacle.0, obstacle.1, obstacle.0 + obstacle.2, obstacle.1 + obstacle.2).unwrap();
         let mut mpc = LtvMpc::new(MpcConfig::builder().build().unwrap()).unwrap();
         let result = mpc.solve(Pose2 { x, y, theta: th }, &reference, start, &[o]);
-        if let Ok(sol) = result {
-            prop_assert!(sol.command.v >= 0.0 && sol.command.v <= 0.22);
-            prop_assert!(sol.prediction.iter().all(|p| p.is_finite()));
-        } else {
-            prop_assert!(!x.is_finite() || !th.is_finite() || result.is_err());
+        match result {
+            Ok(sol) => {
+                prop_assert!(x.is_finite() && th.is_finite(), "a non-finite state was accepted");
+                prop_assert!(sol.command.v >= 0.0 && sol.command.v <= 0.22);
+                prop_assert!(sol.prediction.iter().all(|p| p.is_finite()));
+            }
+            // A non-finite state is refused as bad input, before any solve; a finite one
+            // may only fail in the solver (an infeasible window, an iteration limit).
+            Err(push_mpc::Error::Mechanics(_)) => prop_assert!(!x.is_finite() || !th.is_finite()),
+            Err(e) => prop_assert!(
+                x.is_finite() && th.is_finite() && matches!(e, push_mpc::Error::Solver { .. }),
+                "{e}"
+            ),
         }
     }
 }

@@ -127,6 +127,9 @@ impl Scenario {
                         .iter()
                         .rev()
                         .find_map(|(_, e)| match e {
+                            CoordinatorEvent::TaskFailed { leaf: "", reason } => {
+                                Some(reason.clone())
+                            }
                             CoordinatorEvent::TaskFailed { leaf, reason } => {
                                 Some(format!("{leaf}: {reason}"))
                             }

@@ -13,7 +13,7 @@
 //! | `object_side` | or: side of the square box (m) | 0.09 |
 //! | `object_vertices` | or: a convex object by its vertices `[[x, y], …]` (m, its frame) | — |
 //! | `pusher` | the robot: `"turtlebot3_burger"` or `{ "bumper_x": m, "bumper_width": m, "footprint": [[x, y], …], "limits": { "v_max", "omega_max", "accel_max", "alpha_max" } }` (robot frame: axle centre, x forward; see `PusherGeometry`) | the TurtleBot3 Burger |
-//! | `coordinator` | any of the coordinator's settings (`CoordinatorConfig`, fields as its docs, durations in seconds or `"200 ms"`), except those the scenario sets itself: `mu_contact` (`model_mu_contact`), `feasibility`, `planner.seed` (`seed`) and `planning` (always deterministic in simulation) are refused there | its defaults |
+//! | `coordinator` | any of the coordinator's settings (`CoordinatorConfig`, fields as its docs, durations in seconds or `"200 ms"`), except those the scenario sets itself: `mu_contact` (`model_mu_contact`), `feasibility`, `planner.seed` (`seed`), `progress.time_limit` (`time_limit`) and `planning` (always deterministic in simulation) are refused there | its defaults |
 //! | `object` / `robot` | start poses `{x, y, theta}` | (−0.35, −0.5, 0) / (−0.5, −0.7, 0) (the authors' (−0.65, −0.6) overlaps the 5 cm wall) |
 //! | `target` | `{x, y}` or `{x, y, theta}` | (1.9, 1.0) |
 //! | `model_mu_contact` | pusher–object friction the planner and MPC assume | 0.2 |
@@ -24,7 +24,7 @@
 //! | `disturbances` | list of `{"kind": "displace", "at": s, "pose": {…}}`, `{"kind": "shove", "at": s, "duration": s, "velocity": [vx, vy], "omega": w}` or `{"kind": "wall", "at": s, "vertices": [[x, y], …]}` (a convex obstacle appears, known from then on) | none |
 //! | `dropouts` | localization dropouts `[[from, to], …]` (s) | none |
 //! | `mismatch` | how the simulated robot and box differ from the models: `"ideal"`, `"paper"` (`ModelMismatch::paper`, a documented guess at the authors' robot), or the fields `{ "delay": s, "v_gain", "omega_gain", "wheel_slip", "mu_contact_factor", "mu_ground_factor", "limit_surface_factor", "noise": {position, heading} }` (missing fields: no mismatch) | `"ideal"` |
-//! | `time_limit` | give up after (s) | 300 |
+//! | `time_limit` | give up after (s): the coordinator's `progress.time_limit`, so that the task ends with its verdict (`BoundReached`) in every driver | 300 |
 //!
 //! ```
 //! use push_coordinator::Scenario;
@@ -305,6 +305,13 @@ impl Scenario {
                 )));
             }
         }
+        let progress = given.get("progress").and_then(|p| p.as_object());
+        if progress.is_some_and(|p| p.contains_key("time_limit")) {
+            return Err(Error::Config(
+                "scenario: coordinator.progress.time_limit is set by the scenario (use time_limit)"
+                    .into(),
+            ));
+        }
         let planner = given.get("planner").and_then(|p| p.as_object());
         if planner.is_some_and(|p| p.contains_key("seed")) {
             return Err(Error::Config(
@@ -416,6 +423,9 @@ impl Scenario {
             ..self.coordinator.clone()
         };
         c.planner.seed = self.seed;
+        // Every driver of the scenario (SimWorld, the examples, the bridge) gets the same
+        // verdict at its time limit, from the coordinator itself.
+        c.progress.time_limit = Some(std::time::Duration::from_secs_f64(self.time_limit));
         c.feasibility = match self.feasibility.as_str() {
             "dubins" => FeasibilityCondition::Dubins,
             "mpc" => FeasibilityCondition::MpcPrediction,
