@@ -23,17 +23,19 @@ proptest! {
         let o = ConvexPolygon::rectangle(obstacle.0, obstacle.1, obstacle.0 + obstacle.2, obstacle.1 + obstacle.2).unwrap();
         let mut mpc = LtvMpc::new(MpcConfig::builder().build().unwrap()).unwrap();
         let result = mpc.solve(Pose2 { x, y, theta: th }, &reference, start, &[o]);
+        // What push-mechanics accepts as a pose: finite, coordinates within MAX_COORDINATE.
+        let valid = x.is_finite() && x.abs() <= push_mechanics::MAX_COORDINATE && th.is_finite();
         match result {
             Ok(sol) => {
-                prop_assert!(x.is_finite() && th.is_finite(), "a non-finite state was accepted");
+                prop_assert!(valid, "an invalid state was accepted");
                 prop_assert!(sol.command.v >= 0.0 && sol.command.v <= 0.22);
                 prop_assert!(sol.prediction.iter().all(|p| p.is_finite()));
             }
-            // A non-finite state is refused as bad input, before any solve; a finite one
-            // may only fail in the solver (an infeasible window, an iteration limit).
-            Err(push_mpc::Error::Mechanics(_)) => prop_assert!(!x.is_finite() || !th.is_finite()),
+            // An invalid state is refused as bad input, before any solve; a valid one may
+            // only fail in the solver (an infeasible window, an iteration limit).
+            Err(push_mpc::Error::Mechanics(_)) => prop_assert!(!valid),
             Err(e) => prop_assert!(
-                x.is_finite() && th.is_finite() && matches!(e, push_mpc::Error::Solver { .. }),
+                valid && matches!(e, push_mpc::Error::Solver { .. }),
                 "{e}"
             ),
         }
