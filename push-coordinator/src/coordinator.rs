@@ -620,6 +620,11 @@ fn trace_step(now: Duration, before: &'static str, report: &StepReport) {
                 version,
                 blocks_plan,
             } => tracing::info!(t, version, blocks_plan, "obstacles changed"),
+            CoordinatorEvent::BoundReached {
+                cause,
+                best_to_go,
+                recoveries,
+            } => tracing::warn!(t, ?cause, ?best_to_go, ?recoveries, "task bound reached"),
             CoordinatorEvent::TaskFailed { leaf, reason } => {
                 tracing::error!(t, leaf, reason = reason.as_str(), "task failed")
             }
