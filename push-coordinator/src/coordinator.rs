@@ -6,7 +6,7 @@ use crate::config::{CoordinatorConfig, FeasibilityCondition, PushingTask};
 use crate::events::CoordinatorEvent;
 use crate::leaves::names;
 use crate::paper_tree::{paper_tree, recovery_tree};
-use crate::progress::{BoundCause, ProgressWatch};
+use crate::progress::ProgressWatch;
 use crate::safety::{PoseGuard, SafeRobot, SafetyCause};
 use crate::task_clock::TaskClock;
 use crate::{Error, Localization, Obstacles, Robot};
@@ -324,7 +324,7 @@ impl Coordinator {
         let report = self.step_at(now);
         #[cfg(feature = "tracing")]
         if let Ok(r) = &report {
-            trace_step(now, before, r);
+            crate::trace::trace_step(now, before, r);
         }
         report
     }
@@ -432,26 +432,7 @@ impl Coordinator {
 
     /// Ends the task with the bound's verdict: the robot stops now, the report says why.
     fn end_by_bound(&mut self, verdict: CoordinatorEvent, report: &mut StepReport) {
-        let reason = match &verdict {
-            CoordinatorEvent::BoundReached {
-                cause: BoundCause::Stalled { since },
-                best_to_go,
-                recoveries: r,
-            } => format!(
-                "no progress since {since:.1} s (best distance to go {}; {} replans, {} contact losses, {} escape pushes, {} blocked pushes, {} setbacks)",
-                best_to_go.map_or("none: no plan".to_string(), |d| format!("{d:.3} m")),
-                r.replans,
-                r.contact_losses,
-                r.escape_pushes,
-                r.blocked_pushes,
-                r.setbacks
-            ),
-            CoordinatorEvent::BoundReached {
-                cause: BoundCause::TimeLimit { limit },
-                ..
-            } => format!("time limit of {limit} s reached"),
-            _ => String::new(),
-        };
+        let reason = crate::progress::reason(&verdict);
         self.finished = Some(Status::Failure);
         self.bb.mode = Mode::Idle;
         report.status = Some(Status::Failure);
@@ -583,54 +564,4 @@ fn world_of(obstacles: &dyn Obstacles) -> Result<CollisionWorld, push_planner::E
         world.add_obstacle(o)?;
     }
     Ok(world)
-}
-
-/// The step's decisions as `tracing` events: the leaf that took over, and every event with
-/// its reason (replans, plans, contact loss, safety stops).
-#[cfg(feature = "tracing")]
-fn trace_step(now: Duration, before: &'static str, report: &StepReport) {
-    let t = now.as_secs_f64();
-    if report.active != before {
-        tracing::debug!(t, from = before, to = report.active, "leaf");
-    }
-    for e in &report.events {
-        match e {
-            CoordinatorEvent::Replan { previous, reason } => {
-                tracing::info!(t, previous, %reason, "replan")
-            }
-            CoordinatorEvent::PlanReady { version, actions } => {
-                tracing::info!(t, version, actions, "plan ready")
-            }
-            CoordinatorEvent::PlanFailed { error, .. } => {
-                tracing::warn!(t, kind = error.kind(), error = %error, "planning failed")
-            }
-            CoordinatorEvent::EscapePush { side, length } => {
-                tracing::info!(t, side, length, "escape push")
-            }
-            CoordinatorEvent::ContactLost => tracing::info!(t, "contact lost: realign"),
-            CoordinatorEvent::PushBlocked => {
-                tracing::warn!(t, "push blocked by an obstacle ahead: realign or replan")
-            }
-            CoordinatorEvent::ActionDone { action } => tracing::debug!(t, action, "action done"),
-            CoordinatorEvent::SafetyStop { cause } => {
-                tracing::warn!(t, cause = %cause, "safety stop")
-            }
-            CoordinatorEvent::Resumed => tracing::info!(t, "resumed"),
-            CoordinatorEvent::ObstaclesChanged {
-                version,
-                blocks_plan,
-            } => tracing::info!(t, version, blocks_plan, "obstacles changed"),
-            CoordinatorEvent::BoundReached {
-                cause,
-                best_to_go,
-                recoveries,
-            } => tracing::warn!(t, ?cause, ?best_to_go, ?recoveries, "task bound reached"),
-            CoordinatorEvent::TaskFailed { leaf, reason } => {
-                tracing::error!(t, leaf, reason = reason.as_str(), "task failed")
-            }
-        }
-    }
-    if let Some(status) = report.status.filter(|s| s.is_completed()) {
-        tracing::info!(t, ?status, "task over");
-    }
 }

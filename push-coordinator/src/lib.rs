@@ -15,6 +15,8 @@ mod safety;
 pub mod scenario;
 mod sim;
 mod task_clock;
+#[cfg(feature = "tracing")]
+mod trace;
 mod traits;
 
 pub use blackboard::Blackboard;

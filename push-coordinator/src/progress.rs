@@ -111,6 +111,31 @@ pub struct Recoveries {
     pub setbacks: u32,
 }
 
+/// The words of a [`CoordinatorEvent::BoundReached`] verdict, for its `TaskFailed`.
+pub(crate) fn reason(verdict: &CoordinatorEvent) -> String {
+    let CoordinatorEvent::BoundReached {
+        cause,
+        best_to_go,
+        recoveries: r,
+    } = verdict
+    else {
+        return String::new();
+    };
+    match cause {
+        BoundCause::TimeLimit { limit } => format!("time limit of {limit} s reached"),
+        BoundCause::Stalled { since } => format!(
+            "no progress since {since:.1} s (best distance to go {}; {} replans, {} contact \
+             losses, {} escape pushes, {} blocked pushes, {} setbacks)",
+            best_to_go.map_or("none: no plan".to_string(), |d| format!("{d:.3} m")),
+            r.replans,
+            r.contact_losses,
+            r.escape_pushes,
+            r.blocked_pushes,
+            r.setbacks
+        ),
+    }
+}
+
 /// The plan's distance still to go (m): from the object to the reference sample the push
 /// tracks (the action's first while it is not pushing), the rest of that action, and the
 /// later actions, at the planner's pushing speed; `None` without a plan. O(actions).

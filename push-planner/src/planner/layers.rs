@@ -40,10 +40,11 @@ impl Planner {
         }
         self.check_target(target)?;
         let goal = target.position();
+        // For the log only: never decides anything.
         #[cfg(feature = "tracing")]
-        let timer = Instant::now(); // for the log only: never decides anything
-                                    // The straight line bounds the path from below: refuse a push too long to plan
-                                    // before searching for it.
+        let timer = Instant::now();
+        // The straight line bounds the path from below: refuse a push too long to plan
+        // before searching for it.
         let reach = (goal - object.position()).norm() / self.config.waypoint_spacing;
         if reach > MAX_WAYPOINTS as f64 {
             return Err(Error::TooLarge {
