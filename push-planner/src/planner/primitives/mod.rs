@@ -4,10 +4,10 @@
 //! named by its index), the robot+object footprint its motions sweep, its turning limit
 //! from the contact's motion cone, and its motions: the lattice steps the search takes
 //! off the guide's path (free end poses) and the joins that bring a push back onto it.
-//! The search, the escape and placement pushes and the timing only ever ask a primitive;
-//! a new way of pushing is one new file here, registered in
-//! [`Planner::new`](crate::Planner::new) (see "Adding a primitive" in
-//! docs/ARCHITECTURE.md).
+//! The A* layer asks a primitive for its footprint, its lattice steps and its joins; a new
+//! way of pushing is one new file here, registered in [`Planner::new`](crate::Planner::new)
+//! (see "Adding a primitive" in docs/ARCHITECTURE.md). The escape and placement pushes
+//! still build their straight and turning pushes themselves, at the pushing radius.
 
 mod side_push;
 
