@@ -236,15 +236,21 @@ fn main() {
         println!("{path}");
     }
     // A tree loaded from XML, with BT.CPP's blackboard nodes, scripted conditions and a
-    // remapped SubTree, exported back.
+    // remapped SubTree, exported back; its leaf declares a port, so the TreeNodesModel
+    // carries an `<input_port>` for BT.CPP to read.
     let mut registry = bt_core::Registry::<bt_core::Blackboard>::new();
-    registry
-        .with_blackboard()
-        .register_action_fn("Work", |_: &mut bt_core::Blackboard| Status::Success);
+    registry.register_action_fn_with_ports(
+        "Work",
+        &[bt_core::Port::input::<f64>("effort")
+            .with_default(1)
+            .describe("how hard to work")],
+        |_: &mut bt_core::Blackboard, _: &bt_core::PortMap| Status::Success,
+    );
     let loaded = registry
         .load_tree(SCRIPTED)
         .expect("loads")
         .to_btcpp_xml("scripted");
+    assert!(loaded.contains(r#"<input_port name="effort" type="double" default="1">"#));
     std::fs::write(format!("{dir}/scripted.xml"), loaded).expect("write");
     println!("{dir}/scripted.xml");
 

@@ -277,6 +277,19 @@ pub struct Node<C> {
     pub(crate) id: Option<String>,
     pub(crate) body: Body<C>,
     pub(crate) hooks: Option<Box<dyn crate::hooks::NodeHooks<C>>>,
+    /// What export writes back for a node loaded from XML (boxed: most nodes have none).
+    pub(crate) model: Option<Box<NodeModel>>,
+}
+
+/// A loaded node's XML as export writes it back: the ID of the `BehaviorTree` it is the
+/// root of, a leaf's port attributes as they were written, and the ports its type declares
+/// (for the `TreeNodesModel`).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct NodeModel {
+    pub(crate) tree_id: Option<String>,
+    pub(crate) attributes: Vec<(String, String)>,
+    #[cfg(feature = "xml")]
+    pub(crate) ports: Vec<crate::Port>,
 }
 
 impl<C> Node<C> {
@@ -286,7 +299,14 @@ impl<C> Node<C> {
             id: None,
             body,
             hooks: None,
+            model: None,
         }
+    }
+
+    /// Edits the node's export model, making one if it has none.
+    #[cfg(feature = "xml")]
+    pub(crate) fn model_mut(&mut self) -> &mut NodeModel {
+        self.model.get_or_insert_with(Default::default)
     }
 
     /// A condition leaf: `Success` when `f` is true, else `Failure`.

@@ -87,6 +87,8 @@ struct Meta {
     parent: Option<NodeId>,
     /// Pre- and post-condition attributes (`_skipIf`, ...), for export.
     hook_attributes: Vec<(String, String)>,
+    /// A loaded node's ports and tree ID, for export.
+    model: Option<Box<crate::node::NodeModel>>,
 }
 
 /// A behavior tree over a context (blackboard) type `C`, ready to tick.
@@ -160,6 +162,7 @@ impl<C> Tree<C> {
             id: type_id,
             body,
             hooks,
+            model,
         } = node;
         let hooked = hooks.is_some();
         let hook_attributes = hooks.as_ref().map(|h| h.attributes()).unwrap_or_default();
@@ -272,6 +275,7 @@ impl<C> Tree<C> {
             kind,
             parent,
             hook_attributes,
+            model,
         });
         // Reserve this node's contiguous run of child ids, then fill it depth-first.
         let first = self.child_ids.len();
@@ -317,6 +321,16 @@ impl<C> Tree<C> {
             .get(id.index())
             .map(|m| m.hook_attributes.as_slice())
             .unwrap_or_default()
+    }
+
+    /// The ID of the `BehaviorTree` the tree was loaded from (`None` for a tree built in
+    /// Rust); export and Groot2 name the main tree with it.
+    pub fn tree_id(&self) -> Option<&str> {
+        self.model(self.root())?.tree_id.as_deref()
+    }
+
+    pub(crate) fn model(&self, id: NodeId) -> Option<&crate::node::NodeModel> {
+        self.meta.get(id.index())?.model.as_deref()
     }
 
     /// What a node is.

@@ -308,3 +308,39 @@ fn a_client_that_does_not_greet_or_ask_in_time_is_dropped() {
         assert!(Groot2Publisher::bind_with(&t, ("127.0.0.1", 0), bad).is_err());
     }
 }
+
+/// Regression: Groot2's FULLTREE renamed a loaded tree `MainTree` and dropped its leaves'
+/// ports, so what Groot2 showed (and saved) lost the tree's inputs.
+#[cfg(feature = "xml")]
+#[test]
+fn the_full_tree_keeps_a_loaded_trees_id_ports_and_models() {
+    use bt_core::{Blackboard, Port, PortMap, Registry};
+    let mut registry = Registry::<Blackboard>::new();
+    registry.register_condition_with_ports(
+        "Near",
+        &[Port::input::<f64>("radius")
+            .with_default(0.5)
+            .describe("metres")],
+        |_: &Blackboard, _: &PortMap| true,
+    );
+    let tree = registry
+        .load_tree(
+            r#"<root BTCPP_format="4"><BehaviorTree ID="Approach">
+              <Near radius="{r}"/></BehaviorTree></root>"#,
+        )
+        .unwrap();
+    let publisher = Groot2Publisher::bind(&tree, ("127.0.0.1", 0)).unwrap();
+    let mut req = Req::connect(publisher.port());
+    let xml = String::from_utf8(req.request(&[&header(b'T')])[1].clone()).unwrap();
+    assert!(xml.contains(r#"<BehaviorTree ID="Approach">"#), "{xml}");
+    assert!(
+        xml.contains(r#"<Near name="Near" radius="{r}" _uid="1"/>"#),
+        "{xml}"
+    );
+    assert!(
+        xml.contains(
+            r#"<input_port name="radius" type="double" default="0.5">metres</input_port>"#
+        ),
+        "{xml}"
+    );
+}

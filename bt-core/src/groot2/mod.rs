@@ -264,7 +264,7 @@ fn record(index: usize, status: u8) -> [u8; 3] {
 
 /// The tree's BT.CPP XML with `_uid` on every node element, as BT.CPP's publisher sends.
 fn tree_xml<C>(tree: &Tree<C>) -> String {
-    tree.write_document("MainTree", true)
+    tree.write_document(tree.tree_id().unwrap_or(crate::xml::MAIN_TREE), true)
 }
 
 /// The tree's identity for clients (random per publisher: the clock seeds an identifier,

@@ -1,5 +1,5 @@
 use super::{PipelineSequence, RateController, RecoveryNode, RoundRobin};
-use crate::Registry;
+use crate::{Port, Registry};
 
 /// Registers Nav2's `PipelineSequence`, `RecoveryNode`, `RoundRobin` and
 /// `RateController` under their Nav2 names.
@@ -21,16 +21,28 @@ pub fn register<C: 'static>(registry: &mut Registry<C>) -> &mut Registry<C> {
             Ok(Box::<PipelineSequence>::default())
         })
         .register_control("RoundRobin", &[], |_| Ok(Box::<RoundRobin>::default()))
-        .register_control("RecoveryNode", &["number_of_retries"], |ports| {
-            Ok(Box::new(RecoveryNode::new(
-                ports.get_or("number_of_retries", 1u32)?,
-            )))
-        })
-        .register_control("RateController", &["hz"], |ports| {
-            let hz: f64 = ports.get_or("hz", 10.0)?;
-            if !(hz.is_finite() && hz > 0.0) {
-                return Err(ports.error("hz", "must be a positive rate"));
-            }
-            Ok(Box::new(RateController::new(hz)))
-        })
+        .register_control(
+            "RecoveryNode",
+            &[Port::input::<u32>("number_of_retries")
+                .with_default(1)
+                .describe("how many times the first child is retried after a recovery")],
+            |ports| {
+                Ok(Box::new(RecoveryNode::new(
+                    ports.require("number_of_retries")?,
+                )))
+            },
+        )
+        .register_control(
+            "RateController",
+            &[Port::input::<f64>("hz")
+                .with_default(10)
+                .describe("the rate at which the child is ticked (Hz)")],
+            |ports| {
+                let hz: f64 = ports.require("hz")?;
+                if !(hz.is_finite() && hz > 0.0) {
+                    return Err(ports.error("hz", "must be a positive rate"));
+                }
+                Ok(Box::new(RateController::new(hz)))
+            },
+        )
 }

@@ -50,7 +50,7 @@ type ActionEntry<C> = (Vec<Port>, ActionFactory<C>, bool);
 pub struct Registry<C> {
     conditions: HashMap<String, ConditionEntry<C>>,
     actions: HashMap<String, ActionEntry<C>>,
-    controls: HashMap<String, (Vec<&'static str>, ControlFactory<C>)>,
+    controls: HashMap<String, (Vec<Port>, ControlFactory<C>)>,
     /// Set when `C` has a blackboard: ports, remapping and scripts are then available.
     access: Option<Access<C>>,
     /// A folder every loaded file and include must resolve under ([`Registry::include_root`]).
@@ -173,6 +173,55 @@ impl<C: HasBlackboard + 'static> Registry<C> {
     }
 }
 
+impl<C: HasBlackboard + 'static> Registry<C> {
+    /// Registers a closure action with ports, called on every tick with the node's
+    /// [`PortMap`] (BT.CPP's `registerSimpleAction` with a port list).
+    ///
+    /// ```
+    /// use bt_core::{Blackboard, Port, PortMap, Registry, Status, Value};
+    /// let mut registry = Registry::<Blackboard>::new();
+    /// registry.register_action_fn_with_ports(
+    ///     "Count",
+    ///     &[Port::input::<i64>("by").with_default(1), Port::output("total")],
+    ///     |bb: &mut Blackboard, ports: &PortMap| {
+    ///         let by: i64 = ports.get(bb, "by").ok().flatten().unwrap_or(0);
+    ///         let total: i64 = ports.get(bb, "total").ok().flatten().unwrap_or(0);
+    ///         match ports.set_value(bb, "total", Value::Int(total + by)) {
+    ///             Ok(()) => Status::Success,
+    ///             Err(_) => Status::Failure,
+    ///         }
+    ///     },
+    /// );
+    /// let mut tree = registry.load_tree(r#"<root BTCPP_format="4"><BehaviorTree ID="M">
+    ///   <Sequence><Count total="{n}"/><Count by="2" total="{n}"/></Sequence>
+    /// </BehaviorTree></root>"#)?;
+    /// let mut bb = Blackboard::new();
+    /// assert_eq!(tree.tick(&mut bb), Status::Success);
+    /// assert_eq!(bb.value("n"), Some(Value::Int(3)));
+    /// # Ok::<(), bt_core::Error>(())
+    /// ```
+    pub fn register_action_fn_with_ports(
+        &mut self,
+        id: impl Into<String>,
+        ports: &[Port],
+        f: impl FnMut(&mut C, &PortMap) -> Status + Clone + Send + 'static,
+    ) -> &mut Self {
+        self.with_blackboard();
+        self.actions.insert(
+            id.into(),
+            (
+                ports.to_vec(),
+                Box::new(move |map| {
+                    let mut f = f.clone();
+                    Box::new(crate::node::FnAction(move |c: &mut C| f(c, &map)))
+                }),
+                false,
+            ),
+        );
+        self
+    }
+}
+
 impl<C: 'static> Registry<C> {
     /// An empty registry (built-in nodes only).
     pub fn new() -> Self {
@@ -223,14 +272,15 @@ impl<C: 'static> Registry<C> {
     }
 
     /// Registers a control node, decorator or leaf with its own tick logic (a
-    /// [`ControlNode`](crate::ControlNode)) under `id`, with the ports (attributes) it
-    /// reads: `factory` builds a fresh node per element from their values. Any other
-    /// attribute is refused; the node's child count is checked at load. BT.CPP's
-    /// built-in element names take precedence.
+    /// [`ControlNode`](crate::ControlNode)) under `id`, with the [`Port`]s (attributes) it
+    /// reads: `factory` builds a fresh node per element from their values (a port's
+    /// default where the attribute is absent). Any other attribute is refused; the
+    /// node's child count is checked at load. BT.CPP's built-in element names take
+    /// precedence.
     pub fn register_control(
         &mut self,
         id: impl Into<String>,
-        ports: &[&'static str],
+        ports: &[Port],
         factory: impl Fn(&Ports<'_>) -> Result<Box<dyn crate::ControlNode<C>>, Error> + Send + 'static,
     ) -> &mut Self {
         self.controls
@@ -321,7 +371,8 @@ impl<C: 'static> Registry<C> {
             scope: 0,
             layout: layout.clone(),
         };
-        let node = loader.behavior_tree(&main, 0)?;
+        let mut node = loader.behavior_tree(&main, 0)?;
+        node.model_mut().tree_id = Some(main);
         let _ = layout.set(Layout {
             scopes: std::mem::take(&mut loader.scopes),
         });
@@ -554,15 +605,11 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
         }
         if let Some((ports, factory)) = self.registry.controls.get(id) {
             let mut allowed = vec!["ID", "name"];
-            allowed.extend_from_slice(ports);
+            allowed.extend(ports.iter().map(Port::name));
             self.expect_attributes(n, id, &allowed)?;
-            if n.attributes().any(|a| {
-                matches!(PortValue::parse(a.value()), PortValue::Key(_)) && a.name() != "name"
-            }) {
-                self.access(n, id)?;
-            }
             let (line, column) = self.pos(n);
-            let values = n.attributes().map(|a| (a.name(), a.value())).collect();
+            let texts = self.port_texts(n, id, ports)?;
+            let values = texts.iter().map(|(k, v, _)| (*k, v.as_str())).collect();
             let node = factory(&Ports {
                 id,
                 values,
@@ -584,7 +631,9 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
                 .iter()
                 .map(|&k| self.element(k, depth + 1))
                 .collect::<Result<Vec<_>, _>>()?;
-            return Ok(Node::boxed_control(name, id, node, children));
+            let mut node = Node::boxed_control(name, id, node, children);
+            node.model_mut().ports = ports.clone();
+            return Ok(node);
         }
         let want_condition = tag != "Action";
         let want_action = tag != "Condition";
@@ -611,23 +660,60 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
         self.expect_attributes(n, id, &allowed)?;
         self.expect_children(n, id, kids, Arity::None)?;
         let mut values = Vec::new();
-        for a in n.attributes() {
-            if let Some(port) = ports.iter().find(|p| p.name() == a.name()) {
-                port.check(a.value())
-                    .map_err(|e| self.bad_attr(n, id, a.name(), &e))?;
-                if matches!(PortValue::parse(a.value()), PortValue::Key(_)) {
-                    self.access(n, id)?;
-                }
-                values.push((a.name().to_string(), PortValue::parse(a.value())));
+        let mut written = Vec::new();
+        for (port, text, given) in self.port_texts(n, id, ports)? {
+            values.push((port.to_string(), PortValue::parse(&text)));
+            if given {
+                written.push((port.to_string(), text));
             }
         }
         let map = PortMap::new(self.place(), values);
-        let node = match leaf {
+        let mut node = match leaf {
             Leaf::Condition(make) => Node::boxed_condition(name, make(map)),
             Leaf::Action(make, true) => Node::boxed_action(name, make(map)).holding_result(),
             Leaf::Action(make, false) => Node::boxed_action(name, make(map)),
         };
+        if !ports.is_empty() {
+            let model = node.model_mut();
+            model.attributes = written;
+            model.ports = ports.to_vec();
+        }
         Ok(node.with_id(id))
+    }
+
+    /// Each declared port's text on this element: its attribute, else its default (`given`
+    /// says which). A required port with neither, and a text that does not fit its port,
+    /// are typed errors; a blackboard entry needs a blackboard.
+    fn port_texts(
+        &self,
+        n: roxmltree::Node,
+        id: &str,
+        ports: &[Port],
+    ) -> Result<Vec<(&'static str, String, bool)>, Error> {
+        let mut texts = Vec::with_capacity(ports.len());
+        for port in ports {
+            let (text, given) = match (n.attribute(port.name()), port.default_value()) {
+                (Some(text), _) => (text, true),
+                (None, Some(default)) => (default, false),
+                (None, None) if port.is_required() => {
+                    return Err(self.bad_attr(n, id, port.name(), "is missing (a required input)"))
+                }
+                (None, None) => continue,
+            };
+            port.check(text).map_err(|e| {
+                let e = if given {
+                    e
+                } else {
+                    format!("has a default that does not fit: {e}")
+                };
+                self.bad_attr(n, id, port.name(), &e)
+            })?;
+            if matches!(PortValue::parse(text), PortValue::Key(_)) {
+                self.access(n, id)?;
+            }
+            texts.push((port.name(), text.to_string(), given));
+        }
+        Ok(texts)
     }
 
     /// Refuses blackboard references (`{key}`) among a node's settings that are read

@@ -56,6 +56,9 @@ pub const MAX_XML_BYTES: usize = 16 << 20;
 /// Most nodes an import may produce (after inlining subtrees).
 pub const MAX_XML_NODES: usize = 100_000;
 
+/// The ID a tree built in Rust is exported under (BT.CPP's customary main tree ID).
+pub(crate) const MAIN_TREE: &str = "MainTree";
+
 /// The BT.CPP element name of a built-in node type (`None` for leaves).
 pub(crate) fn builtin_id(kind: &NodeType) -> Option<&'static str> {
     Some(match kind {
@@ -118,6 +121,33 @@ impl<C> Tree<C> {
         self.write_document(tree_id, false)
     }
 
+    /// [`Tree::to_btcpp_xml`] under the tree's own ID ([`Tree::tree_id`]; `MainTree` for a
+    /// tree built in Rust). A loaded tree exports with its IDs, its leaves' port
+    /// attributes as they were written, and their declared ports in the `TreeNodesModel`,
+    /// so that export → load → export is a fixed point.
+    ///
+    /// ```
+    /// # #[cfg(feature = "xml")] {
+    /// use bt_core::{Blackboard, Port, PortMap, Registry};
+    /// let mut registry = Registry::<Blackboard>::new();
+    /// registry.register_condition_with_ports(
+    ///     "Near",
+    ///     &[Port::input::<f64>("radius").with_default(0.5).describe("metres")],
+    ///     |_: &Blackboard, _: &PortMap| true,
+    /// );
+    /// let tree = registry.load_tree(r#"<root BTCPP_format="4"><BehaviorTree ID="Approach">
+    ///   <Near radius="0.2"/></BehaviorTree></root>"#).unwrap();
+    /// let xml = tree.to_btcpp_document();
+    /// assert!(xml.contains(r#"<BehaviorTree ID="Approach">"#));
+    /// assert!(xml.contains(r#"<Near name="Near" radius="0.2"/>"#));
+    /// assert!(xml.contains(r#"<input_port name="radius" type="double" default="0.5">metres</input_port>"#));
+    /// assert_eq!(registry.load_tree(&xml).unwrap().to_btcpp_document(), xml);
+    /// # }
+    /// ```
+    pub fn to_btcpp_document(&self) -> String {
+        self.write_document(self.tree_id().unwrap_or(MAIN_TREE), false)
+    }
+
     /// The document; `uids`: with BT.CPP's `_uid` on every node (its Groot2 publisher's
     /// form: uids are NodeIds + 1, in pre-order across subtrees, as BT.CPP numbers them).
     pub(crate) fn write_document(&self, tree_id: &str, uids: bool) -> String {
@@ -143,14 +173,14 @@ impl<C> Tree<C> {
             pending.extend(subtrees.into_iter().rev());
         }
         out.push_str("  <TreeNodesModel>\n");
-        let mut models: BTreeMap<&str, &'static str> = BTreeMap::new();
+        let mut models: BTreeMap<&str, (&'static str, Option<NodeId>)> = BTreeMap::new();
         for id in self.ids() {
             let type_id = self.type_id(id).unwrap_or_default();
             let kind = match self.node_type(id) {
                 Some(NodeType::Condition) => "Condition",
                 Some(NodeType::Action) => "Action",
                 Some(NodeType::Guard { condition }) => {
-                    models.insert(condition.as_str(), "Condition");
+                    models.insert(condition.as_str(), ("Condition", None));
                     continue;
                 }
                 Some(k @ NodeType::Custom { .. })
@@ -166,12 +196,57 @@ impl<C> Tree<C> {
                 }
                 _ => continue,
             };
-            models.insert(type_id, kind);
+            // The first node of a type speaks for its declared ports.
+            models.entry(type_id).or_insert((kind, Some(id)));
         }
-        for (id, kind) in models {
-            let _ = writeln!(out, "    <{kind} ID=\"{}\"/>", escape(id));
+        for (type_id, (kind, node)) in models {
+            let ports = self.declared_ports(node);
+            if ports.is_empty() {
+                let _ = writeln!(out, "    <{kind} ID=\"{}\"/>", escape(type_id));
+                continue;
+            }
+            let _ = writeln!(out, "    <{kind} ID=\"{}\">", escape(type_id));
+            out.push_str(&ports);
+            let _ = writeln!(out, "    </{kind}>");
         }
         out.push_str("  </TreeNodesModel>\n</root>\n");
+        out
+    }
+
+    /// Without the `xml` feature no node declares ports.
+    #[cfg(not(feature = "xml"))]
+    fn declared_ports(&self, _: Option<NodeId>) -> String {
+        String::new()
+    }
+
+    /// A node type's declared ports as `TreeNodesModel` elements (BT.CPP's
+    /// `<input_port name type default>description</input_port>`), one per line.
+    #[cfg(feature = "xml")]
+    fn declared_ports(&self, node: Option<NodeId>) -> String {
+        let mut out = String::new();
+        for port in node
+            .and_then(|id| self.model(id))
+            .map_or(&[][..], |m| &m.ports)
+        {
+            let element = match port.direction() {
+                PortDirection::Input => "input_port",
+                PortDirection::Output => "output_port",
+                PortDirection::InOut => "inout_port",
+            };
+            let _ = write!(out, "      <{element} name=\"{}\"", escape(port.name()));
+            if port.type_name() != ports::ANY_TYPE {
+                let _ = write!(out, " type=\"{}\"", escape(port.type_name()));
+            }
+            if let Some(default) = port.default_value() {
+                let _ = write!(out, " default=\"{}\"", escape(default));
+            }
+            match port.description() {
+                Some(text) => {
+                    let _ = writeln!(out, ">{}</{element}>", escape(text));
+                }
+                None => out.push_str("/>\n"),
+            }
+        }
         out
     }
 
@@ -189,6 +264,9 @@ impl<C> Tree<C> {
         let kind = self.node_type(id).cloned().unwrap_or(NodeType::Action);
         let mut element = self.type_id(id).unwrap_or("Leaf");
         let mut attrs = format!(" name=\"{}\"", escape(self.name(id).unwrap_or_default()));
+        for (k, v) in self.model(id).map_or(&[][..], |m| &m.attributes) {
+            let _ = write!(attrs, " {}=\"{}\"", escape(k), escape(v));
+        }
         let mut guard = None;
         let mut children = self.children(id);
         match &kind {
