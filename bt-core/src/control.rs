@@ -1,6 +1,6 @@
 //! Custom control nodes and decorators: [`ControlNode`] and its view of the children.
 
-use crate::observer::Observer;
+use crate::observer::{NoObserver, Observer};
 use crate::tree::Tree;
 use crate::Status;
 use std::ops::RangeInclusive;
@@ -61,6 +61,12 @@ pub trait ControlNode<C>: Send {
         let _ = ctx;
     }
 
+    /// Called once when the tree is built, with the node's number of children: size any
+    /// per-child state here, so that ticks allocate nothing (default: nothing to do).
+    fn prepare(&mut self, children: usize) {
+        let _ = children;
+    }
+
     /// How many children the node accepts, checked when the tree is built (default: any).
     fn child_count(&self) -> RangeInclusive<usize> {
         0..=usize::MAX
@@ -69,6 +75,41 @@ pub trait ControlNode<C>: Send {
     /// The node's settings as XML attributes, for export (default: none).
     fn attributes(&self) -> Vec<(String, String)> {
         Vec::new()
+    }
+}
+
+/// What the BT.CPP composites' algorithms need of their children, so that each is
+/// written once and runs both as a [`ControlNode`] (through [`Children`]) and natively
+/// (`btcpp::native`).
+pub(crate) trait ChildAccess<C> {
+    fn len(&self) -> usize;
+    fn tick(&mut self, k: usize, ctx: &mut C) -> Status;
+    fn halt(&mut self, k: usize, ctx: &mut C);
+    fn previous_status(&self) -> Option<Status>;
+    #[inline(always)]
+    fn halt_all(&mut self, ctx: &mut C) {
+        for k in 0..self.len() {
+            self.halt(k, ctx);
+        }
+    }
+}
+
+impl<C> ChildAccess<C> for Children<'_, C> {
+    #[inline(always)]
+    fn len(&self) -> usize {
+        Children::len(self)
+    }
+    #[inline(always)]
+    fn tick(&mut self, k: usize, ctx: &mut C) -> Status {
+        Children::tick(self, k, ctx)
+    }
+    #[inline(always)]
+    fn halt(&mut self, k: usize, ctx: &mut C) {
+        Children::halt(self, k, ctx)
+    }
+    #[inline(always)]
+    fn previous_status(&self) -> Option<Status> {
+        Children::previous_status(self)
     }
 }
 
@@ -92,29 +133,38 @@ pub struct Children<'a, C> {
     pub(crate) tree: &'a mut Tree<C>,
     pub(crate) node: usize,
     pub(crate) previous: Option<Status>,
-    pub(crate) ticked: &'a mut [bool],
-    pub(crate) observer: &'a mut dyn Observer,
+    pub(crate) len: usize,
+    /// This tick's stamp, left on each child it ticks (`Tree::ticked_by`).
+    pub(crate) stamp: u64,
+    /// `None` when nothing observes: children then tick on the observer-free path.
+    pub(crate) observer: Option<&'a mut dyn Observer>,
 }
 
 impl<C> Children<'_, C> {
     /// Number of children.
+    #[inline]
     pub fn len(&self) -> usize {
-        self.ticked.len()
+        self.len
     }
 
     /// `true` for a node without children.
     pub fn is_empty(&self) -> bool {
-        self.ticked.is_empty()
+        self.len == 0
     }
 
     /// Ticks child `k` and returns its status.
+    #[inline(always)]
     pub fn tick(&mut self, k: usize, ctx: &mut C) -> Status {
-        self.ticked[k] = true;
         let c = self.tree.child_index(self.node, k);
-        self.tree.tick_node(c, ctx, self.observer)
+        self.tree.ticked_by[c] = self.stamp;
+        match self.observer.as_deref_mut() {
+            Some(observer) => self.tree.tick_node(c, ctx, observer),
+            None => self.tree.tick_node(c, ctx, &mut NoObserver),
+        }
     }
 
     /// Child `k`'s status after its last tick; `None` if idle (never ticked, or halted).
+    #[inline(always)]
     pub fn status(&self, k: usize) -> Option<Status> {
         let c = self.tree.child_index(self.node, k);
         self.tree.slot_status(c)
@@ -124,9 +174,13 @@ impl<C> Children<'_, C> {
     /// descendants), and makes it idle either way, so that its next tick starts it
     /// afresh. As in BT.CPP, the subtree of a child that was not running keeps its
     /// statuses.
+    #[inline(always)]
     pub fn halt(&mut self, k: usize, ctx: &mut C) {
         let c = self.tree.child_index(self.node, k);
-        self.tree.halt_child(c, ctx, self.observer);
+        match self.observer.as_deref_mut() {
+            Some(observer) => self.tree.halt_child(c, ctx, observer),
+            None => self.tree.halt_child(c, ctx, &mut NoObserver),
+        }
     }
 
     /// BT.CPP's `resetChildren`: [`halt`](Children::halt) on every child.

@@ -205,6 +205,9 @@ pub(crate) enum Body<C> {
     Parallel(ParallelPolicy, Vec<Node<C>>),
     Decorator(DecoratorKind<C>, Box<Node<C>>),
     Custom(Box<dyn ControlNode<C>>, Vec<Node<C>>),
+    /// One of BT.CPP's four everyday composites, run natively (`btcpp::native`).
+    #[cfg_attr(not(feature = "xml"), allow(dead_code))] // only the loader builds them
+    Btcpp(crate::btcpp::native::Composite, Vec<Node<C>>),
 }
 
 pub(crate) enum DecoratorKind<C> {
@@ -242,6 +245,11 @@ impl<C> Body<C> {
             Body::Custom(node, _) => NodeType::Custom {
                 children: node.child_count(),
                 attributes: node.attributes(),
+            },
+            // As their ControlNodes describe themselves.
+            Body::Btcpp(..) => NodeType::Custom {
+                children: 1..=usize::MAX,
+                attributes: Vec::new(),
             },
         }
     }
@@ -300,6 +308,21 @@ impl<C> Node<C> {
             body,
             hooks: None,
             model: None,
+        }
+    }
+
+    /// BT.CPP's `Sequence`, `Fallback`, `ReactiveSequence` or `ReactiveFallback`, run
+    /// natively: what the XML loader builds for those elements (any other `type_id`
+    /// gives the children back).
+    #[cfg(feature = "xml")]
+    pub(crate) fn btcpp_composite(
+        name: impl Into<String>,
+        type_id: &str,
+        children: Vec<Node<C>>,
+    ) -> Result<Self, Vec<Node<C>>> {
+        match crate::btcpp::native::Composite::from_id(type_id) {
+            Some(kind) => Ok(Node::new(name, Body::Btcpp(kind, children)).with_id(type_id)),
+            None => Err(children),
         }
     }
 

@@ -1,5 +1,6 @@
 //! A built tree: the arena of nodes and the tick and halt algorithms.
 
+use crate::btcpp::native::{Composite, Native};
 use crate::clock::{Clock, MonotonicClock};
 use crate::control::{Children, ObserverRef};
 use crate::hooks::{NodeHooks, Pre};
@@ -71,13 +72,16 @@ enum Exec<C> {
     Guard(ConditionFn<C>),
     // Boxed: the common nodes' slots stay small.
     Custom(Box<Custom<C>>),
+    Btcpp {
+        kind: Composite,
+        current: usize,
+        all_skipped: bool,
+    },
 }
 
 struct Custom<C> {
     // Taken out while it ticks, so that it can reach the rest of the tree.
     node: Option<Box<dyn ControlNode<C>>>,
-    // Which children it ticked on its current tick.
-    ticked: Vec<bool>,
 }
 
 struct Meta {
@@ -123,6 +127,10 @@ pub struct Tree<C> {
     tick_count: u64,
     /// Pre- and post-conditions by node index (empty when no node has any).
     hooks: Vec<Option<Box<dyn NodeHooks<C>>>>,
+    /// By node index: the stamp of the custom node's tick that last ticked it.
+    pub(crate) ticked_by: Vec<u64>,
+    /// Custom-node ticks so far: the next one's stamp.
+    custom_ticks: u64,
 }
 
 impl<C> Tree<C> {
@@ -136,8 +144,11 @@ impl<C> Tree<C> {
             clock: Box::new(MonotonicClock::new()),
             tick_count: 0,
             hooks: Vec::new(),
+            ticked_by: Vec::new(),
+            custom_ticks: 0,
         };
         tree.add(root, None)?;
+        tree.ticked_by = vec![0; tree.slots.len()];
         if tree.slots.len() >= NONE as usize {
             return Err(Error::TooManyNodes(tree.slots.len()));
         }
@@ -246,7 +257,8 @@ impl<C> Tree<C> {
                 };
                 (exec, vec![*child])
             }
-            Body::Custom(node, children) => {
+            Body::Custom(mut node, children) => {
+                node.prepare(children.len());
                 let accepts = node.child_count();
                 if !accepts.contains(&children.len()) {
                     return Err(Error::Arity {
@@ -255,10 +267,22 @@ impl<C> Tree<C> {
                         found: children.len(),
                     });
                 }
-                let exec = Exec::Custom(Box::new(Custom {
-                    node: Some(node),
-                    ticked: vec![false; children.len()],
-                }));
+                let exec = Exec::Custom(Box::new(Custom { node: Some(node) }));
+                (exec, children)
+            }
+            Body::Btcpp(kind, children) => {
+                if children.is_empty() {
+                    return Err(Error::Arity {
+                        node: name,
+                        expected: "1..".into(),
+                        found: 0,
+                    });
+                }
+                let exec = Exec::Btcpp {
+                    kind,
+                    current: 0,
+                    all_skipped: false,
+                };
                 (exec, children)
             }
         };
@@ -425,10 +449,14 @@ impl<C> Tree<C> {
         // node's state is cleared.
         for slot in &mut self.slots {
             slot.status = None;
-            if let Exec::Custom(custom) = &mut slot.exec {
-                if let Some(node) = custom.node.as_mut() {
-                    node.on_halted(ctx);
+            match &mut slot.exec {
+                Exec::Custom(custom) => {
+                    if let Some(node) = custom.node.as_mut() {
+                        node.on_halted(ctx);
+                    }
                 }
+                Exec::Btcpp { current, .. } => *current = 0,
+                _ => {}
             }
         }
     }
@@ -466,6 +494,7 @@ impl<C> Tree<C> {
             }
             Exec::Parallel { .. } => self.tick_parallel(i, ctx, obs),
             Exec::Custom(_) => self.tick_custom(i, previous, ctx, obs),
+            Exec::Btcpp { .. } => self.tick_btcpp(i, previous, ctx, obs),
             _ => self.tick_decorator(i, ctx, obs),
         };
         self.slots[i].status = Some(status);
@@ -569,7 +598,12 @@ impl<C> Tree<C> {
     /// Ticks a child, evaluating a condition in place (no call, no event to build) when
     /// nobody observes: conditions are most of a tree's leaves.
     #[inline(always)]
-    fn tick_child<O: Observer + ?Sized>(&mut self, c: usize, ctx: &mut C, obs: &mut O) -> Status {
+    pub(crate) fn tick_child<O: Observer + ?Sized>(
+        &mut self,
+        c: usize,
+        ctx: &mut C,
+        obs: &mut O,
+    ) -> Status {
         if !obs.enabled() && !self.slots[c].hooked {
             if let Exec::Condition(f) = &self.slots[c].exec {
                 let s = Status::from(f(ctx));
@@ -840,37 +874,83 @@ impl<C> Tree<C> {
         let Exec::Custom(custom) = &mut self.slots[i].exec else {
             return Status::Failure;
         };
-        let (Some(mut node), mut ticked) = (custom.node.take(), std::mem::take(&mut custom.ticked))
-        else {
+        let Some(mut node) = custom.node.take() else {
             return Status::Failure;
         };
-        ticked.fill(false);
+        // Each custom tick has its own stamp (a u64 never wraps), so nothing is cleared.
+        self.custom_ticks += 1;
+        let stamp = self.custom_ticks;
+        let enabled = obs.enabled();
         let mut observer = ObserverRef(obs);
         let status = {
             let mut children = Children {
+                len: self.slots[i].child_count as usize,
                 tree: self,
                 node: i,
                 previous,
-                ticked: &mut ticked,
-                observer: &mut observer,
+                stamp,
+                observer: if enabled { Some(&mut observer) } else { None },
             };
             node.tick(ctx, &mut children)
         };
-        for (k, &was_ticked) in ticked.iter().enumerate() {
-            let c = self.child(i, k as u32);
+        for k in 0..self.slots[i].child_count {
+            let c = self.child(i, k);
             if self.slots[c].status == Some(Status::Running)
-                && (!was_ticked || status != Status::Running)
+                && (self.ticked_by[c] != stamp || status != Status::Running)
             {
                 self.halt_child(c, ctx, observer.0);
             }
         }
         if let Exec::Custom(custom) = &mut self.slots[i].exec {
             custom.node = Some(node);
-            custom.ticked = ticked;
         }
         status
     }
 
+    #[inline(always)]
+    /// A native BT.CPP composite's tick (`btcpp::native`); its state is copied out and
+    /// back, since its children, not it, are reached during the tick.
+    fn tick_btcpp<O: Observer + ?Sized>(
+        &mut self,
+        i: usize,
+        previous: Option<Status>,
+        ctx: &mut C,
+        obs: &mut O,
+    ) -> Status {
+        let Exec::Btcpp {
+            kind,
+            mut current,
+            mut all_skipped,
+        } = self.slots[i].exec
+        else {
+            return Status::Failure;
+        };
+        let mut children = Native {
+            first: self.slots[i].first_child as usize,
+            len: self.slots[i].child_count as usize,
+            tree: self,
+            previous,
+            observer: obs,
+        };
+        let status = kind.tick(&mut current, &mut all_skipped, ctx, &mut children);
+        if let Exec::Btcpp {
+            current: c,
+            all_skipped: a,
+            ..
+        } = &mut self.slots[i].exec
+        {
+            (*c, *a) = (current, all_skipped);
+        }
+        status
+    }
+
+    /// The `k`-th of the child ids starting at `first` (a node's run of them).
+    #[inline(always)]
+    pub(crate) fn child_at(&self, first: usize, k: usize) -> usize {
+        self.child_ids[first + k].index()
+    }
+
+    #[inline(always)]
     pub(crate) fn child_index(&self, i: usize, k: usize) -> usize {
         assert!(
             k < self.slots[i].child_count as usize,
@@ -887,34 +967,42 @@ impl<C> Tree<C> {
     /// BT.CPP's `haltChild`: a running node is halted (each of its children in turn
     /// gets this same treatment), then the node is made idle. Unlike py_trees' `stop`,
     /// the subtree of a node that is not running keeps its statuses.
+    #[inline(always)]
     pub(crate) fn halt_child<O: Observer + ?Sized>(&mut self, i: usize, ctx: &mut C, obs: &mut O) {
         if self.slots[i].status == Some(Status::Running) {
-            for k in 0..self.slots[i].child_count {
-                let c = self.child(i, k);
-                self.halt_child(c, ctx, obs);
-            }
-            match &mut self.slots[i].exec {
-                Exec::Action(a, _) => a.on_halted(ctx),
-                Exec::Custom(custom) => {
-                    if let Some(node) = custom.node.as_mut() {
-                        node.on_halted(ctx);
-                    }
-                }
-                Exec::Sequence { current, .. } | Exec::Fallback { current, .. } => *current = NONE,
-                _ => {}
-            }
-            if self.slots[i].hooked {
-                self.halted_hook(i, ctx);
-            }
-            if obs.enabled() {
-                obs.on_event(&Event::Halted {
-                    tick: self.tick_count,
-                    node: NodeId(i as u32),
-                    name: self.meta[i].name.as_str(),
-                });
-            }
+            self.halt_running(i, ctx, obs);
         }
         self.slots[i].status = None;
+    }
+
+    /// [`Tree::halt_child`] of a running node.
+    #[inline(never)]
+    fn halt_running<O: Observer + ?Sized>(&mut self, i: usize, ctx: &mut C, obs: &mut O) {
+        for k in 0..self.slots[i].child_count {
+            let c = self.child(i, k);
+            self.halt_child(c, ctx, obs);
+        }
+        match &mut self.slots[i].exec {
+            Exec::Action(a, _) => a.on_halted(ctx),
+            Exec::Custom(custom) => {
+                if let Some(node) = custom.node.as_mut() {
+                    node.on_halted(ctx);
+                }
+            }
+            Exec::Sequence { current, .. } | Exec::Fallback { current, .. } => *current = NONE,
+            Exec::Btcpp { current, .. } => *current = 0,
+            _ => {}
+        }
+        if self.slots[i].hooked {
+            self.halted_hook(i, ctx);
+        }
+        if obs.enabled() {
+            obs.on_event(&Event::Halted {
+                tick: self.tick_count,
+                node: NodeId(i as u32),
+                name: self.meta[i].name.as_str(),
+            });
+        }
     }
 
     /// py_trees `stop(INVALID)`: halts the node if it runs, resets it and its subtree.
@@ -931,6 +1019,14 @@ impl<C> Tree<C> {
             Exec::Sequence { current, .. } | Exec::Fallback { current, .. } => {
                 *current = NONE;
                 self.reset_children_from(i, 0, len, ctx, obs);
+            }
+            Exec::Btcpp { .. } => {
+                self.reset_children_from(i, 0, len, ctx, obs);
+                if let Exec::Btcpp { current, .. } = &mut self.slots[i].exec {
+                    if was_running {
+                        *current = 0;
+                    }
+                }
             }
             Exec::Custom(_) => {
                 self.reset_children_from(i, 0, len, ctx, obs);

@@ -47,9 +47,41 @@ fn ticks_allocate_nothing() {
         "the counter counts"
     );
 
-    // The paper's tree through every branch: pushing, contact lost, repositioning,
-    // replanning, at target, and halts.
-    let mut tree = paper::built();
+    paper_tree_ticks_allocate_nothing("built in Rust", paper::built());
+    #[cfg(feature = "xml")]
+    {
+        let xml = paper::built().to_btcpp_xml("ManipulationTask");
+        let loaded = paper::registry().load_tree(&xml).expect("loads");
+        paper_tree_ticks_allocate_nothing("loaded from XML", loaded);
+    }
+
+    // Random trees of every node type, Timeouts on a virtual clock.
+    let mut runner = proptest::test_runner::TestRunner::deterministic();
+    for _ in 0..200 {
+        let spec = proptest::strategy::ValueTree::current(
+            &proptest::strategy::Strategy::new_tree(&common::spec_strategy(), &mut runner)
+                .expect("strategy"),
+        );
+        let tree = Tree::new(common::build(&spec, &mut 0)).expect("builds");
+        scripted_ticks_allocate_nothing(&format!("{spec:?}"), tree);
+    }
+    // And trees of every BT.CPP and Nav2 node, loaded from XML.
+    #[cfg(feature = "xml")]
+    for _ in 0..200 {
+        let spec = proptest::strategy::ValueTree::current(
+            &proptest::strategy::Strategy::new_tree(&common::xml_strategy(), &mut runner)
+                .expect("strategy"),
+        );
+        let tree = common::xml_registry(&spec)
+            .load_tree(&spec.to_xml())
+            .expect("loads");
+        scripted_ticks_allocate_nothing(&spec.to_xml(), tree);
+    }
+}
+
+/// The paper's tree through every branch: pushing, contact lost, repositioning,
+/// replanning, at target, and halts.
+fn paper_tree_ticks_allocate_nothing(how: &str, mut tree: Tree<paper::PaperCtx>) {
     let mut ctx = paper::PaperCtx::pushing();
     let before = allocations();
     for i in 0..10_000u32 {
@@ -77,29 +109,25 @@ fn ticks_allocate_nothing() {
             tree.halt(&mut ctx);
         }
     }
-    assert_eq!(allocations() - before, 0, "paper tree ticks allocated");
+    assert_eq!(
+        allocations() - before,
+        0,
+        "ticks of the paper tree {how} allocated"
+    );
+}
 
-    // Random trees of every node type, Timeouts on a virtual clock.
-    let mut runner = proptest::test_runner::TestRunner::deterministic();
-    for _ in 0..200 {
-        let spec = proptest::strategy::ValueTree::current(
-            &proptest::strategy::Strategy::new_tree(&common::spec_strategy(), &mut runner)
-                .expect("strategy"),
-        );
-        let clock = VirtualClock::new();
-        let mut tree = Tree::new(common::build(&spec, &mut 0))
-            .expect("builds")
-            .with_clock(clock.clone());
-        let mut ctx = common::Ctx::default();
-        let before = allocations();
-        for t in 0..50 {
-            ctx.tick = t;
-            clock.advance(Duration::from_millis(100));
-            tree.tick(&mut ctx);
-            if t == 25 {
-                tree.halt(&mut ctx);
-            }
+fn scripted_ticks_allocate_nothing(what: &str, tree: Tree<common::Ctx>) {
+    let clock = VirtualClock::new();
+    let mut tree = tree.with_clock(clock.clone());
+    let mut ctx = common::Ctx::default();
+    let before = allocations();
+    for t in 0..50 {
+        ctx.tick = t;
+        clock.advance(Duration::from_millis(100));
+        tree.tick(&mut ctx);
+        if t == 25 {
+            tree.halt(&mut ctx);
         }
-        assert_eq!(allocations() - before, 0, "ticks of {spec:?} allocated");
     }
+    assert_eq!(allocations() - before, 0, "ticks of {what} allocated");
 }

@@ -43,6 +43,7 @@ mod conditional;
 mod decorators;
 mod fallback;
 mod leaves;
+pub(crate) mod native;
 mod parallel;
 mod sequence;
 

@@ -62,6 +62,9 @@ impl Default for Parallel {
 }
 
 impl<C> ControlNode<C> for Parallel {
+    fn prepare(&mut self, children: usize) {
+        self.completed = vec![false; children];
+    }
     fn tick(&mut self, ctx: &mut C, children: &mut Children<'_, C>) -> Status {
         let n = children.len();
         self.completed.resize(n, false);
@@ -147,6 +150,9 @@ impl Default for ParallelAll {
 }
 
 impl<C> ControlNode<C> for ParallelAll {
+    fn prepare(&mut self, children: usize) {
+        self.completed = vec![false; children];
+    }
     fn tick(&mut self, ctx: &mut C, children: &mut Children<'_, C>) -> Status {
         let n = children.len();
         self.completed.resize(n, false);

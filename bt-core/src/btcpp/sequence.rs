@@ -1,5 +1,6 @@
 //! BT.CPP's three sequences: `Sequence`, `ReactiveSequence`, `SequenceWithMemory`.
 
+use crate::control::ChildAccess;
 use crate::{Children, ControlNode, Status};
 
 /// BT.CPP `Sequence`: ticks its children in order, resuming at the running one; a
@@ -42,12 +43,12 @@ impl<C> ControlNode<C> for Sequence {
 /// BT.CPP's `Sequence` and `Fallback`, which mirror each other: ticks from `current`
 /// while children return the opposite of `decisive`; `decisive` (Failure for a sequence,
 /// Success for a fallback) makes every child idle and is returned; running stops the tick.
-pub(super) fn memory_tick<C>(
+pub(super) fn memory_tick<C, K: ChildAccess<C>>(
     current: &mut usize,
     all_skipped: &mut bool,
     decisive: Status,
     ctx: &mut C,
-    children: &mut Children<'_, C>,
+    children: &mut K,
 ) -> Status {
     if children.previous_status() != Some(Status::Running) {
         *all_skipped = true;
@@ -134,10 +135,10 @@ impl<C> ControlNode<C> for ReactiveSequence {
 
 /// BT.CPP's `ReactiveSequence` and `ReactiveFallback`: [`memory_tick`] restarted at child 0
 /// on every tick; a running child makes every other child idle.
-pub(super) fn reactive_tick<C>(
+pub(super) fn reactive_tick<C, K: ChildAccess<C>>(
     decisive: Status,
     ctx: &mut C,
-    children: &mut Children<'_, C>,
+    children: &mut K,
 ) -> Status {
     let mut all_skipped = true;
     for k in 0..children.len() {

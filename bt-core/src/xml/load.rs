@@ -899,7 +899,7 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
         self.expect_attributes(n, id, &allowed)?;
         self.expect_literal(n, id)?;
         self.expect_children(n, id, kids, arity)?;
-        let mut children = kids
+        let children = kids
             .iter()
             .map(|&k| self.element(k, depth + 1))
             .collect::<Result<Vec<_>, _>>()?;
@@ -907,11 +907,11 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
         let custom = |node: Box<dyn crate::ControlNode<C>>, children: Vec<Node<C>>| {
             Node::boxed_control(name.clone(), id, node, children)
         };
+        let mut children = match Node::btcpp_composite(name.clone(), id, children) {
+            Ok(node) => return Ok(Some(node)),
+            Err(children) => children,
+        };
         let node = match id {
-            "Sequence" => custom(Box::<btcpp::Sequence>::default(), children),
-            "ReactiveSequence" => custom(Box::new(btcpp::ReactiveSequence), children),
-            "Fallback" => custom(Box::<btcpp::Fallback>::default(), children),
-            "ReactiveFallback" => custom(Box::new(btcpp::ReactiveFallback), children),
             "SequenceWithMemory" => custom(Box::<btcpp::SequenceWithMemory>::default(), children),
             "Parallel" => {
                 let success = self.int_attr(n, id, "success_count", Some(-1))?;
