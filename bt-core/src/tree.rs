@@ -864,6 +864,7 @@ impl<C> Tree<C> {
 
     // A ControlNode's tick, then the halt contract: abandoned or left-over running children
     // are halted.
+    #[inline(never)]
     fn tick_custom<O: Observer + ?Sized>(
         &mut self,
         i: usize,
@@ -907,7 +908,6 @@ impl<C> Tree<C> {
         status
     }
 
-    #[inline(always)]
     /// A native BT.CPP composite's tick (`btcpp::native`); its state is copied out and
     /// back, since its children, not it, are reached during the tick.
     fn tick_btcpp<O: Observer + ?Sized>(
@@ -933,13 +933,15 @@ impl<C> Tree<C> {
             observer: obs,
         };
         let status = kind.tick(&mut current, &mut all_skipped, ctx, &mut children);
-        if let Exec::Btcpp {
-            current: c,
-            all_skipped: a,
-            ..
-        } = &mut self.slots[i].exec
-        {
-            (*c, *a) = (current, all_skipped);
+        if kind.has_memory() {
+            if let Exec::Btcpp {
+                current: c,
+                all_skipped: a,
+                ..
+            } = &mut self.slots[i].exec
+            {
+                (*c, *a) = (current, all_skipped);
+            }
         }
         status
     }

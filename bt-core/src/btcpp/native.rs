@@ -34,6 +34,12 @@ impl Composite {
         })
     }
 
+    /// `Sequence` and `Fallback` keep state between ticks; the reactive ones do not.
+    #[inline(always)]
+    pub(crate) fn has_memory(self) -> bool {
+        matches!(self, Composite::Sequence | Composite::Fallback)
+    }
+
     /// One tick; `current` and `all_skipped` are the memory composites' state.
     #[inline]
     pub(crate) fn tick<C, K: ChildAccess<C>>(
