@@ -135,6 +135,44 @@ fn controls_take_declared_ports_too() {
     );
 }
 
+/// Regression: a registered control whose `ControlNode::attributes` says nothing lost its
+/// ports on export, so the reloaded tree ran with other settings.
+#[test]
+fn a_custom_controls_ports_survive_export_even_if_it_does_not_report_them() {
+    struct Pass;
+    impl bt_core::ControlNode<Blackboard> for Pass {
+        fn tick(
+            &mut self,
+            ctx: &mut Blackboard,
+            children: &mut bt_core::Children<'_, Blackboard>,
+        ) -> Status {
+            children.tick(0, ctx)
+        }
+        fn child_count(&self) -> std::ops::RangeInclusive<usize> {
+            1..=1
+        }
+    }
+    let mut r = registry();
+    r.register_control(
+        "Slow",
+        &[Port::input::<f64>("factor")
+            .with_default(2)
+            .describe("how much slower")],
+        |_| Ok(Box::new(Pass)),
+    );
+    let tree = r
+        .load_tree(&one(r#"<Slow factor="3"><Push/></Slow>"#))
+        .unwrap();
+    let xml = tree.to_btcpp_document();
+    assert!(xml.contains(r#"<Slow name="Slow" factor="3">"#), "{xml}");
+    assert!(
+        xml.contains(r#"<Decorator ID="Slow">"#)
+            && xml.contains(r#"<input_port name="factor" type="double" default="2">how much slower</input_port>"#),
+        "{xml}"
+    );
+    assert_eq!(r.load_tree(&xml).unwrap().to_btcpp_document(), xml);
+}
+
 const TASK: &str = r#"<?xml version="1.0"?>
 <root BTCPP_format="4" main_tree_to_execute="Pushing">
   <BehaviorTree ID="Pushing">

@@ -632,7 +632,13 @@ impl<'x, 'i, C: 'static> Loader<'_, 'x, 'i, C> {
                 .map(|&k| self.element(k, depth + 1))
                 .collect::<Result<Vec<_>, _>>()?;
             let mut node = Node::boxed_control(name, id, node, children);
-            node.model_mut().ports = ports.clone();
+            let model = node.model_mut();
+            model.ports = ports.clone();
+            model.attributes = texts
+                .into_iter()
+                .filter(|(_, _, given)| *given)
+                .map(|(k, v, _)| (k.to_string(), v))
+                .collect();
             return Ok(node);
         }
         let want_condition = tag != "Action";

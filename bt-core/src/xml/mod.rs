@@ -26,7 +26,9 @@
 //! | scripted pre- and post-conditions | the same attributes | — |
 //!
 //! Leaves and custom nodes that are not BT.CPP built-ins are declared in the document's
-//! `TreeNodesModel`, so that Groot2 opens it.
+//! `TreeNodesModel`, with the [`Port`]s they were registered with, so that Groot2 opens it
+//! and shows their ports. A loaded tree exports under its own ID ([`Tree::tree_id`]) with
+//! every port attribute it was written with: export → load → export is a fixed point.
 
 use crate::{NodeId, NodeType, SuccessThreshold, Tree};
 use std::collections::BTreeMap;
@@ -264,9 +266,6 @@ impl<C> Tree<C> {
         let kind = self.node_type(id).cloned().unwrap_or(NodeType::Action);
         let mut element = self.type_id(id).unwrap_or("Leaf");
         let mut attrs = format!(" name=\"{}\"", escape(self.name(id).unwrap_or_default()));
-        for (k, v) in self.model(id).map_or(&[][..], |m| &m.attributes) {
-            let _ = write!(attrs, " {}=\"{}\"", escape(k), escape(v));
-        }
         let mut guard = None;
         let mut children = self.children(id);
         match &kind {
@@ -319,6 +318,16 @@ impl<C> Tree<C> {
                 }
             }
             _ => {}
+        }
+        // A loaded node's ports as they were written, where its type did not write them.
+        let own = match &kind {
+            NodeType::Custom { attributes, .. } => attributes.as_slice(),
+            _ => &[],
+        };
+        for (k, v) in self.model(id).map_or(&[][..], |m| &m.attributes) {
+            if !own.iter().any(|(o, _)| o == k) {
+                let _ = write!(attrs, " {}=\"{}\"", escape(k), escape(v));
+            }
         }
         for (k, v) in self.condition_attributes(id) {
             let _ = write!(attrs, " {}=\"{}\"", escape(k), escape(v));
