@@ -15,8 +15,18 @@ reads); everything physical is modelled here, not in our crates:
   slips and is pushed back like a real one;
 * motion capture: poses at 20 Hz with Gaussian noise (the scenario's `noise`);
 * shoves (`--shoves N`): a sideways force of 0.7–1.0 N for 0.1 s on the box, mid-push,
-  towards the side with more room (a shove straight into a wall would be the shove's
-  contact, not the coordinator's).
+  towards a random side with room for it (`--shove-toward wall`: towards the nearer wall
+  whenever it leaves that room; a shove straight into a wall would be the shove's contact,
+  not the coordinator's);
+* what a real setup gets wrong (each a factor on the scenario's value): floor friction
+  (`--mu-floor-scale`), bumper friction (`--mu-contact-scale`), the box's mass
+  (`--mass-scale`), motion-capture noise (`--noise-scale`); poses that arrive late
+  (`--latency S`: each pose is sent S seconds after it was measured, with its true stamp);
+  the task mirrored right to left (`--mirror`).
+
+`--sweep` runs every condition of the robustness table (nominal, μ_floor ±40 %, μ_c ±50 %,
+mass ×0.5 and ×2, latency 200 ms, noise ×2.5, two shoves, a shove toward the nearer wall,
+the mirrored task with a shove), `--seeds` runs each, and prints the table as Markdown.
 
 Each run prints one line (success on the *true* pose, time, obstacle contacts of robot or
 box, replans, the leaves after each shove), then a summary. Exit status 1 if fewer than
@@ -25,6 +35,7 @@ box, replans, the leaves after each shove), then a summary. Exit status 1 if few
     cargo build --release -p push-examples --bin bridge
     python3 examples/mujoco/host.py --bridge target/release/bridge --seeds 40 \
         --shoves 1 --friction-error 0.3
+    python3 examples/mujoco/host.py --sweep --seeds 20
 """
 
 import argparse
@@ -91,7 +102,7 @@ def robot_footprint(scenario):
     return [(-0.105, -0.089), (0.035, -0.089), (0.035, 0.089), (-0.105, 0.089)]
 
 
-def model_xml(scenario, mu_ground, mu_contact):
+def model_xml(scenario, mu_ground, mu_contact, box_mass=BOX_MASS):
     """The arena as MJCF. Only the listed contact pairs exist: floor–wheels, floor–casters
     (frictionless), floor–pads, bumper–box, and robot or box against every obstacle. The
     wheels touch the floor as spheres (one contact point each: a cylinder's rim contacts
@@ -113,7 +124,7 @@ def model_xml(scenario, mu_ground, mu_contact):
         % (i, i, OBSTACLE_GROUP)
         for i in range(len(obstacles))
     ]
-    inertia = BOX_MASS * (2 * side) ** 2 / 6
+    inertia = box_mass * (2 * side) ** 2 / 6
     pad_geoms = "".join(
         '<geom name="pad%d" type="sphere" size="0.003" pos="%.5f %.5f 0.003" mass="0" contype="0" conaffinity="0"/>'
         % (i, x, y)
@@ -123,7 +134,7 @@ def model_xml(scenario, mu_ground, mu_contact):
         '<body name="object" pos="0 0 0"><freejoint/>'
         '<inertial pos="0 0 %.4f" mass="%g" diaginertia="%g %g %g"/>'
         '<geom name="object" type="mesh" mesh="object" pos="0 0 0.006" mass="0" contype="0" conaffinity="0"/>'
-        "%s</body>" % (BOX_HEIGHT / 2, BOX_MASS, inertia, inertia, inertia, pad_geoms)
+        "%s</body>" % (BOX_HEIGHT / 2, box_mass, inertia, inertia, inertia, pad_geoms)
     )
     wheels = "".join(
         '<body name="wheel_%s" pos="0 %.3f %.3f"><joint name="%s" type="hinge" axis="0 1 0" damping="0.0005"/>'
@@ -179,8 +190,9 @@ def wrap(angle):
 class Arena:
     """The MuJoCo model and its state, with the poses the way motion capture sees them."""
 
-    def __init__(self, scenario, mu_ground, mu_contact):
-        self.model = mujoco.MjModel.from_xml_string(model_xml(scenario, mu_ground, mu_contact))
+    def __init__(self, scenario, mu_ground, mu_contact, box_mass=BOX_MASS):
+        self.model = mujoco.MjModel.from_xml_string(
+            model_xml(scenario, mu_ground, mu_contact, box_mass))
         self.data = mujoco.MjData(self.model)
         self.object_body = self.model.body("object").id
         self.robot_body = self.model.body("robot").id
@@ -230,12 +242,41 @@ class Arena:
         return math.inf if d < 0 else d
 
 
+def mirrored(scenario):
+    """The task mirrored right to left (x -> -x): poses, obstacles, the object's outline
+    (vertex order reversed, so polygons keep their orientation) and the bounds."""
+    def pose(p):
+        q = dict(p, x=-p["x"])
+        if "theta" in p:
+            q["theta"] = wrap(math.pi - p["theta"])
+        return q
+
+    def polygon(vertices):
+        return [[-x, y] for x, y in reversed(vertices)]
+
+    out = dict(scenario)
+    for key in ("object", "robot", "target"):
+        out[key] = pose(scenario[key])
+    out["obstacles"] = [polygon(o) for o in scenario.get("obstacles", [])]
+    if scenario.get("object_vertices"):
+        out["object_vertices"] = polygon(scenario["object_vertices"])
+    if scenario.get("bounds"):
+        x0, y0, x1, y1 = scenario["bounds"]
+        out["bounds"] = [-x1, y0, -x0, y1]
+    return out
+
+
 def run(seed, args, scenario):
     rng = np.random.default_rng(seed)
     factor = 1.0 + rng.uniform(-args.friction_error, args.friction_error)
-    mu_ground = scenario.get("plant_mu_ground", 0.35) * factor
-    arena = Arena(scenario, mu_ground, scenario.get("plant_mu_contact", 0.2))
-    noise = scenario.get("noise", {"position": 0.002, "heading": 0.02})
+    mu_ground = scenario.get("plant_mu_ground", 0.35) * factor * args.mu_floor_scale
+    mu_contact = scenario.get("plant_mu_contact", 0.2) * args.mu_contact_scale
+    arena = Arena(scenario, mu_ground, mu_contact, BOX_MASS * args.mass_scale)
+    noise = dict(scenario.get("noise", {"position": 0.002, "heading": 0.02}))
+    noise = {k: v * args.noise_scale for k, v in noise.items()}
+    # Poses measured each control period, sent `latency` later with their own stamp.
+    delay = int(round(args.latency / CONTROL_PERIOD))
+    measured = []
     target = scenario["target"]
     tolerance = scenario.get("coordinator", {}).get("target_tolerance", 0.10)
     time_limit = scenario.get("time_limit", 300.0)
@@ -251,9 +292,9 @@ def run(seed, args, scenario):
     shove_until = -1.0
     shove_force = np.zeros(3)
     shoves = []  # [shove time, metres the box moved sideways, leaf sequence]
-    replans, contacts, was_touching = 0, [0, 0], (False, False)
+    replans, contact_losses, contacts, was_touching = 0, 0, [0, 0], (False, False)
     first_contact = None  # (time, leaf, "robot" or "box")
-    status, reason, active = "running", "", ""
+    status, reason, active, bound = "running", "", "", None
     steps = int(round(CONTROL_PERIOD / TIMESTEP))
     try:
         while True:
@@ -265,7 +306,12 @@ def run(seed, args, scenario):
                     "x": x + rng.normal(0, noise["position"]),
                     "y": y + rng.normal(0, noise["position"]),
                     "theta": wrap(th + rng.normal(0, noise["heading"])),
+                    "stamp": t,
                 }
+            measured.append(poses)
+            # Until the first delayed pose arrives, the bridge has none: the oldest stands.
+            poses = measured[max(0, len(measured) - 1 - delay)]
+            del measured[: max(0, len(measured) - 1 - delay)]
             bridge.stdin.write(json.dumps({"t": t, **poses}) + "\n")
             bridge.stdin.flush()
             line = bridge.stdout.readline()
@@ -281,8 +327,11 @@ def run(seed, args, scenario):
             status, active = reply["status"], reply["active"]
             for e in reply["events"]:
                 replans += e["event"] == "replan"
+                contact_losses += e["event"] == "contact_lost"
                 if e["event"] == "task_failed":
                     reason = "%s: %s" % (e.get("leaf"), e.get("reason"))
+                if e["event"] == "bound_reached":
+                    bound = e.get("cause", "bound")
             for s in shoves:
                 if t - s[0] < AFTER_SHOVE and (not s[2] or s[2][-1] != active):
                     s[2].append(active)
@@ -297,6 +346,10 @@ def run(seed, args, scenario):
                 _, _, heading = arena.pose(arena.robot_body)
                 normal = (-math.sin(heading), math.cos(heading))
                 sign = 1.0 if rng.random() < 0.5 else -1.0
+                if args.shove_toward == "wall":
+                    # Towards the nearer wall, if it leaves the shove its room.
+                    near = 1.0 if arena.room(normal) < arena.room((-normal[0], -normal[1])) else -1.0
+                    sign = near
                 if arena.room((sign * normal[0], sign * normal[1])) < SHOVE_ROOM:
                     sign = -sign
                 magnitude = rng.uniform(*SHOVE_FORCE)
@@ -341,8 +394,10 @@ def run(seed, args, scenario):
         "box_contacts": contacts[1],
         "first_contact": first_contact,
         "replans": replans,
+        "contact_losses": contact_losses,
         "shoves": shoves,
         "reason": reason,
+        "bound": bound,
     }
 
 
@@ -352,9 +407,10 @@ def describe(r):
             s[0], "%.3f m" % s[1] if not isinstance(s[1], tuple) else "?",
             " > ".join(s[2]))
         for s in r["shoves"])
-    line = "seed %3d  mu %.3f  %-7s  true error %.3f m  %6.1f s  contacts %d  replans %d" % (
+    line = ("seed %3d  mu %.3f  %-7s  true error %.3f m  %6.1f s  contacts %d  replans %d"
+            "  contact losses %d") % (
         r["seed"], r["friction"], "success" if r["success"] else "MISS", r["error"], r["time"],
-        r["contacts"], r["replans"])
+        r["contacts"], r["replans"], r["contact_losses"])
     if r["first_contact"]:
         line += "  (robot %d, box %d; first: %s at %.1f s in %s)" % (
             r["robot_contacts"], r["box_contacts"], r["first_contact"][2], r["first_contact"][0],
@@ -363,7 +419,54 @@ def describe(r):
         line += "  shoves: " + shoves
     if r["reason"]:
         line += "  failed: " + r["reason"]
+    if r["bound"]:
+        line += " (bound: %s)" % r["bound"]
+    if r["status"] == "running":
+        line += "  NO VERDICT: still running at the horizon"
     return line
+
+
+# The robustness table's conditions: name, then what they change from the defaults.
+SWEEP = [
+    ("nominal", {}),
+    ("floor friction -40 %", {"mu_floor_scale": 0.6}),
+    ("floor friction +40 %", {"mu_floor_scale": 1.4}),
+    ("bumper friction -50 %", {"mu_contact_scale": 0.5}),
+    ("bumper friction +50 %", {"mu_contact_scale": 1.5}),
+    ("box mass x0.5", {"mass_scale": 0.5}),
+    ("box mass x2", {"mass_scale": 2.0}),
+    ("latency 200 ms", {"latency": 0.2}),
+    ("noise x2.5", {"noise_scale": 2.5}),
+    ("two shoves", {"shoves": 2}),
+    ("a shove toward the nearer wall", {"shove_toward": "wall"}),
+    ("mirrored task, a shove", {"mirror": True}),
+]
+
+
+def summary(results):
+    won = sum(r["success"] for r in results)
+    times = [r["time"] for r in results if r["success"]]
+    return {
+        "won": won,
+        "runs": len(results),
+        "touched": sum(r["contacts"] > 0 for r in results),
+        "no_verdict": sum(r["status"] == "running" for r in results),
+        "failed": sum(r["status"] == "failure" for r in results),
+        "replans": sum(r["replans"] for r in results) / len(results),
+        "contact_losses": sum(r["contact_losses"] for r in results) / len(results),
+        "time": sum(times) / len(times) if times else float("nan"),
+    }
+
+
+def run_all(args, scenario, label=None):
+    if args.mirror:
+        scenario = mirrored(scenario)
+    results = []
+    for seed in range(args.first_seed, args.first_seed + args.seeds):
+        r = run(seed, args, scenario)
+        results.append(r)
+        print(("%s: " % label if label else "") + describe(r), flush=True)
+    return results
 
 
 def main():
@@ -379,6 +482,21 @@ def main():
                         help="floor friction times U(1-e, 1+e) per run (default 0.3)")
     parser.add_argument("--require", type=int, default=0,
                         help="exit 1 if fewer runs succeed on the true pose (default 0)")
+    parser.add_argument("--mu-floor-scale", type=float, default=1.0,
+                        help="floor friction times this (default 1)")
+    parser.add_argument("--mu-contact-scale", type=float, default=1.0,
+                        help="bumper friction times this (default 1)")
+    parser.add_argument("--mass-scale", type=float, default=1.0,
+                        help="the box's mass times this (default 1)")
+    parser.add_argument("--noise-scale", type=float, default=1.0,
+                        help="motion-capture noise times this (default 1)")
+    parser.add_argument("--latency", type=float, default=0.0,
+                        help="seconds between measuring a pose and sending it, stamped (default 0)")
+    parser.add_argument("--shove-toward", choices=("room", "wall"), default="room",
+                        help="shove towards a random side with room (default) or the nearer wall")
+    parser.add_argument("--mirror", action="store_true", help="mirror the task right to left")
+    parser.add_argument("--sweep", action="store_true",
+                        help="run every condition of the robustness table, --seeds runs each")
     parser.add_argument("--trace", action="store_true",
                         help="print every change of leaf and every event, with the true poses")
     parser.add_argument("--workdir", default=os.environ.get("TMPDIR", "/tmp"))
@@ -387,21 +505,33 @@ def main():
         parser.error("--friction-error must be in [0, 1)")
     if args.seeds < 1 or args.shoves < 0:
         parser.error("--seeds must be at least 1 and --shoves not negative")
+    scales = (args.mu_floor_scale, args.mu_contact_scale, args.mass_scale, args.noise_scale)
+    if not all(0 < x < 100 for x in scales) or not 0 <= args.latency <= 2:
+        parser.error("scales must be in (0, 100) and --latency in [0, 2] s")
     with open(args.scenario) as f:
         scenario = json.load(f)
-    results = []
-    for seed in range(args.first_seed, args.first_seed + args.seeds):
-        r = run(seed, args, scenario)
-        results.append(r)
-        print(describe(r), flush=True)
-    won = sum(r["success"] for r in results)
-    touched = sum(r["contacts"] > 0 for r in results)
-    times = [r["time"] for r in results if r["success"]]
+    if args.sweep:
+        rows = []
+        for name, change in SWEEP:
+            condition = argparse.Namespace(**dict(vars(args), **change))
+            rows.append((name, summary(run_all(condition, scenario, name))))
+        print("| condition | succeed on the true pose | runs with obstacle contacts | "
+              "failed with a verdict | still running at the horizon | replans per run | "
+              "contact losses per run | mean time of successes |")
+        print("|---|---|---|---|---|---|---|---|")
+        for name, m in rows:
+            print("| %s | %d/%d | %d | %d | %d | %.1f | %.1f | %.1f s |" % (
+                name, m["won"], m["runs"], m["touched"], m["failed"], m["no_verdict"],
+                m["replans"], m["contact_losses"], m["time"]))
+        short = any(m["won"] < args.require or m["touched"] or m["no_verdict"] for _, m in rows)
+        sys.exit(1 if short else 0)
+    m = summary(run_all(args, scenario))
     print("summary: %d/%d succeed on the true pose, %d runs with obstacle contacts, "
-          "%d replans, mean time of successes %.1f s" % (
-              won, len(results), touched, sum(r["replans"] for r in results),
-              sum(times) / len(times) if times else float("nan")))
-    if won < args.require or touched:
+          "%d runs without a verdict, %.1f replans and %.1f contact losses per run, "
+          "mean time of successes %.1f s" % (
+              m["won"], m["runs"], m["touched"], m["no_verdict"], m["replans"],
+              m["contact_losses"], m["time"]))
+    if m["won"] < args.require or m["touched"] or m["no_verdict"]:
         sys.exit(1)
 
 
