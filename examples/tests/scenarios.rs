@@ -305,3 +305,40 @@ fn a_scenario_file_describes_another_robot_box_and_settings_for_every_consumer()
     assert_eq!(c.planner().config().reposition.standoff, 0.3);
     assert!(Scenario::from_json(r#"{"pusher": {"bumper_x": 0.05}}"#).is_err());
 }
+
+/// FNV-1a, 64 bits: enough to tell two run logs apart, with no dependency.
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+/// Regression pin of the switch to the tree as data: the coordinator's tree loaded from
+/// `push-coordinator/trees/pushing.xml` runs the corridor and adversary scenarios to the
+/// very bytes of the run logs the Rust-built tree wrote (`ed0f91d`, the commit before).
+/// A change that alters these runs on purpose updates the digests and says why.
+#[test]
+fn the_tree_file_runs_the_scenarios_to_the_rust_built_trees_bytes() {
+    for (name, text, digest, len) in [
+        (
+            "corridor",
+            include_str!("../scenarios/corridor.json"),
+            0x6411_f675_c817_696c_u64,
+            117_429,
+        ),
+        (
+            "adversary",
+            include_str!("../scenarios/adversary.json"),
+            0xdf36_0ebf_72b0_88a3,
+            133_272,
+        ),
+    ] {
+        let e = Scenario::from_json(text)
+            .unwrap()
+            .run(|_, _, _| {})
+            .unwrap();
+        let mut bytes = Vec::new();
+        e.log.write_jsonl(&mut bytes).unwrap();
+        assert_eq!((fnv1a(&bytes), bytes.len()), (digest, len), "{name}");
+    }
+}

@@ -157,16 +157,24 @@ pub struct CoordinatorConfig {
     /// counts as unreachable and is replanned, as a side with no path to it is.
     #[serde(with = "push_mechanics::seconds")]
     pub move_timeout: Duration,
-    /// The tree: `true` (default) the recovery tree ([`recovery_tree`](crate::recovery_tree)),
-    /// where a failed plan is retried, then an escape push is sought, and an unreachable
-    /// side is replanned; `false` the paper's Fig. 6 exactly
-    /// ([`paper_tree`](crate::paper_tree)), where any failure ends the task.
+    /// Recovery: `true` (default) the shipped tree is `RecoveringTask`
+    /// ([`recovery_tree`](crate::recovery_tree)), where a failed plan is retried (3 times,
+    /// the tree's `RetryUntilSuccessful`; each attempt from the object's pose of that
+    /// moment, with the RRT* guide's sampler reseeded: `planner.seed + failures`), then an
+    /// escape push is sought, and the leaves replan an unreachable side; `false` the
+    /// paper's Fig. 6 exactly (`PaperTask`, [`paper_tree`](crate::paper_tree)), where any
+    /// failure ends the task.
     pub recovery: bool,
-    /// The recovery tree plans this many times before it seeks an escape push: 3 (its
-    /// `Retry`). Each attempt plans from the object's pose of that moment (with the RRT*
-    /// guide, its sampler reseeded: `planner.seed + failures`). It is also how many times in a row an
-    /// unreachable side is replanned.
-    pub plan_attempts: u32,
+    /// A BehaviorTree.CPP v4 file to run instead of the shipped trees: its
+    /// `main_tree_to_execute` (or its only tree), over the coordinator's leaves
+    /// ([`tree_registry`](crate::tree_registry)), read as bt-core reads files (regular
+    /// files only, bounded, with `<include>`s). Start from a copy of
+    /// [`PUSHING_TREES`](crate::PUSHING_TREES). A bad tree is refused when the coordinator
+    /// is made, with a typed error naming the line and column. Default: none.
+    pub tree_file: Option<std::path::PathBuf>,
+    /// With `recovery`, how many times in a row a side the robot cannot reach is replanned
+    /// before the move fails: 3.
+    pub side_replans: u32,
     /// When every attempt has failed with no plan found, EscapePush! seeks a plan that
     /// starts with an escape push (a straight or turning push of a reachable side into
     /// more room, `Planner::escape_push`), at most this many times in a row before an
@@ -217,7 +225,8 @@ impl Default for CoordinatorConfig {
             planning: PlanningMode::Background,
             move_timeout: Duration::from_secs(30),
             recovery: true,
-            plan_attempts: 3,
+            tree_file: None,
+            side_replans: 3,
             escape_pushes: 2,
             rest_speed: 0.02,
             rest_wait: Duration::from_secs(2),
@@ -281,8 +290,8 @@ impl CoordinatorConfig {
         {
             return bad("target_margin must be ≥ 0 and below target_tolerance");
         }
-        if !(1..=100).contains(&self.plan_attempts) || self.escape_pushes > 100 {
-            return bad("plan_attempts must be in 1..=100 and escape_pushes at most 100");
+        if !(1..=100).contains(&self.side_replans) || self.escape_pushes > 100 {
+            return bad("side_replans must be in 1..=100 and escape_pushes at most 100");
         }
         let b = self.contact_break;
         if !(b.along.is_finite()

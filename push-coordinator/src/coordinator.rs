@@ -5,10 +5,10 @@ use crate::blackboard::{Blackboard, Mode};
 use crate::config::{CoordinatorConfig, FeasibilityCondition, PushingTask};
 use crate::events::CoordinatorEvent;
 use crate::leaves::names;
-use crate::paper_tree::{paper_tree, recovery_tree};
 use crate::progress::ProgressWatch;
 use crate::safety::{PoseGuard, SafeRobot, SafetyCause};
 use crate::task_clock::TaskClock;
+use crate::tree::{paper_tree, recovery_tree, tree_registry};
 use crate::{Error, Localization, Obstacles, Robot};
 use bt_core::{Status, Tree};
 use push_mechanics::{ConvexPolygon, Pose2, ReferenceTrajectory, SideContact, Unicycle};
@@ -81,6 +81,9 @@ pub struct Coordinator {
     /// The leaf that last ran (from the tree's running leaves).
     active: &'static str,
     clock: TaskClock,
+    /// The tree's clock: task time, so that a tree file's timing nodes (`Sleep`,
+    /// `Timeout`, Nav2's `RateController`, ...) run on the task's time, never the wall's.
+    tree_clock: bt_core::VirtualClock,
     /// The cause of the safety stop in force, if any.
     fault: Option<SafetyCause>,
     finished: Option<Status>,
@@ -170,12 +173,15 @@ impl Coordinator {
             recovery: Default::default(),
         };
         let progress = bb.config.progress;
+        let tree_clock = bt_core::VirtualClock::new();
         Ok(Coordinator {
-            tree: Tree::new(if bb.config.recovery {
-                recovery_tree(bb.config.plan_attempts)
-            } else {
-                paper_tree()
-            })?,
+            tree: Tree::new(match &bb.config.tree_file {
+                Some(path) => tree_registry().load_file(path, None)?,
+                None if bb.config.recovery => recovery_tree()?,
+                None => paper_tree()?,
+            })?
+            .with_clock(tree_clock.clone()),
+            tree_clock,
             bb,
             robot: SafeRobot::new(robot),
             localization,
@@ -365,6 +371,7 @@ impl Coordinator {
         }
         let mut fault = None;
         if self.clock.tick_due() {
+            self.tree_clock.advance_to(self.bb.now);
             let status = self.tree.tick(&mut self.bb);
             report.status = Some(status);
             if status != Status::Running {

@@ -59,7 +59,7 @@ pub enum CoordinatorEvent {
         /// Why ReferenceFeasible? failed.
         reason: ReplanReason,
     },
-    /// A planning attempt failed (ComputePlan! retries up to `plan_attempts` times).
+    /// A planning attempt failed (the recovering tree retries ComputePlan! 3 times).
     PlanFailed {
         /// Which attempt (1: the first).
         attempt: u32,

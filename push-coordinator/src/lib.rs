@@ -9,7 +9,6 @@ mod error;
 mod events;
 mod leaves;
 mod log;
-mod paper_tree;
 mod progress;
 mod safety;
 pub mod scenario;
@@ -18,6 +17,7 @@ mod task_clock;
 #[cfg(feature = "tracing")]
 mod trace;
 mod traits;
+mod tree;
 
 pub use blackboard::Blackboard;
 pub use config::{
@@ -28,12 +28,14 @@ pub use error::{Error, HardwareError};
 pub use events::{CoordinatorEvent, ReplanReason};
 pub use leaves::names as leaf_names;
 pub use log::{RunLog, RunRecord};
-pub use paper_tree::{paper_tree, recovery_tree};
 pub use progress::{BoundCause, ProgressBound, Recoveries};
 pub use safety::{PoseGuard, SafeRobot, SafetyCause};
 pub use scenario::{Episode, GridSpec, MismatchSpec, Scenario};
 pub use sim::{Disturbance, SimConfig, SimHandles, SimWorld};
 pub use traits::{Localization, Obstacles, Robot, Stamped};
+pub use tree::{
+    paper_tree, recovery_tree, tree_registry, PAPER_TASK, PUSHING_TREES, RECOVERING_TASK,
+};
 
 pub use bt_core::Status;
 pub use push_mechanics::{

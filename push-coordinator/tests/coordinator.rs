@@ -296,7 +296,7 @@ fn a_failed_task_says_which_leaf_failed_and_why() {
         world.advance(0.1).unwrap();
     }
     assert_eq!(c.finished(), Some(Status::Failure));
-    // Each of the `plan_attempts` failed and said so, then the search for an escape push
+    // Each of the tree's 3 attempts failed and said so, then the search for an escape push
     // (no plan from any push's end either), and that ended the task.
     let attempts: Vec<u32> = events
         .iter()

@@ -50,7 +50,7 @@ pub mod names {
 
 /// ComputePlan! (and, with `escape`, EscapePush!): the planner from the object's current
 /// pose once it has come to rest, inline or on a thread; one attempt per start. Planning
-/// again after a failure is the tree's business (a `Retry` above it, see
+/// again after a failure is the tree's business (a `RetryUntilSuccessful` above it, see
 /// [`recovery_tree`](crate::recovery_tree)): an attempt after a failure reseeds the
 /// RRT* guide, when chosen (`planner.seed + failures`). EscapePush! seeks a plan that starts with an escape push
 /// (`Planner::escape_push`), at most `escape_pushes` in a row before an ordinary plan
@@ -282,7 +282,7 @@ impl Move {
     /// within `move_timeout`, its approach blocked by the guard: typically after a shove
     /// left the box by a wall):
     /// the plan is judged infeasible, so that ComputePlan! takes over at the next tick
-    /// (a new plan may push another side), up to `plan_attempts` times before a push
+    /// (a new plan may push another side), up to `side_replans` times before a push
     /// starts again (with `recovery` off, as in the paper, at once); any other reason fails
     /// the leaf.
     fn cannot_move(&mut self, bb: &mut Blackboard, why: String) -> Status {
@@ -290,7 +290,7 @@ impl Move {
         let r = &mut bb.recovery;
         if bb.config.recovery
             && reachable_side_missing
-            && r.unreachable_sides < bb.config.plan_attempts
+            && r.unreachable_sides < bb.config.side_replans
         {
             r.unreachable_sides += 1;
             bb.side_unreachable = true;

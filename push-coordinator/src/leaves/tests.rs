@@ -231,8 +231,8 @@ fn a_move_that_takes_too_long_replans_its_side_then_fails() {
         bb.far_from_object()
     });
     // With recovery, a robot that does not arrive is a side it cannot reach: replanned,
-    // `plan_attempts` times before the leaf fails.
-    for attempt in 0..bb.config.plan_attempts {
+    // `side_replans` times before the leaf fails.
+    for attempt in 0..bb.config.side_replans {
         bb.side_unreachable = false;
         away.on_start(bb);
         bb.now += bb.config.move_timeout + Duration::from_millis(1);
@@ -298,7 +298,7 @@ fn an_unreachable_side_is_replanned_a_few_times_before_align_fails() {
     .unwrap();
     bb.world.add_obstacle(post).unwrap();
     assert!(bb.reference_feasible());
-    for attempt in 1..=bb.config.plan_attempts {
+    for attempt in 1..=bb.config.side_replans {
         let mut align = Move::new(names::ALIGN_WITH_SIDE, align_goals, align_done);
         assert_eq!(align.on_start(bb), Status::Running, "attempt {attempt}");
         assert_eq!(bb.infeasibility(), Some(ReplanReason::SideUnreachable));

@@ -13,7 +13,7 @@
 //! | `object_side` | or: side of the square box (m) | 0.09 |
 //! | `object_vertices` | or: a convex object by its vertices `[[x, y], …]` (m, its frame) | — |
 //! | `pusher` | the robot: `"turtlebot3_burger"` or `{ "bumper_x": m, "bumper_width": m, "footprint": [[x, y], …], "limits": { "v_max", "omega_max", "accel_max", "alpha_max" } }` (robot frame: axle centre, x forward; see `PusherGeometry`) | the TurtleBot3 Burger |
-//! | `coordinator` | any of the coordinator's settings (`CoordinatorConfig`, fields as its docs, durations in seconds or `"200 ms"`), except those the scenario sets itself: `mu_contact` (`model_mu_contact`), `feasibility`, `planner.seed` (`seed`), `progress.time_limit` (`time_limit`) and `planning` (always deterministic in simulation) are refused there | its defaults |
+//! | `coordinator` | any of the coordinator's settings (`CoordinatorConfig`, fields as its docs, durations in seconds or `"200 ms"`), except those the scenario sets itself: `mu_contact` (`model_mu_contact`), `feasibility`, `planner.seed` (`seed`), `progress.time_limit` (`time_limit`) and `planning` (always deterministic in simulation) are refused there; `tree_file` (a BehaviorTree.CPP tree to run) is relative to the scenario file | its defaults |
 //! | `object` / `robot` | start poses `{x, y, theta}` | (−0.35, −0.5, 0) / (−0.5, −0.7, 0) (the authors' (−0.65, −0.6) overlaps the 5 cm wall) |
 //! | `target` | `{x, y}` or `{x, y, theta}` | (1.9, 1.0) |
 //! | `model_mu_contact` | pusher–object friction the planner and MPC assume | 0.2 |
@@ -423,6 +423,12 @@ impl Scenario {
             ..self.coordinator.clone()
         };
         c.planner.seed = self.seed;
+        // A tree file is named as the map is: relative to the scenario file.
+        if let (Some(file), Some(dir)) = (&c.tree_file, &self.base_dir) {
+            if file.is_relative() {
+                c.tree_file = Some(dir.join(file));
+            }
+        }
         // Every driver of the scenario (SimWorld, the examples, the bridge) gets the same
         // verdict at its time limit, from the coordinator itself.
         c.progress.time_limit = Some(std::time::Duration::from_secs_f64(self.time_limit));
