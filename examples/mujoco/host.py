@@ -15,7 +15,9 @@ reads); everything physical is modelled here, not in our crates:
   slips and is pushed back like a real one;
 * motion capture: poses at 20 Hz with Gaussian noise (the scenario's `noise`);
 * shoves (`--shoves N`): a sideways force of 0.7–1.0 N for 0.1 s on the box, mid-push,
-  towards a random side with room for it (`--shove-toward wall`: towards the nearer wall
+  towards a random side with room for it: the box's predicted slide (the shove's impulse
+  over its mass, against floor friction) plus 10 cm, at least 0.2 m; where neither side
+  has that room the shove waits a second (`--shove-toward wall`: towards the nearer wall
   whenever it leaves that room; a shove straight into a wall would be the shove's contact,
   not the coordinator's);
 * what a real setup gets wrong (each a factor on the scenario's value): floor friction
@@ -62,7 +64,8 @@ OBSTACLE_HEIGHT = 0.2
 OBSTACLE_GROUP = 1  # geom group of the obstacles (for the shove's ray)
 SHOVE_FORCE = (0.7, 1.0)  # N
 SHOVE_DURATION = 0.1  # s
-SHOVE_ROOM = 0.2  # m of room wanted on the side the box is shoved towards
+SHOVE_ROOM = 0.2  # m of room wanted at least on the side the box is shoved towards
+SHOVE_MARGIN = 0.1  # m beyond the box's predicted slide
 AFTER_SHOVE = 15.0  # s of leaves recorded after a shove
 
 
@@ -271,7 +274,8 @@ def run(seed, args, scenario):
     factor = 1.0 + rng.uniform(-args.friction_error, args.friction_error)
     mu_ground = scenario.get("plant_mu_ground", 0.35) * factor * args.mu_floor_scale
     mu_contact = scenario.get("plant_mu_contact", 0.2) * args.mu_contact_scale
-    arena = Arena(scenario, mu_ground, mu_contact, BOX_MASS * args.mass_scale)
+    box_mass = BOX_MASS * args.mass_scale
+    arena = Arena(scenario, mu_ground, mu_contact, box_mass)
     noise = dict(scenario.get("noise", {"position": 0.002, "heading": 0.02}))
     noise = {k: v * args.noise_scale for k, v in noise.items()}
     # Poses measured each control period, sent `latency` later with their own stamp.
@@ -346,18 +350,24 @@ def run(seed, args, scenario):
                 _, _, heading = arena.pose(arena.robot_body)
                 normal = (-math.sin(heading), math.cos(heading))
                 sign = 1.0 if rng.random() < 0.5 else -1.0
+                magnitude = rng.uniform(*SHOVE_FORCE)
+                # The room the shove needs: how far the box slides on the floor after it
+                # (its impulse over the box's mass, against floor friction), plus margin.
+                v0 = magnitude * SHOVE_DURATION / box_mass
+                needed = max(SHOVE_ROOM, v0 * v0 / (2 * mu_ground * 9.81) + SHOVE_MARGIN)
                 if args.shove_toward == "wall":
                     # Towards the nearer wall, if it leaves the shove its room.
-                    near = 1.0 if arena.room(normal) < arena.room((-normal[0], -normal[1])) else -1.0
-                    sign = near
-                if arena.room((sign * normal[0], sign * normal[1])) < SHOVE_ROOM:
+                    sign = 1.0 if arena.room(normal) < arena.room((-normal[0], -normal[1])) else -1.0
+                if arena.room((sign * normal[0], sign * normal[1])) < needed:
                     sign = -sign
-                magnitude = rng.uniform(*SHOVE_FORCE)
-                shove_force = np.array([sign * normal[0], sign * normal[1], 0.0]) * magnitude
-                shove_until = t + SHOVE_DURATION
-                shoves.append([t, (ox, oy, shove_force[:2] / magnitude), [active]])
-                shoves_left -= 1
-                next_shove = pushing_time + rng.uniform(4.0, 8.0)
+                if arena.room((sign * normal[0], sign * normal[1])) < needed:
+                    next_shove = pushing_time + 1.0  # no side has the room here: a bit later
+                else:
+                    shove_force = np.array([sign * normal[0], sign * normal[1], 0.0]) * magnitude
+                    shove_until = t + SHOVE_DURATION
+                    shoves.append([t, (ox, oy, shove_force[:2] / magnitude), [active]])
+                    shoves_left -= 1
+                    next_shove = pushing_time + rng.uniform(4.0, 8.0)
             for _ in range(steps):
                 arena.data.xfrc_applied[arena.object_body, :3] = (
                     shove_force if arena.data.time < shove_until else 0.0)
