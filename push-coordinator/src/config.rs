@@ -146,7 +146,9 @@ pub struct CoordinatorConfig {
     #[serde(with = "push_mechanics::seconds")]
     pub max_pose_lead: Duration,
     /// A step whose `now` is more than this after the last one's is a clock jump: the
-    /// robot is stopped and the gap counts as one control period of pause: 1 s.
+    /// robot is stopped and the gap counts as one control period of pause: 1 s. A `now`
+    /// behind the newest one seen by at most this holds a stop until the clock passes it;
+    /// further behind, it is a reset and the task goes on from the new time.
     #[serde(with = "push_mechanics::seconds")]
     pub max_clock_jump: Duration,
     /// Planner settings, with the standoff and the pushing radius.

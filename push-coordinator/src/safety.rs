@@ -72,9 +72,10 @@ pub enum SafetyCause {
         /// How far ahead of `now` (s).
         ahead: f64,
     },
-    /// `now` went backwards.
+    /// `now` went backwards: by at most `max_clock_jump`, the stop holds until `now` passes
+    /// the newest time seen; by more (a reset), the next step goes on from the new time.
     ClockWentBackwards {
-        /// By how much (s).
+        /// By how much, from the newest time seen (s).
         by: f64,
     },
     /// `now` jumped forward by more than `max_clock_jump`.

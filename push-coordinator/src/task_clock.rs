@@ -8,8 +8,8 @@ use std::time::Duration;
 /// caller's clock does.
 #[derive(Debug, Clone)]
 pub(crate) struct TaskClock {
-    /// The caller's clock at the last step.
-    last_now: Option<Duration>,
+    /// The newest time the caller's clock has shown (since its last reset).
+    newest: Option<Duration>,
     now: Duration,
     next_tick: Duration,
     next_control: Duration,
@@ -34,7 +34,7 @@ impl TaskClock {
     /// Periods must be positive and `max_jump` at least both (the config validates it).
     pub(crate) fn new(tick_period: Duration, control_period: Duration, max_jump: Duration) -> Self {
         TaskClock {
-            last_now: None,
+            newest: None,
             now: Duration::ZERO,
             next_tick: Duration::ZERO,
             next_control: Duration::ZERO,
@@ -49,22 +49,31 @@ impl TaskClock {
         self.now
     }
 
-    /// Follows the caller's clock to `now`. Backwards: the task time stands still and the
-    /// next step goes on from the new `now`. A jump beyond `max_jump`: it counts as one
-    /// control period of pause and everything falls due at once. Both are safety faults.
+    /// Follows the caller's clock to `now`. Backwards by at most `max_jump` (jitter, steps
+    /// out of order): the task time stands still, and stays a fault, until the caller's
+    /// clock passes the newest time it has shown. Backwards by more (the caller's clock was
+    /// reset): a fault once, and the next step goes on from the new time. A jump forward
+    /// beyond `max_jump`: it counts as one control period of pause and everything falls due
+    /// at once. All are safety faults.
     pub(crate) fn advance(&mut self, now: Duration) -> Result<(), SafetyCause> {
-        let Some(last) = self.last_now.replace(now) else {
+        let Some(newest) = self.newest else {
+            self.newest = Some(now);
             self.now = now;
             self.next_tick = now;
             self.next_control = now;
             return Ok(());
         };
-        if now < last {
+        if now < newest {
+            let by = newest - now;
+            if by > self.max_jump {
+                self.newest = Some(now);
+            }
             return Err(SafetyCause::ClockWentBackwards {
-                by: (last - now).as_secs_f64(),
+                by: by.as_secs_f64(),
             });
         }
-        let gap = now - last;
+        self.newest = Some(now);
+        let gap = now - newest;
         if gap > self.max_jump {
             self.now = self.now.saturating_add(self.control_period);
             self.next_tick = self.now;
@@ -136,22 +145,43 @@ mod tests {
         );
     }
 
+    /// Regression: after the clock went back from 1.0 to 0.5 s the task resumed at once and
+    /// drove at 0.999999 s, behind the newest time it had seen. It now holds until the
+    /// caller's clock passes that time.
+    #[test]
+    fn regression_a_clock_slightly_backwards_holds_until_it_passes_the_newest_time() {
+        let mut c = clock();
+        c.advance(ms(1000)).unwrap();
+        for back in [500, 600, 999] {
+            assert!(matches!(
+                c.advance(ms(back)),
+                Err(SafetyCause::ClockWentBackwards { .. })
+            ));
+            assert_eq!(c.now(), ms(1000));
+        }
+        assert!(c.advance(Duration::from_nanos(999_999_999)).is_err());
+        c.advance(ms(1000)).unwrap();
+        c.advance(ms(1100)).unwrap();
+        assert_eq!(c.now(), ms(1100));
+    }
+
     #[test]
     fn backwards_stands_still_and_a_jump_is_one_period_of_pause() {
         let mut c = clock();
-        c.advance(ms(500)).unwrap();
+        c.advance(ms(1500)).unwrap();
+        // Back by more than `max_jump` (1 s): a reset, the next step goes on from there.
         assert!(matches!(
             c.advance(ms(400)),
             Err(SafetyCause::ClockWentBackwards { .. })
         ));
-        assert_eq!(c.now(), ms(500));
+        assert_eq!(c.now(), ms(1500));
         c.advance(ms(500)).unwrap();
-        assert_eq!(c.now(), ms(600));
+        assert_eq!(c.now(), ms(1600));
         assert!(matches!(
             c.advance(Duration::MAX),
             Err(SafetyCause::ClockJumped { .. })
         ));
-        assert_eq!(c.now(), ms(700));
+        assert_eq!(c.now(), ms(1700));
         assert!(c.tick_due() && c.control_due());
     }
 }

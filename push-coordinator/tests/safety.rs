@@ -211,7 +211,7 @@ fn regression_a_pose_stamped_in_the_future_stops_the_robot() {
 }
 
 #[test]
-fn a_clock_that_goes_backwards_stops_the_robot_and_goes_on_from_the_new_time() {
+fn a_clock_reset_stops_the_robot_and_goes_on_from_the_new_time() {
     let mut world = sim();
     let h = world.handles();
     let mut c = coordinator(h.robot, h.localization, &world);
@@ -220,7 +220,8 @@ fn a_clock_that_goes_backwards_stops_the_robot_and_goes_on_from_the_new_time() {
         world.advance(0.1).unwrap();
     }
     let before = c.task_time();
-    // The host's clock restarts at 1 s; the simulator's stamps follow it from here.
+    // The host's clock restarts at 1 s (back by more than `max_clock_jump`: a reset); the
+    // simulator's stamps follow it from here.
     let r = c.step(Duration::from_millis(1000)).unwrap();
     assert!(r.stopped);
     assert_eq!(world.command(), Unicycle::STOP);
@@ -229,6 +230,31 @@ fn a_clock_that_goes_backwards_stops_the_robot_and_goes_on_from_the_new_time() {
         [SafetyCause::ClockWentBackwards { by }] if (by - 1.9).abs() < 1e-9
     ));
     assert_eq!(c.task_time(), before);
+}
+
+/// Regression: after the clock went back from 1.0 to 0.5 s the coordinator resumed at the
+/// next step and drove at 0.999999 s, behind the newest time it had seen. A clock a little
+/// behind holds the stop until it passes that time.
+#[test]
+fn regression_a_clock_slightly_backwards_holds_the_stop_until_it_catches_up() {
+    let mut world = sim();
+    let h = world.handles();
+    let mut c = coordinator(h.robot, h.localization, &world);
+    for k in 0..30u64 {
+        c.step(Duration::from_millis(100 * k)).unwrap();
+        world.advance(0.1).unwrap();
+    }
+    let before = c.task_time();
+    for now in [2_400, 2_500, 2_800, 2_899] {
+        let r = c.step(Duration::from_millis(now)).unwrap();
+        assert!(r.stopped, "at {now} ms");
+        assert_eq!(world.command(), Unicycle::STOP);
+        assert_eq!(c.task_time(), before);
+    }
+    let r = c.step(Duration::from_millis(3_000)).unwrap();
+    assert!(!r.stopped, "{:?}", r.events);
+    assert!(r.events.contains(&CoordinatorEvent::Resumed));
+    assert_eq!(c.task_time(), before + Duration::from_millis(100));
 }
 
 #[test]
