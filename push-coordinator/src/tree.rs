@@ -120,3 +120,13 @@ pub fn paper_tree() -> Result<Node<Blackboard>, Error> {
 pub fn recovery_tree() -> Result<Node<Blackboard>, Error> {
     tree_registry().load_id(PUSHING_TREES, RECOVERING_TASK)
 }
+
+/// The tree the settings ask for: the user's `tree_file`, else the shipped
+/// `RecoveringTask` (with `recovery`) or `PaperTask`.
+pub(crate) fn for_config(config: &crate::CoordinatorConfig) -> Result<Node<Blackboard>, Error> {
+    match &config.tree_file {
+        Some(path) => tree_registry().load_file(path, None),
+        None if config.recovery => recovery_tree(),
+        None => paper_tree(),
+    }
+}

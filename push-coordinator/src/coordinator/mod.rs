@@ -2,19 +2,23 @@
 //! wrappers, against any robot stack.
 
 use crate::blackboard::{Blackboard, Mode};
-use crate::config::{CoordinatorConfig, FeasibilityCondition, PushingTask};
+use crate::config::{CoordinatorConfig, PushingTask};
 use crate::events::CoordinatorEvent;
 use crate::leaves::names;
 use crate::progress::ProgressWatch;
 use crate::safety::{PoseGuard, SafeRobot, SafetyCause};
 use crate::task_clock::TaskClock;
-use crate::tree::{paper_tree, recovery_tree, tree_registry};
 use crate::{Error, Localization, Obstacles, Robot};
 use bt_core::{Status, Tree};
-use push_mechanics::{ConvexPolygon, Pose2, ReferenceTrajectory, SideContact, Unicycle};
-use push_mpc::{LtvMpc, MpcConfig, MpcSolution, PoseController};
-use push_planner::{CollisionWorld, FeasibilityChecker, Footprint, ManipulationPlan, Planner};
+use push_mechanics::{Pose2, SideContact, Unicycle};
+use push_mpc::PoseController;
+use push_planner::{Footprint, Planner};
 use std::time::Duration;
+
+mod control;
+mod inspect;
+
+use control::world_of;
 
 /// What one [`Coordinator::step`] did.
 #[derive(Debug, Clone, PartialEq)]
@@ -112,28 +116,7 @@ impl Coordinator {
         let contacts = SideContact::all_sides(&task.shape, &pusher, config.mu_contact)?;
         let planner = Planner::new(&contacts, world.clone(), config.planner)?;
         planner.check_target(task.target)?;
-        // Alg. 1 and the MPC for each contact the planner may push with.
-        let checkers = planner
-            .contact_modes()
-            .iter()
-            .map(|c| FeasibilityChecker::new(c, planner.radius(), config.dubins))
-            .collect::<Result<_, _>>()?;
-        let mpc = planner
-            .contact_modes()
-            .iter()
-            .map(|c| {
-                let builder = MpcConfig::builder()
-                    .pushing(c)
-                    .horizon(config.mpc_horizon)
-                    .sample_time(config.planner.sample_time);
-                match config.mpc_control_horizon {
-                    Some(nc) => builder.control_horizon(nc),
-                    None => builder,
-                }
-                .build()
-                .and_then(LtvMpc::new)
-            })
-            .collect::<Result<_, _>>()?;
+        let (checkers, mpc) = control::models(&planner, &config)?;
         let pose_controller = PoseController::new(pusher.limits())?;
         let localization = PoseGuard::new(localization, config.max_pose_age, config.max_pose_lead);
         let clock = TaskClock::new(
@@ -175,12 +158,7 @@ impl Coordinator {
         let progress = bb.config.progress;
         let tree_clock = bt_core::VirtualClock::new();
         Ok(Coordinator {
-            tree: Tree::new(match &bb.config.tree_file {
-                Some(path) => tree_registry().load_file(path, None)?,
-                None if bb.config.recovery => recovery_tree()?,
-                None => paper_tree()?,
-            })?
-            .with_clock(tree_clock.clone()),
+            tree: Tree::new(crate::tree::for_config(&bb.config)?)?.with_clock(tree_clock.clone()),
             tree_clock,
             bb,
             robot: SafeRobot::new(robot),
@@ -194,89 +172,6 @@ impl Coordinator {
             finished: None,
             progress: ProgressWatch::new(progress),
         })
-    }
-
-    /// The tree (for rendering and inspection).
-    pub fn tree(&self) -> &Tree<Blackboard> {
-        &self.tree
-    }
-    /// The current plan.
-    pub fn plan(&self) -> Option<&ManipulationPlan> {
-        self.bb.plan.as_ref()
-    }
-    /// Its version (0: none yet).
-    pub fn plan_version(&self) -> u32 {
-        self.bb.plan_version
-    }
-    /// The collision world built from the obstacles.
-    pub fn world(&self) -> &CollisionWorld {
-        &self.bb.world
-    }
-    /// The planner (with the pushing radius and the repositioning model in use).
-    pub fn planner(&self) -> &Planner {
-        &self.bb.planner
-    }
-    /// The contact model of each side (`None`: not pushable), shared by every consumer.
-    pub fn contacts(&self) -> &[Option<SideContact>] {
-        &self.bb.contacts
-    }
-    /// Alg. 1 for each contact the planner may push with, in the order of
-    /// [`Planner::contact_modes`].
-    pub fn checkers(&self) -> &[FeasibilityChecker] {
-        &self.bb.checkers
-    }
-    /// The MPC for each contact, in the order of [`Planner::contact_modes`].
-    pub fn controllers(&self) -> &[LtvMpc] {
-        &self.bb.mpc
-    }
-    /// The latest MPC solution, if any.
-    pub fn mpc_solution(&self) -> Option<&MpcSolution> {
-        self.bb.solution.as_ref().map(|s| &s.1)
-    }
-    /// The last poses read (world frame): robot, object.
-    pub fn poses(&self) -> (Pose2, Pose2) {
-        (self.bb.robot, self.bb.object)
-    }
-    /// `Some` once the task succeeded or failed.
-    pub fn finished(&self) -> Option<Status> {
-        self.finished
-    }
-    /// Whether the current contact is proper (for logs).
-    pub fn in_proper_contact(&self) -> bool {
-        self.bb.proper_contact()
-    }
-    /// The current plan's action index.
-    pub fn action(&self) -> usize {
-        self.bb.action
-    }
-    /// While pushing: the current action's reference and the sample the MPC tracks now.
-    pub fn pushing_progress(&self) -> Option<(&ReferenceTrajectory, usize)> {
-        if self.bb.mode != Mode::Push {
-            return None;
-        }
-        Some((self.bb.reference()?, self.bb.tracked_index()?))
-    }
-    /// The obstacle source's current obstacles (the world follows them by version).
-    pub fn obstacles(&self) -> Vec<ConvexPolygon> {
-        self.obstacles.obstacles()
-    }
-    /// The leaf that last ran.
-    pub fn active(&self) -> &'static str {
-        self.active
-    }
-    /// The cause of the safety stop in force, if any.
-    pub fn safety_fault(&self) -> Option<&SafetyCause> {
-        self.fault.as_ref()
-    }
-    /// The task time (see [`Coordinator::step`]).
-    pub fn task_time(&self) -> Duration {
-        self.bb.now
-    }
-
-    /// The blackboard, for the leaves' unit tests.
-    #[cfg(test)]
-    pub(crate) fn blackboard_mut(&mut self) -> &mut Blackboard {
-        &mut self.bb
     }
 
     /// The running leaf's name, as the paper's constant.
@@ -315,8 +210,9 @@ impl Coordinator {
     ///
     /// * poses missing, not finite, older than `max_pose_age` or stamped more than
     ///   `max_pose_lead` in the future: the tree pauses until they are fit again;
-    /// * `now` earlier than the last step's: the task time stands still and the next step
-    ///   goes on from the new `now`;
+    /// * `now` earlier than the newest one seen: the task time stands still, until `now`
+    ///   passes it (by more than `max_clock_jump`: a reset, the next step goes on from the
+    ///   new `now`);
     /// * `now` more than `max_clock_jump` after the last step's (a suspended process, an
     ///   epoch clock after a zero one): the gap counts as one control period of pause;
     /// * `send_velocity` failing (a stop is attempted at once), or the MPC out of misses;
@@ -369,48 +265,10 @@ impl Coordinator {
             self.safety_stop(cause, &mut report);
             return Ok(report);
         }
-        let mut fault = None;
         if self.clock.tick_due() {
-            self.tree_clock.advance_to(self.bb.now);
-            let status = self.tree.tick(&mut self.bb);
-            report.status = Some(status);
-            if status != Status::Running {
-                self.finished = Some(status);
-                self.bb.mode = Mode::Idle;
-                // A task never ends in failure without saying why.
-                if status == Status::Failure {
-                    let (leaf, reason) = self
-                        .bb
-                        .failure
-                        .take()
-                        .unwrap_or(("", "the tree failed without a failing action".to_string()));
-                    self.bb
-                        .events
-                        .push(CoordinatorEvent::TaskFailed { leaf, reason });
-                }
-            }
+            report.status = Some(self.tick_tree());
         }
-        if self.clock.control_due() {
-            let failed = |e: crate::HardwareError| SafetyCause::CommandFailed {
-                reason: e.to_string(),
-            };
-            let sent = match self.control() {
-                Ok(Some(u)) => self.robot.send_velocity(u).map(|()| u).map_err(failed),
-                // An ordinary stop (idle, arrived): not a safety stop.
-                Ok(None) => self.robot.stop().map(|()| Unicycle::STOP).map_err(failed),
-                Err(cause) => Err(cause),
-            };
-            match sent {
-                Ok(u) => report.command = Some(u),
-                Err(cause) => fault = Some(cause),
-            }
-        } else if matches!(
-            self.fault,
-            Some(SafetyCause::CommandFailed { .. } | SafetyCause::ControllerFailed { .. })
-        ) {
-            // Those clear only at a control update that succeeds.
-            fault = self.fault.clone();
-        }
+        let fault = self.command(&mut report);
         if let Some(leaf) = self.running_leaf() {
             self.active = leaf;
         }
@@ -437,6 +295,58 @@ impl Coordinator {
         Ok(report)
     }
 
+    /// One tick of the tree on task time; a finished task stops, a failed one says why.
+    fn tick_tree(&mut self) -> Status {
+        self.tree_clock.advance_to(self.bb.now);
+        let status = self.tree.tick(&mut self.bb);
+        if status != Status::Running {
+            self.finished = Some(status);
+            self.bb.mode = Mode::Idle;
+            // A task never ends in failure without saying why.
+            if status == Status::Failure {
+                let (leaf, reason) = self
+                    .bb
+                    .failure
+                    .take()
+                    .unwrap_or(("", "the tree failed without a failing action".to_string()));
+                self.bb
+                    .events
+                    .push(CoordinatorEvent::TaskFailed { leaf, reason });
+            }
+        }
+        status
+    }
+
+    /// The control update, when one is due: the command sent (into `report`), or the
+    /// fault that stops the robot. A command or controller fault holds until an update
+    /// succeeds.
+    fn command(&mut self, report: &mut StepReport) -> Option<SafetyCause> {
+        if !self.clock.control_due() {
+            return self.fault.clone().filter(|f| {
+                matches!(
+                    f,
+                    SafetyCause::CommandFailed { .. } | SafetyCause::ControllerFailed { .. }
+                )
+            });
+        }
+        let failed = |e: crate::HardwareError| SafetyCause::CommandFailed {
+            reason: e.to_string(),
+        };
+        let sent = match self.control() {
+            Ok(Some(u)) => self.robot.send_velocity(u).map(|()| u).map_err(failed),
+            // An ordinary stop (idle, arrived): not a safety stop.
+            Ok(None) => self.robot.stop().map(|()| Unicycle::STOP).map_err(failed),
+            Err(cause) => Err(cause),
+        };
+        match sent {
+            Ok(u) => {
+                report.command = Some(u);
+                None
+            }
+            Err(cause) => Some(cause),
+        }
+    }
+
     /// Ends the task with the bound's verdict: the robot stops now, the report says why.
     fn end_by_bound(&mut self, verdict: CoordinatorEvent, report: &mut StepReport) {
         let reason = crate::progress::reason(&verdict);
@@ -452,123 +362,4 @@ impl Coordinator {
             .events
             .push(CoordinatorEvent::TaskFailed { leaf: "", reason });
     }
-
-    /// Rereads the obstacles when their version changed: a new world for the planner,
-    /// Alg. 1 and the MPC. If the change blocks the object, the robot, the rest of the plan
-    /// or the robot's current move, the robot stops and the tree replans. A set that cannot
-    /// be used (a bad polygon) is a safety stop until a usable version comes.
-    fn follow_obstacles(&mut self) -> Result<(), SafetyCause> {
-        let version = self.obstacles.version();
-        if version == self.obstacles_version {
-            return Ok(());
-        }
-        let unusable = |e: push_planner::Error| SafetyCause::ObstaclesUnusable {
-            reason: e.to_string(),
-        };
-        let world = world_of(&*self.obstacles).map_err(unusable)?;
-        let planner = Planner::new(&self.bb.contacts, world.clone(), self.bb.config.planner)
-            .map_err(unusable)?;
-        self.obstacles_version = version;
-        self.bb.world = world;
-        self.bb.planner = planner;
-        let blocked = self.bb.blocked_by_obstacles();
-        if blocked {
-            self.bb.way_blocked = true;
-            self.bb.mode = Mode::Idle;
-        }
-        self.bb.events.push(CoordinatorEvent::ObstaclesChanged {
-            version,
-            blocks_plan: blocked,
-        });
-        Ok(())
-    }
-
-    /// The command for this control period; `Ok(None)` means an ordinary stop.
-    fn control(&mut self) -> Result<Option<Unicycle>, SafetyCause> {
-        let bb = &mut self.bb;
-        // The MPC runs while pushing, and whenever a plan exists if its prediction decides
-        // feasibility.
-        let wanted = bb.mode == Mode::Push || bb.config.feasibility != FeasibilityCondition::Dubins;
-        let start = match bb.push {
-            Some(_) => bb.tracked_index(),
-            None => bb
-                .reference()
-                .zip(bb.pushing_state())
-                .map(|(r, s)| r.nearest_index(s)),
-        };
-        // Field access (not `bb.reference()`) keeps the plan's borrow apart from the MPC's.
-        let action = bb.plan.as_ref().and_then(|p| p.actions.get(bb.action));
-        if let (true, Some(start), Some(action), Some(state)) =
-            (wanted, start, action, bb.pushing_state())
-        {
-            let reference = &action.trajectory;
-            if let Some(mpc) = bb.mode().and_then(|m| bb.mpc.get_mut(m)) {
-                // Only the obstacles that can constrain this window (a map may hold thousands).
-                let samples = reference.samples();
-                let last = samples.len() - 1;
-                let window = samples[start.min(last)..=(start + mpc.config().horizon()).min(last)]
-                    .iter()
-                    .map(|s| s.state)
-                    .chain([state]);
-                let aabb = window.fold([f64::MAX, f64::MAX, f64::MIN, f64::MIN], |a, p| {
-                    [a[0].min(p.x), a[1].min(p.y), a[2].max(p.x), a[3].max(p.y)]
-                });
-                let obstacles: Vec<ConvexPolygon> = bb
-                    .world
-                    .obstacles_near(aabb, mpc.obstacle_reach())
-                    .into_iter()
-                    .cloned()
-                    .collect();
-                match mpc.solve(state, reference, start, &obstacles) {
-                    Ok(sol) => bb.solution = Some((bb.now, sol)),
-                    Err(e) => {
-                        bb.solution = None;
-                        if bb.mode == Mode::Push {
-                            return Err(SafetyCause::ControllerFailed {
-                                reason: e.to_string(),
-                            });
-                        }
-                    }
-                }
-            }
-        }
-        let (robot, tolerance) = (bb.robot, bb.config.waypoints);
-        let u = match &mut bb.mode {
-            Mode::Idle => return Ok(None),
-            Mode::Push => {
-                // The object knocked off the bumper: stop now rather than chase it.
-                if bb.contact_broken() {
-                    return Ok(None);
-                }
-                let u = bb.solution.as_ref().map(|(_, s)| s.command);
-                if u.is_some_and(|u| bb.drives_into_obstacle(u) || bb.pushes_into_obstacle(u)) {
-                    bb.push_blocked();
-                    return Ok(None);
-                }
-                return Ok(u);
-            }
-            Mode::Drive { goals, next, .. } => {
-                self.pose_controller.follow(robot, goals, next, tolerance)
-            }
-        };
-        // A command that would take the robot into an obstacle is not sent; the move ends
-        // here and its leaf plans a new path from where the robot is.
-        if u.is_some_and(|u| bb.drives_into_obstacle(u)) {
-            if let Mode::Drive { goals, next, .. } = &mut bb.mode {
-                *next = goals.len();
-            }
-            return Ok(None);
-        }
-        Ok(u)
-    }
-}
-
-/// The collision world of `obstacles`' bounds and polygons.
-fn world_of(obstacles: &dyn Obstacles) -> Result<CollisionWorld, push_planner::Error> {
-    let b = obstacles.bounds();
-    let mut world = CollisionWorld::new(b[0], b[1], b[2], b[3])?;
-    for o in obstacles.obstacles() {
-        world.add_obstacle(o)?;
-    }
-    Ok(world)
 }

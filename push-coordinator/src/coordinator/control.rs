@@ -1,0 +1,162 @@
+//! The control period's work: the obstacles followed, the MPC solved, the command chosen
+//! behind the guard.
+
+use super::Coordinator;
+use crate::blackboard::Mode;
+use crate::config::{CoordinatorConfig, FeasibilityCondition};
+use crate::events::CoordinatorEvent;
+use crate::safety::SafetyCause;
+use crate::{Error, Obstacles};
+use push_mechanics::{ConvexPolygon, Unicycle};
+use push_mpc::{LtvMpc, MpcConfig};
+use push_planner::{CollisionWorld, FeasibilityChecker, Planner};
+
+impl Coordinator {
+    /// Rereads the obstacles when their version changed: a new world for the planner,
+    /// Alg. 1 and the MPC. If the change blocks the object, the robot, the rest of the plan
+    /// or the robot's current move, the robot stops and the tree replans. A set that cannot
+    /// be used (a bad polygon) is a safety stop until a usable version comes.
+    pub(super) fn follow_obstacles(&mut self) -> Result<(), SafetyCause> {
+        let version = self.obstacles.version();
+        if version == self.obstacles_version {
+            return Ok(());
+        }
+        let unusable = |e: push_planner::Error| SafetyCause::ObstaclesUnusable {
+            reason: e.to_string(),
+        };
+        let world = world_of(&*self.obstacles).map_err(unusable)?;
+        let planner = Planner::new(&self.bb.contacts, world.clone(), self.bb.config.planner)
+            .map_err(unusable)?;
+        self.obstacles_version = version;
+        self.bb.world = world;
+        self.bb.planner = planner;
+        let blocked = self.bb.blocked_by_obstacles();
+        if blocked {
+            self.bb.way_blocked = true;
+            self.bb.mode = Mode::Idle;
+        }
+        self.bb.events.push(CoordinatorEvent::ObstaclesChanged {
+            version,
+            blocks_plan: blocked,
+        });
+        Ok(())
+    }
+
+    /// The command for this control period; `Ok(None)` means an ordinary stop.
+    pub(super) fn control(&mut self) -> Result<Option<Unicycle>, SafetyCause> {
+        let bb = &mut self.bb;
+        // The MPC runs while pushing, and whenever a plan exists if its prediction decides
+        // feasibility.
+        let wanted = bb.mode == Mode::Push || bb.config.feasibility != FeasibilityCondition::Dubins;
+        let start = match bb.push {
+            Some(_) => bb.tracked_index(),
+            None => bb
+                .reference()
+                .zip(bb.pushing_state())
+                .map(|(r, s)| r.nearest_index(s)),
+        };
+        // Field access (not `bb.reference()`) keeps the plan's borrow apart from the MPC's.
+        let action = bb.plan.as_ref().and_then(|p| p.actions.get(bb.action));
+        if let (true, Some(start), Some(action), Some(state)) =
+            (wanted, start, action, bb.pushing_state())
+        {
+            let reference = &action.trajectory;
+            if let Some(mpc) = bb.mode().and_then(|m| bb.mpc.get_mut(m)) {
+                // Only the obstacles that can constrain this window (a map may hold thousands).
+                let samples = reference.samples();
+                let last = samples.len() - 1;
+                let window = samples[start.min(last)..=(start + mpc.config().horizon()).min(last)]
+                    .iter()
+                    .map(|s| s.state)
+                    .chain([state]);
+                let aabb = window.fold([f64::MAX, f64::MAX, f64::MIN, f64::MIN], |a, p| {
+                    [a[0].min(p.x), a[1].min(p.y), a[2].max(p.x), a[3].max(p.y)]
+                });
+                let obstacles: Vec<ConvexPolygon> = bb
+                    .world
+                    .obstacles_near(aabb, mpc.obstacle_reach())
+                    .into_iter()
+                    .cloned()
+                    .collect();
+                match mpc.solve(state, reference, start, &obstacles) {
+                    Ok(sol) => bb.solution = Some((bb.now, sol)),
+                    Err(e) => {
+                        bb.solution = None;
+                        if bb.mode == Mode::Push {
+                            return Err(SafetyCause::ControllerFailed {
+                                reason: e.to_string(),
+                            });
+                        }
+                    }
+                }
+            }
+        }
+        let (robot, tolerance) = (bb.robot, bb.config.waypoints);
+        let u = match &mut bb.mode {
+            Mode::Idle => return Ok(None),
+            Mode::Push => {
+                // The object knocked off the bumper: stop now rather than chase it.
+                if bb.contact_broken() {
+                    return Ok(None);
+                }
+                let u = bb.solution.as_ref().map(|(_, s)| s.command);
+                if u.is_some_and(|u| bb.drives_into_obstacle(u) || bb.pushes_into_obstacle(u)) {
+                    bb.push_blocked();
+                    return Ok(None);
+                }
+                return Ok(u);
+            }
+            Mode::Drive { goals, next, .. } => {
+                self.pose_controller.follow(robot, goals, next, tolerance)
+            }
+        };
+        // A command that would take the robot into an obstacle is not sent; the move ends
+        // here and its leaf plans a new path from where the robot is.
+        if u.is_some_and(|u| bb.drives_into_obstacle(u)) {
+            if let Mode::Drive { goals, next, .. } = &mut bb.mode {
+                *next = goals.len();
+            }
+            return Ok(None);
+        }
+        Ok(u)
+    }
+}
+
+/// The collision world of `obstacles`' bounds and polygons.
+pub(super) fn world_of(obstacles: &dyn Obstacles) -> Result<CollisionWorld, push_planner::Error> {
+    let b = obstacles.bounds();
+    let mut world = CollisionWorld::new(b[0], b[1], b[2], b[3])?;
+    for o in obstacles.obstacles() {
+        world.add_obstacle(o)?;
+    }
+    Ok(world)
+}
+
+/// Alg. 1 and the MPC for each contact the planner may push with.
+pub(super) fn models(
+    planner: &Planner,
+    config: &CoordinatorConfig,
+) -> Result<(Vec<FeasibilityChecker>, Vec<LtvMpc>), Error> {
+    let checkers = planner
+        .contact_modes()
+        .iter()
+        .map(|c| FeasibilityChecker::new(c, planner.radius(), config.dubins))
+        .collect::<Result<_, _>>()?;
+    let mpc = planner
+        .contact_modes()
+        .iter()
+        .map(|c| {
+            let builder = MpcConfig::builder()
+                .pushing(c)
+                .horizon(config.mpc_horizon)
+                .sample_time(config.planner.sample_time);
+            match config.mpc_control_horizon {
+                Some(nc) => builder.control_horizon(nc),
+                None => builder,
+            }
+            .build()
+            .and_then(LtvMpc::new)
+        })
+        .collect::<Result<_, _>>()?;
+    Ok((checkers, mpc))
+}
