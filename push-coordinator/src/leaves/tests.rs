@@ -1,11 +1,16 @@
 //! Unit tests of each leaf and condition, on a real blackboard.
 
 use super::*;
-use crate::events::ReplanReason;
+use crate::blackboard::{Blackboard, Mode, PushProgress};
+use crate::config::PlanningMode;
+use crate::events::{CoordinatorEvent, ReplanReason};
 use crate::sim::tests::world;
 use crate::{Coordinator, CoordinatorConfig, PushingTask};
+use bt_core::{Action, Status};
+use push_mechanics::{normalize_angle, Pose2};
 use push_mechanics::{ConvexPolygon, ObjectShape, Vector2};
 use push_planner::Target;
+use std::time::Duration;
 
 /// A coordinator on the simulated arena (its blackboard is what the leaves see), with
 /// the robot and the object where the test puts them.

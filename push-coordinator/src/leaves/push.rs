@@ -1,0 +1,74 @@
+//! PushAlongTrajectory!: the MPC tracks the reference.
+
+use super::names;
+use crate::blackboard::{Blackboard, Mode, PushProgress};
+use crate::events::CoordinatorEvent;
+use bt_core::{Action, Status};
+use push_mechanics::normalize_angle;
+
+/// PushAlongTrajectory!: the MPC tracks the current action's reference from the sample
+/// nearest the object, by time; the action is done near its last pose, or once the
+/// reference's time is overrun by `push_overrun`.
+pub(crate) struct Push;
+
+impl Action<Blackboard> for Push {
+    fn on_start(&mut self, bb: &mut Blackboard) -> Status {
+        let (Some(reference), Some(state)) = (bb.reference(), bb.pushing_state()) else {
+            return bb.fail(names::PUSH, "no reference or pushing state");
+        };
+        bb.push = Some(PushProgress {
+            start: reference.nearest_index(state),
+            since: bb.now,
+        });
+        bb.mode = Mode::Push;
+        bb.was_pushing_in_contact = true;
+        bb.recovery.unreachable_sides = 0;
+        self.on_running(bb)
+    }
+
+    fn on_running(&mut self, bb: &mut Blackboard) -> Status {
+        if bb.push.is_none() {
+            // The action just done is followed by one on the same side, still in proper
+            // contact: the leaf goes on with it.
+            return self.on_start(bb);
+        }
+        let (Some(reference), Some(p), Some(state)) = (bb.reference(), bb.push, bb.pushing_state())
+        else {
+            return bb.fail(names::PUSH, "no reference, push or pushing state");
+        };
+        let end = reference.last();
+        let elapsed = bb.now.saturating_sub(p.since).as_secs_f64();
+        let remaining = end.t - reference.samples()[p.start].t - elapsed;
+        let (distance, heading) = bb.config.push_done;
+        let near_end = state.distance(end.state) <= distance
+            && normalize_angle(state.theta - end.state.theta).abs() <= heading;
+        let at_end = bb.tracked_index().is_some_and(|k| k + 1 >= reference.len());
+        let overdue = -remaining > bb.config.push_overrun.as_secs_f64();
+        if (at_end && near_end) || overdue {
+            bb.events
+                .push(CoordinatorEvent::ActionDone { action: bb.action });
+            bb.mode = Mode::Idle;
+            bb.push = None;
+            let actions = bb.plan.as_ref().map_or(0, |p| p.actions.len());
+            if bb.action + 1 < actions {
+                bb.action += 1;
+            } else {
+                bb.plan_exhausted = true;
+            }
+            bb.was_pushing_in_contact = false;
+        }
+        Status::Running
+    }
+
+    fn on_halted(&mut self, bb: &mut Blackboard) {
+        if bb.mode == Mode::Push {
+            bb.mode = Mode::Idle;
+        }
+        bb.push = None;
+        // (A blocked push is reported as such, not as lost contact.)
+        if bb.was_pushing_in_contact && !bb.realign && !bb.proper_contact() && !bb.plan_exhausted {
+            bb.events.push(CoordinatorEvent::ContactLost);
+        }
+        bb.was_pushing_in_contact = false;
+    }
+}
