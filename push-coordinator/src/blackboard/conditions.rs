@@ -1,0 +1,154 @@
+//! The tree's conditions (ObjectAtTarget?, ReferenceFeasible?, ProperContact?,
+//! FarFromObject?) and the contact break, read from the blackboard.
+
+use super::*;
+
+impl Blackboard {
+    /// ObjectAtTarget?: the mean of the last `target_window` measurements within the
+    /// tolerance less `target_margin` (while pushing, the mean trails the object: on the
+    /// safe side).
+    pub(crate) fn at_target(&self) -> bool {
+        if self.recent_objects.len() < self.config.target_window {
+            return false;
+        }
+        let mean = self.filtered_object(self.config.target_window);
+        self.target.reached(
+            mean,
+            self.config.target_tolerance - self.config.target_margin,
+            self.config.target_heading_tolerance,
+        )
+    }
+
+    /// Alg. 1 (with the tube, if configured) on the current action, from the filtered
+    /// object pose.
+    fn dubins_feasible(&self) -> bool {
+        let (Some(reference), Some(mode)) = (self.reference(), self.mode()) else {
+            return false;
+        };
+        let Some(checker) = self.checkers.get(mode) else {
+            return false;
+        };
+        checker
+            .check(
+                reference,
+                self.filtered_object(self.config.condition_window),
+                &self.world,
+            )
+            .is_ok_and(|f| f.is_feasible())
+    }
+
+    /// The MPC-prediction condition on the latest fresh prediction, in proper contact.
+    /// With no fresh prediction it holds: no verdict is no reason to replan (the Table I
+    /// study takes a missing verdict the same way).
+    fn mpc_feasible(&self) -> bool {
+        match &self.solution {
+            Some((t, s))
+                if s.status.is_fresh()
+                    && self.now.saturating_sub(*t) <= self.config.max_prediction_age =>
+            {
+                prediction_converges(&s.prediction, &s.reference, self.config.convergence)
+            }
+            _ => true,
+        }
+    }
+
+    /// ReferenceFeasible?
+    pub(crate) fn reference_feasible(&self) -> bool {
+        self.infeasibility().is_none()
+    }
+
+    /// Why ReferenceFeasible? fails, or `None` if it holds.
+    pub(crate) fn infeasibility(&self) -> Option<ReplanReason> {
+        if self.plan.is_none() {
+            return Some(ReplanReason::NoPlan);
+        }
+        if self.way_blocked {
+            return Some(ReplanReason::ObstaclesChanged);
+        }
+        if self.plan_exhausted || self.mode().is_none() {
+            return Some(ReplanReason::PlanExhausted);
+        }
+        // Out of proper contact the MPC's prediction is no verdict on the push: Alg. 1
+        // judges alone (documented on `FeasibilityCondition`).
+        let in_contact = self.proper_contact();
+        let (dubins, mpc) = match self.config.feasibility {
+            FeasibilityCondition::Dubins => (true, false),
+            FeasibilityCondition::MpcPrediction => (!in_contact, in_contact),
+            FeasibilityCondition::Both => (true, in_contact),
+        };
+        if dubins && !self.dubins_feasible() {
+            return Some(ReplanReason::DubinsInfeasible);
+        }
+        if mpc && !self.mpc_feasible() {
+            return Some(ReplanReason::PredictionDiverges);
+        }
+        // The leaves' own verdicts, after the condition's (which names the cause when it
+        // agrees, as after a displacement).
+        if self.side_unreachable {
+            return Some(ReplanReason::SideUnreachable);
+        }
+        if self.recovery.push_blocked {
+            return Some(ReplanReason::PushBlocked);
+        }
+        None
+    }
+
+    /// ProperContact? (Fig. 5) on the current action's side (false while a blocked push
+    /// waits for its realignment).
+    pub(crate) fn proper_contact(&self) -> bool {
+        if self.realign {
+            return false;
+        }
+        let Some(c) = self.contact() else {
+            return false;
+        };
+        // On the mean of the last measurements of the object in the robot's frame: one
+        // noisy sample (0.02 rad of heading noise on each pose) must not end a push.
+        let relative = mean_pose(self.recent_contacts.iter())
+            .unwrap_or_else(|| self.robot.relative(self.object));
+        proper_contact(
+            self.robot,
+            self.robot.compose(relative),
+            c.shape(),
+            c.side(),
+            c.pusher(),
+            self.config.contact,
+        )
+        .is_ok_and(|c| c.is_proper())
+    }
+
+    /// Whether the newest measurement alone shows the push's contact broken by more than
+    /// noise (`contact_break`); also without a contact to push with.
+    pub(crate) fn contact_broken(&self) -> bool {
+        let Some(c) = self.contact() else {
+            return true;
+        };
+        let b = self.config.contact_break;
+        let tol = ContactTolerance {
+            along: b.along,
+            heading: b.heading,
+        };
+        match proper_contact(
+            self.robot,
+            self.object,
+            c.shape(),
+            c.side(),
+            c.pusher(),
+            tol,
+        ) {
+            Ok(ProperContact::Yes) => false,
+            Ok(ProperContact::No(
+                ContactFault::OverhangLeft(o) | ContactFault::OverhangRight(o),
+            )) => o > b.overhang,
+            _ => true,
+        }
+    }
+
+    /// FarFromObject?
+    pub(crate) fn far_from_object(&self) -> bool {
+        self.config
+            .planner
+            .reposition
+            .far_from_object(self.robot, self.object)
+    }
+}
