@@ -1,6 +1,8 @@
 //! One contact model, one standoff, one radius: every consumer (planner, Alg. 1, MPC, the
 //! tree's moves) sees the same, for an off-centre contact and for a wide-bumper base.
 
+mod common;
+
 use push_coordinator::*;
 use push_planner::{Error as PlanError, NoPlan};
 use std::time::Duration;
@@ -9,17 +11,9 @@ fn build(shape: ObjectShape, pusher: PusherGeometry, robot: Pose2, object: Pose2
     let world = SimWorld::new(SimConfig {
         shape: shape.clone(),
         pusher,
-        plant: PlantParams::default(),
-        bounds: [-0.75, -1.0, 2.25, 1.5],
-        obstacles: AUTHORS_ARENA_RECTANGLES
-            .iter()
-            .map(|r| ConvexPolygon::rectangle(r[0], r[1], r[2], r[3]).unwrap())
-            .collect(),
         robot,
         object,
-        disturbances: vec![],
-        dropouts: vec![],
-        mismatch: push_mechanics::ModelMismatch::ideal(),
+        ..common::arena()
     })
     .unwrap();
     let h = world.handles();

@@ -2,10 +2,12 @@
 //! period, names its cause once, and clears when the fault does; any clock value is
 //! answered at once.
 
+mod common;
+
 use push_coordinator::*;
 use push_mechanics::Vector2;
-use push_mechanics::{ConvexPolygon, ObjectShape, PlantParams, Pose2, PusherGeometry, Unicycle};
-use push_planner::{Target, AUTHORS_ARENA_RECTANGLES};
+use push_mechanics::{ObjectShape, Pose2, Unicycle};
+use push_planner::Target;
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
@@ -14,21 +16,7 @@ fn sim() -> SimWorld {
 }
 
 fn sim_config() -> SimConfig {
-    SimConfig {
-        shape: ObjectShape::square(0.09).unwrap(),
-        pusher: PusherGeometry::turtlebot3_burger(),
-        plant: PlantParams::default(),
-        bounds: [-0.75, -1.0, 2.25, 1.5],
-        obstacles: AUTHORS_ARENA_RECTANGLES
-            .iter()
-            .map(|r| ConvexPolygon::rectangle(r[0], r[1], r[2], r[3]).unwrap())
-            .collect(),
-        robot: Pose2::new(-0.55, -0.6, 0.0).unwrap(),
-        object: Pose2::new(-0.35, -0.5, 0.0).unwrap(),
-        disturbances: vec![],
-        dropouts: vec![],
-        mismatch: push_mechanics::ModelMismatch::ideal(),
-    }
+    common::arena()
 }
 
 /// A coordinator of the corridor arena's world with `config`, pushing to `target`.

@@ -1,28 +1,15 @@
 //! The pushing tree as data: a user's edited tree file changes the coordinator's behaviour
 //! without a line of Rust, and a bad one is refused with its place.
 
+mod common;
+
 use push_coordinator::*;
-use push_mechanics::{ConvexPolygon, ObjectShape, PlantParams, Pose2, PusherGeometry, Vector2};
-use push_planner::{Target, AUTHORS_ARENA_RECTANGLES};
+use push_mechanics::{ObjectShape, Vector2};
+use push_planner::Target;
 use std::time::Duration;
 
 fn world() -> SimWorld {
-    SimWorld::new(SimConfig {
-        shape: ObjectShape::square(0.09).unwrap(),
-        pusher: PusherGeometry::turtlebot3_burger(),
-        plant: PlantParams::default(),
-        bounds: [-0.75, -1.0, 2.25, 1.5],
-        obstacles: AUTHORS_ARENA_RECTANGLES
-            .iter()
-            .map(|r| ConvexPolygon::rectangle(r[0], r[1], r[2], r[3]).unwrap())
-            .collect(),
-        robot: Pose2::new(-0.55, -0.6, 0.0).unwrap(),
-        object: Pose2::new(-0.35, -0.5, 0.0).unwrap(),
-        disturbances: vec![],
-        dropouts: vec![],
-        mismatch: push_mechanics::ModelMismatch::ideal(),
-    })
-    .unwrap()
+    SimWorld::new(common::arena()).unwrap()
 }
 
 /// A planner that cannot find the corridor plan, so every attempt fails.
@@ -63,6 +50,19 @@ fn attempts(config: CoordinatorConfig) -> Vec<u32> {
     attempts
 }
 
+/// The arena's world and a coordinator that runs the tree in `path`.
+fn running(path: std::path::PathBuf) -> (SimWorld, Coordinator) {
+    let world = world();
+    let h = world.handles();
+    let config = CoordinatorConfig {
+        planning: PlanningMode::Deterministic,
+        tree_file: Some(path),
+        ..CoordinatorConfig::default()
+    };
+    let c = Coordinator::new(task(), config, h.robot, h.localization, h.obstacles).unwrap();
+    (world, c)
+}
+
 fn write(name: &str, xml: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("push-tree-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -99,14 +99,7 @@ fn the_coordinator_runs_the_tree_the_file_names() {
              </ReactiveFallback>
            </BehaviorTree></root>"#,
     );
-    let mut world = world();
-    let h = world.handles();
-    let config = CoordinatorConfig {
-        planning: PlanningMode::Deterministic,
-        tree_file: Some(path),
-        ..CoordinatorConfig::default()
-    };
-    let mut c = Coordinator::new(task(), config, h.robot, h.localization, h.obstacles).unwrap();
+    let (mut world, mut c) = running(path);
     assert_eq!(c.tree().tree_id(), Some("PlanOnly"));
     let start = world.true_poses().1;
     for k in 0..30 {
@@ -182,14 +175,7 @@ fn planned_at(sleep: &str) -> Option<u64> {
            </BehaviorTree></root>"#
         ),
     );
-    let mut world = world();
-    let h = world.handles();
-    let config = CoordinatorConfig {
-        planning: PlanningMode::Deterministic,
-        tree_file: Some(path),
-        ..CoordinatorConfig::default()
-    };
-    let mut c = Coordinator::new(task(), config, h.robot, h.localization, h.obstacles).unwrap();
+    let (mut world, mut c) = running(path);
     for k in 0..40u64 {
         c.step(Duration::from_millis(100 * k)).unwrap();
         if c.plan_version() == 1 {
