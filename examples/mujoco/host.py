@@ -28,7 +28,8 @@ reads); everything physical is modelled here, not in our crates:
 
 `--sweep` runs every condition of the robustness table (nominal, μ_floor ±40 %, μ_c ±50 %,
 mass ×0.5 and ×2, latency 200 ms, noise ×2.5, two shoves, a shove toward the nearer wall,
-the mirrored task with a shove), `--seeds` runs each, and prints the table as Markdown.
+the mirrored task with a shove), `--seeds` runs each, and prints the table as Markdown;
+`--condition NAME…` runs some of them (e.g. `two-shoves latency-200`).
 
 Each run prints one line (success on the *true* pose, time, obstacle contacts of robot or
 box, replans, the leaves after each shove), then a summary. Exit status 1 if fewer than
@@ -436,20 +437,20 @@ def describe(r):
     return line
 
 
-# The robustness table's conditions: name, then what they change from the defaults.
+# The robustness table's conditions: short name, description, what they change.
 SWEEP = [
-    ("nominal", {}),
-    ("floor friction -40 %", {"mu_floor_scale": 0.6}),
-    ("floor friction +40 %", {"mu_floor_scale": 1.4}),
-    ("bumper friction -50 %", {"mu_contact_scale": 0.5}),
-    ("bumper friction +50 %", {"mu_contact_scale": 1.5}),
-    ("box mass x0.5", {"mass_scale": 0.5}),
-    ("box mass x2", {"mass_scale": 2.0}),
-    ("latency 200 ms", {"latency": 0.2}),
-    ("noise x2.5", {"noise_scale": 2.5}),
-    ("two shoves", {"shoves": 2}),
-    ("a shove toward the nearer wall", {"shove_toward": "wall"}),
-    ("mirrored task, a shove", {"mirror": True}),
+    ("nominal", "nominal", {}),
+    ("floor-40", "floor friction -40 %", {"mu_floor_scale": 0.6}),
+    ("floor+40", "floor friction +40 %", {"mu_floor_scale": 1.4}),
+    ("bumper-50", "bumper friction -50 %", {"mu_contact_scale": 0.5}),
+    ("bumper+50", "bumper friction +50 %", {"mu_contact_scale": 1.5}),
+    ("mass-half", "box mass x0.5", {"mass_scale": 0.5}),
+    ("mass-double", "box mass x2", {"mass_scale": 2.0}),
+    ("latency-200", "latency 200 ms", {"latency": 0.2}),
+    ("noise-2.5", "noise x2.5", {"noise_scale": 2.5}),
+    ("two-shoves", "two shoves", {"shoves": 2}),
+    ("wall-shove", "a shove toward the nearer wall", {"shove_toward": "wall"}),
+    ("mirrored", "mirrored task, a shove", {"mirror": True}),
 ]
 
 
@@ -507,6 +508,8 @@ def main():
     parser.add_argument("--mirror", action="store_true", help="mirror the task right to left")
     parser.add_argument("--sweep", action="store_true",
                         help="run every condition of the robustness table, --seeds runs each")
+    parser.add_argument("--condition", nargs="+", choices=[c[0] for c in SWEEP],
+                        help="run these conditions of the table only")
     parser.add_argument("--trace", action="store_true",
                         help="print every change of leaf and every event, with the true poses")
     parser.add_argument("--workdir", default=os.environ.get("TMPDIR", "/tmp"))
@@ -520,9 +523,11 @@ def main():
         parser.error("scales must be in (0, 100) and --latency in [0, 2] s")
     with open(args.scenario) as f:
         scenario = json.load(f)
-    if args.sweep:
+    if args.sweep or args.condition:
         rows = []
-        for name, change in SWEEP:
+        for short, name, change in SWEEP:
+            if args.condition and short not in args.condition:
+                continue
             condition = argparse.Namespace(**dict(vars(args), **change))
             rows.append((name, summary(run_all(condition, scenario, name))))
         print("| condition | succeed on the true pose | runs with obstacle contacts | "
