@@ -70,18 +70,42 @@ impl RunLog {
     /// contact was lost (red ×), disturbances (purple ◆) and replans (black ○); underneath,
     /// a timeline of the active leaf on a time axis in seconds. World frame, y up.
     pub fn to_svg(&self, world: &CollisionWorld) -> String {
+        use crate::leaves::names;
         let f = SvgFrame::new(world);
         let leaves = [
-            "ComputePlan!",
-            "EscapePush!",
-            "MoveAway!",
-            "AlignWithSide!",
-            "MoveInContact!",
-            "PushAlongTrajectory!",
+            names::COMPUTE_PLAN,
+            names::ESCAPE_PUSH,
+            names::MOVE_AWAY,
+            names::ALIGN_WITH_SIDE,
+            names::MOVE_IN_CONTACT,
+            names::PUSH,
         ];
         let timeline = 40.0 + 20.0 * leaves.len() as f64;
-        let (x, y) = (|v: f64| f.x(v), |v: f64| f.y(v));
         let mut s = f.begin(world, timeline);
+        let (plans, sides) = self.svg_plans(&f);
+        s += &plans;
+        if let Some((position, tolerance)) = self.target {
+            s += &f.target(position, tolerance);
+        }
+        let object = self.records.iter().map(|r| (r.object.x, r.object.y));
+        s += &f.polyline(object, r##"stroke="#111" stroke-width="2""##, "object");
+        let robot = self.records.iter().map(|r| (r.robot.x, r.robot.y));
+        s += &f.polyline(robot, r##"stroke="#888" stroke-width="1""##, "robot");
+        if let Some(first) = self.records.first() {
+            s += &f.pose(first.object, "#111", "object start");
+            s += &f.pose(first.robot, "#888", "robot start");
+        }
+        s += &self.svg_marks(&f);
+        s += &self.svg_legend(&f, sides);
+        s += &self.timeline(&f, &leaves);
+        s.push_str("</svg>\n");
+        s
+    }
+
+    /// Every plan's pushes, coloured by side (superseded plans faint and dashed), and the
+    /// sides pushed.
+    fn svg_plans(&self, f: &SvgFrame) -> (String, Vec<usize>) {
+        let mut s = String::new();
         let newest = self.plans.last().map(|p| p.0);
         let mut sides: Vec<usize> = Vec::new();
         for (version, plan) in &self.plans {
@@ -104,17 +128,13 @@ impl RunLog {
                 s += &f.polyline(points, &style, &format!("plan v{version}, side {}", a.side));
             }
         }
-        if let Some((position, tolerance)) = self.target {
-            s += &f.target(position, tolerance);
-        }
-        let object = self.records.iter().map(|r| (r.object.x, r.object.y));
-        s += &f.polyline(object, r##"stroke="#111" stroke-width="2""##, "object");
-        let robot = self.records.iter().map(|r| (r.robot.x, r.robot.y));
-        s += &f.polyline(robot, r##"stroke="#888" stroke-width="1""##, "robot");
-        if let Some(first) = self.records.first() {
-            s += &f.pose(first.object, "#111", "object start");
-            s += &f.pose(first.robot, "#888", "robot start");
-        }
+        (s, sides)
+    }
+
+    /// Marks where contact was lost, a replan began and a disturbance came.
+    fn svg_marks(&self, f: &SvgFrame) -> String {
+        let mut s = String::new();
+        let (x, y) = (|v: f64| f.x(v), |v: f64| f.y(v));
         for r in &self.records {
             for e in &r.events {
                 let (px, py) = (x(r.object.x), y(r.object.y));
@@ -144,6 +164,11 @@ impl RunLog {
                 y(p.y) + 5.0
             );
         }
+        s
+    }
+
+    /// The legend: only what the picture shows.
+    fn svg_legend(&self, f: &SvgFrame, mut sides: Vec<usize>) -> String {
         sides.sort_unstable();
         sides.dedup();
         let side_labels: Vec<(String, &str)> = sides
@@ -170,7 +195,6 @@ impl RunLog {
             (Mark::Arrow("#111"), "object start"),
             (Mark::Arrow("#888"), "robot start"),
         ]);
-        // Only what the picture shows.
         let happened = |f: fn(&CoordinatorEvent) -> bool| self.events().iter().any(|(_, e)| f(e));
         if self.target.is_some() {
             legend.push((Mark::Ring("#2ca02c"), "target and tolerance"));
@@ -184,10 +208,7 @@ impl RunLog {
         if !self.disturbances.is_empty() {
             legend.push((Mark::Symbol("◆", "#90c"), "disturbance"));
         }
-        s += &f.legend(&legend);
-        s += &self.timeline(&f, &leaves);
-        s.push_str("</svg>\n");
-        s
+        f.legend(&legend)
     }
 
     /// The active leaf over time, one row per leaf, on a time axis in seconds.
