@@ -119,31 +119,7 @@ impl Scenario {
                 let (_, object) = sim.true_poses();
                 progress(t, report.active, (object.position() - goal).norm());
             }
-            let verdict = match coordinator.finished() {
-                Some(bt_core::Status::Success) => Some((true, "object at target".to_string())),
-                Some(_) => Some((
-                    false,
-                    log.events()
-                        .iter()
-                        .rev()
-                        .find_map(|(_, e)| match e {
-                            CoordinatorEvent::TaskFailed { leaf: "", reason } => {
-                                Some(reason.clone())
-                            }
-                            CoordinatorEvent::TaskFailed { leaf, reason } => {
-                                Some(format!("{leaf}: {reason}"))
-                            }
-                            _ => None,
-                        })
-                        .unwrap_or_else(|| "the tree failed".into()),
-                )),
-                None if t > self.time_limit => Some((
-                    false,
-                    format!("time limit of {} s reached", self.time_limit),
-                )),
-                None => None,
-            };
-            if let Some((success, reason)) = verdict {
+            if let Some((success, reason)) = self.verdict(&coordinator, &log, t) {
                 return Ok(Episode {
                     success,
                     reason,
@@ -160,6 +136,32 @@ impl Scenario {
                 log.disturbances.push((sim.time(), object));
             }
             step += 1;
+        }
+    }
+
+    /// How the episode ended at `t`, if it did: success, or why not.
+    fn verdict(&self, coordinator: &Coordinator, log: &RunLog, t: f64) -> Option<(bool, String)> {
+        match coordinator.finished() {
+            Some(bt_core::Status::Success) => Some((true, "object at target".to_string())),
+            Some(_) => Some((
+                false,
+                log.events()
+                    .iter()
+                    .rev()
+                    .find_map(|(_, e)| match e {
+                        CoordinatorEvent::TaskFailed { leaf: "", reason } => Some(reason.clone()),
+                        CoordinatorEvent::TaskFailed { leaf, reason } => {
+                            Some(format!("{leaf}: {reason}"))
+                        }
+                        _ => None,
+                    })
+                    .unwrap_or_else(|| "the tree failed".into()),
+            )),
+            None if t > self.time_limit => Some((
+                false,
+                format!("time limit of {} s reached", self.time_limit),
+            )),
+            None => None,
         }
     }
 }

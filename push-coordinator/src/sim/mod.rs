@@ -89,6 +89,67 @@ pub struct SimConfig {
     pub mismatch: ModelMismatch,
 }
 
+impl SimConfig {
+    /// Checks the bounds, disturbances and dropouts: each finite and in order, each
+    /// disturbance's outline a convex polygon (a bad scenario, not a miss later).
+    fn validate(&self) -> Result<(), push_mechanics::Error> {
+        use push_mechanics::Error;
+        let [x0, y0, x1, y1] = self.bounds;
+        for (what, v) in [
+            ("sim bounds", x0),
+            ("sim bounds", y0),
+            ("sim bounds", x1),
+            ("sim bounds", y1),
+        ] {
+            if !v.is_finite() {
+                return Err(Error::NotFinite { what, value: v });
+            }
+        }
+        if x0 >= x1 || y0 >= y1 {
+            return Err(Error::EmptyRange {
+                what: "sim bounds (x0 < x1, y0 < y1)",
+                low: x0.max(y0),
+                high: x1.min(y1),
+            });
+        }
+        for d in &self.disturbances {
+            let ok = match d {
+                Disturbance::Displace { at, pose } => at.is_finite() && pose.is_finite(),
+                Disturbance::Shove {
+                    at,
+                    duration,
+                    velocity,
+                    omega,
+                } => [*at, *duration, velocity[0], velocity[1], *omega]
+                    .iter()
+                    .all(|v| v.is_finite()),
+                // The outline is checked now: a bad polygon is a bad scenario, not a miss.
+                Disturbance::Wall { at, vertices } => {
+                    ConvexPolygon::new(vertices)?;
+                    at.is_finite()
+                }
+            };
+            // Not finite, a disturbance would never fall due: refused, not silently dropped.
+            if !ok {
+                return Err(Error::NotFinite {
+                    what: "sim disturbance",
+                    value: d.time(),
+                });
+            }
+        }
+        for &(from, to) in &self.dropouts {
+            if !(from.is_finite() && to.is_finite() && from <= to) {
+                return Err(Error::EmptyRange {
+                    what: "sim dropout (finite, from ≤ to)",
+                    low: from,
+                    high: to,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
 pub(crate) struct Inner {
     pub(crate) plant: QuasiStaticPlant,
     /// Commands on their way to the wheels.
@@ -158,59 +219,7 @@ pub struct SimHandles {
 impl SimWorld {
     /// Builds the plant with its obstacles.
     pub fn new(config: SimConfig) -> Result<Self, push_mechanics::Error> {
-        use push_mechanics::Error;
-        let [x0, y0, x1, y1] = config.bounds;
-        for (what, v) in [
-            ("sim bounds", x0),
-            ("sim bounds", y0),
-            ("sim bounds", x1),
-            ("sim bounds", y1),
-        ] {
-            if !v.is_finite() {
-                return Err(Error::NotFinite { what, value: v });
-            }
-        }
-        if x0 >= x1 || y0 >= y1 {
-            return Err(Error::EmptyRange {
-                what: "sim bounds (x0 < x1, y0 < y1)",
-                low: x0.max(y0),
-                high: x1.min(y1),
-            });
-        }
-        for d in &config.disturbances {
-            let ok = match d {
-                Disturbance::Displace { at, pose } => at.is_finite() && pose.is_finite(),
-                Disturbance::Shove {
-                    at,
-                    duration,
-                    velocity,
-                    omega,
-                } => [*at, *duration, velocity[0], velocity[1], *omega]
-                    .iter()
-                    .all(|v| v.is_finite()),
-                // The outline is checked now: a bad polygon is a bad scenario, not a miss.
-                Disturbance::Wall { at, vertices } => {
-                    ConvexPolygon::new(vertices)?;
-                    at.is_finite()
-                }
-            };
-            // Not finite, a disturbance would never fall due: refused, not silently dropped.
-            if !ok {
-                return Err(Error::NotFinite {
-                    what: "sim disturbance",
-                    value: d.time(),
-                });
-            }
-        }
-        for &(from, to) in &config.dropouts {
-            if !(from.is_finite() && to.is_finite() && from <= to) {
-                return Err(Error::EmptyRange {
-                    what: "sim dropout (finite, from ≤ to)",
-                    low: from,
-                    high: to,
-                });
-            }
-        }
+        config.validate()?;
         let params = config
             .mismatch
             .apply(config.plant, config.shape.limit_surface_c())?;
