@@ -73,7 +73,7 @@ impl CollisionWorld {
         }
         for i in 0..=n as usize {
             let s = (i as f64 * sampling.step).min(length);
-            if self.separation(footprint, path.sample(s), margin) <= margin {
+            if self.within(footprint, path.sample(s), margin) {
                 return Some(s);
             }
         }

@@ -37,6 +37,40 @@ fn aabb_gap(a: [f64; 4], b: [f64; 4]) -> f64 {
         .max(b[1] - a[3])
 }
 
+/// The squared distance from `p` to the box `[x0, y0, x1, y1]` (0 inside it).
+fn box_distance_squared(aabb: [f64; 4], p: Vector2<f64>) -> f64 {
+    let dx = (aabb[0] - p.x).max(p.x - aabb[2]).max(0.0);
+    let dy = (aabb[1] - p.y).max(p.y - aabb[3]).max(0.0);
+    dx * dx + dy * dy
+}
+
+/// The box `aabb` grown by `margin` (none if negative) on every side.
+fn grown(aabb: [f64; 4], margin: f64) -> [f64; 4] {
+    let m = margin.max(0.0);
+    [aabb[0] - m, aabb[1] - m, aabb[2] + m, aabb[3] + m]
+}
+
+/// `part` placed at `pose` (world frame; its heading's sine and cosine given) into `placed`:
+/// its vertices and their AABB.
+fn place<'a>(
+    part: &Part,
+    pose: Pose2,
+    (s, c): (f64, f64),
+    placed: &'a mut [Vector2<f64>; MAX_PART_VERTICES],
+) -> (&'a [Vector2<f64>], [f64; 4]) {
+    let mut aabb = [f64::MAX, f64::MAX, f64::MIN, f64::MIN];
+    for (dst, p) in placed.iter_mut().zip(&part.local) {
+        *dst = Vector2::new(pose.x + c * p.x - s * p.y, pose.y + s * p.x + c * p.y);
+        aabb = [
+            aabb[0].min(dst.x),
+            aabb[1].min(dst.y),
+            aabb[2].max(dst.x),
+            aabb[3].max(dst.y),
+        ];
+    }
+    (&placed[..part.local.len()], aabb)
+}
+
 #[derive(Debug, Clone)]
 struct Obstacle {
     polygon: ConvexPolygon,
@@ -63,6 +97,10 @@ pub struct Footprint {
 struct Part {
     local: Vec<Vector2<f64>>,
     shape: ParryPolygon,
+    /// The vertices' mean (body frame), and their largest distance from it (m): a circle
+    /// that holds the part, for clearance-field culls.
+    centre: Vector2<f64>,
+    reach: f64,
 }
 
 impl Footprint {
@@ -82,9 +120,17 @@ impl Footprint {
                     problem: "parts may have at most 16 vertices",
                 });
             }
+            let local = p.vertices().to_vec();
+            let centre = local.iter().sum::<Vector2<f64>>() / local.len() as f64;
+            let reach = local
+                .iter()
+                .map(|v| (v - centre).norm())
+                .fold(0.0, f64::max);
             out.push(Part {
-                local: p.vertices().to_vec(),
-                shape: parry_polygon(p.vertices())?,
+                shape: parry_polygon(&local)?,
+                local,
+                centre,
+                reach,
             });
         }
         let radius = out
@@ -327,15 +373,23 @@ impl CollisionWorld {
     /// needs only to know whether the clearance reaches `cap` looks no farther.
     pub fn point_clearance_within(&self, p: Vector2<f64>, cap: f64) -> f64 {
         let edge = self.edge_distance(p).min(cap);
+        let point = [p.x, p.y, p.x, p.y];
+        // A box no nearer than the best so far holds no nearer obstacle: no exact distance.
+        let distance = |o: &Obstacle, best: f64| {
+            if aabb_gap(o.aabb, point) >= best {
+                best
+            } else {
+                o.polygon.distance(p)
+            }
+        };
         match &self.grid {
-            Some(grid) => grid.nearest_within([p.x, p.y], edge, |id| {
-                self.obstacles[id as usize].polygon.distance(p)
+            Some(grid) => grid.nearest_within([p.x, p.y], edge, |id, best| {
+                distance(&self.obstacles[id as usize], best)
             }),
             None => self
                 .obstacles
                 .iter()
-                .map(|o| o.polygon.distance(p))
-                .fold(edge, f64::min),
+                .fold(edge, |best, o| best.min(distance(o, best))),
         }
     }
 
@@ -360,19 +414,81 @@ impl CollisionWorld {
 
     /// Distance from `p` to the nearest map edge (m); negative outside the map.
     fn edge_distance(&self, p: Vector2<f64>) -> f64 {
-        let b = self.bounds;
-        (p.x - b[0]).min(b[2] - p.x).min(p.y - b[1]).min(b[3] - p.y)
+        self.edge_gap([p.x, p.y, p.x, p.y])
     }
 
     /// `true` if `footprint` at `pose` (world frame) overlaps an obstacle or leaves the map.
     pub fn collides(&self, footprint: &Footprint, pose: Pose2) -> bool {
-        self.separation(footprint, pose, 0.0) <= 0.0
+        self.within(footprint, pose, 0.0)
+    }
+
+    /// `true` if `footprint` at `pose` (world frame) comes within `margin` (m) of an
+    /// obstacle or the map's edge (touching and overlapping included): the same answer as
+    /// `separation(footprint, pose, margin) <= margin`, in less work. It returns at the
+    /// first obstacle found within `margin`, and where the clearance field is already built
+    /// ([`CollisionWorld::point_clearance_bound`]) and vouches that every obstacle is
+    /// farther, it tests none: a path's checks cost what lies within its margin, not what
+    /// exists.
+    ///
+    /// ```
+    /// use push_planner::{CollisionWorld, Footprint};
+    /// use push_mechanics::{Pose2, PusherGeometry};
+    /// let world = CollisionWorld::authors_arena();
+    /// let robot = Footprint::robot(&PusherGeometry::turtlebot3_burger()).unwrap();
+    /// let pose = Pose2::new(0.0, -0.5, 0.0).unwrap();
+    /// let gap = world.separation(&robot, pose, 1.0);
+    /// assert!(world.within(&robot, pose, gap) && !world.within(&robot, pose, gap - 1e-6));
+    /// ```
+    pub fn within(&self, footprint: &Footprint, pose: Pose2, margin: f64) -> bool {
+        let field = self.field.get();
+        // The field bounds the clearance at the origin; less the footprint's (or a part's)
+        // reach, it bounds every point's (it covers obstacles, not the map's edges).
+        let vouched =
+            |p: Vector2<f64>, reach: f64| field.is_some_and(|f| f.lower_bound(p) - reach > margin);
+        let whole = vouched(pose.position(), footprint.radius());
+        let (sin, cos) = pose.theta.sin_cos();
+        let mut placed = [Vector2::zeros(); MAX_PART_VERTICES];
+        footprint.parts.iter().any(|part| {
+            let (body, aabb) = place(part, pose, (sin, cos), &mut placed);
+            if self.edge_gap(aabb) <= margin {
+                return true;
+            }
+            let c = part.centre;
+            let centre = Vector2::new(
+                pose.x + cos * c.x - sin * c.y,
+                pose.y + sin * c.x + cos * c.y,
+            );
+            if whole || vouched(centre, part.reach) {
+                return false;
+            }
+            // Three cheap lower bounds on the distance (the boxes', the part's circle's to
+            // the obstacle's box, the separating axes') before the exact one.
+            let reach = part.reach + margin.max(0.0);
+            let near = |o: &Obstacle| {
+                aabb_gap(o.aabb, aabb) <= margin
+                    && box_distance_squared(o.aabb, centre) <= reach * reach
+                    && separation(body, o.polygon.vertices()) <= margin
+                    && polygon_distance(body, o.polygon.vertices()) <= margin
+            };
+            match &self.grid {
+                None => self.obstacles.iter().any(near),
+                Some(grid) => {
+                    let mut hit = false;
+                    grid.visit_box(grown(aabb, margin), |id| {
+                        hit = near(&self.obstacles[id as usize]);
+                        !hit
+                    });
+                    hit
+                }
+            }
+        })
     }
 
     /// The distance from `footprint` at `pose` (world frame) to the nearest obstacle or map
     /// edge, exact where it is at most `margin` (m; [`push_mechanics::polygon_distance`]),
     /// negative when overlapping. Where it is more than `margin`, only that: some value
     /// above `margin` (obstacles farther than `margin` are not measured).
+    /// [`CollisionWorld::within`] answers "is it at most `margin`?" in less work.
     ///
     /// ```
     /// use push_planner::{CollisionWorld, Footprint};
@@ -388,29 +504,12 @@ impl CollisionWorld {
     /// assert!(world.separation(&robot, pose, 0.1) > 0.1);
     /// ```
     pub fn separation(&self, footprint: &Footprint, pose: Pose2, margin: f64) -> f64 {
-        let (s, c) = pose.theta.sin_cos();
+        let sin_cos = pose.theta.sin_cos();
         let mut placed = [Vector2::zeros(); MAX_PART_VERTICES];
         let mut worst = f64::INFINITY;
-        let b = self.bounds;
         for part in &footprint.parts {
-            let n = part.local.len();
-            let mut aabb = [f64::MAX, f64::MAX, f64::MIN, f64::MIN];
-            for (dst, p) in placed.iter_mut().zip(&part.local) {
-                *dst = Vector2::new(pose.x + c * p.x - s * p.y, pose.y + s * p.x + c * p.y);
-                aabb = [
-                    aabb[0].min(dst.x),
-                    aabb[1].min(dst.y),
-                    aabb[2].max(dst.x),
-                    aabb[3].max(dst.y),
-                ];
-            }
-            // The map's edges are axis-aligned: the AABB's distance to them is exact.
-            let edge = (aabb[0] - b[0])
-                .min(b[2] - aabb[2])
-                .min(aabb[1] - b[1])
-                .min(b[3] - aabb[3]);
-            worst = worst.min(edge);
-            let body = &placed[..n];
+            let (body, aabb) = place(part, pose, sin_cos, &mut placed);
+            worst = worst.min(self.edge_gap(aabb));
             // An obstacle whose AABB is farther than the margin, or than the nearest found
             // so far, cannot be the nearest one within the margin: no exact test.
             let mut measure = |o: &Obstacle| {
@@ -421,17 +520,23 @@ impl CollisionWorld {
             match &self.grid {
                 // The hot path of small worlds: a plain loop.
                 None => self.obstacles.iter().for_each(&mut measure),
-                Some(grid) => {
-                    let m = margin.max(0.0);
-                    let near = [aabb[0] - m, aabb[1] - m, aabb[2] + m, aabb[3] + m];
-                    grid.visit_box(near, |id| {
-                        measure(&self.obstacles[id as usize]);
-                        true
-                    });
-                }
+                Some(grid) => grid.visit_box(grown(aabb, margin), |id| {
+                    measure(&self.obstacles[id as usize]);
+                    true
+                }),
             }
         }
         worst
+    }
+
+    /// The distance from a box `[x0, y0, x1, y1]` inside the map to the map's edges (exact:
+    /// both are axis-aligned), negative where it leaves the map.
+    fn edge_gap(&self, aabb: [f64; 4]) -> f64 {
+        let b = self.bounds;
+        (aabb[0] - b[0])
+            .min(b[2] - aabb[2])
+            .min(aabb[1] - b[1])
+            .min(b[3] - aabb[3])
     }
 
     /// What `footprint` at `pose` hits, for diagnostics: the first obstacle it overlaps

@@ -102,3 +102,43 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// `within` (early exits, clearance-field and circle culls) answers exactly as
+    /// `separation(…) <= margin`, in scanned and gridded worlds, before and after the
+    /// clearance field is built, for the robot and for robot and box in contact.
+    #[test]
+    fn within_answers_as_separation_does(
+        rects in prop::collection::vec((0.0f64..19.0, 0.0f64..9.0, 0.02f64..1.5, 0.02f64..1.5), 2..200),
+        probes in prop::collection::vec((0.0f64..20.0, 0.0f64..10.0, -3.1f64..3.1), 60),
+        margin in 0.0f64..0.4,
+    ) {
+        let (w, _) = world(&rects);
+        let contact = SideContact::new(
+            &ObjectShape::square(0.09).unwrap(), 1, &PusherGeometry::turtlebot3_burger(), 0.2,
+        ).unwrap();
+        let footprints = [
+            Footprint::robot(&PusherGeometry::turtlebot3_burger()).unwrap(),
+            Footprint::in_contact(&contact).unwrap(),
+        ];
+        for built in [false, true] {
+            if built {
+                let _ = w.point_clearance_bound(Vector2::new(1.0, 1.0), 1.0);
+            }
+            for f in &footprints {
+                for &(x, y, th) in &probes {
+                    let pose = Pose2::new(x, y, th).unwrap();
+                    for m in [0.0, margin] {
+                        prop_assert_eq!(
+                            w.within(f, pose, m),
+                            w.separation(f, pose, m) <= m,
+                            "at {:?}, margin {}, field built {}", pose, m, built
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

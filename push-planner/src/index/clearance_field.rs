@@ -86,7 +86,7 @@ impl ClearanceField {
                 bounds[1] + (y as f64 + 0.5) * h,
             )
         };
-        let index = |v: f64, o: f64, n: usize| (((v - o) / h).floor().max(0.0) as usize).min(n - 1);
+        let index = |v: f64, o: f64, n: usize| super::cell_index(v, o, h, n);
         for (polygon, aabb) in obstacles {
             let (x0, x1) = (
                 index(aabb[0] - reach, bounds[0], cols),
@@ -148,14 +148,13 @@ impl ClearanceField {
     /// A lower bound on the distance from `p` to the nearest obstacle (not the map edge);
     /// never positive inside one.
     pub(crate) fn lower_bound(&self, p: Vector2<f64>) -> f64 {
-        let cell = |v: f64, o: f64, n: usize| {
-            let k = ((v - o) / self.h).floor();
-            if k.is_nan() {
-                0
-            } else {
-                k.clamp(0.0, (n - 1) as f64) as usize
-            }
-        };
+        let (d, off) = self.at(p);
+        d - off - self.h * std::f64::consts::FRAC_1_SQRT_2
+    }
+
+    /// The distance stored at the cell centre nearest `p`, and `p`'s distance from it.
+    fn at(&self, p: Vector2<f64>) -> (f64, f64) {
+        let cell = |v: f64, o: f64, n: usize| super::cell_index(v, o, self.h, n);
         let (x, y) = (
             cell(p.x, self.origin[0], self.cols),
             cell(p.y, self.origin[1], self.rows),
@@ -164,9 +163,7 @@ impl ClearanceField {
             self.origin[0] + (x as f64 + 0.5) * self.h,
             self.origin[1] + (y as f64 + 0.5) * self.h,
         );
-        f64::from(self.dist[y * self.cols + x])
-            - (p - c).norm()
-            - self.h * std::f64::consts::FRAC_1_SQRT_2
+        (f64::from(self.dist[y * self.cols + x]), (p - c).norm())
     }
 }
 

@@ -54,14 +54,7 @@ impl ObstacleGrid {
 
     /// The cell range `[cx0, cy0, cx1, cy1]` (inclusive, clamped) a box overlaps.
     fn range(&self, aabb: [f64; 4]) -> [usize; 4] {
-        let c = |v: f64, o: f64, n: usize| {
-            let k = ((v - o) / self.cell).floor();
-            if k.is_nan() {
-                0
-            } else {
-                k.clamp(0.0, (n - 1) as f64) as usize
-            }
-        };
+        let c = |v: f64, o: f64, n: usize| super::cell_index(v, o, self.cell, n);
         [
             c(aabb[0], self.origin[0], self.cols),
             c(aabb[1], self.origin[1], self.rows),
@@ -95,14 +88,16 @@ impl ObstacleGrid {
         }
     }
 
-    /// The smallest `distance(id)` over the obstacles within `cap` of `p`, or `cap` if none
-    /// is nearer: rings of cells outwards from `p`'s, until no unvisited obstacle can be
+    /// The smallest `distance(id, best)` over the obstacles within `cap` of `p`, or `cap` if
+    /// none is nearer: rings of cells outwards from `p`'s, until no unvisited obstacle can be
     /// nearer than what was found (everything outside ring r is at least r cells away).
+    /// `distance` is told the best so far, and may answer anything not below it for an
+    /// obstacle it can tell is no nearer (a bounding-box cull).
     pub(crate) fn nearest_within(
         &self,
         p: [f64; 2],
         cap: f64,
-        mut distance: impl FnMut(u32) -> f64,
+        mut distance: impl FnMut(u32, f64) -> f64,
     ) -> f64 {
         let [cx, cy, _, _] = self.range([p[0], p[1], p[0], p[1]]);
         let mut best = cap;
@@ -114,9 +109,20 @@ impl ObstacleGrid {
             let r = ring as isize;
             let (cx, cy) = (cx as isize, cy as isize);
             let mut visit = |x: isize, y: isize| {
-                if x >= 0 && y >= 0 && (x as usize) < self.cols && (y as usize) < self.rows {
+                if x < 0 || y < 0 || x as usize >= self.cols || y as usize >= self.rows {
+                    return;
+                }
+                // An obstacle listed here that is nearer than `best` also overlaps a cell
+                // nearer than `best`, where it is met: a cell no nearer is skipped.
+                let x0 = self.origin[0] + x as f64 * self.cell;
+                let y0 = self.origin[1] + y as f64 * self.cell;
+                let gap = (x0 - p[0])
+                    .max(p[0] - x0 - self.cell)
+                    .max(y0 - p[1])
+                    .max(p[1] - y0 - self.cell);
+                if gap < best {
                     for &id in &self.cells[y as usize * self.cols + x as usize] {
-                        best = best.min(distance(id));
+                        best = best.min(distance(id, best));
                     }
                 }
             };
@@ -170,8 +176,8 @@ mod tests {
             }
         };
         let p = [6.0, 6.5];
-        assert!((g.nearest_within(p, 100.0, d(p)) - 1.0f64.hypot(0.5)).abs() < 1e-12);
-        assert_eq!(g.nearest_within(p, 0.5, d(p)), 0.5);
+        assert!((g.nearest_within(p, 100.0, |id, _| d(p)(id)) - 1.0f64.hypot(0.5)).abs() < 1e-12);
+        assert_eq!(g.nearest_within(p, 0.5, |id, _| d(p)(id)), 0.5);
         let mut seen = vec![];
         g.visit_box([0.5, 0.5, 1.5, 1.5], |id| {
             seen.push(id);

@@ -56,8 +56,7 @@ impl Lattice {
     }
     /// The cell holding `p` (clamped to the grid).
     fn cell(&self, p: Vector2<f64>) -> (usize, usize) {
-        let f =
-            |v: f64, o: f64, n: usize| (((v - o) / self.h).floor().max(0.0) as usize).min(n - 1);
+        let f = |v: f64, o: f64, n: usize| crate::index::cell_index(v, o, self.h, n);
         (
             f(p.x, self.origin[0], self.cols),
             f(p.y, self.origin[1], self.rows),
