@@ -102,8 +102,19 @@ impl ObstacleGrid {
         let [cx, cy, _, _] = self.range([p[0], p[1], p[0], p[1]]);
         let mut best = cap;
         let max_ring = self.cols.max(self.rows);
+        // How far `p` is inside its cell from the cell's nearest side: everything outside
+        // ring r − 1 is at least that plus r − 1 cells away.
+        let inside = {
+            let x0 = self.origin[0] + cx as f64 * self.cell;
+            let y0 = self.origin[1] + cy as f64 * self.cell;
+            (p[0] - x0)
+                .min(x0 + self.cell - p[0])
+                .min(p[1] - y0)
+                .min(y0 + self.cell - p[1])
+                .max(0.0)
+        };
         for ring in 0..=max_ring {
-            if ring > 0 && (ring - 1) as f64 * self.cell >= best {
+            if ring > 0 && (ring - 1) as f64 * self.cell + inside >= best {
                 break;
             }
             let r = ring as isize;
