@@ -145,6 +145,11 @@ pub struct CoordinatorConfig {
     /// offsets between the pose source and the coordinator must stay below it).
     #[serde(with = "push_mechanics::seconds")]
     pub max_pose_lead: Duration,
+    /// Predict poses that arrive late to the control instant (`true`): the robot through
+    /// the commands it was sent since their stamp, the object with it while pushed in
+    /// proper contact (held otherwise), so that the tree, the MPC and the contact tests act
+    /// on where things are, not where they were. A pose stamped `now` is used as it is.
+    pub latency_compensation: bool,
     /// A step whose `now` is more than this after the last one's is a clock jump: the
     /// robot is stopped and the gap counts as one control period of pause: 1 s. A `now`
     /// behind the newest one seen by at most this holds a stop until the clock passes it;
@@ -222,6 +227,7 @@ impl Default for CoordinatorConfig {
             mu_contact: 0.2,
             max_pose_age: Duration::from_millis(500),
             max_pose_lead: Duration::from_millis(50),
+            latency_compensation: true,
             max_clock_jump: Duration::from_secs(1),
             planner: PlannerConfig::default(),
             planning: PlanningMode::Background,

@@ -7,6 +7,7 @@ mod config;
 mod coordinator;
 mod error;
 mod events;
+mod latency;
 mod leaves;
 mod log;
 mod progress;

@@ -144,6 +144,16 @@ impl<R: Robot> SafeRobot<R> {
         &mut self.inner
     }
 
+    /// `command` clamped to the base's velocity limits: what [`Robot::send_velocity`]
+    /// passes on.
+    pub fn limited(&self, command: Unicycle) -> Unicycle {
+        let l = self.geometry.limits();
+        Unicycle::new(
+            command.v.clamp(-l.v_max, l.v_max),
+            command.omega.clamp(-l.omega_max, l.omega_max),
+        )
+    }
+
     fn stop_after(&mut self, error: HardwareError) -> HardwareError {
         match self.inner.stop() {
             Ok(()) => error,
@@ -158,12 +168,7 @@ impl<R: Robot> Robot for SafeRobot<R> {
             let e = HardwareError::Other(format!("refused a non-finite command {command:?}"));
             return Err(self.stop_after(e));
         }
-        let l = self.geometry.limits();
-        let safe = Unicycle::new(
-            command.v.clamp(-l.v_max, l.v_max),
-            command.omega.clamp(-l.omega_max, l.omega_max),
-        );
-        match self.inner.send_velocity(safe) {
+        match self.inner.send_velocity(self.limited(command)) {
             Ok(()) => Ok(()),
             Err(e) => Err(self.stop_after(e)),
         }
@@ -200,8 +205,9 @@ impl<L: Localization> PoseGuard<L> {
         &self.inner
     }
 
-    /// The robot's and the object's poses (world frame) if both are fit to act on at `now`.
-    pub fn read(&mut self, now: Duration) -> Result<(Pose2, Pose2), SafetyCause> {
+    /// The robot's and the object's poses (world frame), with their stamps, if both are
+    /// fit to act on at `now`.
+    pub fn read(&mut self, now: Duration) -> Result<(Stamped<Pose2>, Stamped<Pose2>), SafetyCause> {
         let robot = self.inner.robot_pose();
         let robot = self.check(robot, "robot", now)?;
         let object = self.inner.object_pose();
@@ -214,7 +220,7 @@ impl<L: Localization> PoseGuard<L> {
         reading: Result<Stamped<Pose2>, HardwareError>,
         what: &'static str,
         now: Duration,
-    ) -> Result<Pose2, SafetyCause> {
+    ) -> Result<Stamped<Pose2>, SafetyCause> {
         let s = reading.map_err(|e| SafetyCause::PoseUnavailable {
             what,
             reason: e.to_string(),
@@ -235,7 +241,7 @@ impl<L: Localization> PoseGuard<L> {
                 age: age.as_secs_f64(),
             });
         }
-        Ok(s.value)
+        Ok(s)
     }
 }
 

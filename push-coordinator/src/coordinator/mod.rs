@@ -4,13 +4,14 @@
 use crate::blackboard::{Blackboard, Mode};
 use crate::config::{CoordinatorConfig, PushingTask};
 use crate::events::CoordinatorEvent;
+use crate::latency::{self, CommandHistory, Measured};
 use crate::leaves::names;
 use crate::progress::ProgressWatch;
 use crate::safety::{PoseGuard, SafeRobot, SafetyCause};
 use crate::task_clock::TaskClock;
-use crate::{Error, Localization, Obstacles, Robot};
+use crate::{Error, Localization, Obstacles, Robot, Stamped};
 use bt_core::{Status, Tree};
-use push_mechanics::{Pose2, SideContact, Unicycle};
+use push_mechanics::{proper_contact, Pose2, SideContact, Unicycle};
 use push_mpc::PoseController;
 use push_planner::{Footprint, Planner};
 use std::time::Duration;
@@ -93,6 +94,10 @@ pub struct Coordinator {
     finished: Option<Status>,
     /// The task's bound: progress along the plans, the recoveries, the time limit.
     progress: ProgressWatch,
+    /// The commands sent, for predicting late poses to the control instant.
+    commands: CommandHistory,
+    /// This step's `now` (the caller's clock, the stamps' clock).
+    step_now: Duration,
 }
 
 impl Coordinator {
@@ -171,6 +176,8 @@ impl Coordinator {
             fault: None,
             finished: None,
             progress: ProgressWatch::new(progress),
+            commands: CommandHistory::default(),
+            step_now: Duration::ZERO,
         })
     }
 
@@ -198,6 +205,14 @@ impl Coordinator {
         };
         // A stop that fails is retried at every step until the fault clears.
         let _ = self.robot.stop();
+        self.sent(Unicycle::STOP);
+    }
+
+    /// Records a command sent now (as the base receives it), for the latency compensation.
+    fn sent(&mut self, u: Unicycle) {
+        let keep = self.bb.config.max_pose_age + self.bb.config.control_period;
+        self.commands
+            .record(self.step_now, self.robot.limited(u), keep);
     }
 
     /// Does what is due at `now` (the caller's clock, the clock of the pose stamps): read
@@ -245,6 +260,7 @@ impl Coordinator {
             let _ = self.robot.stop();
             return Ok(report);
         }
+        self.step_now = now;
         let advanced = self.clock.advance(now);
         self.bb.now = self.clock.now();
         if let Err(cause) = advanced {
@@ -257,6 +273,7 @@ impl Coordinator {
                 return Ok(report);
             }
             Ok((robot, object)) => {
+                let (robot, object) = self.at_control_instant(robot, object, now);
                 self.bb.measured(robot, object);
             }
         }
@@ -340,11 +357,44 @@ impl Coordinator {
         };
         match sent {
             Ok(u) => {
+                self.sent(u);
                 report.command = Some(u);
                 None
             }
             Err(cause) => Some(cause),
         }
+    }
+
+    /// The measured poses, predicted to `now` with `latency_compensation` (the object
+    /// carried only while the robot pushes it in proper contact on the action's side).
+    fn at_control_instant(
+        &self,
+        robot: Stamped<Pose2>,
+        object: Stamped<Pose2>,
+        now: Duration,
+    ) -> (Pose2, Pose2) {
+        if !self.bb.config.latency_compensation {
+            return (robot.value, object.value);
+        }
+        let measured = |s: Stamped<Pose2>| Measured {
+            pose: s.value,
+            stamp: s.stamp,
+        };
+        let bb = &self.bb;
+        let pushed = |r: Pose2, o: Pose2| {
+            bb.mode == Mode::Push
+                && bb.contact().is_some_and(|c| {
+                    proper_contact(r, o, c.shape(), c.side(), c.pusher(), bb.config.contact)
+                        .is_ok_and(|p| p.is_proper())
+                })
+        };
+        latency::predict(
+            &self.commands,
+            measured(robot),
+            measured(object),
+            now,
+            pushed,
+        )
     }
 
     /// Ends the task with the bound's verdict: the robot stops now, the report says why.
