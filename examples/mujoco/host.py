@@ -27,7 +27,7 @@ reads); everything physical is modelled here, not in our crates:
   the task mirrored right to left (`--mirror`).
 
 `--sweep` runs every condition of the robustness table (nominal, μ_floor ±40 %, μ_c ±50 %,
-mass ×0.5 and ×2, latency 200 ms, noise ×2.5, two shoves, a shove toward the nearer wall,
+mass ×0.5 and ×2, latency 100, 200 and 300 ms, noise ×2.5, two shoves, a shove toward the nearer wall,
 the mirrored task with a shove), `--seeds` runs each, and prints the table as Markdown;
 `--condition NAME…` runs some of them (e.g. `two-shoves latency-200`).
 
@@ -446,7 +446,9 @@ SWEEP = [
     ("bumper+50", "bumper friction +50 %", {"mu_contact_scale": 1.5}),
     ("mass-half", "box mass x0.5", {"mass_scale": 0.5}),
     ("mass-double", "box mass x2", {"mass_scale": 2.0}),
+    ("latency-100", "latency 100 ms", {"latency": 0.1}),
     ("latency-200", "latency 200 ms", {"latency": 0.2}),
+    ("latency-300", "latency 300 ms", {"latency": 0.3}),
     ("noise-2.5", "noise x2.5", {"noise_scale": 2.5}),
     ("two-shoves", "two shoves", {"shoves": 2}),
     ("wall-shove", "a shove toward the nearer wall", {"shove_toward": "wall"}),
