@@ -108,6 +108,19 @@ pub struct CoordinatorConfig {
     /// sample's relative heading is off by more than the 0.1 rad tolerance about once in
     /// 2,500 (a lost contact every few pushes at 20 Hz); the mean of three, once in 10⁹.
     pub condition_window: usize,
+    /// Hysteresis on ProperContact?: a push starts only with the side wholly on the
+    /// bumper, but once underway it goes on while the side overhangs a bumper's end by up
+    /// to this (m): 0.01, 1 cm of the 9 cm side, still a line contact. Off-centre pushes
+    /// leave the side 4 mm from the bumper's end (`planner.lateral_contact`), less than
+    /// two standard deviations of the mean relative position (1.6 mm): without it, most
+    /// contact losses were millimetre overhangs (measured in MuJoCo: the median 2 mm).
+    pub contact_hold_overhang: f64,
+    /// …and while the side's heading against the bumper stays within this (rad): 0.15,
+    /// where a push starts within `contact.heading` (0.1 rad). With motion-capture noise
+    /// ×2.5 (0.05 rad per pose) the mean of three relative headings has σ ≈ 0.04 rad, and
+    /// 0.1 rad ended a push every few seconds (MuJoCo host: 9.8 contact losses per run at
+    /// 0.1, 3.5 at 0.15, 3.4 at 0.2; nominal noise: 2.0 at all three).
+    pub contact_hold_heading: f64,
     /// When one measurement alone stops a push (at the control rate).
     pub contact_break: ContactBreak,
     /// A push is done when the object is this close to the action's last pose (m, rad):
@@ -210,6 +223,8 @@ impl Default for CoordinatorConfig {
             target_margin: 0.005,
             contact: ContactTolerance::default(),
             condition_window: 3,
+            contact_hold_overhang: 0.01,
+            contact_hold_heading: 0.15,
             contact_break: ContactBreak::default(),
             push_done: (0.01, 0.1),
             push_overrun: Duration::from_secs(10),
@@ -312,6 +327,13 @@ impl CoordinatorConfig {
             return bad(
                 "contact_break must be finite, at least the contact tolerance, overhang ≥ 0",
             );
+        }
+        let (hold, turn) = (self.contact_hold_overhang, self.contact_hold_heading);
+        if !(hold.is_finite() && hold >= 0.0 && hold <= b.overhang) {
+            return bad("contact_hold_overhang must be ≥ 0 and at most contact_break's overhang");
+        }
+        if !(turn.is_finite() && turn >= self.contact.heading && turn <= b.heading) {
+            return bad("contact_hold_heading must lie between contact's and contact_break's");
         }
         if self.mpc_horizon == 0 {
             return bad("mpc_horizon must be at least 1");

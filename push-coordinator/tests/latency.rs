@@ -88,10 +88,16 @@ fn late_poses_are_predicted_to_the_control_instant() {
     // both); predicted, the robot and the object it carries are within the plant's slip
     // (measured: 0.1 and 0.3 mm). An object held where it was measured would trail as the
     // late one does.
-    assert!(robot < 0.001 && object < 0.002, "predicted: {robot:.4} m, {object:.4} m");
+    assert!(
+        robot < 0.001 && object < 0.002,
+        "predicted: {robot:.4} m, {object:.4} m"
+    );
     assert!(
         robot < 0.2 * robot_late && object < 0.2 * object_late,
         "predicted {robot:.4}/{object:.4} m against late {robot_late:.4}/{object_late:.4} m"
     );
-    assert!(losses <= losses_late, "{losses} contact losses against {losses_late}");
+    assert!(
+        losses <= losses_late,
+        "{losses} contact losses against {losses_late}"
+    );
 }

@@ -94,7 +94,9 @@ impl Blackboard {
     }
 
     /// ProperContact? (Fig. 5) on the current action's side (false while a blocked push
-    /// waits for its realignment).
+    /// waits for its realignment); while a push is underway, with the side allowed to
+    /// overhang by `contact_hold_overhang` and to turn by `contact_hold_heading`
+    /// (hysteresis).
     pub(crate) fn proper_contact(&self) -> bool {
         if self.realign {
             return false;
@@ -106,15 +108,25 @@ impl Blackboard {
         // noisy sample (0.02 rad of heading noise on each pose) must not end a push.
         let relative = mean_pose(self.recent_contacts.iter())
             .unwrap_or_else(|| self.robot.relative(self.object));
-        proper_contact(
+        let holding = self.mode == Mode::Push && self.was_pushing_in_contact;
+        let mut tol = self.config.contact;
+        if holding {
+            tol.heading = self.config.contact_hold_heading;
+        }
+        match proper_contact(
             self.robot,
             self.robot.compose(relative),
             c.shape(),
             c.side(),
             c.pusher(),
-            self.config.contact,
-        )
-        .is_ok_and(|c| c.is_proper())
+            tol,
+        ) {
+            Ok(ProperContact::Yes) => true,
+            Ok(ProperContact::No(
+                ContactFault::OverhangLeft(o) | ContactFault::OverhangRight(o),
+            )) => holding && o <= self.config.contact_hold_overhang,
+            _ => false,
+        }
     }
 
     /// Whether the newest measurement alone shows the push's contact broken by more than

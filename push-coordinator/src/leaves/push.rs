@@ -61,12 +61,15 @@ impl Action<Blackboard> for Push {
     }
 
     fn on_halted(&mut self, bb: &mut Blackboard) {
+        // Judged as the push was judged, before it ends (the hold's hysteresis applies).
+        // (A blocked push is reported as such, not as lost contact.)
+        let lost =
+            bb.was_pushing_in_contact && !bb.realign && !bb.proper_contact() && !bb.plan_exhausted;
         if bb.mode == Mode::Push {
             bb.mode = Mode::Idle;
         }
         bb.push = None;
-        // (A blocked push is reported as such, not as lost contact.)
-        if bb.was_pushing_in_contact && !bb.realign && !bb.proper_contact() && !bb.plan_exhausted {
+        if lost {
             bb.events.push(CoordinatorEvent::ContactLost);
         }
         bb.was_pushing_in_contact = false;

@@ -197,6 +197,58 @@ fn regression_one_noisy_heading_sample_does_not_end_a_push() {
 }
 
 #[test]
+fn regression_a_millimetre_overhang_does_not_end_a_push_underway() {
+    // Found with the MuJoCo host: off-centre pushes leave the side 4 mm from the bumper's
+    // end, and most contact losses were overhangs of the mean pose of a few millimetres
+    // (the median 2 mm) that noise and a little sliding make.
+    let mut c = corridor();
+    let bb = planned(&mut c);
+    let contact = bb.contact().unwrap().clone();
+    let ideal = contact.contact_offset();
+    let overhanging = |by: f64| {
+        let side = if ideal.y < 0.0 { -1.0 } else { 1.0 };
+        let shift = contact.lateral_room() - ideal.y.abs() + by;
+        Pose2 {
+            y: ideal.y + side * shift,
+            ..ideal
+        }
+    };
+    let robot = bb.robot;
+    let measure = |bb: &mut Blackboard, by: f64| {
+        for _ in 0..bb.config.condition_window {
+            bb.measured(robot, robot.compose(overhanging(by)));
+        }
+    };
+    measure(bb, 0.005);
+    assert!(
+        !bb.proper_contact(),
+        "a push starts only wholly on the bumper"
+    );
+    measure(bb, -0.001);
+    let mut push = Push;
+    assert_eq!(push.on_start(bb), Status::Running);
+    measure(bb, 0.005);
+    assert!(bb.proper_contact(), "5 mm over, underway: the push goes on");
+    measure(bb, 0.012);
+    assert!(!bb.proper_contact(), "past the 1 cm hold: contact lost");
+    // The heading's hold: 0.12 rad keeps a push underway, 0.2 rad ends it.
+    let turned = |by: f64| Pose2 {
+        theta: ideal.theta + by,
+        ..ideal
+    };
+    for (by, kept) in [(0.12, true), (0.2, false)] {
+        for _ in 0..bb.config.condition_window {
+            bb.measured(robot, robot.compose(turned(by)));
+        }
+        assert_eq!(bb.proper_contact(), kept, "turned by {by} rad");
+    }
+    bb.events.clear();
+    push.on_halted(bb);
+    assert!(matches!(bb.events[..], [CoordinatorEvent::ContactLost]));
+    assert!(!bb.proper_contact());
+}
+
+#[test]
 fn push_tracks_by_time_finishes_actions_and_reports_lost_contact() {
     let mut c = corridor();
     let bb = planned(&mut c);
