@@ -5,6 +5,7 @@
 mod dubins;
 mod error;
 mod feasibility;
+mod footprint;
 mod index;
 mod map;
 mod open_list;
@@ -20,6 +21,7 @@ pub use feasibility::{
     is_reference_feasible, Feasibility, FeasibilityChecker, FeasibilityConfig, Infeasibility,
     ReferenceTube, Sampling, MAX_PATH_CHECKS,
 };
+pub use footprint::{Footprint, MAX_PART_VERTICES};
 pub use map::occupancy_grid::{OccupancyGrid, MAX_GRID_OBSTACLES};
 pub use map::ros_map::{MapMode, MapOptions, RosMapMeta, MAX_MAP_PIXELS, MAX_MAP_YAML_BYTES};
 pub use planner::{
@@ -31,6 +33,5 @@ pub use reposition::{RepositionConfig, GUARD_CLEARANCE};
 pub use robot_motion::{robot_path, RobotGoal, RobotMotionConfig};
 pub use svg::{nice_step, render_svg, Mark, SvgFrame, SIDE_COLOURS};
 pub use world::{
-    Blocker, CollisionWorld, Footprint, AUTHORS_ARENA_RECTANGLES, LINEAR_SCAN_LIMIT,
-    MAX_MAP_EXTENT, MAX_PART_VERTICES,
+    Blocker, CollisionWorld, AUTHORS_ARENA_RECTANGLES, LINEAR_SCAN_LIMIT, MAX_MAP_EXTENT,
 };

@@ -1,25 +1,24 @@
-//! The collision world: convex obstacles in a bounded map, footprints, and their queries.
+//! The collision world: convex obstacles in a bounded map and the queries of footprints
+//! (`crate::footprint`) placed in it.
 
+use crate::footprint::{place, Footprint, MAX_PART_VERTICES};
 use crate::index::clearance_field::ClearanceField;
 use crate::index::obstacle_grid::ObstacleGrid;
 use crate::Error;
 use parry2d_f64::math::{Pose as ParryPose, Vector as ParryVector};
 use parry2d_f64::shape::ConvexPolygon as ParryPolygon;
-use push_mechanics::{
-    polygon_distance, separation, ConvexPolygon, ObjectShape, Pose2, PusherGeometry, SideContact,
-    Vector2,
-};
+use push_mechanics::{polygon_distance, separation, ConvexPolygon, Pose2, Vector2};
 use std::sync::{Arc, OnceLock};
 
 /// Up to this many obstacles a query scans them all (faster than the grid for a
 /// hand-written arena: measured in BENCHMARKS.md); beyond, it asks the obstacle grid.
 pub const LINEAR_SCAN_LIMIT: usize = 32;
 
-fn to_parry(v: &Vector2<f64>) -> ParryVector {
+pub(crate) fn to_parry(v: &Vector2<f64>) -> ParryVector {
     ParryVector::new(v.x, v.y)
 }
 
-fn parry_polygon(vertices: &[Vector2<f64>]) -> Result<ParryPolygon, Error> {
+pub(crate) fn parry_polygon(vertices: &[Vector2<f64>]) -> Result<ParryPolygon, Error> {
     // `from_convex_polyline` returns None for degenerate input; ours is validated convex.
     ParryPolygon::from_convex_polyline(vertices.iter().map(to_parry).collect()).ok_or(
         Error::Mechanics(push_mechanics::Error::Degenerate(
@@ -50,27 +49,6 @@ fn grown(aabb: [f64; 4], margin: f64) -> [f64; 4] {
     [aabb[0] - m, aabb[1] - m, aabb[2] + m, aabb[3] + m]
 }
 
-/// `part` placed at `pose` (world frame; its heading's sine and cosine given) into `placed`:
-/// its vertices and their AABB.
-fn place<'a>(
-    part: &Part,
-    pose: Pose2,
-    (s, c): (f64, f64),
-    placed: &'a mut [Vector2<f64>; MAX_PART_VERTICES],
-) -> (&'a [Vector2<f64>], [f64; 4]) {
-    let mut aabb = [f64::MAX, f64::MAX, f64::MIN, f64::MIN];
-    for (dst, p) in placed.iter_mut().zip(&part.local) {
-        *dst = Vector2::new(pose.x + c * p.x - s * p.y, pose.y + s * p.x + c * p.y);
-        aabb = [
-            aabb[0].min(dst.x),
-            aabb[1].min(dst.y),
-            aabb[2].max(dst.x),
-            aabb[3].max(dst.y),
-        ];
-    }
-    (&placed[..part.local.len()], aabb)
-}
-
 #[derive(Debug, Clone)]
 struct Obstacle {
     polygon: ConvexPolygon,
@@ -78,99 +56,10 @@ struct Obstacle {
     aabb: [f64; 4],
 }
 
-/// Most vertices a footprint part may have (placed on the stack in the hot path).
-pub const MAX_PART_VERTICES: usize = 16;
-
 /// Longest side a map may have (m): 10 km, a campus. Every grid the planner lays on the
 /// map has a bounded cell count, so its cells grow with the map; past this they would be
 /// too coarse (the guide's 250 k cells are 20 m wide here) to plan a pushing path through.
 pub const MAX_MAP_EXTENT: f64 = 10_000.0;
-
-/// A rigid body (or several) moving with one pose: convex parts in the body frame.
-#[derive(Debug, Clone)]
-pub struct Footprint {
-    parts: Vec<Part>,
-    radius: f64,
-}
-
-#[derive(Debug, Clone)]
-struct Part {
-    local: Vec<Vector2<f64>>,
-    shape: ParryPolygon,
-    /// The vertices' mean (body frame), and their largest distance from it (m): a circle
-    /// that holds the part, for clearance-field culls.
-    centre: Vector2<f64>,
-    reach: f64,
-}
-
-impl Footprint {
-    /// From convex parts given in the body frame.
-    pub fn new(parts: &[ConvexPolygon]) -> Result<Self, Error> {
-        if parts.is_empty() {
-            return Err(Error::Config {
-                field: "footprint",
-                problem: "needs at least one part",
-            });
-        }
-        let mut out = Vec::with_capacity(parts.len());
-        for p in parts {
-            if p.vertices().len() > MAX_PART_VERTICES {
-                return Err(Error::Config {
-                    field: "footprint",
-                    problem: "parts may have at most 16 vertices",
-                });
-            }
-            let local = p.vertices().to_vec();
-            let centre = local.iter().sum::<Vector2<f64>>() / local.len() as f64;
-            let reach = local
-                .iter()
-                .map(|v| (v - centre).norm())
-                .fold(0.0, f64::max);
-            out.push(Part {
-                shape: parry_polygon(&local)?,
-                local,
-                centre,
-                reach,
-            });
-        }
-        let radius = out
-            .iter()
-            .flat_map(|p| p.local.iter().map(|v| v.norm()))
-            .fold(0.0, f64::max);
-        Ok(Footprint { parts: out, radius })
-    }
-
-    /// The object alone, in its frame (at its centroid).
-    pub fn object(shape: &ObjectShape) -> Result<Self, Error> {
-        let v: Vec<[f64; 2]> = shape.vertices().iter().map(|p| [p.x, p.y]).collect();
-        Self::new(&[ConvexPolygon::new(&v)?])
-    }
-
-    /// The robot alone, in its frame (axle centre).
-    pub fn robot(pusher: &PusherGeometry) -> Result<Self, Error> {
-        let v: Vec<[f64; 2]> = pusher.footprint().iter().map(|p| [p.x, p.y]).collect();
-        Self::new(&[ConvexPolygon::new(&v)?])
-    }
-
-    /// Robot and object in full-side contact on `contact`'s side, in the robot frame.
-    pub fn in_contact(contact: &SideContact) -> Result<Self, Error> {
-        let (shape, pusher) = (contact.shape(), contact.pusher());
-        let o = contact.contact_offset();
-        let (s, c) = o.theta.sin_cos();
-        let object: Vec<[f64; 2]> = shape
-            .vertices()
-            .iter()
-            .map(|p| [o.x + c * p.x - s * p.y, o.y + s * p.x + c * p.y])
-            .collect();
-        let robot: Vec<[f64; 2]> = pusher.footprint().iter().map(|p| [p.x, p.y]).collect();
-        Self::new(&[ConvexPolygon::new(&robot)?, ConvexPolygon::new(&object)?])
-    }
-
-    /// Largest distance of any footprint point from the body origin (m).
-    pub fn radius(&self) -> f64 {
-        self.radius
-    }
-}
 
 /// Convex obstacles (world frame) inside rectangular map bounds; leaving the bounds counts
 /// as a collision.

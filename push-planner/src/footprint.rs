@@ -1,0 +1,117 @@
+//! Footprints: the convex parts (robot, object, both in contact) whose placements the
+//! collision world checks, and how a part is placed at a pose.
+
+use crate::world::parry_polygon;
+use crate::Error;
+use parry2d_f64::shape::ConvexPolygon as ParryPolygon;
+use push_mechanics::{ConvexPolygon, ObjectShape, Pose2, PusherGeometry, SideContact, Vector2};
+
+/// Most vertices a footprint part may have (placed on the stack in the hot path).
+pub const MAX_PART_VERTICES: usize = 16;
+
+/// A rigid body (or several) moving with one pose: convex parts in the body frame.
+#[derive(Debug, Clone)]
+pub struct Footprint {
+    pub(crate) parts: Vec<Part>,
+    radius: f64,
+}
+
+#[derive(Debug, Clone)]
+pub(crate) struct Part {
+    pub(crate) local: Vec<Vector2<f64>>,
+    pub(crate) shape: ParryPolygon,
+    /// The vertices' mean (body frame), and their largest distance from it (m): a circle
+    /// that holds the part, for clearance-field culls.
+    pub(crate) centre: Vector2<f64>,
+    pub(crate) reach: f64,
+}
+
+impl Footprint {
+    /// From convex parts given in the body frame.
+    pub fn new(parts: &[ConvexPolygon]) -> Result<Self, Error> {
+        if parts.is_empty() {
+            return Err(Error::Config {
+                field: "footprint",
+                problem: "needs at least one part",
+            });
+        }
+        let mut out = Vec::with_capacity(parts.len());
+        for p in parts {
+            if p.vertices().len() > MAX_PART_VERTICES {
+                return Err(Error::Config {
+                    field: "footprint",
+                    problem: "parts may have at most 16 vertices",
+                });
+            }
+            let local = p.vertices().to_vec();
+            let centre = local.iter().sum::<Vector2<f64>>() / local.len() as f64;
+            let reach = local
+                .iter()
+                .map(|v| (v - centre).norm())
+                .fold(0.0, f64::max);
+            out.push(Part {
+                shape: parry_polygon(&local)?,
+                local,
+                centre,
+                reach,
+            });
+        }
+        let radius = out
+            .iter()
+            .flat_map(|p| p.local.iter().map(|v| v.norm()))
+            .fold(0.0, f64::max);
+        Ok(Footprint { parts: out, radius })
+    }
+
+    /// The object alone, in its frame (at its centroid).
+    pub fn object(shape: &ObjectShape) -> Result<Self, Error> {
+        let v: Vec<[f64; 2]> = shape.vertices().iter().map(|p| [p.x, p.y]).collect();
+        Self::new(&[ConvexPolygon::new(&v)?])
+    }
+
+    /// The robot alone, in its frame (axle centre).
+    pub fn robot(pusher: &PusherGeometry) -> Result<Self, Error> {
+        let v: Vec<[f64; 2]> = pusher.footprint().iter().map(|p| [p.x, p.y]).collect();
+        Self::new(&[ConvexPolygon::new(&v)?])
+    }
+
+    /// Robot and object in full-side contact on `contact`'s side, in the robot frame.
+    pub fn in_contact(contact: &SideContact) -> Result<Self, Error> {
+        let (shape, pusher) = (contact.shape(), contact.pusher());
+        let o = contact.contact_offset();
+        let (s, c) = o.theta.sin_cos();
+        let object: Vec<[f64; 2]> = shape
+            .vertices()
+            .iter()
+            .map(|p| [o.x + c * p.x - s * p.y, o.y + s * p.x + c * p.y])
+            .collect();
+        let robot: Vec<[f64; 2]> = pusher.footprint().iter().map(|p| [p.x, p.y]).collect();
+        Self::new(&[ConvexPolygon::new(&robot)?, ConvexPolygon::new(&object)?])
+    }
+
+    /// Largest distance of any footprint point from the body origin (m).
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+}
+
+/// `part` placed at `pose` (world frame; its heading's sine and cosine given) into `placed`:
+/// its vertices and their AABB.
+pub(crate) fn place<'a>(
+    part: &Part,
+    pose: Pose2,
+    (s, c): (f64, f64),
+    placed: &'a mut [Vector2<f64>; MAX_PART_VERTICES],
+) -> (&'a [Vector2<f64>], [f64; 4]) {
+    let mut aabb = [f64::MAX, f64::MAX, f64::MIN, f64::MIN];
+    for (dst, p) in placed.iter_mut().zip(&part.local) {
+        *dst = Vector2::new(pose.x + c * p.x - s * p.y, pose.y + s * p.x + c * p.y);
+        aabb = [
+            aabb[0].min(dst.x),
+            aabb[1].min(dst.y),
+            aabb[2].max(dst.x),
+            aabb[3].max(dst.y),
+        ];
+    }
+    (&placed[..part.local.len()], aabb)
+}
