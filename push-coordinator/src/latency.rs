@@ -16,6 +16,7 @@
 //! while pushing (a box that slides on the bumper is seen where it is once its measurement
 //! arrives).
 
+use crate::Stamped;
 use push_mechanics::{integrate_arc, Pose2, Unicycle};
 use std::collections::VecDeque;
 use std::time::Duration;
@@ -75,44 +76,37 @@ impl CommandHistory {
     }
 }
 
-/// A pose and its measurement time.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Measured {
-    pub pose: Pose2,
-    pub stamp: Duration,
-}
-
 /// The robot's and the object's poses predicted to `now` (module docs). `pushed` says
 /// whether the robot, at the object's measurement, pushes it in proper contact.
 pub(crate) fn predict(
     history: &CommandHistory,
-    robot: Measured,
-    object: Measured,
+    robot: Stamped<Pose2>,
+    object: Stamped<Pose2>,
     now: Duration,
     pushed: impl FnOnce(Pose2, Pose2) -> bool,
 ) -> (Pose2, Pose2) {
     if robot.stamp == now && object.stamp == now {
-        return (robot.pose, object.pose);
+        return (robot.value, object.value);
     }
     let robot_now = if robot.stamp == now {
-        robot.pose
+        robot.value
     } else {
-        history.carry(robot.pose, robot.stamp, now)
+        history.carry(robot.value, robot.stamp, now)
     };
     if object.stamp == now {
-        return (robot_now, object.pose);
+        return (robot_now, object.value);
     }
     let robot_then = if object.stamp == robot.stamp {
-        robot.pose
+        robot.value
     } else {
-        history.carry(robot.pose, robot.stamp, object.stamp)
+        history.carry(robot.value, robot.stamp, object.stamp)
     };
-    let object_now = if pushed(robot_then, object.pose) {
+    let object_now = if pushed(robot_then, object.value) {
         // Rigidly with the robot: the same pose in its frame.
-        let held = robot_then.relative(object.pose);
+        let held = robot_then.relative(object.value);
         history.carry(robot_then, object.stamp, now).compose(held)
     } else {
-        object.pose
+        object.value
     };
     (robot_now, object_now)
 }
@@ -143,12 +137,12 @@ mod tests {
         let h = history(&[(0, 0.1, 0.0), (100, 0.2, 0.0)]);
         let (r, o) = predict(
             &h,
-            Measured {
-                pose: pose(1.0, 2.0, 0.0),
+            Stamped {
+                value: pose(1.0, 2.0, 0.0),
                 stamp: ms(50),
             },
-            Measured {
-                pose: pose(5.0, 5.0, 0.0),
+            Stamped {
+                value: pose(5.0, 5.0, 0.0),
                 stamp: ms(50),
             },
             ms(250),
@@ -166,12 +160,12 @@ mod tests {
         let object = pose(0.1, 0.0, 0.0);
         let (r, o) = predict(
             &h,
-            Measured {
-                pose: robot,
+            Stamped {
+                value: robot,
                 stamp: ms(0),
             },
-            Measured {
-                pose: object,
+            Stamped {
+                value: object,
                 stamp: ms(0),
             },
             ms(300),
@@ -191,12 +185,12 @@ mod tests {
         let o = pose(0.7, 0.1, -2.0);
         let (pr, po) = predict(
             &h,
-            Measured {
-                pose: r,
+            Stamped {
+                value: r,
                 stamp: ms(400),
             },
-            Measured {
-                pose: o,
+            Stamped {
+                value: o,
                 stamp: ms(400),
             },
             ms(400),
@@ -211,12 +205,12 @@ mod tests {
         let h = history(&[(0, 0.1, 0.0)]);
         let (r, o) = predict(
             &h,
-            Measured {
-                pose: pose(0.02, 0.0, 0.0),
+            Stamped {
+                value: pose(0.02, 0.0, 0.0),
                 stamp: ms(200),
             },
-            Measured {
-                pose: pose(0.11, 0.0, 0.0),
+            Stamped {
+                value: pose(0.11, 0.0, 0.0),
                 stamp: ms(100),
             },
             ms(300),

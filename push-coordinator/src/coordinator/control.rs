@@ -5,13 +5,45 @@ use super::Coordinator;
 use crate::blackboard::Mode;
 use crate::config::{CoordinatorConfig, FeasibilityCondition};
 use crate::events::CoordinatorEvent;
+use crate::latency;
 use crate::safety::SafetyCause;
-use crate::{Error, Obstacles};
-use push_mechanics::{ConvexPolygon, Unicycle};
+use crate::{Error, Obstacles, Stamped};
+use push_mechanics::{proper_contact, ConvexPolygon, Pose2, Unicycle};
 use push_mpc::{LtvMpc, MpcConfig};
 use push_planner::{CollisionWorld, FeasibilityChecker, Planner};
+use std::time::Duration;
 
 impl Coordinator {
+    /// Records a command sent now (as the base receives it), for the latency compensation.
+    pub(super) fn sent(&mut self, u: Unicycle) {
+        let c = &self.bb.config;
+        let keep = c.max_pose_age.saturating_add(c.control_period);
+        self.commands
+            .record(self.step_now, self.robot.limited(u), keep);
+    }
+
+    /// The measured poses, predicted to `now` with `latency_compensation` (the object
+    /// carried only while the robot pushes it in proper contact on the action's side).
+    pub(super) fn at_control_instant(
+        &self,
+        robot: Stamped<Pose2>,
+        object: Stamped<Pose2>,
+        now: Duration,
+    ) -> (Pose2, Pose2) {
+        if !self.bb.config.latency_compensation {
+            return (robot.value, object.value);
+        }
+        let bb = &self.bb;
+        let pushed = |r: Pose2, o: Pose2| {
+            bb.mode == Mode::Push
+                && bb.contact().is_some_and(|c| {
+                    proper_contact(r, o, c.shape(), c.side(), c.pusher(), bb.config.contact)
+                        .is_ok_and(|p| p.is_proper())
+                })
+        };
+        latency::predict(&self.commands, robot, object, now, pushed)
+    }
+
     /// Rereads the obstacles when their version changed: a new world for the planner,
     /// Alg. 1 and the MPC. If the change blocks the object, the robot, the rest of the plan
     /// or the robot's current move, the robot stops and the tree replans. A set that cannot

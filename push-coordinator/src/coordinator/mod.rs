@@ -4,14 +4,14 @@
 use crate::blackboard::{Blackboard, Mode};
 use crate::config::{CoordinatorConfig, PushingTask};
 use crate::events::CoordinatorEvent;
-use crate::latency::{self, CommandHistory, Measured};
+use crate::latency::CommandHistory;
 use crate::leaves::names;
 use crate::progress::ProgressWatch;
 use crate::safety::{PoseGuard, SafeRobot, SafetyCause};
 use crate::task_clock::TaskClock;
-use crate::{Error, Localization, Obstacles, Robot, Stamped};
+use crate::{Error, Localization, Obstacles, Robot};
 use bt_core::{Status, Tree};
-use push_mechanics::{proper_contact, Pose2, SideContact, Unicycle};
+use push_mechanics::{Pose2, SideContact, Unicycle};
 use push_mpc::PoseController;
 use push_planner::{Footprint, Planner};
 use std::time::Duration;
@@ -208,13 +208,6 @@ impl Coordinator {
         self.sent(Unicycle::STOP);
     }
 
-    /// Records a command sent now (as the base receives it), for the latency compensation.
-    fn sent(&mut self, u: Unicycle) {
-        let keep = self.bb.config.max_pose_age + self.bb.config.control_period;
-        self.commands
-            .record(self.step_now, self.robot.limited(u), keep);
-    }
-
     /// Does what is due at `now` (the caller's clock, the clock of the pose stamps): read
     /// poses, tick the tree, run the controller, command the robot.
     ///
@@ -363,38 +356,6 @@ impl Coordinator {
             }
             Err(cause) => Some(cause),
         }
-    }
-
-    /// The measured poses, predicted to `now` with `latency_compensation` (the object
-    /// carried only while the robot pushes it in proper contact on the action's side).
-    fn at_control_instant(
-        &self,
-        robot: Stamped<Pose2>,
-        object: Stamped<Pose2>,
-        now: Duration,
-    ) -> (Pose2, Pose2) {
-        if !self.bb.config.latency_compensation {
-            return (robot.value, object.value);
-        }
-        let measured = |s: Stamped<Pose2>| Measured {
-            pose: s.value,
-            stamp: s.stamp,
-        };
-        let bb = &self.bb;
-        let pushed = |r: Pose2, o: Pose2| {
-            bb.mode == Mode::Push
-                && bb.contact().is_some_and(|c| {
-                    proper_contact(r, o, c.shape(), c.side(), c.pusher(), bb.config.contact)
-                        .is_ok_and(|p| p.is_proper())
-                })
-        };
-        latency::predict(
-            &self.commands,
-            measured(robot),
-            measured(object),
-            now,
-            pushed,
-        )
     }
 
     /// Ends the task with the bound's verdict: the robot stops now, the report says why.
