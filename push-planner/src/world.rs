@@ -14,7 +14,7 @@ use std::sync::{Arc, OnceLock};
 /// hand-written arena: measured in BENCHMARKS.md); beyond, it asks the obstacle grid.
 pub const LINEAR_SCAN_LIMIT: usize = 32;
 
-pub(crate) fn to_parry(v: &Vector2<f64>) -> ParryVector {
+fn to_parry(v: &Vector2<f64>) -> ParryVector {
     ParryVector::new(v.x, v.y)
 }
 
