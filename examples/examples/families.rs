@@ -1,6 +1,8 @@
 //! Scenario families over many seeds: `cargo run --release -p push-examples --example
-//! families -- --seeds 200` prints, per family, the successes on the true pose, the contacts
-//! with obstacles, the disturbances the plant could not apply and every failure's reason.
+//! families -- --seeds 200` prints, per family, the successes on the true pose, the failures
+//! that ended with the object cornered (no push the robot could make gave it more room),
+//! the contacts with obstacles, the disturbances the plant could not apply and every
+//! failure's reason.
 
 use clap::Parser;
 use push_examples::cli::FamiliesCli;
@@ -15,9 +17,9 @@ fn main() {
         cli.family.clone()
     };
     println!(
-        "| family | seeds | succeed on the true pose | contacts | disturbance missed | plans | escape pushes |"
+        "| family | seeds | succeed on the true pose | ended cornered | contacts | disturbance missed | plans | escape pushes |"
     );
-    println!("|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|");
     let (mut failures, mut contacts) = (Vec::new(), Vec::new());
     for f in families {
         let guide = if cli.rrt_star {
@@ -32,11 +34,12 @@ fn main() {
             guide,
         );
         println!(
-            "| {} | {} | {} ({:.1} %) | {} | {} | {} | {} |",
+            "| {} | {} | {} ({:.1} %) | {} | {} | {} | {} | {} |",
             f.name(),
             c.seeds,
             c.succeeded,
             100.0 * c.succeeded as f64 / c.seeds as f64,
+            c.cornered,
             c.contacts,
             c.missed_disturbances,
             c.plans,

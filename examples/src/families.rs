@@ -289,6 +289,10 @@ pub struct FamilyCount {
     pub plans: usize,
     /// Plans that started with an escape push.
     pub escapes: usize,
+    /// Seeds that failed with the object cornered (the last plan's error
+    /// [`push_planner::NoPlan::Cornered`]): no push of a side the robot could reach gave
+    /// the box more room.
+    pub cornered: usize,
     /// The seeds that did not succeed, with why.
     pub failures: Vec<(u64, String)>,
     /// The seeds with contacts, with how many.
@@ -342,6 +346,7 @@ pub fn run_guided(
         count.plans += o.plans;
         count.escapes += o.escapes;
         count.missed_disturbances += usize::from(o.missed);
+        count.cornered += usize::from(o.cornered);
         match o.failure {
             None => count.succeeded += 1,
             Some(why) => count.failures.push((seed, why)),
@@ -352,6 +357,7 @@ pub fn run_guided(
 
 struct Outcome {
     failure: Option<String>,
+    cornered: bool,
     contacts: usize,
     missed: bool,
     plans: usize,
@@ -367,6 +373,7 @@ fn outcome(family: Family, seed: u64, guide: push_planner::PathGuide) -> Outcome
         Err(e) => {
             return Outcome {
                 failure: Some(format!("the episode could not run: {e}")),
+                cornered: false,
                 contacts: 0,
                 missed: false,
                 plans: 0,
@@ -394,8 +401,20 @@ fn outcome(family: Family, seed: u64, guide: push_planner::PathGuide) -> Outcome
         .iter()
         .filter(|(_, e)| matches!(e, push_coordinator::CoordinatorEvent::EscapePush { .. }))
         .count();
+    let last_error = e.log.events().iter().rev().find_map(|(_, e)| match e {
+        push_coordinator::CoordinatorEvent::PlanFailed { error, .. } => Some(error),
+        _ => None,
+    });
+    let cornered = failure.is_some()
+        && matches!(
+            last_error,
+            Some(push_planner::Error::NoPlan(
+                push_planner::NoPlan::Cornered { .. }
+            ))
+        );
     Outcome {
         failure,
+        cornered,
         contacts: e.collisions,
         missed: e.log.disturbances.len() < planned,
         plans: e.log.plans.len(),

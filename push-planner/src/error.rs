@@ -242,6 +242,21 @@ pub enum NoPlan {
         /// The object's clearance where it is (m).
         clearance: f64,
     },
+    /// Cornered: no push the robot can make, of any side it can reach, straight or turning
+    /// at the pushing radius for up to 0.5 m, leaves the object more room (clearance) than
+    /// it has; every one pushes it deeper towards the obstacles (see
+    /// [`crate::Planner::escape_push`]). A pusher that cannot pull has no way out: a box
+    /// 12–26 cm from both walls of a corner leaves the robot only the sides that face out
+    /// of it, and a side pushes the box away from the robot.
+    #[error("cornered: no push of a side the robot can reach ({modes} contact modes) leaves the object more than its {clearance:.3} m of clearance (the most any leaves: {best:.3} m)")]
+    Cornered {
+        /// The object's clearance where it is (m).
+        clearance: f64,
+        /// The contact modes the robot can take up.
+        modes: usize,
+        /// The most clearance a free push of theirs leaves the object (m; 0 with none).
+        best: f64,
+    },
     /// The robot alone (repositioning) found no collision-free path to its goal: the
     /// lattice A* of [`crate::robot_path`] ran out of nodes or of its `max_expansions`
     /// (0 expansions: the goal pose itself is not free).

@@ -271,7 +271,51 @@ fn with_nowhere_to_go_there_is_no_escape_and_the_error_says_so() {
         )
         .unwrap_err();
     assert!(
-        matches!(e, Error::NoPlan(NoPlan::NoEscapePush { .. })),
+        matches!(
+            e,
+            Error::NoPlan(NoPlan::Cornered {
+                modes: 0,
+                best: 0.0,
+                ..
+            })
+        ),
         "{e}"
     );
+}
+
+#[test]
+fn regression_a_box_in_a_corner_pocket_is_reported_cornered_not_merely_without_escape() {
+    // Near-wall seed 112: the box put down 15 cm above the bottom wall and 17 cm from the
+    // left wall. The robot can reach only the sides facing out of the corner, and each
+    // pushes the box deeper into it; the task ended "no escape push", which hid that no
+    // pushing planner could have done better.
+    let (start, robot) = (
+        Pose2::new(-0.4406, -0.7543, 0.1594).unwrap(),
+        Pose2::new(0.1814, 0.3558, 0.3725).unwrap(),
+    );
+    let p = planner(PlannerConfig::default());
+    for e in [
+        p.escape_push(start, TARGET).unwrap_err(),
+        p.escape_push_for_robot(start, TARGET, robot).unwrap_err(),
+    ] {
+        let Error::NoPlan(NoPlan::Cornered {
+            clearance,
+            modes,
+            best,
+        }) = e
+        else {
+            panic!("{e}");
+        };
+        assert!(modes > 0 && best > 0.0 && best <= clearance, "{e}");
+        assert!((clearance - 0.196).abs() < 2e-3, "{e}");
+    }
+    // A step out of the corner (the same box 20 cm further right) is not cornered.
+    let freer = Pose2 {
+        x: start.x + 0.2,
+        ..start
+    };
+    assert!(!matches!(
+        p.escape_push(freer, TARGET),
+        Err(Error::NoPlan(NoPlan::Cornered { .. }))
+    ));
 }

@@ -17,7 +17,8 @@ impl Planner {
     /// centre; the first from whose end [`Planner::plan_for_robot`] succeeds, for the robot
     /// where the push leaves it (so that it can drive to the next push's side), is that push
     /// followed by the plan (at most [`MAX_ESCAPE_PLANS`] plans are tried).
-    /// [`NoPlan::NoEscapePush`] if none leads on.
+    /// [`NoPlan::Cornered`] if no such push leaves the object more room than it has (none
+    /// could lead out), else [`NoPlan::NoEscapePush`] if none leads on.
     pub fn escape_push(&self, object: Pose2, target: Target) -> Result<ManipulationPlan, Error> {
         self.escape_push_with(object, target, None)
     }
@@ -42,10 +43,12 @@ impl Planner {
         let object = object.validated()?;
         let mut candidates: Vec<(f64, usize, DubinsPath, ReferenceTrajectory, Pose2, Pose2)> =
             Vec::new();
+        let mut reachable = 0;
         for s in 0..self.modes.len() {
             if !self.reaches_side(object, s, robot) {
                 continue;
             }
+            reachable += 1;
             let offset = self.contact(s).heading_offset();
             let heading = object.theta + offset;
             let start = self.robot_at(object.position(), heading, s);
@@ -74,6 +77,16 @@ impl Planner {
         }
         // Most room first (a stable sort: ties keep the side, turn and length order).
         candidates.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let clearance = self.world.point_clearance_within(object.position(), 1.0);
+        let best = candidates.first().map_or(0.0, |c| c.0);
+        if best <= clearance {
+            return Err(NoPlan::Cornered {
+                clearance,
+                modes: reachable,
+                best,
+            }
+            .into());
+        }
         for (_, mode, path, trajectory, to, robot) in candidates.into_iter().take(MAX_ESCAPE_PLANS)
         {
             // The rest starts with a side the robot can reach from where the push leaves it.
@@ -86,9 +99,6 @@ impl Planner {
             rest.side_changes = rest.actions.len() - 1;
             return Ok(rest);
         }
-        Err(NoPlan::NoEscapePush {
-            clearance: self.world.point_clearance_within(object.position(), 1.0),
-        }
-        .into())
+        Err(NoPlan::NoEscapePush { clearance }.into())
     }
 }
