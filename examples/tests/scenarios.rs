@@ -316,21 +316,23 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 /// Regression pin of the switch to the tree as data: the coordinator's tree loaded from
 /// `push-coordinator/trees/pushing.xml` runs the corridor and adversary scenarios to the
 /// very bytes of the run logs the Rust-built tree wrote (`ed0f91d`, the commit before).
-/// A change that alters these runs on purpose updates the digests and says why.
+/// A change that alters these runs on purpose updates the digests and says why: the
+/// repositioning moves steered along their legs' lines (`PoseController::follow`, session
+/// 15) changed both.
 #[test]
 fn the_tree_file_runs_the_scenarios_to_the_rust_built_trees_bytes() {
     for (name, text, digest, len) in [
         (
             "corridor",
             include_str!("../scenarios/corridor.json"),
-            0x6411_f675_c817_696c_u64,
-            117_429,
+            0x4f4f_e0c1_d534_5f1a_u64,
+            117_387,
         ),
         (
             "adversary",
             include_str!("../scenarios/adversary.json"),
-            0xdf36_0ebf_72b0_88a3,
-            133_272,
+            0x5310_7265_1d5f_418c,
+            132_610,
         ),
     ] {
         let e = Scenario::from_json(text)

@@ -13,6 +13,11 @@ const NEAR: f64 = 0.03;
 /// leg, through a 2 cm margin). Seven standard deviations of 0.02 rad of heading noise.
 pub const TURN_IN_PLACE_BEYOND: f64 = 0.15;
 
+/// Following a leg, the robot steers at the point of the leg's line this far beyond it
+/// (m), or at the waypoint if that is further: 2 mm of position noise turns its course by
+/// 13 mrad, and 4 cm off the line it turns 0.26 rad towards it.
+pub const LEG_LOOKAHEAD: f64 = 0.15;
+
 /// When a waypoint of a repositioning move counts as reached.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -194,32 +199,46 @@ impl PoseController {
                 (2.0 * heading_error).clamp(-l.omega_max, l.omega_max),
             ));
         }
-        let bearing = dy.atan2(dx);
-        // Facing the waypoint on a forward leg, facing away from it on a backward one.
+        // Forwards if the waypoint lies ahead along its heading, backwards if behind. On
+        // the leg's line (through the waypoint along its heading, within `pass` of it),
+        // steered at the point of the line LEG_LOOKAHEAD beyond the robot, or at the
+        // waypoint if that is further: aiming at the waypoint itself, its bearing from a few
+        // centimetres off is noise (near-wall seed 180: backing 5 cm, the robot swung
+        // 0.14 rad and its corner touched the wall). Off the line, at the waypoint.
         let ahead = dx * g.theta.cos() + dy * g.theta.sin() >= 0.0;
-        let facing = if ahead {
-            bearing
+        let motion = if ahead {
+            g.theta
         } else {
-            bearing + std::f64::consts::PI
+            g.theta + std::f64::consts::PI
+        };
+        let (sin, cos) = motion.sin_cos();
+        let along = dx * cos + dy * sin;
+        let aside = dy * cos - dx * sin;
+        let on_line = aside.abs() <= tolerance.pass;
+        let course = motion
+            + aside.atan2(if on_line {
+                along.max(LEG_LOOKAHEAD)
+            } else {
+                along
+            });
+        let facing = if ahead {
+            course
+        } else {
+            course + std::f64::consts::PI
         };
         let heading_error = normalize_angle(facing - robot.theta);
+        let l = self.limits;
         if heading_error.abs() > TURN_IN_PLACE_BEYOND {
-            let w = (2.0 * heading_error).clamp(-self.limits.omega_max, self.limits.omega_max);
+            let w = (2.0 * heading_error).clamp(-l.omega_max, l.omega_max);
             return Some(Unicycle::new(0.0, w));
         }
-        // Arriving with the heading it drives with: no swerve at the waypoint (backing, the
-        // robot faces away from it). Slower the further it is turned off the leg (stopped at
-        // the turn-in-place threshold), so that it drives the checked leg, not a curve
-        // beside it.
-        let u = self.command(
-            robot,
-            Pose2 {
-                theta: normalize_angle(facing),
-                ..g
-            },
-        );
+        // Slower the further it is turned off its course (stopped at the turn-in-place
+        // threshold), so that it drives the checked leg, not a curve beside it.
         let on_leg = 1.0 - heading_error.abs() / TURN_IN_PLACE_BEYOND;
-        Some(Unicycle::new(u.v * on_leg, u.omega))
+        let direction = if ahead { 1.0 } else { -1.0 };
+        let v = direction * (self.k_rho * along.hypot(aside)).min(l.v_max) * on_leg;
+        let w = (self.k_alpha * heading_error).clamp(-l.omega_max, l.omega_max);
+        Some(Unicycle::new(v, w))
     }
 
     /// `true` when `robot` is within `position_tolerance` (m) and `heading_tolerance` (rad)
@@ -333,6 +352,44 @@ mod tests {
                 robot.pose
             );
         }
+    }
+
+    #[test]
+    fn regression_near_wall_seed_180_a_short_leg_is_backed_along_without_swinging() {
+        // MoveAway!'s path beside a wall: back 5 cm, turn in place, back off. Steering at
+        // the waypoint, the noisy bearing turned the SimWorld robot by up to 0.14 rad on
+        // the 5 cm, swinging its back corner 1.4 cm sideways, into the wall 1.3 cm away
+        // (this lagging robot: 0.031 rad; steered along the line: 0.011).
+        let ctl = PoseController::new(VelocityLimits::TURTLEBOT3_BURGER).unwrap();
+        let way = [
+            Pose2::new(-0.05, 0.0, 0.0).unwrap(),
+            Pose2::new(-0.05, 0.0, -0.75).unwrap(),
+            Pose2::new(-0.2, 0.14, -0.75).unwrap(),
+        ];
+        let mut worst = 0.0_f64;
+        for seed in 1..=20u64 {
+            let mut robot = LaggingNoisyRobot {
+                pose: Pose2::default(),
+                velocity: Unicycle::STOP,
+                seed: seed.wrapping_mul(0x9E37_79B9_7F4A_7C15),
+            };
+            let mut next = 0;
+            for _ in 0..1500 {
+                let Some(u) = ctl.follow(robot.measured(), &way, &mut next, Default::default())
+                else {
+                    break;
+                };
+                robot.step(u);
+                if next == 0 {
+                    worst = worst.max(robot.pose.theta.abs());
+                }
+            }
+            assert!(next == 3, "seed {seed}: stuck at waypoint {next}");
+        }
+        assert!(
+            worst < 0.02,
+            "the heading swung {worst} rad on the first leg"
+        );
     }
 
     #[test]
