@@ -2,7 +2,7 @@
 
 use crate::Error;
 use push_mechanics::{ContactTolerance, ObjectShape};
-use push_mpc::{ConvergenceMetric, WaypointTolerance};
+use push_mpc::{ConvergenceMetric, MpcConfig, MpcSettings, WaypointTolerance};
 use push_planner::{FeasibilityConfig, PlannerConfig, ReferenceTube, Target};
 use serde::{Deserialize, Serialize};
 use std::time::Duration;
@@ -140,10 +140,10 @@ pub struct CoordinatorConfig {
     /// Dubins paths (a documented deviation: pure Alg. 1 failed 3 of 50 corridor runs
     /// through false negatives near the walls).
     pub dubins: FeasibilityConfig,
-    /// MPC horizon N: 25 (2.5 s at the planner's 0.1 s sample time).
-    pub mpc_horizon: usize,
-    /// MPC control horizon Nc ≤ N (inputs after the first Nc held): none, all N free.
-    pub mpc_control_horizon: Option<usize>,
+    /// The LTV-MPC's settings, every one of them ([`MpcSettings`]: horizon N 25 (2.5 s),
+    /// control horizon, weights, input and rate bounds, obstacle handling, solver limits);
+    /// its `sample_time` must be the planner's, on whose samples it tracks the reference.
+    pub mpc: MpcSettings,
     /// Metric of `prediction_converges`.
     pub convergence: ConvergenceMetric,
     /// The MPC condition uses a prediction at most this old: 0.5 s.
@@ -235,8 +235,7 @@ impl Default for CoordinatorConfig {
                 tube: Some(ReferenceTube::default()),
                 ..FeasibilityConfig::default()
             },
-            mpc_horizon: 25,
-            mpc_control_horizon: None,
+            mpc: MpcSettings::default(),
             convergence: ConvergenceMetric::default(),
             max_prediction_age: Duration::from_millis(500),
             mu_contact: 0.2,
@@ -335,9 +334,13 @@ impl CoordinatorConfig {
         if !(turn.is_finite() && turn >= self.contact.heading && turn <= b.heading) {
             return bad("contact_hold_heading must lie between contact's and contact_break's");
         }
-        if self.mpc_horizon == 0 {
-            return bad("mpc_horizon must be at least 1");
+        if self.mpc.sample_time != self.planner.sample_time {
+            return bad("mpc.sample_time must equal planner.sample_time (the reference's samples)");
         }
+        MpcConfig::builder()
+            .settings(self.mpc.clone())
+            .build()
+            .map_err(|e| crate::Error::Config(format!("mpc: {e}")))?;
         self.waypoints.validate()?;
         self.progress.validate()?;
         self.contact.validated()?;

@@ -403,7 +403,7 @@ mod whole_range {
                 move_timeout: timeout,
                 target_tolerance: tolerance,
                 mu_contact: mu,
-                mpc_horizon: horizon,
+                mpc: push_mpc::MpcSettings { horizon, ..Default::default() },
                 contact_break: ContactBreak { along: brk.0, heading: brk.1, overhang: brk.2 },
                 planner: PlannerConfig {
                     radius: Some(radius),

@@ -79,3 +79,31 @@ fn mpc_and_plant_settings() {
     round_trip(&ContactTolerance::default());
     round_trip(&ConvergenceMetric::default());
 }
+
+#[test]
+fn every_mpc_setting_is_reached_from_the_coordinators_settings() {
+    let s = Scenario::from_json(
+        r#"{"coordinator": {"mpc": {"horizon": 40, "control_horizon": 10,
+            "v_max": 0.1, "omega_max": 9.0}}}"#,
+    )
+    .unwrap();
+    let (_, c) = s.build().unwrap();
+    assert!(!c.controllers().is_empty());
+    for mpc in c.controllers() {
+        let k = mpc.config();
+        assert_eq!((k.horizon(), k.control_horizon()), (40, 10));
+        assert_eq!(k.v_max(), 0.1);
+        // Never more than the robot's limit: the Burger turns at 2.84 rad/s at most.
+        assert_eq!(k.omega_max(), 2.84);
+    }
+    // Refused when loaded, naming the setting: a horizon of 0, and a sample time that is
+    // not the reference's.
+    for (json, says) in [
+        (r#"{"mpc": {"horizon": 0}}"#, "mpc: "),
+        (r#"{"mpc": {"sample_time": 0.05}}"#, "mpc.sample_time"),
+    ] {
+        let config: CoordinatorConfig = serde_json::from_str(json).unwrap();
+        let e = config.validate().unwrap_err().to_string();
+        assert!(e.contains(says), "{e}");
+    }
+}

@@ -80,7 +80,8 @@ impl MpcConfig {
 
 /// Builds an [`MpcConfig`]. Defaults: the paper's task (9 cm box pushed on side 2 by a
 /// Turtlebot3 Burger, μ_c = 0.2), N = 25, T = 0.1 s, Q = diag(200, 200, 2),
-/// R = diag(1, 0.05), terminal 5·Q, 0 ≤ v ≤ 0.22 m/s, |ω| ≤ 2.84 rad/s, no rate bounds,
+/// R = diag(1, 0.05), terminal 5·Q, 0 ≤ v ≤ v_max and |ω| ≤ ω_max of the pushing robot
+/// (the Burger's 0.22 m/s and 2.84 rad/s), no rate bounds,
 /// footprints: the object's circumcircle and one circle round the robot, 1 cm margin,
 /// obstacles considered within 0.3 m, slack weight 1e4, at most 50 interior-point
 /// iterations, **no wall-clock deadline** (a solve is a function of its inputs alone: the
@@ -122,10 +123,12 @@ pub struct MpcSettings {
     pub r: [f64; 2],
     /// Terminal weights: 1000, 1000, 10.
     pub terminal: [f64; 3],
-    /// Largest forward speed (m/s): the robot's (0.22).
-    pub v_max: f64,
-    /// Largest turn rate (rad/s): the robot's (2.84).
-    pub omega_max: f64,
+    /// Largest forward speed (m/s): none, the pushing robot's (the Burger's 0.22); never
+    /// more than the robot's.
+    pub v_max: Option<f64>,
+    /// Largest turn rate (rad/s): none, the pushing robot's (the Burger's 2.84); never
+    /// more than the robot's.
+    pub omega_max: Option<f64>,
     /// Rate bounds on (v, ω) per step: none.
     pub rate: Option<[f64; 2]>,
     /// Obstacle clearance margin (m): 0.01.
@@ -151,8 +154,8 @@ impl Default for MpcSettings {
             q: [200.0, 200.0, 2.0],
             r: [1.0, 0.05],
             terminal: [1000.0, 1000.0, 10.0],
-            v_max: 0.22,
-            omega_max: 2.84,
+            v_max: None,
+            omega_max: None,
             rate: None,
             obstacle_margin: 0.01,
             activation_distance: 0.3,
@@ -182,8 +185,7 @@ impl Default for MpcConfigBuilder {
 }
 
 impl MpcConfigBuilder {
-    /// Replaces every number with `settings` (e.g. read from a file); call before
-    /// [`MpcConfigBuilder::pushing`] to keep `v_max` and `omega_max` from the file.
+    /// Replaces every number with `settings` (e.g. read from a file).
     pub fn settings(mut self, settings: MpcSettings) -> Self {
         self.config = settings;
         self
@@ -193,13 +195,11 @@ impl MpcConfigBuilder {
         &self.config
     }
 
-    /// Takes the sticking model, motion cone, footprints and input bounds from the contact
-    /// model of the side pushed (its μ_c is the model's friction; the plant's may differ).
+    /// Takes the sticking model, motion cone, footprints and the robot's velocity limits
+    /// from the contact model of the side pushed (its μ_c is the model's friction; the
+    /// plant's may differ).
     pub fn pushing(mut self, contact: &SideContact) -> Self {
         self.pushing = Some(contact.clone());
-        let l = contact.pusher().limits();
-        self.config.v_max = l.v_max;
-        self.config.omega_max = l.omega_max;
         self
     }
     /// Horizon N ≥ 1 (the paper's Table I: 25, 50, 75 at T = 0.1 s).
@@ -237,10 +237,11 @@ impl MpcConfigBuilder {
         self.config.terminal = q_n;
         self
     }
-    /// Input bounds: 0 ≤ v ≤ `v_max`, |ω| ≤ `omega_max`.
+    /// Input bounds: 0 ≤ v ≤ `v_max`, |ω| ≤ `omega_max`, each at most the robot's limit
+    /// (default: the robot's limits).
     pub fn input_bounds(mut self, v_max: f64, omega_max: f64) -> Self {
-        self.config.v_max = v_max;
-        self.config.omega_max = omega_max;
+        self.config.v_max = Some(v_max);
+        self.config.omega_max = Some(omega_max);
         self
     }
     /// Bounds on the change of (v, ω) between consecutive steps (m/s, rad/s per step).
@@ -315,7 +316,8 @@ impl MpcConfigBuilder {
         if !c.r.iter().all(|&w| positive(w)) {
             return Err(bad("weights", "input weights must be positive and finite"));
         }
-        if !positive(c.v_max) || !positive(c.omega_max) || c.v_max > 1e3 || c.omega_max > 1e3 {
+        let bound = |v: Option<f64>| v.is_none_or(|v| positive(v) && v <= 1e3);
+        if !bound(c.v_max) || !bound(c.omega_max) {
             return Err(bad(
                 "input_bounds",
                 "v_max and omega_max must be in (0, 1000]",
@@ -356,6 +358,7 @@ impl MpcConfigBuilder {
             radius: contact.shape().circumradius(),
         }];
         let pusher = contact.pusher();
+        let limits = pusher.limits();
         let fp = pusher.footprint();
         let (x0, x1) = fp
             .iter()
@@ -378,8 +381,10 @@ impl MpcConfigBuilder {
             q: c.q,
             r: c.r,
             terminal: c.terminal,
-            v_max: c.v_max,
-            omega_max: c.omega_max,
+            v_max: c.v_max.map_or(limits.v_max, |v| v.min(limits.v_max)),
+            omega_max: c
+                .omega_max
+                .map_or(limits.omega_max, |w| w.min(limits.omega_max)),
             rate: c.rate,
             cone,
             model,

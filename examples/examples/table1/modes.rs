@@ -175,8 +175,8 @@ pub fn driving_trial(trial: u64, driver: usize, s: &Settings) -> Result<DrivenRu
         Driver::Dubins => c.dubins.tube = None,
         Driver::Mpc(n) => {
             scenario.feasibility = "mpc".into();
-            c.mpc_horizon = n;
-            c.mpc_control_horizon = s.control_horizon.map(|nc| nc.min(n));
+            c.mpc.horizon = n;
+            c.mpc.control_horizon = s.control_horizon.map(|nc| nc.min(n));
             c.convergence.tolerance = s.mpc_tolerance;
         }
         Driver::TubeDubins => {}

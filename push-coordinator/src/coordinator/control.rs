@@ -178,16 +178,11 @@ pub(super) fn models(
         .contact_modes()
         .iter()
         .map(|c| {
-            let builder = MpcConfig::builder()
+            MpcConfig::builder()
+                .settings(config.mpc.clone())
                 .pushing(c)
-                .horizon(config.mpc_horizon)
-                .sample_time(config.planner.sample_time);
-            match config.mpc_control_horizon {
-                Some(nc) => builder.control_horizon(nc),
-                None => builder,
-            }
-            .build()
-            .and_then(LtvMpc::new)
+                .build()
+                .and_then(LtvMpc::new)
         })
         .collect::<Result<_, _>>()?;
     Ok((checkers, mpc))
