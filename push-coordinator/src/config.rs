@@ -1,7 +1,7 @@
 //! The coordinator's settings and the task.
 
 use crate::Error;
-use push_mechanics::{ContactTolerance, ObjectShape};
+use push_mechanics::{ContactTolerance, ObjectShape, PoseTolerance};
 use push_mpc::{ConvergenceMetric, MpcConfig, MpcSettings, WaypointTolerance};
 use push_planner::{FeasibilityConfig, PlannerConfig, ReferenceTube, Target};
 use serde::{Deserialize, Serialize};
@@ -123,15 +123,15 @@ pub struct CoordinatorConfig {
     pub contact_hold_heading: f64,
     /// When one measurement alone stops a push (at the control rate).
     pub contact_break: ContactBreak,
-    /// A push is done when the object is this close to the action's last pose (m, rad):
-    /// 0.01, 0.1.
-    pub push_done: (f64, f64),
+    /// A push is done when the object is this close to the action's last pose: 0.01 m,
+    /// 0.1 rad.
+    pub push_done: PoseTolerance,
     /// Past the reference's end the MPC holds its final pose; after this much more the
     /// push is done whatever the distance: 10 s.
     #[serde(with = "push_mechanics::seconds")]
     pub push_overrun: Duration,
-    /// AlignWithSide! is done within this of its goal (m, rad): 0.02, 0.06.
-    pub align_tolerance: (f64, f64),
+    /// AlignWithSide! is done within this of its goal: 0.02 m, 0.06 rad.
+    pub align_tolerance: PoseTolerance,
     /// When a repositioning move's waypoints count as reached.
     pub waypoints: WaypointTolerance,
     /// Which feasibility condition ReferenceFeasible? uses: Alg. 1.
@@ -226,9 +226,15 @@ impl Default for CoordinatorConfig {
             contact_hold_overhang: 0.01,
             contact_hold_heading: 0.15,
             contact_break: ContactBreak::default(),
-            push_done: (0.01, 0.1),
+            push_done: PoseTolerance {
+                distance: 0.01,
+                heading: 0.1,
+            },
             push_overrun: Duration::from_secs(10),
-            align_tolerance: (0.02, 0.06),
+            align_tolerance: PoseTolerance {
+                distance: 0.02,
+                heading: 0.06,
+            },
             waypoints: WaypointTolerance::default(),
             feasibility: FeasibilityCondition::Dubins,
             dubins: FeasibilityConfig {
@@ -288,10 +294,10 @@ impl CoordinatorConfig {
         }
         for (v, what) in [
             (self.target_tolerance, "target_tolerance"),
-            (self.push_done.0, "push_done distance"),
-            (self.push_done.1, "push_done heading"),
-            (self.align_tolerance.0, "align_tolerance distance"),
-            (self.align_tolerance.1, "align_tolerance heading"),
+            (self.push_done.distance, "push_done distance"),
+            (self.push_done.heading, "push_done heading"),
+            (self.align_tolerance.distance, "align_tolerance distance"),
+            (self.align_tolerance.heading, "align_tolerance heading"),
             (self.mu_contact, "mu_contact"),
             (self.rest_speed, "rest_speed"),
             (self.target_heading_tolerance, "target_heading_tolerance"),

@@ -75,6 +75,14 @@ fn mpc_and_plant_settings() {
     let built = push_mpc::MpcConfig::builder().settings(s).build().unwrap();
     assert_eq!(built.horizon(), 50);
     refuses_unknown::<MpcSettings>(r#"{"horizn": 50}"#);
+    // Every pose tolerance is one type: a distance and a heading, by name.
+    let c: CoordinatorConfig =
+        serde_json::from_str(r#"{"push_done": {"distance": 0.02, "heading": 0.2}}"#).unwrap();
+    assert_eq!(
+        c.push_done,
+        push_mechanics::PoseTolerance::new(0.02, 0.2).unwrap()
+    );
+    refuses_unknown::<push_mechanics::PoseTolerance>(r#"{"distance": 0.02, "angle": 0.2}"#);
     round_trip(&PlantParams::default());
     round_trip(&ContactTolerance::default());
     round_trip(&ConvergenceMetric::default());

@@ -15,6 +15,8 @@ pub use input_file::{
 pub use nalgebra::{Isometry2, Vector2};
 pub use pose::{integrate_arc, normalize_angle, Pose2, Unicycle, MAX_COORDINATE};
 pub use shape::{ObjectShape, Side, MAX_REGULAR_SIDES};
+mod tolerance;
+pub use tolerance::PoseTolerance;
 mod cone;
 mod contact;
 mod kinematics;

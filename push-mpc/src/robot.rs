@@ -1,7 +1,7 @@
 //! Driving the robot alone to a pose (repositioning), with a closed-form controller.
 
 use crate::Error;
-use push_mechanics::{normalize_angle, Pose2, Unicycle, VelocityLimits};
+use push_mechanics::{normalize_angle, Pose2, PoseTolerance, Unicycle, VelocityLimits};
 
 use serde::{Deserialize, Serialize};
 
@@ -24,18 +24,19 @@ pub const LEG_LOOKAHEAD: f64 = 0.15;
 pub struct WaypointTolerance {
     /// An intermediate waypoint: within this distance (m), any heading: 0.04.
     pub pass: f64,
-    /// The last waypoint: within this distance (m): 0.01.
-    pub arrive: f64,
-    /// The last waypoint: within this heading error (rad): 0.04.
-    pub arrive_heading: f64,
+    /// The last waypoint: within 0.01 m and 0.04 rad (a corner: within `arrive.distance`
+    /// along its heading).
+    pub arrive: PoseTolerance,
 }
 
 impl Default for WaypointTolerance {
     fn default() -> Self {
         WaypointTolerance {
             pass: 0.04,
-            arrive: 0.01,
-            arrive_heading: 0.04,
+            arrive: PoseTolerance {
+                distance: 0.01,
+                heading: 0.04,
+            },
         }
     }
 }
@@ -43,10 +44,7 @@ impl Default for WaypointTolerance {
 impl WaypointTolerance {
     /// Checks the tolerances are finite and not negative.
     pub fn validate(&self) -> Result<(), Error> {
-        if [self.pass, self.arrive, self.arrive_heading]
-            .iter()
-            .all(|v| v.is_finite() && *v >= 0.0)
-        {
+        if self.pass.is_finite() && self.pass >= 0.0 && self.arrive.validated().is_ok() {
             Ok(())
         } else {
             Err(Error::Config {
@@ -73,7 +71,7 @@ impl WaypointTolerance {
 /// goals with a clear straight approach.
 ///
 /// ```
-/// use push_mechanics::{integrate_arc, Pose2, VelocityLimits};
+/// use push_mechanics::{integrate_arc, Pose2, PoseTolerance, VelocityLimits};
 /// use push_mpc::PoseController;
 /// let ctl = PoseController::new(VelocityLimits::TURTLEBOT3_BURGER).unwrap();
 /// let goal = Pose2::new(0.5, 0.2, 1.0).unwrap();
@@ -81,7 +79,7 @@ impl WaypointTolerance {
 /// for _ in 0..600 {
 ///     p = integrate_arc(p, ctl.command(p, goal), 0.02);
 /// }
-/// assert!(ctl.arrived(p, goal, 0.01, 0.05));
+/// assert!(PoseTolerance::new(0.01, 0.05).unwrap().holds(p, goal));
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PoseController {
@@ -148,7 +146,7 @@ impl PoseController {
     /// Follows `waypoints` (world frame) from `*next`: skips those already reached (an
     /// intermediate one within `tolerance.pass`; a corner, where the path turns by more
     /// than [`TURN_IN_PLACE_BEYOND`], also within `arrive` along its heading; the last
-    /// within `arrive` and `arrive_heading`), then steers to the next. Within 3 cm of a
+    /// within `arrive`), then steers to the next. Within 3 cm of a
     /// corner it holds the corner's heading and creeps along it (the bearing is noise
     /// there).
     /// An intermediate waypoint's heading says which way to drive to it: forwards if it
@@ -167,13 +165,13 @@ impl PoseController {
         while let Some(&g) = waypoints.get(*next) {
             let last = *next + 1 == waypoints.len();
             let reached = if last {
-                self.arrived(robot, g, tolerance.arrive, tolerance.arrive_heading)
+                tolerance.arrive.holds(robot, g)
             } else {
                 let rho = robot.distance(g);
                 if corner(waypoints, *next) {
                     // A corner the path turns at in place must be reached closely along
                     // its leg; what is left sideways the next leg takes up.
-                    rho <= tolerance.pass && to_go(robot, g).abs() <= tolerance.arrive
+                    rho <= tolerance.pass && to_go(robot, g).abs() <= tolerance.arrive.distance
                 } else {
                     rho <= tolerance.pass
                 }
@@ -239,19 +237,6 @@ impl PoseController {
         let v = direction * (self.k_rho * along.hypot(aside)).min(l.v_max) * on_leg;
         let w = (self.k_alpha * heading_error).clamp(-l.omega_max, l.omega_max);
         Some(Unicycle::new(v, w))
-    }
-
-    /// `true` when `robot` is within `position_tolerance` (m) and `heading_tolerance` (rad)
-    /// of `goal`.
-    pub fn arrived(
-        &self,
-        robot: Pose2,
-        goal: Pose2,
-        position_tolerance: f64,
-        heading_tolerance: f64,
-    ) -> bool {
-        robot.distance(goal) <= position_tolerance
-            && normalize_angle(goal.theta - robot.theta).abs() <= heading_tolerance
     }
 }
 
@@ -412,7 +397,7 @@ mod tests {
             p = integrate_arc(p, u, 0.02);
         }
         assert_eq!(next, 3, "{p:?}");
-        assert!(ctl.arrived(p, way[2], 0.01, 0.04));
+        assert!(WaypointTolerance::default().arrive.holds(p, way[2]));
         // Each intermediate waypoint was passed within its tolerance, in order.
         assert_eq!(passed.len(), 2);
         assert!(passed[0].distance(way[0]) <= 0.04 && passed[1].distance(way[1]) <= 0.04);
@@ -454,6 +439,6 @@ mod tests {
         }
         assert_eq!(next, way.len(), "{p:?}");
         assert!(worst < 0.025, "{worst} m off the legs");
-        assert!(ctl.arrived(p, way[3], 0.01, 0.04));
+        assert!(WaypointTolerance::default().arrive.holds(p, way[3]));
     }
 }

@@ -3,7 +3,7 @@
 use super::names;
 use crate::blackboard::{Blackboard, Mode};
 use bt_core::{Action, Status};
-use push_mechanics::{normalize_angle, Pose2};
+use push_mechanics::Pose2;
 use push_planner::{robot_path, RobotGoal, GUARD_CLEARANCE};
 use std::time::Duration;
 
@@ -186,11 +186,9 @@ pub(crate) fn align_goals(bb: &Blackboard) -> Result<Vec<Pose2>, String> {
 }
 
 pub(crate) fn align_done(bb: &Blackboard, planned: &[Pose2]) -> bool {
-    let (distance, heading) = bb.config.align_tolerance;
-    planned.last().is_some_and(|g| {
-        bb.robot.distance(*g) <= distance
-            && normalize_angle(bb.robot.theta - g.theta).abs() <= heading
-    })
+    planned
+        .last()
+        .is_some_and(|g| bb.config.align_tolerance.holds(bb.robot, *g))
 }
 
 /// MoveInContact!: straight on to the ideal contact pose (the approach was checked free).

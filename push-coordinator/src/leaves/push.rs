@@ -4,7 +4,6 @@ use super::names;
 use crate::blackboard::{Blackboard, Mode, PushProgress};
 use crate::events::CoordinatorEvent;
 use bt_core::{Action, Status};
-use push_mechanics::normalize_angle;
 
 /// PushAlongTrajectory!: the MPC tracks the current action's reference from the sample
 /// nearest the object, by time; the action is done near its last pose, or once the
@@ -39,9 +38,7 @@ impl Action<Blackboard> for Push {
         let end = reference.last();
         let elapsed = bb.now.saturating_sub(p.since).as_secs_f64();
         let remaining = end.t - reference.samples()[p.start].t - elapsed;
-        let (distance, heading) = bb.config.push_done;
-        let near_end = state.distance(end.state) <= distance
-            && normalize_angle(state.theta - end.state.theta).abs() <= heading;
+        let near_end = bb.config.push_done.holds(state, end.state);
         let at_end = bb.tracked_index().is_some_and(|k| k + 1 >= reference.len());
         let overdue = -remaining > bb.config.push_overrun.as_secs_f64();
         if (at_end && near_end) || overdue {
