@@ -321,6 +321,25 @@ impl CoordinatorConfig {
         if !(1..=100).contains(&self.side_replans) || self.escape_pushes > 100 {
             return bad("side_replans must be in 1..=100 and escape_pushes at most 100");
         }
+        self.validate_contact()?;
+        if self.mpc.sample_time != self.planner.sample_time {
+            return bad("mpc.sample_time must equal planner.sample_time (the reference's samples)");
+        }
+        MpcConfig::builder()
+            .settings(self.mpc.clone())
+            .build()
+            .map_err(|e| Error::Config(format!("mpc: {e}")))?;
+        self.waypoints.validate()?;
+        self.progress.validate()?;
+        self.planner.validate()?;
+        Ok(())
+    }
+
+    /// The contact tests' settings: the break at least the proper-contact tolerance, the
+    /// hold between the two.
+    fn validate_contact(&self) -> Result<(), Error> {
+        let bad = |what: &str| Err(Error::Config(what.to_string()));
+        self.contact.validated()?;
         let b = self.contact_break;
         if !(b.along.is_finite()
             && b.heading.is_finite()
@@ -340,17 +359,6 @@ impl CoordinatorConfig {
         if !(turn.is_finite() && turn >= self.contact.heading && turn <= b.heading) {
             return bad("contact_hold_heading must lie between contact's and contact_break's");
         }
-        if self.mpc.sample_time != self.planner.sample_time {
-            return bad("mpc.sample_time must equal planner.sample_time (the reference's samples)");
-        }
-        MpcConfig::builder()
-            .settings(self.mpc.clone())
-            .build()
-            .map_err(|e| crate::Error::Config(format!("mpc: {e}")))?;
-        self.waypoints.validate()?;
-        self.progress.validate()?;
-        self.contact.validated()?;
-        self.planner.validate()?;
         Ok(())
     }
 }
