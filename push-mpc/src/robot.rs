@@ -268,6 +268,15 @@ mod tests {
     }
 
     impl LaggingNoisyRobot {
+        /// At the origin, still, its noise drawn from `seed`.
+        fn at_rest(seed: u64) -> Self {
+            LaggingNoisyRobot {
+                pose: Pose2::default(),
+                velocity: Unicycle::STOP,
+                seed: seed.wrapping_mul(0x9E37_79B9_7F4A_7C15),
+            }
+        }
+
         /// Zero-mean noise of standard deviation `sigma` (a sum of 12 uniforms).
         fn noise(&mut self, sigma: f64) -> f64 {
             let mut sum = -6.0;
@@ -315,11 +324,7 @@ mod tests {
             Pose2::new(0.158, -0.08, FRAC_PI_2).unwrap(),
         ];
         for seed in 1..=20u64 {
-            let mut robot = LaggingNoisyRobot {
-                pose: Pose2::default(),
-                velocity: Unicycle::STOP,
-                seed: seed.wrapping_mul(0x9E37_79B9_7F4A_7C15),
-            };
+            let mut robot = LaggingNoisyRobot::at_rest(seed);
             let mut next = 0;
             let mut steps = 0;
             while let Some(u) = ctl.follow(robot.measured(), &way, &mut next, Default::default()) {
@@ -353,11 +358,7 @@ mod tests {
         ];
         let mut worst = 0.0_f64;
         for seed in 1..=20u64 {
-            let mut robot = LaggingNoisyRobot {
-                pose: Pose2::default(),
-                velocity: Unicycle::STOP,
-                seed: seed.wrapping_mul(0x9E37_79B9_7F4A_7C15),
-            };
+            let mut robot = LaggingNoisyRobot::at_rest(seed);
             let mut next = 0;
             for _ in 0..1500 {
                 let Some(u) = ctl.follow(robot.measured(), &way, &mut next, Default::default())
