@@ -34,37 +34,6 @@ pub enum PlanningMode {
     Deterministic,
 }
 
-/// When one measurement alone stops a push, at the control rate: the object in the
-/// robot's frame off ProperContact?'s rectangle by more than noise can put it. A shove or
-/// a displacement then stops the robot at the next control step, instead of the MPC
-/// chasing the object into it until the next tick's ProperContact? (on the mean of
-/// `condition_window` measurements) ends the push; the push resumes at the next step if
-/// the measurement was noise after all.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct ContactBreak {
-    /// Distance of the side from the ideal contact along the robot's x axis (m): 0.05,
-    /// twice ProperContact?'s.
-    pub along: f64,
-    /// Heading of the side against the bumper (rad): 0.25, ProperContact?'s 0.1 rad and
-    /// five standard deviations of one measurement's relative heading (0.028 rad at
-    /// 0.02 rad on each pose).
-    pub heading: f64,
-    /// Overhang of the side past a bumper's end (m): 0.015, five standard deviations of
-    /// one measurement's relative position (2.8 mm at 2 mm on each pose).
-    pub overhang: f64,
-}
-
-impl Default for ContactBreak {
-    fn default() -> Self {
-        ContactBreak {
-            along: 0.05,
-            heading: 0.25,
-            overhang: 0.015,
-        }
-    }
-}
-
 /// What to do: push `shape` to `target` (world frame).
 #[derive(Debug, Clone)]
 pub struct PushingTask {
@@ -108,21 +77,29 @@ pub struct CoordinatorConfig {
     /// sample's relative heading is off by more than the 0.1 rad tolerance about once in
     /// 2,500 (a lost contact every few pushes at 20 Hz); the mean of three, once in 10⁹.
     pub condition_window: usize,
-    /// Hysteresis on ProperContact?: a push starts only with the side wholly on the
-    /// bumper, but once underway it goes on while the side overhangs a bumper's end by up
-    /// to this (m): 0.01, 1 cm of the 9 cm side, still a line contact. Off-centre pushes
-    /// leave the side 4 mm from the bumper's end (`planner.lateral_contact`), less than
-    /// two standard deviations of the mean relative position (1.6 mm): without it, most
+    /// Hysteresis on ProperContact?: a push starts only within `contact` (the side wholly
+    /// on the bumper), but once underway it goes on within this: 0.025 m, 0.15 rad and up
+    /// to 0.01 m of overhang past a bumper's end.
+    ///
+    /// The overhang: 1 cm of the 9 cm side, still a line contact. Off-centre pushes leave
+    /// the side 4 mm from the bumper's end (`planner.lateral_contact`), less than two
+    /// standard deviations of the mean relative position (1.6 mm): without it, most
     /// contact losses were millimetre overhangs (measured in MuJoCo: the median 2 mm).
-    pub contact_hold_overhang: f64,
-    /// …and while the side's heading against the bumper stays within this (rad): 0.15,
-    /// where a push starts within `contact.heading` (0.1 rad). With motion-capture noise
-    /// ×2.5 (0.05 rad per pose) the mean of three relative headings has σ ≈ 0.04 rad, and
-    /// 0.1 rad ended a push every few seconds (MuJoCo host: 9.8 contact losses per run at
-    /// 0.1, 3.5 at 0.15, 3.4 at 0.2; nominal noise: 2.0 at all three).
-    pub contact_hold_heading: f64,
-    /// When one measurement alone stops a push (at the control rate).
-    pub contact_break: ContactBreak,
+    /// The heading: with motion-capture noise ×2.5 (0.05 rad per pose) the mean of three
+    /// relative headings has σ ≈ 0.04 rad, and 0.1 rad ended a push every few seconds
+    /// (MuJoCo host: 9.8 contact losses per run at 0.1, 3.5 at 0.15, 3.4 at 0.2; nominal
+    /// noise: 2.0 at all three).
+    pub contact_hold: ContactTolerance,
+    /// When one measurement alone stops a push, at the control rate: the object in the
+    /// robot's frame off by more than noise can put it: 0.05 m along (twice
+    /// `contact`'s), 0.25 rad (`contact`'s 0.1 rad and five standard deviations of one
+    /// measurement's relative heading, 0.028 rad at 0.02 rad on each pose) and 0.015 m of
+    /// overhang (five standard deviations of one measurement's relative position, 2.8 mm at
+    /// 2 mm on each pose). A shove or a displacement then stops the robot at the next
+    /// control step, instead of the MPC chasing the object into it until the next tick's
+    /// ProperContact? (on the mean of `condition_window` measurements) ends the push; the
+    /// push resumes at the next step if the measurement was noise after all.
+    pub contact_break: ContactTolerance,
     /// A push is done when the object is this close to the action's last pose: 0.01 m,
     /// 0.1 rad.
     pub push_done: PoseTolerance,
@@ -223,9 +200,16 @@ impl Default for CoordinatorConfig {
             target_margin: 0.005,
             contact: ContactTolerance::default(),
             condition_window: 3,
-            contact_hold_overhang: 0.01,
-            contact_hold_heading: 0.15,
-            contact_break: ContactBreak::default(),
+            contact_hold: ContactTolerance {
+                along: 0.025,
+                heading: 0.15,
+                overhang: 0.01,
+            },
+            contact_break: ContactTolerance {
+                along: 0.05,
+                heading: 0.25,
+                overhang: 0.015,
+            },
             push_done: PoseTolerance {
                 distance: 0.01,
                 heading: 0.1,
@@ -335,29 +319,22 @@ impl CoordinatorConfig {
         Ok(())
     }
 
-    /// The contact tests' settings: the break at least the proper-contact tolerance, the
-    /// hold between the two.
+    /// The contact tests' settings: the hold at least ProperContact?'s, the break at least
+    /// the hold, tolerance by tolerance.
     fn validate_contact(&self) -> Result<(), Error> {
         let bad = |what: &str| Err(Error::Config(what.to_string()));
-        self.contact.validated()?;
-        let b = self.contact_break;
-        if !(b.along.is_finite()
-            && b.heading.is_finite()
-            && b.overhang.is_finite()
-            && b.along >= self.contact.along
-            && b.heading >= self.contact.heading
-            && b.overhang >= 0.0)
+        for (t, what) in [
+            (self.contact, "contact"),
+            (self.contact_hold, "contact_hold"),
+            (self.contact_break, "contact_break"),
+        ] {
+            t.validated()
+                .map_err(|e| Error::Config(format!("{what}: {e}")))?;
+        }
+        if !(self.contact_hold.contains(&self.contact)
+            && self.contact_break.contains(&self.contact_hold))
         {
-            return bad(
-                "contact_break must be finite, at least the contact tolerance, overhang ≥ 0",
-            );
-        }
-        let (hold, turn) = (self.contact_hold_overhang, self.contact_hold_heading);
-        if !(hold.is_finite() && hold >= 0.0 && hold <= b.overhang) {
-            return bad("contact_hold_overhang must be ≥ 0 and at most contact_break's overhang");
-        }
-        if !(turn.is_finite() && turn >= self.contact.heading && turn <= b.heading) {
-            return bad("contact_hold_heading must lie between contact's and contact_break's");
+            return bad("contact_hold must lie between contact and contact_break, each tolerance");
         }
         Ok(())
     }

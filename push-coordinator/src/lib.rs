@@ -21,9 +21,7 @@ mod traits;
 mod tree;
 
 pub use blackboard::Blackboard;
-pub use config::{
-    ContactBreak, CoordinatorConfig, FeasibilityCondition, PlanningMode, PushingTask,
-};
+pub use config::{CoordinatorConfig, FeasibilityCondition, PlanningMode, PushingTask};
 pub use coordinator::{Coordinator, StepReport};
 pub use error::{Error, HardwareError};
 pub use events::{CoordinatorEvent, ReplanReason};

@@ -414,7 +414,7 @@ fn regression_a_ten_hour_clock_jump_while_moving_away_is_a_pause_not_a_silent_fa
 /// step that first measures it, and the object's true pose then and 2 s later.
 fn knocked_off_the_bumper(
     displaced: Pose2,
-    contact_break: ContactBreak,
+    contact_break: push_mechanics::ContactTolerance,
 ) -> (Option<Unicycle>, Pose2, Pose2) {
     let config = CoordinatorConfig {
         planning: PlanningMode::Deterministic,
@@ -459,14 +459,15 @@ fn a_box_knocked_off_the_bumper_stops_the_push_at_the_next_control_step() {
     // 5.6 cm), its near side 5 cm ahead of the bumper, about 3 cm when first measured (the
     // robot drives on at 0.18 m/s), more than the 1.6 cm it needs to stop.
     let displaced = Pose2::new(0.035 + 0.05 + 0.045, 0.10, 0.0).unwrap();
-    let (command, at, later) = knocked_off_the_bumper(displaced, ContactBreak::default());
+    let (command, at, later) =
+        knocked_off_the_bumper(displaced, CoordinatorConfig::default().contact_break);
     assert_eq!(command, Some(Unicycle::STOP));
     assert!(
         at.distance(later) < 0.005 && (at.theta - later.theta).abs() < 0.02,
         "the box was not touched: {at:?} → {later:?}"
     );
     // With no break (only ProperContact? at the tick ends the push), the same box is hit.
-    let never = ContactBreak {
+    let never = push_mechanics::ContactTolerance {
         along: 100.0,
         heading: 100.0,
         overhang: 100.0,

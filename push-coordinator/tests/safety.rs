@@ -331,21 +331,21 @@ fn invalid_timing_settings_are_refused() {
 fn a_contact_break_inside_proper_contacts_rectangle_is_refused() {
     // It would stop pushes that ProperContact? accepts.
     for contact_break in [
-        ContactBreak {
+        ContactTolerance {
             along: 0.02,
-            ..ContactBreak::default()
+            ..CoordinatorConfig::default().contact_break
         },
-        ContactBreak {
+        ContactTolerance {
             heading: 0.05,
-            ..ContactBreak::default()
+            ..CoordinatorConfig::default().contact_break
         },
-        ContactBreak {
+        ContactTolerance {
             overhang: -0.001,
-            ..ContactBreak::default()
+            ..CoordinatorConfig::default().contact_break
         },
-        ContactBreak {
+        ContactTolerance {
             overhang: f64::NAN,
-            ..ContactBreak::default()
+            ..CoordinatorConfig::default().contact_break
         },
     ] {
         let config = CoordinatorConfig {
@@ -354,6 +354,30 @@ fn a_contact_break_inside_proper_contacts_rectangle_is_refused() {
         };
         let r = built(config, Vector2::new(1.9, 1.0));
         assert!(matches!(r, Err(Error::Config(_))), "{contact_break:?}");
+    }
+}
+
+#[test]
+fn a_contact_hold_outside_proper_contact_or_the_break_is_refused() {
+    let d = CoordinatorConfig::default();
+    for contact_hold in [
+        // Tighter than ProperContact?'s heading: a push would end where it may start.
+        ContactTolerance {
+            heading: 0.05,
+            ..d.contact_hold
+        },
+        // Looser than the break's overhang: the break would end what the hold keeps.
+        ContactTolerance {
+            overhang: 0.02,
+            ..d.contact_hold
+        },
+    ] {
+        let config = CoordinatorConfig {
+            contact_hold,
+            ..CoordinatorConfig::default()
+        };
+        let r = built(config, Vector2::new(1.9, 1.0));
+        assert!(matches!(r, Err(Error::Config(_))), "{contact_hold:?}");
     }
 }
 
@@ -404,7 +428,7 @@ mod whole_range {
                 target_tolerance: tolerance,
                 mu_contact: mu,
                 mpc: push_mpc::MpcSettings { horizon, ..Default::default() },
-                contact_break: ContactBreak { along: brk.0, heading: brk.1, overhang: brk.2 },
+                contact_break: ContactTolerance { along: brk.0, heading: brk.1, overhang: brk.2 },
                 planner: PlannerConfig {
                     radius: Some(radius),
                     reposition: RepositionConfig { standoff, ..RepositionConfig::default() },

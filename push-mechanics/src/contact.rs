@@ -65,31 +65,46 @@ pub fn object_pose_in_contact(
     Ok(robot.compose(contact_offset(shape, side, pusher)?))
 }
 
-/// The tolerances of the proper-contact rectangle.
+/// How far off a contact may be and still count as proper: the one type for every
+/// contact tolerance (ProperContact?'s rectangle, its hold while a push is underway, the
+/// break that stops a push).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ContactTolerance {
     /// Allowed distance error along the robot's x axis (m), for measurement noise.
     pub along: f64,
     /// Allowed heading error (rad).
     pub heading: f64,
+    /// How far the side may overhang a bumper's end (m): none in the authors' test.
+    #[serde(default)]
+    pub overhang: f64,
 }
 
 impl Default for ContactTolerance {
-    /// The authors': 0.025 m and 0.1 rad.
+    /// The authors': 0.025 m and 0.1 rad, no overhang.
     fn default() -> Self {
         ContactTolerance {
             along: 0.025,
             heading: 0.1,
+            overhang: 0.0,
         }
     }
 }
 
 impl ContactTolerance {
-    /// Checks both tolerances are finite and not negative.
+    /// Checks the tolerances are finite and not negative.
     pub fn validated(self) -> Result<Self, Error> {
         non_negative("contact tolerance along x", self.along)?;
         non_negative("contact heading tolerance", self.heading)?;
+        non_negative("contact overhang tolerance", self.overhang)?;
         Ok(self)
+    }
+
+    /// Whether every tolerance is at least `other`'s: a looser test.
+    pub fn contains(&self, other: &ContactTolerance) -> bool {
+        self.along >= other.along
+            && self.heading >= other.heading
+            && self.overhang >= other.overhang
     }
 }
 
@@ -129,7 +144,8 @@ impl ProperContact {
 /// The paper's proper-contact test (Fig. 5): with the object's pose expressed in the robot
 /// frame, the robot must be in full-side contact with `side` — along the robot's x axis
 /// within `tol.along` of the ideal contact distance (measurement noise), the relative heading
-/// within `tol.heading`, and sideways anywhere as long as the whole side stays on the bumper.
+/// within `tol.heading`, and sideways anywhere as long as the whole side stays on the bumper
+/// (or overhangs a bumper's end by at most `tol.overhang`, 0 in the authors' test).
 ///
 /// `robot` and `object` are world-frame poses.
 ///
@@ -147,6 +163,9 @@ impl ProperContact {
 /// let off = Pose2::new(1.0, 0.05, 0.0).unwrap();
 /// assert!(matches!(proper_contact(ideal, off, &box9, 2, &robot, tol).unwrap(),
 ///     ProperContact::No(ContactFault::OverhangLeft(_))));
+/// // 6 mm past the bumper's end: proper again with 1 cm of overhang allowed.
+/// let hold = ContactTolerance { overhang: 0.01, ..tol };
+/// assert!(proper_contact(ideal, off, &box9, 2, &robot, hold).unwrap().is_proper());
 /// ```
 pub fn proper_contact(
     robot: Pose2,
@@ -178,11 +197,11 @@ pub fn proper_contact(
     }
     let half = 0.5 * pusher.bumper_width();
     let left = a.1.max(b.1) - half;
-    if left > 0.0 {
+    if left > tol.overhang {
         return Ok(ProperContact::No(ContactFault::OverhangLeft(left)));
     }
     let right = -half - a.1.min(b.1);
-    if right > 0.0 {
+    if right > tol.overhang {
         return Ok(ProperContact::No(ContactFault::OverhangRight(right)));
     }
     Ok(ProperContact::Yes)

@@ -94,7 +94,7 @@ proptest! {
             prop_assert!(l.v_max.is_finite() && l.v_max > 0.0);
         }
         let _ = PusherGeometry::turtlebot3_burger().with_limits(limits);
-        let _ = ContactTolerance { along: v, heading: w }.validated();
+        let _ = ContactTolerance { along: v, heading: w, overhang: a }.validated();
     }
 
     #[test]

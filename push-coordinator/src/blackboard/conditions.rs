@@ -94,8 +94,7 @@ impl Blackboard {
     }
 
     /// ProperContact? (Fig. 5) on the current action's side (false while a blocked push
-    /// waits for its realignment); while a push is underway, with the side allowed to
-    /// overhang by `contact_hold_overhang` and to turn by `contact_hold_heading`
+    /// waits for its realignment); while a push is underway, within `contact_hold`
     /// (hysteresis).
     pub(crate) fn proper_contact(&self) -> bool {
         if self.realign {
@@ -109,24 +108,22 @@ impl Blackboard {
         let relative = mean_pose(self.recent_contacts.iter())
             .unwrap_or_else(|| self.robot.relative(self.object));
         let holding = self.mode == Mode::Push && self.was_pushing_in_contact;
-        let mut tol = self.config.contact;
-        if holding {
-            tol.heading = self.config.contact_hold_heading;
-        }
-        match proper_contact(
-            self.robot,
-            self.robot.compose(relative),
-            c.shape(),
-            c.side(),
-            c.pusher(),
-            tol,
-        ) {
-            Ok(ProperContact::Yes) => true,
-            Ok(ProperContact::No(
-                ContactFault::OverhangLeft(o) | ContactFault::OverhangRight(o),
-            )) => holding && o <= self.config.contact_hold_overhang,
-            _ => false,
-        }
+        let tol = if holding {
+            self.config.contact_hold
+        } else {
+            self.config.contact
+        };
+        matches!(
+            proper_contact(
+                self.robot,
+                self.robot.compose(relative),
+                c.shape(),
+                c.side(),
+                c.pusher(),
+                tol,
+            ),
+            Ok(ProperContact::Yes)
+        )
     }
 
     /// Whether the newest measurement alone shows the push's contact broken by more than
@@ -135,25 +132,17 @@ impl Blackboard {
         let Some(c) = self.contact() else {
             return true;
         };
-        let b = self.config.contact_break;
-        let tol = ContactTolerance {
-            along: b.along,
-            heading: b.heading,
-        };
-        match proper_contact(
-            self.robot,
-            self.object,
-            c.shape(),
-            c.side(),
-            c.pusher(),
-            tol,
-        ) {
-            Ok(ProperContact::Yes) => false,
-            Ok(ProperContact::No(
-                ContactFault::OverhangLeft(o) | ContactFault::OverhangRight(o),
-            )) => o > b.overhang,
-            _ => true,
-        }
+        !matches!(
+            proper_contact(
+                self.robot,
+                self.object,
+                c.shape(),
+                c.side(),
+                c.pusher(),
+                self.config.contact_break,
+            ),
+            Ok(ProperContact::Yes)
+        )
     }
 
     /// FarFromObject?
