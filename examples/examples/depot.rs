@@ -95,7 +95,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             // Success on the true pose: the plant's object within the target tolerance.
             let goal = s.target.position();
             let truly = e.success
-                && (e.final_object.position() - goal).norm() <= s.coordinator.target_tolerance;
+                && (e.final_object.position() - goal).norm()
+                    <= s.coordinator.target_tolerance.distance;
             successes += usize::from(truly);
             contacts += e.collisions;
             if !truly {

@@ -283,7 +283,7 @@ def run(seed, args, scenario):
     delay = int(round(args.latency / CONTROL_PERIOD))
     measured = []
     target = scenario["target"]
-    tolerance = scenario.get("coordinator", {}).get("target_tolerance", 0.10)
+    tolerance = scenario.get("coordinator", {}).get("target_tolerance", {}).get("distance", 0.10)
     time_limit = scenario.get("time_limit", 300.0)
     bridge_scenario = dict(scenario, seed=seed)
     path = os.path.join(args.workdir, "mujoco_scenario_%d.json" % seed)

@@ -127,7 +127,7 @@ impl Family {
         };
         if self == Family::WallTarget {
             let mut coordinator = undisturbed.coordinator;
-            coordinator.target_tolerance = WALL_TARGET_TOLERANCE;
+            coordinator.target_tolerance.distance = WALL_TARGET_TOLERANCE;
             let (x, y) = target_near_wall(&mut rng);
             return Scenario {
                 target: push_planner::Target::Position(Vector2::new(x, y)),
@@ -385,7 +385,7 @@ fn outcome(family: Family, seed: u64, guide: push_planner::PathGuide) -> Outcome
     let error = (e.final_object.position() - goal).norm();
     let tolerance = s
         .coordinator_config()
-        .map_or(f64::INFINITY, |c| c.target_tolerance);
+        .map_or(f64::INFINITY, |c| c.target_tolerance.distance);
     let failure = if !e.success {
         Some(e.reason.clone())
     } else if error > tolerance {

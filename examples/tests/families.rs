@@ -81,7 +81,7 @@ fn wall_targets_lie_2_to_12_cm_from_a_wall_and_leave_room_for_the_box() {
             (0.02 - 1e-9..=0.12 + 1e-9).contains(&gap),
             "seed {seed}: {gap}"
         );
-        assert!((s.coordinator.target_tolerance - 0.03).abs() < 1e-12);
+        assert!((s.coordinator.target_tolerance.distance - 0.03).abs() < 1e-12);
         // In a corner: near a second wall too (its distance along the other axis).
         let near = |dx: f64, dy: f64| {
             !world.point_free(goal + push_mechanics::Vector2::new(dx, dy) * (0.045 + 0.12 + 1e-6))

@@ -275,7 +275,7 @@ fn a_scenario_file_describes_another_robot_box_and_settings_for_every_consumer()
             "footprint": [[-0.1, -0.1], [0.05, -0.1], [0.05, 0.1], [-0.1, 0.1]],
             "limits": {"v_max": 0.2, "omega_max": 2.0, "accel_max": 1.0, "alpha_max": 5.0}
         },
-        "coordinator": {"target_tolerance": 0.12, "planner": {"reposition": {"standoff": 0.3}}},
+        "coordinator": {"target_tolerance": {"distance": 0.12, "heading": 0.2}, "planner": {"reposition": {"standoff": 0.3}}},
         "time_limit": 150
     }"#;
     let s = Scenario::from_json(text).unwrap();

@@ -58,10 +58,9 @@ pub struct CoordinatorConfig {
     /// Control (MPC) period: 100 ms.
     #[serde(with = "push_mechanics::seconds")]
     pub control_period: Duration,
-    /// ObjectAtTarget? distance (m): 0.10.
-    pub target_tolerance: f64,
-    /// ObjectAtTarget? heading tolerance for a pose target (rad): 0.2.
-    pub target_heading_tolerance: f64,
+    /// ObjectAtTarget?: the object's centre within 0.10 m of the target, and for a pose
+    /// target its heading within 0.2 rad.
+    pub target_tolerance: PoseTolerance,
     /// ObjectAtTarget? judges the mean of the last `target_window` object measurements
     /// (the steps' poses): 5. One noisy sample under the tolerance is no success.
     pub target_window: usize,
@@ -194,8 +193,10 @@ impl Default for CoordinatorConfig {
         CoordinatorConfig {
             tick_period: Duration::from_millis(200),
             control_period: Duration::from_millis(100),
-            target_tolerance: 0.10,
-            target_heading_tolerance: 0.2,
+            target_tolerance: PoseTolerance {
+                distance: 0.10,
+                heading: 0.2,
+            },
             target_window: 5,
             target_margin: 0.005,
             contact: ContactTolerance::default(),
@@ -277,14 +278,14 @@ impl CoordinatorConfig {
             return bad("convergence tolerance and heading weight must be ≥ 0 and finite");
         }
         for (v, what) in [
-            (self.target_tolerance, "target_tolerance"),
+            (self.target_tolerance.distance, "target_tolerance distance"),
             (self.push_done.distance, "push_done distance"),
             (self.push_done.heading, "push_done heading"),
             (self.align_tolerance.distance, "align_tolerance distance"),
             (self.align_tolerance.heading, "align_tolerance heading"),
             (self.mu_contact, "mu_contact"),
             (self.rest_speed, "rest_speed"),
-            (self.target_heading_tolerance, "target_heading_tolerance"),
+            (self.target_tolerance.heading, "target_tolerance heading"),
         ] {
             if !(v.is_finite() && v > 0.0) {
                 return bad(&format!("{what} must be positive and finite"));
@@ -298,9 +299,9 @@ impl CoordinatorConfig {
         }
         if !(self.target_margin.is_finite()
             && self.target_margin >= 0.0
-            && self.target_margin < self.target_tolerance)
+            && self.target_margin < self.target_tolerance.distance)
         {
-            return bad("target_margin must be ≥ 0 and below target_tolerance");
+            return bad("target_margin must be ≥ 0 and below target_tolerance's distance");
         }
         if !(1..=100).contains(&self.side_replans) || self.escape_pushes > 100 {
             return bad("side_replans must be in 1..=100 and escape_pushes at most 100");

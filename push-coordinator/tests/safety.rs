@@ -425,7 +425,7 @@ mod whole_range {
                 max_pose_lead: lead,
                 max_clock_jump: jump,
                 move_timeout: timeout,
-                target_tolerance: tolerance,
+                target_tolerance: push_mechanics::PoseTolerance { distance: tolerance, heading: 0.2 },
                 mu_contact: mu,
                 mpc: push_mpc::MpcSettings { horizon, ..Default::default() },
                 contact_break: ContactTolerance { along: brk.0, heading: brk.1, overhang: brk.2 },

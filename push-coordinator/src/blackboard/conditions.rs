@@ -12,11 +12,12 @@ impl Blackboard {
             return false;
         }
         let mean = self.filtered_object(self.config.target_window);
-        self.target.reached(
-            mean,
-            self.config.target_tolerance - self.config.target_margin,
-            self.config.target_heading_tolerance,
-        )
+        let t = self.config.target_tolerance;
+        let within = PoseTolerance {
+            distance: t.distance - self.config.target_margin,
+            ..t
+        };
+        self.target.reached(mean, within)
     }
 
     /// Alg. 1 (with the tube, if configured) on the current action, from the filtered

@@ -4,8 +4,8 @@
 use crate::config::{CoordinatorConfig, FeasibilityCondition};
 use crate::events::{CoordinatorEvent, ReplanReason};
 use push_mechanics::{
-    integrate_arc, proper_contact, ConvexPolygon, Pose2, ProperContact, ReferenceTrajectory,
-    SideContact, Unicycle, Vector2,
+    integrate_arc, proper_contact, ConvexPolygon, Pose2, PoseTolerance, ProperContact,
+    ReferenceTrajectory, SideContact, Unicycle, Vector2,
 };
 use push_mpc::{prediction_converges, LtvMpc, MpcSolution};
 use push_planner::{

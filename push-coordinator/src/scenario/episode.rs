@@ -80,7 +80,7 @@ impl Scenario {
         mut hook: impl FnMut(f64, &Coordinator, &SimWorld, &[CoordinatorEvent]),
     ) -> Result<Episode, Error> {
         let (mut sim, mut coordinator) = self.build()?;
-        let tolerance = self.coordinator_config()?.target_tolerance;
+        let tolerance = self.coordinator_config()?.target_tolerance.distance;
         let goal = self.target.position();
         let mut log = RunLog {
             target: Some((goal, tolerance)),

@@ -1,6 +1,6 @@
 //! What a plan is: the target, the pushing actions, the manipulation plan.
 
-use push_mechanics::{normalize_angle, Pose2, ReferenceTrajectory, Vector2};
+use push_mechanics::{Pose2, PoseTolerance, ReferenceTrajectory, Vector2};
 
 /// Where the object must go (world frame).
 ///
@@ -70,13 +70,22 @@ impl Target {
         }
     }
 
-    /// The paper's ObjectAtTarget?: the object's centre within `distance` (m) of the
-    /// target and, for a pose target, its heading within `heading` (rad).
-    pub fn reached(&self, object: Pose2, distance: f64, heading: f64) -> bool {
-        let close = (object.position() - self.position()).norm() <= distance;
+    /// The paper's ObjectAtTarget?: the object's centre within `within.distance` (m) of
+    /// the target and, for a pose target, its heading within `within.heading` (rad).
+    ///
+    /// ```
+    /// use push_planner::Target;
+    /// use push_mechanics::{Pose2, PoseTolerance, Vector2};
+    /// let within = PoseTolerance::new(0.1, 0.2).unwrap();
+    /// let object = Pose2::new(1.05, 0.0, 1.0).unwrap();
+    /// assert!(Target::Position(Vector2::new(1.0, 0.0)).reached(object, within));
+    /// assert!(!Target::Pose(Pose2::new(1.0, 0.0, 0.0).unwrap()).reached(object, within));
+    /// ```
+    pub fn reached(&self, object: Pose2, within: PoseTolerance) -> bool {
+        let close = (object.position() - self.position()).norm() <= within.distance;
         match self {
             Target::Position(_) => close,
-            Target::Pose(p) => close && normalize_angle(object.theta - p.theta).abs() <= heading,
+            Target::Pose(p) => close && within.holds(object, *p),
         }
     }
 }
