@@ -24,8 +24,8 @@
 //! ```
 
 use crate::blackboard::Blackboard;
-use crate::leaves::{self, names, ComputePlan, Move, Push};
-use bt_core::{Error, Node, Registry};
+use crate::leaves::{self, names, ports, ComputePlan, Move, Push};
+use bt_core::{Error, Node, PortMap, Registry};
 
 /// The trees as shipped: `PaperTask` (the paper's Fig. 6 exactly: any failure ends the
 /// task) and `RecoveringTask` (the default, `main_tree_to_execute`: planning retried,
@@ -64,33 +64,56 @@ pub fn tree_registry() -> Registry<Blackboard> {
     let mut r = Registry::new();
     bt_core::nav2::register(&mut r);
     let id = |name: &str| name.trim_end_matches(['?', '!']).to_string();
+    let plan_in = [ports::plan_input()];
+    let plan_out = [ports::plan_output()];
+    let moves = |name: &'static str, goals: leaves::Goals, done: leaves::Done| {
+        move |ports: PortMap| Move::new(name, goals, done, Some(ports))
+    };
     r.register_condition(id(names::OBJECT_AT_TARGET), Blackboard::at_target)
-        .register_condition(
+        .register_condition_with_ports(
             id(names::REFERENCE_FEASIBLE),
+            &plan_in,
             Blackboard::reference_feasible,
         )
-        .register_condition(id(names::PROPER_CONTACT), Blackboard::proper_contact)
+        .register_condition_with_ports(
+            id(names::PROPER_CONTACT),
+            &plan_in,
+            Blackboard::proper_contact,
+        )
         .register_condition(id(names::FAR_FROM_OBJECT), Blackboard::far_from_object)
-        .register_action(id(names::COMPUTE_PLAN), ComputePlan::default)
-        .register_action(id(names::ESCAPE_PUSH), ComputePlan::escape)
-        .register_action(id(names::MOVE_AWAY), || {
-            Move::new(names::MOVE_AWAY, leaves::move_away_goals, far_from_object)
+        .register_action_with_ports(id(names::COMPUTE_PLAN), &plan_out, |ports| {
+            ComputePlan::new(false, ports)
         })
-        .register_action(id(names::ALIGN_WITH_SIDE), || {
+        .register_action_with_ports(id(names::ESCAPE_PUSH), &plan_out, |ports| {
+            ComputePlan::new(true, ports)
+        })
+        .register_action(id(names::MOVE_AWAY), || {
             Move::new(
+                names::MOVE_AWAY,
+                leaves::move_away_goals,
+                far_from_object,
+                None,
+            )
+        })
+        .register_action_with_ports(
+            id(names::ALIGN_WITH_SIDE),
+            &plan_in,
+            moves(
                 names::ALIGN_WITH_SIDE,
                 leaves::align_goals,
                 leaves::align_done,
-            )
-        })
-        .register_action(id(names::MOVE_IN_CONTACT), || {
-            Move::new(
+            ),
+        )
+        .register_action_with_ports(
+            id(names::MOVE_IN_CONTACT),
+            &plan_in,
+            moves(
                 names::MOVE_IN_CONTACT,
                 leaves::contact_goals,
                 leaves::contact_done,
-            )
-        })
-        .register_action(id(names::PUSH), || Push);
+            ),
+        )
+        .register_action_with_ports(id(names::PUSH), &plan_in, |ports| Push { ports });
     r
 }
 

@@ -78,7 +78,7 @@ fn an_edited_tree_file_changes_the_behaviour_without_rust() {
     // A copy with five attempts and no escape push.
     let edited = PUSHING_TREES
         .replace(r#"num_attempts="3""#, r#"num_attempts="5""#)
-        .replace(r#"<EscapePush name="EscapePush!"/>"#, "");
+        .replace(r#"<EscapePush name="EscapePush!" plan="{plan}"/>"#, "");
     assert_ne!(edited, PUSHING_TREES);
     let path = write("five_attempts.xml", &edited);
     assert_eq!(attempts(failing_planner(Some(path))), [1, 2, 3, 4, 5]);
@@ -134,6 +134,27 @@ fn a_bad_tree_file_is_refused_with_its_place() {
             .contains("unknown node 'PushAlongTrajectroy' at 4:5"),
         "{err}"
     );
+    // A port the leaf does not have, with the ports it has.
+    let h = world().handles();
+    let path = write(
+        "bad_port.xml",
+        r#"<root BTCPP_format="4"><BehaviorTree ID="T">
+  <ComputePlan path="{plan}"/></BehaviorTree></root>"#,
+    );
+    let config = CoordinatorConfig {
+        tree_file: Some(path),
+        ..CoordinatorConfig::default()
+    };
+    let err = Coordinator::new(task(), config, h.robot, h.localization, h.obstacles)
+        .err()
+        .expect("refused");
+    assert!(
+        err.to_string().contains("2:3")
+            && err
+                .to_string()
+                .contains("is not a port of ComputePlan (its ports: plan)"),
+        "{err}"
+    );
     // A missing file, too.
     let h = world().handles();
     let config = CoordinatorConfig {
@@ -141,6 +162,48 @@ fn a_bad_tree_file_is_refused_with_its_place() {
         ..CoordinatorConfig::default()
     };
     assert!(Coordinator::new(task(), config, h.robot, h.localization, h.obstacles).is_err());
+}
+
+/// How a tree ends that plans into `{written}`, runs `between`, and then judges
+/// `{judged}`.
+fn plan_then_judge(written: &str, between: &str, judged: &str) -> Option<Status> {
+    let path = write(
+        &format!("wired_{written}_{}_{judged}.xml", between.len()),
+        &format!(
+            r#"<root BTCPP_format="4"><BehaviorTree ID="Wired">
+             <Sequence>
+               <ComputePlan name="ComputePlan!" plan="{{{written}}}"/>
+               {between}
+               <ReferenceFeasible name="ReferenceFeasible?" plan="{{{judged}}}"/>
+             </Sequence>
+           </BehaviorTree></root>"#
+        ),
+    );
+    let (mut world, mut c) = running(path);
+    for k in 0..30 {
+        c.step(Duration::from_millis(100 * k)).unwrap();
+        world.advance(0.1).unwrap();
+    }
+    assert_eq!(c.plan_version(), 1);
+    c.finished()
+}
+
+#[test]
+fn the_plan_flows_through_the_blackboard_entry_the_ports_name() {
+    let keep = "<AlwaysSuccess/>";
+    // Judged on the entry it was written to: feasible.
+    assert_eq!(plan_then_judge("mine", keep, "mine"), Some(Status::Success));
+    // Judged on an entry nothing writes: no plan.
+    assert_eq!(
+        plan_then_judge("mine", keep, "other"),
+        Some(Status::Failure)
+    );
+    // The entry unset (what a recovery does to force a fresh plan): no plan.
+    let unset = r#"<UnsetBlackboard key="mine"/>"#;
+    assert_eq!(
+        plan_then_judge("mine", unset, "mine"),
+        Some(Status::Failure)
+    );
 }
 
 #[test]
@@ -153,6 +216,16 @@ fn the_shipped_trees_export_as_they_are_written() {
         let tree = bt_core::Tree::new(node).unwrap();
         assert_eq!(tree.tree_id(), Some(id));
         let xml = tree.to_btcpp_document();
+        // Groot2 shows the leaves' ports, the plan's entry among them.
+        assert!(xml.contains(r#"<ComputePlan name="ComputePlan!" plan="{plan}"/>"#));
+        assert!(
+            xml.contains(r#"<output_port name="plan" default="{plan}">"#),
+            "{xml}"
+        );
+        assert!(
+            xml.contains(r#"<input_port name="plan" default="{plan}">"#),
+            "{xml}"
+        );
         let again = bt_core::Tree::new(tree_registry().load(&xml).unwrap()).unwrap();
         assert_eq!(again.to_btcpp_document(), xml);
         assert_eq!(again.render_structure(), tree.render_structure());

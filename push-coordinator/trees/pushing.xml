@@ -9,6 +9,10 @@
   object's pose of that moment, then a plan that starts with an escape push is sought;
   only then does the task fail.
 
+  The plan flows through the blackboard entry {plan}: ComputePlan! and EscapePush! write it,
+  the conditions judge it while it is the plan under way, the repositioning moves and the
+  push take it up when they start.
+
   To change the behaviour, copy this file, edit it (in a text editor or in Groot2) and
   name it in the coordinator's settings (`tree_file`).
 -->
@@ -18,21 +22,21 @@
       <ObjectAtTarget name="ObjectAtTarget?"/>
       <ReactiveSequence name="Manipulate">
         <ReactiveFallback name="PlanIsFeasible">
-          <ReferenceFeasible name="ReferenceFeasible?"/>
-          <ComputePlan name="ComputePlan!"/>
+          <ReferenceFeasible name="ReferenceFeasible?" plan="{plan}"/>
+          <ComputePlan name="ComputePlan!" plan="{plan}"/>
         </ReactiveFallback>
         <ReactiveFallback name="RobotInContact">
-          <ProperContact name="ProperContact?"/>
+          <ProperContact name="ProperContact?" plan="{plan}"/>
           <Sequence name="RepositionRobot">
             <ReactiveFallback name="RobotIsFree">
               <FarFromObject name="FarFromObject?"/>
               <MoveAway name="MoveAway!"/>
             </ReactiveFallback>
-            <AlignWithSide name="AlignWithSide!"/>
-            <MoveInContact name="MoveInContact!"/>
+            <AlignWithSide name="AlignWithSide!" plan="{plan}"/>
+            <MoveInContact name="MoveInContact!" plan="{plan}"/>
           </Sequence>
         </ReactiveFallback>
-        <PushAlongTrajectory name="PushAlongTrajectory!"/>
+        <PushAlongTrajectory name="PushAlongTrajectory!" plan="{plan}"/>
       </ReactiveSequence>
     </ReactiveFallback>
   </BehaviorTree>
@@ -41,26 +45,26 @@
       <ObjectAtTarget name="ObjectAtTarget?"/>
       <ReactiveSequence name="Manipulate">
         <ReactiveFallback name="PlanIsFeasible">
-          <ReferenceFeasible name="ReferenceFeasible?"/>
+          <ReferenceFeasible name="ReferenceFeasible?" plan="{plan}"/>
           <Fallback name="RecoverPlan">
             <RetryUntilSuccessful name="RetryPlan" num_attempts="3">
-              <ComputePlan name="ComputePlan!"/>
+              <ComputePlan name="ComputePlan!" plan="{plan}"/>
             </RetryUntilSuccessful>
-            <EscapePush name="EscapePush!"/>
+            <EscapePush name="EscapePush!" plan="{plan}"/>
           </Fallback>
         </ReactiveFallback>
         <ReactiveFallback name="RobotInContact">
-          <ProperContact name="ProperContact?"/>
+          <ProperContact name="ProperContact?" plan="{plan}"/>
           <Sequence name="RepositionRobot">
             <ReactiveFallback name="RobotIsFree">
               <FarFromObject name="FarFromObject?"/>
               <MoveAway name="MoveAway!"/>
             </ReactiveFallback>
-            <AlignWithSide name="AlignWithSide!"/>
-            <MoveInContact name="MoveInContact!"/>
+            <AlignWithSide name="AlignWithSide!" plan="{plan}"/>
+            <MoveInContact name="MoveInContact!" plan="{plan}"/>
           </Sequence>
         </ReactiveFallback>
-        <PushAlongTrajectory name="PushAlongTrajectory!"/>
+        <PushAlongTrajectory name="PushAlongTrajectory!" plan="{plan}"/>
       </ReactiveSequence>
     </ReactiveFallback>
   </BehaviorTree>

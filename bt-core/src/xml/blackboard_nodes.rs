@@ -99,6 +99,36 @@ impl PortMap {
         PortMap { place, ports }
     }
 
+    /// Ports in the root tree's scope, bound as `(port, attribute text)` pairs (a `{key}`
+    /// or a literal), as an XML tree's top-level node has them: for leaves made outside
+    /// XML, in Rust-built trees and unit tests.
+    ///
+    /// ```
+    /// use bt_core::{Blackboard, PortMap, Value};
+    /// let ports = PortMap::in_root_scope([("goal", "{g}"), ("speed", "0.5")]);
+    /// let mut bb = Blackboard::new();
+    /// ports.set_value(&mut bb, "goal", Value::Int(3)).unwrap();
+    /// assert_eq!(bb.value("g"), Some(Value::Int(3)));
+    /// assert_eq!(ports.get::<f64>(&bb, "speed"), Ok(Some(0.5)));
+    /// ```
+    pub fn in_root_scope<'a>(bindings: impl IntoIterator<Item = (&'a str, &'a str)>) -> Self {
+        let layout = OnceLock::new();
+        let _ = layout.set(Layout {
+            scopes: vec![crate::blackboard::ScopeSpec::default()],
+        });
+        let ports = bindings
+            .into_iter()
+            .map(|(port, text)| (port.to_string(), PortValue::parse(text)))
+            .collect();
+        PortMap::new(
+            Place {
+                layout: Arc::new(layout),
+                scope: 0,
+            },
+            ports,
+        )
+    }
+
     fn port(&self, port: &str) -> Option<&PortValue> {
         self.ports.iter().find(|(k, _)| k == port).map(|(_, v)| v)
     }

@@ -53,13 +53,22 @@ impl Blackboard {
         }
     }
 
-    /// ReferenceFeasible?
-    pub(crate) fn reference_feasible(&self) -> bool {
-        self.infeasibility().is_none()
+    /// ReferenceFeasible? on the plan of its `plan` port.
+    pub(crate) fn reference_feasible(&self, ports: &PortMap) -> bool {
+        self.infeasibility(ports).is_none()
     }
 
-    /// Why ReferenceFeasible? fails, or `None` if it holds.
-    pub(crate) fn infeasibility(&self) -> Option<ReplanReason> {
+    /// Why ReferenceFeasible? fails on the plan of `ports`' `plan`, or `None` if it holds.
+    /// No plan there, or one not under way, is no plan.
+    pub(crate) fn infeasibility(&self, ports: &PortMap) -> Option<ReplanReason> {
+        if !self.executes(ports) {
+            return Some(ReplanReason::NoPlan);
+        }
+        self.plan_infeasibility()
+    }
+
+    /// Why the plan under way is infeasible, or `None` if it is feasible.
+    pub(crate) fn plan_infeasibility(&self) -> Option<ReplanReason> {
         if self.plan.is_none() {
             return Some(ReplanReason::NoPlan);
         }
@@ -71,7 +80,7 @@ impl Blackboard {
         }
         // Out of proper contact the MPC's prediction is no verdict on the push: Alg. 1
         // judges alone (documented on `FeasibilityCondition`).
-        let in_contact = self.proper_contact();
+        let in_contact = self.in_proper_contact();
         let (dubins, mpc) = match self.config.feasibility {
             FeasibilityCondition::Dubins => (true, false),
             FeasibilityCondition::MpcPrediction => (!in_contact, in_contact),
@@ -94,10 +103,16 @@ impl Blackboard {
         None
     }
 
-    /// ProperContact? (Fig. 5) on the current action's side (false while a blocked push
+    /// ProperContact? on the plan of its `plan` port: false for a plan not under way (the
+    /// robot repositions for it).
+    pub(crate) fn proper_contact(&self, ports: &PortMap) -> bool {
+        self.executes(ports) && self.in_proper_contact()
+    }
+
+    /// Proper contact (Fig. 5) on the current action's side (false while a blocked push
     /// waits for its realignment); while a push is underway, within `contact_hold`
     /// (hysteresis).
-    pub(crate) fn proper_contact(&self) -> bool {
+    pub(crate) fn in_proper_contact(&self) -> bool {
         if self.realign {
             return false;
         }

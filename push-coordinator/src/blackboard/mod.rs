@@ -3,6 +3,7 @@
 
 use crate::config::{CoordinatorConfig, FeasibilityCondition};
 use crate::events::{CoordinatorEvent, ReplanReason};
+use bt_core::PortMap;
 use push_mechanics::{
     integrate_arc, proper_contact, ConvexPolygon, Pose2, PoseTolerance, ProperContact,
     ReferenceTrajectory, SideContact, Unicycle, Vector2,
@@ -11,6 +12,7 @@ use push_mpc::{prediction_converges, LtvMpc, MpcSolution};
 use push_planner::{
     CollisionWorld, FeasibilityChecker, Footprint, ManipulationPlan, Planner, Target,
 };
+use std::sync::Arc;
 use std::time::Duration;
 
 mod conditions;
@@ -60,7 +62,8 @@ pub struct Blackboard {
     pub(crate) mpc: Vec<LtvMpc>,
     pub(crate) robot_footprint: Footprint,
     pub(crate) object_footprint: Footprint,
-    pub(crate) plan: Option<ManipulationPlan>,
+    /// The plan under way: the one an action leaf last took from its `plan` port.
+    pub(crate) plan: Option<Arc<ManipulationPlan>>,
     pub(crate) plan_exhausted: bool,
     pub(crate) plan_version: u32,
     pub(crate) action: usize,
@@ -81,6 +84,17 @@ pub struct Blackboard {
     pub(crate) realign: bool,
     /// Where the recovery from failed plans stands.
     pub(crate) recovery: Recovery,
+    /// The entries the tree's ports read and write (`{plan}`), and its scripts' variables.
+    pub(crate) entries: bt_core::Blackboard,
+}
+
+impl bt_core::HasBlackboard for Blackboard {
+    fn blackboard(&self) -> &bt_core::Blackboard {
+        &self.entries
+    }
+    fn blackboard_mut(&mut self) -> &mut bt_core::Blackboard {
+        &mut self.entries
+    }
 }
 
 /// Where the recovery from failed plans stands (the recovery tree's counters).
@@ -103,6 +117,53 @@ pub(crate) struct Recovery {
 }
 
 impl Blackboard {
+    /// The plan on a leaf's `plan` port (`None`: the entry is unset or holds no plan).
+    pub(crate) fn plan_on<'a>(&'a self, ports: &PortMap) -> Option<&'a Arc<ManipulationPlan>> {
+        ports.get_any(&self.entries, crate::leaves::ports::PLAN)
+    }
+
+    /// Whether the plan on a leaf's `plan` port is the one under way: the conditions judge
+    /// only that one (an unset or replaced entry fails them, and the tree replans or an
+    /// action takes the new plan up).
+    pub(crate) fn executes(&self, ports: &PortMap) -> bool {
+        match (self.plan_on(ports), &self.plan) {
+            (Some(on_port), Some(under_way)) => Arc::ptr_eq(on_port, under_way),
+            _ => false,
+        }
+    }
+
+    /// Takes up `plan` (a new version) from its first action: every verdict on the last
+    /// plan is dropped.
+    pub(crate) fn adopt(&mut self, plan: Arc<ManipulationPlan>) {
+        self.plan_version += 1;
+        self.plan = Some(plan);
+        self.plan_exhausted = false;
+        self.way_blocked = false;
+        self.side_unreachable = false;
+        self.realign = false;
+        self.recovery.blocked_pushes = 0;
+        self.recovery.push_blocked = false;
+        self.action = 0;
+        self.push = None;
+        self.solution = None;
+    }
+
+    /// An action leaf's start on the plan of its `plan` port: a plan other than the one
+    /// under way is taken up; `Err` (the leaf's failure) if the port holds none.
+    pub(crate) fn take_up(&mut self, ports: &PortMap) -> Result<(), String> {
+        if self.executes(ports) {
+            return Ok(());
+        }
+        match self.plan_on(ports) {
+            Some(plan) => {
+                let plan = plan.clone();
+                self.adopt(plan);
+                Ok(())
+            }
+            None => Err("no plan on its 'plan' port".into()),
+        }
+    }
+
     /// Records why `leaf` fails (reported if the failure ends the task) and returns Failure.
     pub(crate) fn fail(
         &mut self,

@@ -16,7 +16,7 @@ impl Coordinator {
     }
     /// The current plan.
     pub fn plan(&self) -> Option<&ManipulationPlan> {
-        self.bb.plan.as_ref()
+        self.bb.plan.as_deref()
     }
     /// Its version (0: none yet).
     pub fn plan_version(&self) -> u32 {
@@ -57,7 +57,7 @@ impl Coordinator {
     }
     /// Whether the current contact is proper (for logs).
     pub fn in_proper_contact(&self) -> bool {
-        self.bb.proper_contact()
+        self.bb.in_proper_contact()
     }
     /// The current plan's action index.
     pub fn action(&self) -> usize {

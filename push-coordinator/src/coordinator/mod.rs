@@ -159,6 +159,7 @@ impl Coordinator {
             side_unreachable: false,
             realign: false,
             recovery: Default::default(),
+            entries: bt_core::Blackboard::new(),
         };
         let progress = bb.config.progress;
         let tree_clock = bt_core::VirtualClock::new();

@@ -1,12 +1,12 @@
 //! ComputePlan! and EscapePush!: the planner, from an object at rest.
 
-use super::names;
+use super::{names, ports};
 use crate::blackboard::{Blackboard, Mode};
 use crate::config::PlanningMode;
 use crate::events::CoordinatorEvent;
-use bt_core::{Action, Status};
+use bt_core::{Action, PortMap, Status};
 use push_planner::ManipulationPlan;
-use std::sync::mpsc;
+use std::sync::{mpsc, Arc};
 use std::time::Duration;
 
 /// ComputePlan! (and, with `escape`, EscapePush!): the planner from the object's current
@@ -16,21 +16,24 @@ use std::time::Duration;
 /// RRT* guide, when chosen (`planner.seed + failures`). EscapePush! seeks a plan that starts with an escape push
 /// (`Planner::escape_push`), at most `escape_pushes` in a row before an ordinary plan
 /// succeeds.
-#[derive(Default)]
 pub(crate) struct ComputePlan {
     /// Whether this is EscapePush!.
     pub escape: bool,
+    /// Its ports: the plan is written to `plan`.
+    pub ports: PortMap,
     pub pending: Option<mpsc::Receiver<Result<ManipulationPlan, push_planner::Error>>>,
     /// Since when it waits for the object to come to rest (`None`: not waiting).
     pub waiting: Option<Duration>,
 }
 
 impl ComputePlan {
-    /// EscapePush!.
-    pub(crate) fn escape() -> Self {
+    /// ComputePlan! (`escape` false) or EscapePush!, on its ports.
+    pub(crate) fn new(escape: bool, ports: PortMap) -> Self {
         ComputePlan {
-            escape: true,
-            ..ComputePlan::default()
+            escape,
+            ports,
+            pending: None,
+            waiting: None,
         }
     }
 
@@ -98,7 +101,7 @@ impl Action<Blackboard> for ComputePlan {
             bb.events.push(CoordinatorEvent::Replan {
                 previous: bb.plan_version,
                 reason: bb
-                    .infeasibility()
+                    .infeasibility(&self.ports)
                     .unwrap_or(crate::events::ReplanReason::PlanExhausted),
             });
         }
@@ -123,7 +126,12 @@ impl Action<Blackboard> for ComputePlan {
         match rx.try_recv() {
             Ok(Ok(plan)) => {
                 self.pending = None;
-                bb.plan_version += 1;
+                let plan = Arc::new(plan);
+                let written = self.ports.set(&mut bb.entries, ports::PLAN, plan.clone());
+                if let Err(e) = written {
+                    return bb.fail(self.name(), e);
+                }
+                bb.adopt(plan.clone());
                 bb.events.push(CoordinatorEvent::PlanReady {
                     version: bb.plan_version,
                     actions: plan.actions.len(),
@@ -139,16 +147,6 @@ impl Action<Blackboard> for ComputePlan {
                 } else {
                     r.escapes = 0;
                 }
-                bb.plan = Some(plan);
-                bb.plan_exhausted = false;
-                bb.way_blocked = false;
-                bb.side_unreachable = false;
-                bb.realign = false;
-                bb.recovery.blocked_pushes = 0;
-                bb.recovery.push_blocked = false;
-                bb.action = 0;
-                bb.push = None;
-                bb.solution = None;
                 Status::Success
             }
             Ok(Err(e)) => {

@@ -9,9 +9,34 @@ mod push;
 
 pub(crate) use compute_plan::ComputePlan;
 pub(crate) use moves::{
-    align_done, align_goals, contact_done, contact_goals, move_away_goals, Move,
+    align_done, align_goals, contact_done, contact_goals, move_away_goals, Done, Goals, Move,
 };
 pub(crate) use push::Push;
+
+/// The leaves' ports: what flows between them through the blackboard.
+pub mod ports {
+    use bt_core::Port;
+
+    /// The manipulation plan (`Arc<ManipulationPlan>`): ComputePlan! and EscapePush! write
+    /// it; ReferenceFeasible? and ProperContact? judge it only while it is the plan under
+    /// way; AlignWithSide!, MoveInContact! and PushAlongTrajectory! take it up when they
+    /// start. Unsetting the entry (`<UnsetBlackboard key="plan"/>`) makes the tree replan.
+    pub const PLAN: &str = "plan";
+    /// Where the plan is, when a tree leaves the port out.
+    pub const PLAN_ENTRY: &str = "{plan}";
+
+    pub(crate) fn plan_output() -> Port {
+        Port::output(PLAN)
+            .with_default(PLAN_ENTRY)
+            .describe("the manipulation plan found (Arc<ManipulationPlan>)")
+    }
+
+    pub(crate) fn plan_input() -> Port {
+        Port::input_any(PLAN)
+            .with_default(PLAN_ENTRY)
+            .describe("the manipulation plan to judge or carry out (Arc<ManipulationPlan>)")
+    }
+}
 
 /// The leaves' names, as in the paper's Fig. 6.
 pub mod names {

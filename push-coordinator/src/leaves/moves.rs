@@ -2,7 +2,7 @@
 
 use super::names;
 use crate::blackboard::{Blackboard, Mode};
-use bt_core::{Action, Status};
+use bt_core::{Action, PortMap, Status};
 use push_mechanics::Pose2;
 use push_planner::{robot_path, RobotGoal, GUARD_CLEARANCE};
 use std::time::Duration;
@@ -20,16 +20,25 @@ pub(crate) struct Move {
     pub goals: Goals,
     pub done: Done,
     pub planned: Vec<Pose2>,
+    /// The plan it repositions for (`plan`, taken up when it starts); `None` for a move
+    /// that needs none (MoveAway!).
+    pub ports: Option<PortMap>,
 }
 
 impl Move {
-    pub(crate) fn new(name: &'static str, goals: Goals, done: Done) -> Self {
+    pub(crate) fn new(
+        name: &'static str,
+        goals: Goals,
+        done: Done,
+        ports: Option<PortMap>,
+    ) -> Self {
         Move {
             name,
             started: Duration::ZERO,
             goals,
             done,
             planned: Vec::new(),
+            ports,
         }
     }
 
@@ -76,6 +85,11 @@ impl Move {
 impl Action<Blackboard> for Move {
     fn on_start(&mut self, bb: &mut Blackboard) -> Status {
         self.started = bb.now;
+        if let Some(ports) = &self.ports {
+            if let Err(why) = bb.take_up(ports) {
+                return bb.fail(self.name, why);
+            }
+        }
         if self.name == names::ALIGN_WITH_SIDE {
             // A blocked push's realignment is under way: contact counts again once made.
             bb.realign = false;
@@ -198,5 +212,5 @@ pub(crate) fn contact_goals(bb: &Blackboard) -> Result<Vec<Pose2>, String> {
 }
 
 pub(crate) fn contact_done(bb: &Blackboard, _: &[Pose2]) -> bool {
-    bb.proper_contact()
+    bb.in_proper_contact()
 }

@@ -3,15 +3,21 @@
 use super::names;
 use crate::blackboard::{Blackboard, Mode, PushProgress};
 use crate::events::CoordinatorEvent;
-use bt_core::{Action, Status};
+use bt_core::{Action, PortMap, Status};
 
 /// PushAlongTrajectory!: the MPC tracks the current action's reference from the sample
 /// nearest the object, by time; the action is done near its last pose, or once the
 /// reference's time is overrun by `push_overrun`.
-pub(crate) struct Push;
+pub(crate) struct Push {
+    /// Its ports: the plan it carries out is taken from `plan` when it starts.
+    pub ports: PortMap,
+}
 
 impl Action<Blackboard> for Push {
     fn on_start(&mut self, bb: &mut Blackboard) -> Status {
+        if let Err(why) = bb.take_up(&self.ports) {
+            return bb.fail(names::PUSH, why);
+        }
         let (Some(reference), Some(state)) = (bb.reference(), bb.pushing_state()) else {
             return bb.fail(names::PUSH, "no reference or pushing state");
         };
@@ -60,8 +66,10 @@ impl Action<Blackboard> for Push {
     fn on_halted(&mut self, bb: &mut Blackboard) {
         // Judged as the push was judged, before it ends (the hold's hysteresis applies).
         // (A blocked push is reported as such, not as lost contact.)
-        let lost =
-            bb.was_pushing_in_contact && !bb.realign && !bb.proper_contact() && !bb.plan_exhausted;
+        let lost = bb.was_pushing_in_contact
+            && !bb.realign
+            && !bb.in_proper_contact()
+            && !bb.plan_exhausted;
         if bb.mode == Mode::Push {
             bb.mode = Mode::Idle;
         }

@@ -12,6 +12,11 @@ use push_mechanics::{ConvexPolygon, ObjectShape, Vector2};
 use push_planner::Target;
 use std::time::Duration;
 
+/// A leaf's ports as the shipped tree binds them.
+fn wired() -> bt_core::PortMap {
+    bt_core::PortMap::in_root_scope([(ports::PLAN, ports::PLAN_ENTRY)])
+}
+
 /// A coordinator on the simulated arena (its blackboard is what the leaves see), with
 /// the robot and the object where the test puts them.
 fn coordinator(target: Target) -> Coordinator {
@@ -64,7 +69,7 @@ fn approach(bb: &Blackboard) -> Pose2 {
 fn planned(c: &mut Coordinator) -> &mut Blackboard {
     let bb = c.blackboard_mut();
     place(bb, Pose2::new(-0.6, -0.7, 0.0).unwrap(), OBJECT);
-    let mut plan = ComputePlan::default();
+    let mut plan = ComputePlan::new(false, wired());
     assert_eq!(plan.on_start(bb), Status::Running);
     assert_eq!(plan.on_running(bb), Status::Success);
     let robot = bb.contact().unwrap().robot_pose(OBJECT);
@@ -94,7 +99,7 @@ fn compute_plan_delivers_a_versioned_plan_or_fails_with_a_reason() {
     bb.events.clear();
     bb.object = Pose2::new(2.5, 0.0, 0.0).unwrap();
     for attempt in 1..=3u32 {
-        let mut plan = ComputePlan::default();
+        let mut plan = ComputePlan::new(false, wired());
         assert_eq!(plan.on_start(bb), Status::Running, "waits for the result");
         assert_eq!(plan.on_running(bb), Status::Failure);
         assert!(
@@ -117,7 +122,7 @@ fn compute_plan_delivers_a_versioned_plan_or_fails_with_a_reason() {
         .filter(|e| matches!(e, CoordinatorEvent::Replan { .. }));
     assert_eq!(replans.count(), 1);
     // A refused start has no way out: EscapePush! fails at once with the last reason.
-    let mut escape = ComputePlan::escape();
+    let mut escape = ComputePlan::new(true, wired());
     assert_eq!(escape.on_start(bb), Status::Failure);
     let (leaf, why) = bb.failure.clone().unwrap();
     assert_eq!(leaf, names::ESCAPE_PUSH);
@@ -127,7 +132,7 @@ fn compute_plan_delivers_a_versioned_plan_or_fails_with_a_reason() {
     bb.recovery = Default::default();
     bb.object = OBJECT;
     bb.target = push_planner::Target::Position(push_mechanics::Vector2::new(0.75, -0.5));
-    let mut plan = ComputePlan::default();
+    let mut plan = ComputePlan::new(false, wired());
     plan.on_start(bb);
     assert_eq!(plan.on_running(bb), Status::Failure);
     assert!(matches!(
@@ -145,11 +150,17 @@ fn compute_plan_delivers_a_versioned_plan_or_fails_with_a_reason() {
 fn the_conditions_read_the_blackboard() {
     let mut c = corridor();
     let bb = planned(&mut c);
-    assert!(bb.proper_contact() && !bb.far_from_object());
-    assert!(bb.reference_feasible(), "on the reference at its start");
+    assert!(bb.in_proper_contact() && !bb.far_from_object());
+    assert!(
+        bb.plan_infeasibility().is_none(),
+        "on the reference at its start"
+    );
     assert!(!bb.at_target());
     bb.plan_exhausted = true;
-    assert!(!bb.reference_feasible(), "an exhausted plan is no plan");
+    assert!(
+        bb.plan_infeasibility().is_some(),
+        "an exhausted plan is no plan"
+    );
     // One measurement at the target is not success: the mean of the last five is judged.
     let at = Pose2::new(1.85, 0.95, 2.0).unwrap();
     bb.measured(bb.robot, at);
@@ -157,7 +168,7 @@ fn the_conditions_read_the_blackboard() {
     for _ in 0..4 {
         bb.measured(bb.robot, at);
     }
-    assert!(bb.at_target() && !bb.proper_contact());
+    assert!(bb.at_target() && !bb.in_proper_contact());
     // 9.8 cm away is within the tolerance (10 cm) but not its margin (5 mm).
     let near = Pose2::new(1.9 - 0.098, 1.0, 0.0).unwrap();
     for _ in 0..5 {
@@ -184,16 +195,19 @@ fn regression_one_noisy_heading_sample_does_not_end_a_push() {
     }
     bb.measured(robot, turned(0.12));
     assert!(
-        bb.proper_contact(),
+        bb.in_proper_contact(),
         "one sample 0.12 rad off among good ones"
     );
     bb.measured(robot, turned(0.12));
     bb.measured(robot, turned(0.12));
-    assert!(!bb.proper_contact(), "three in a row: the box has turned");
+    assert!(
+        !bb.in_proper_contact(),
+        "three in a row: the box has turned"
+    );
     for _ in 0..3 {
         bb.measured(robot, object);
     }
-    assert!(bb.proper_contact());
+    assert!(bb.in_proper_contact());
 }
 
 #[test]
@@ -221,16 +235,19 @@ fn regression_a_millimetre_overhang_does_not_end_a_push_underway() {
     };
     measure(bb, 0.005);
     assert!(
-        !bb.proper_contact(),
+        !bb.in_proper_contact(),
         "a push starts only wholly on the bumper"
     );
     measure(bb, -0.001);
-    let mut push = Push;
+    let mut push = Push { ports: wired() };
     assert_eq!(push.on_start(bb), Status::Running);
     measure(bb, 0.005);
-    assert!(bb.proper_contact(), "5 mm over, underway: the push goes on");
+    assert!(
+        bb.in_proper_contact(),
+        "5 mm over, underway: the push goes on"
+    );
     measure(bb, 0.012);
-    assert!(!bb.proper_contact(), "past the 1 cm hold: contact lost");
+    assert!(!bb.in_proper_contact(), "past the 1 cm hold: contact lost");
     // The heading's hold: 0.12 rad keeps a push underway, 0.2 rad ends it.
     let turned = |by: f64| Pose2 {
         theta: ideal.theta + by,
@@ -240,12 +257,12 @@ fn regression_a_millimetre_overhang_does_not_end_a_push_underway() {
         for _ in 0..bb.config.condition_window {
             bb.measured(robot, robot.compose(turned(by)));
         }
-        assert_eq!(bb.proper_contact(), kept, "turned by {by} rad");
+        assert_eq!(bb.in_proper_contact(), kept, "turned by {by} rad");
     }
     bb.events.clear();
     push.on_halted(bb);
     assert!(matches!(bb.events[..], [CoordinatorEvent::ContactLost]));
-    assert!(!bb.proper_contact());
+    assert!(!bb.in_proper_contact());
 }
 
 #[test]
@@ -253,7 +270,7 @@ fn push_tracks_by_time_finishes_actions_and_reports_lost_contact() {
     let mut c = corridor();
     let bb = planned(&mut c);
     bb.now = Duration::from_secs(1000);
-    let mut push = Push;
+    let mut push = Push { ports: wired() };
     assert_eq!(push.on_start(bb), Status::Running);
     assert_eq!(bb.mode, Mode::Push);
     let start = bb.push.unwrap().start;
@@ -311,7 +328,7 @@ fn compute_plan_waits_for_a_sliding_box_to_come_to_rest_but_not_for_ever() {
         );
     }
     assert!((bb.object_speed().unwrap() - 0.1).abs() < 1e-9);
-    let mut plan = ComputePlan::default();
+    let mut plan = ComputePlan::new(false, wired());
     assert_eq!(plan.on_start(bb), Status::Running);
     assert!(plan.pending.is_none(), "no planning while it slides");
     // It stops: once the last second holds no motion, planning starts.
@@ -329,7 +346,7 @@ fn compute_plan_waits_for_a_sliding_box_to_come_to_rest_but_not_for_ever() {
     assert!((13..=20).contains(&k), "started at step {k}");
     assert!(bb.plan.is_some());
     // A box that never stops is planned from after `rest_wait`.
-    let mut plan = ComputePlan::default();
+    let mut plan = ComputePlan::new(false, wired());
     let t0 = bb.now;
     let mut started = None;
     for k in 1..=50 {

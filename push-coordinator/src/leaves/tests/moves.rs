@@ -6,9 +6,12 @@ use super::*;
 fn move_away_drives_back_past_the_standoff_and_owns_its_mode() {
     let mut c = corridor();
     let bb = planned(&mut c);
-    let mut away = Move::new(names::MOVE_AWAY, move_away_goals, |bb, _| {
-        bb.far_from_object()
-    });
+    let mut away = Move::new(
+        names::MOVE_AWAY,
+        move_away_goals,
+        |bb, _| bb.far_from_object(),
+        None,
+    );
     assert_eq!(away.on_start(bb), Status::Running);
     let Mode::Drive { owner, goals, .. } = bb.mode.clone() else {
         panic!("not driving: {:?}", bb.mode);
@@ -40,9 +43,12 @@ fn move_away_drives_back_past_the_standoff_and_owns_its_mode() {
 fn a_move_that_takes_too_long_replans_its_side_then_fails() {
     let mut c = corridor();
     let bb = planned(&mut c);
-    let mut away = Move::new(names::MOVE_AWAY, move_away_goals, |bb, _| {
-        bb.far_from_object()
-    });
+    let mut away = Move::new(
+        names::MOVE_AWAY,
+        move_away_goals,
+        |bb, _| bb.far_from_object(),
+        None,
+    );
     // With recovery, a robot that does not arrive is a side it cannot reach: replanned,
     // `side_replans` times before the leaf fails.
     for attempt in 0..bb.config.side_replans {
@@ -110,15 +116,25 @@ fn an_unreachable_side_is_replanned_a_few_times_before_align_fails() {
     )
     .unwrap();
     bb.world.add_obstacle(post).unwrap();
-    assert!(bb.reference_feasible());
+    assert!(bb.plan_infeasibility().is_none());
     for attempt in 1..=bb.config.side_replans {
-        let mut align = Move::new(names::ALIGN_WITH_SIDE, align_goals, align_done);
+        let mut align = Move::new(
+            names::ALIGN_WITH_SIDE,
+            align_goals,
+            align_done,
+            Some(wired()),
+        );
         assert_eq!(align.on_start(bb), Status::Running, "attempt {attempt}");
-        assert_eq!(bb.infeasibility(), Some(ReplanReason::SideUnreachable));
+        assert_eq!(bb.plan_infeasibility(), Some(ReplanReason::SideUnreachable));
         assert!(matches!(bb.mode, Mode::Idle));
         bb.side_unreachable = false; // as a new plan would
     }
-    let mut align = Move::new(names::ALIGN_WITH_SIDE, align_goals, align_done);
+    let mut align = Move::new(
+        names::ALIGN_WITH_SIDE,
+        align_goals,
+        align_done,
+        Some(wired()),
+    );
     assert_eq!(align.on_start(bb), Status::Failure);
     assert_eq!(bb.failure.as_ref().unwrap().0, names::ALIGN_WITH_SIDE);
 }
