@@ -1,17 +1,20 @@
 //! The coordinator's settings and the task.
 
 use crate::Error;
-use push_mechanics::{ContactTolerance, ObjectShape, PoseTolerance};
-use push_mpc::{ConvergenceMetric, MpcConfig, MpcSettings, WaypointTolerance};
+use push_mechanics::{ContactTolerance, ObjectShape, PoseTolerance, Validate};
+use push_mpc::{ConvergenceMetric, MpcSettings, WaypointTolerance};
 use push_planner::{FeasibilityConfig, PlannerConfig, ReferenceTube, Target};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
+use smart_default::SmartDefault;
 use std::time::Duration;
 
 /// Which condition decides ReferenceFeasible? (paper Sec. IV-A).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema, SmartDefault)]
 #[serde(rename_all = "snake_case")]
 pub enum FeasibilityCondition {
     /// Alg. 1: a collision-free Dubins path to some reference pose.
+    #[default]
     Dubins,
     /// The MPC's prediction converges to the reference (`prediction_converges`). Out of
     /// proper contact the prediction says nothing about the push (the model assumes the
@@ -24,10 +27,11 @@ pub enum FeasibilityCondition {
 }
 
 /// How ComputePlan! runs the planner.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema, SmartDefault)]
 #[serde(rename_all = "snake_case")]
 pub enum PlanningMode {
     /// On a worker thread; the action polls it (hardware: the tick never waits).
+    #[default]
     Background,
     /// Computed when the action starts and delivered on the next tick (simulation: a run
     /// is deterministic whatever the host's speed).
@@ -44,41 +48,54 @@ pub struct PushingTask {
 }
 
 /// Settings; each default is the authors' value where they give one (see
-/// `docs/ARCHITECTURE.md`). Every knob is defined once: the standoff and the pushing
-/// radius are the planner's (`planner.reposition.standoff`, `planner.radius`), used by
-/// the tree's moves and by Alg. 1 alike. Serde: any field may be left out (its default
-/// applies), unknown fields are refused; durations are seconds (`0.2`), a string with a
-/// unit (`"200 ms"`) or `{secs, nanos}` ([`push_mechanics::seconds`]).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// `docs/ARCHITECTURE.md`), written once, on its field; `docs/SETTINGS.md` lists every
+/// setting with its unit, default and range ([`settings_reference`](crate::settings_reference)).
+/// Every knob is defined once: the standoff and the pushing radius are the planner's
+/// (`planner.reposition.standoff`, `planner.radius`), used by the tree's moves and by
+/// Alg. 1 alike. Serde: any field may be left out (its default applies), unknown fields are
+/// refused; durations are seconds (`0.2`), a string with a unit (`"200 ms"`) or
+/// `{secs, nanos}` ([`push_mechanics::seconds`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema, SmartDefault)]
 #[serde(default, deny_unknown_fields)]
 pub struct CoordinatorConfig {
-    /// Tree period: 200 ms.
+    /// Tree period (the paper's 200 ms).
     #[serde(with = "push_mechanics::seconds")]
+    #[default(Duration::from_millis(200))]
+    #[schemars(with = "f64", range(max = 86400.0), extend("exclusiveMinimum" = 0.0, "unit" = "s"))]
     pub tick_period: Duration,
-    /// Control (MPC) period: 100 ms.
+    /// Control (MPC) period (the paper's 10 Hz).
     #[serde(with = "push_mechanics::seconds")]
+    #[default(Duration::from_millis(100))]
+    #[schemars(with = "f64", range(max = 86400.0), extend("exclusiveMinimum" = 0.0, "unit" = "s"))]
     pub control_period: Duration,
-    /// ObjectAtTarget?: the object's centre within 0.10 m of the target, and for a pose
-    /// target its heading within 0.2 rad.
+    /// ObjectAtTarget?: the object's centre within `distance` of the target, and for a
+    /// pose target its heading within `heading`.
+    #[default(PoseTolerance { distance: 0.10, heading: 0.2 })]
     pub target_tolerance: PoseTolerance,
     /// ObjectAtTarget? judges the mean of the last `target_window` object measurements
-    /// (the steps' poses): 5. One noisy sample under the tolerance is no success.
+    /// (the steps' poses): one noisy sample under the tolerance is no success.
+    #[default(5)]
+    #[schemars(range(min = 1, max = 1000))]
     pub target_window: usize,
-    /// …against the tolerance less this margin (m): 0.005, five standard deviations of the
-    /// mean of five motion-capture samples at σ = 2 mm, so that the true pose is within
-    /// the tolerance.
+    /// …against the tolerance less this margin, below `target_tolerance.distance`: by
+    /// default five standard deviations of the mean of five motion-capture samples at
+    /// σ = 2 mm, so that the true pose is within the tolerance.
+    #[default(0.005)]
+    #[schemars(range(min = 0.0), extend("unit" = "m"))]
     pub target_margin: f64,
-    /// ProperContact? rectangle: 0.025 m, 0.1 rad.
+    /// ProperContact? rectangle (the authors' 0.025 m, 0.1 rad).
     pub contact: ContactTolerance,
     /// ProperContact? judges the mean of the last `condition_window` measurements of the
     /// object in the robot's frame, and Alg. 1 the mean of the last `condition_window`
-    /// object measurements: 3. With 2 mm / 0.02 rad of noise on each pose, one
-    /// sample's relative heading is off by more than the 0.1 rad tolerance about once in
-    /// 2,500 (a lost contact every few pushes at 20 Hz); the mean of three, once in 10⁹.
+    /// object measurements. With 2 mm / 0.02 rad of noise on each pose, one sample's
+    /// relative heading is off by more than the 0.1 rad tolerance about once in 2,500 (a
+    /// lost contact every few pushes at 20 Hz); the mean of three, once in 10⁹.
+    #[default(3)]
+    #[schemars(range(min = 1, max = 1000))]
     pub condition_window: usize,
     /// Hysteresis on ProperContact?: a push starts only within `contact` (the side wholly
-    /// on the bumper), but once underway it goes on within this: 0.025 m, 0.15 rad and up
-    /// to 0.01 m of overhang past a bumper's end.
+    /// on the bumper), but once underway it goes on within this, between `contact` and
+    /// `contact_break`, tolerance by tolerance.
     ///
     /// The overhang: 1 cm of the 9 cm side, still a line contact. Off-centre pushes leave
     /// the side 4 mm from the bumper's end (`planner.lateral_contact`), less than two
@@ -88,169 +105,138 @@ pub struct CoordinatorConfig {
     /// relative headings has σ ≈ 0.04 rad, and 0.1 rad ended a push every few seconds
     /// (MuJoCo host: 9.8 contact losses per run at 0.1, 3.5 at 0.15, 3.4 at 0.2; nominal
     /// noise: 2.0 at all three).
+    #[default(ContactTolerance { along: 0.025, heading: 0.15, overhang: 0.01 })]
     pub contact_hold: ContactTolerance,
     /// When one measurement alone stops a push, at the control rate: the object in the
-    /// robot's frame off by more than noise can put it: 0.05 m along (twice
-    /// `contact`'s), 0.25 rad (`contact`'s 0.1 rad and five standard deviations of one
-    /// measurement's relative heading, 0.028 rad at 0.02 rad on each pose) and 0.015 m of
-    /// overhang (five standard deviations of one measurement's relative position, 2.8 mm at
-    /// 2 mm on each pose). A shove or a displacement then stops the robot at the next
-    /// control step, instead of the MPC chasing the object into it until the next tick's
-    /// ProperContact? (on the mean of `condition_window` measurements) ends the push; the
-    /// push resumes at the next step if the measurement was noise after all.
+    /// robot's frame off by more than noise can put it: twice `contact`'s distance along,
+    /// `contact`'s heading and five standard deviations of one measurement's relative
+    /// heading (0.028 rad at 0.02 rad on each pose), and five standard deviations of one
+    /// measurement's relative position in overhang (2.8 mm at 2 mm on each pose). A shove
+    /// or a displacement then stops the robot at the next control step, instead of the
+    /// MPC chasing the object into it until the next tick's ProperContact? (on the mean of
+    /// `condition_window` measurements) ends the push; the push resumes at the next step
+    /// if the measurement was noise after all.
+    #[default(ContactTolerance { along: 0.05, heading: 0.25, overhang: 0.015 })]
     pub contact_break: ContactTolerance,
-    /// A push is done when the object is this close to the action's last pose: 0.01 m,
-    /// 0.1 rad.
+    /// A push is done when the object is this close to the action's last pose.
+    #[default(PoseTolerance { distance: 0.01, heading: 0.1 })]
     pub push_done: PoseTolerance,
     /// Past the reference's end the MPC holds its final pose; after this much more the
-    /// push is done whatever the distance: 10 s.
+    /// push is done whatever the distance.
     #[serde(with = "push_mechanics::seconds")]
+    #[default(Duration::from_secs(10))]
+    #[schemars(with = "f64", range(min = 0.0, max = 86400.0), extend("unit" = "s"))]
     pub push_overrun: Duration,
-    /// AlignWithSide! is done within this of its goal: 0.02 m, 0.06 rad.
+    /// AlignWithSide! is done within this of its goal.
+    #[default(PoseTolerance { distance: 0.02, heading: 0.06 })]
     pub align_tolerance: PoseTolerance,
     /// When a repositioning move's waypoints count as reached.
     pub waypoints: WaypointTolerance,
-    /// Which feasibility condition ReferenceFeasible? uses: Alg. 1.
+    /// Which feasibility condition ReferenceFeasible? uses.
     pub feasibility: FeasibilityCondition,
-    /// Alg. 1 settings; by default with the on-reference tube (2 cm, 0.1 rad) before the
-    /// Dubins paths (a documented deviation: pure Alg. 1 failed 3 of 50 corridor runs
-    /// through false negatives near the walls).
+    /// Alg. 1 settings; by default with the on-reference tube before the Dubins paths (a
+    /// documented deviation: pure Alg. 1 failed 3 of 50 corridor runs through false
+    /// negatives near the walls).
+    #[default(FeasibilityConfig { tube: Some(ReferenceTube::default()), ..FeasibilityConfig::default() })]
     pub dubins: FeasibilityConfig,
-    /// The LTV-MPC's settings, every one of them ([`MpcSettings`]: horizon N 25 (2.5 s),
-    /// control horizon, weights, input and rate bounds, obstacle handling, solver limits);
-    /// its `sample_time` must be the planner's, on whose samples it tracks the reference.
+    /// The LTV-MPC's settings, every one of them ([`MpcSettings`]); its `sample_time`
+    /// must be the planner's, on whose samples it tracks the reference.
     pub mpc: MpcSettings,
     /// Metric of `prediction_converges`.
     pub convergence: ConvergenceMetric,
-    /// The MPC condition uses a prediction at most this old: 0.5 s.
+    /// The MPC condition uses a prediction at most this old.
     #[serde(with = "push_mechanics::seconds")]
+    #[default(Duration::from_millis(500))]
+    #[schemars(with = "f64", range(max = 86400.0), extend("exclusiveMinimum" = 0.0, "unit" = "s"))]
     pub max_prediction_age: Duration,
-    /// Pusher–object friction the models assume (the plant's may differ): 0.2.
+    /// Pusher–object friction the models assume (the plant's may differ).
+    #[default(0.2)]
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
     pub mu_contact: f64,
-    /// Poses older than this stop the robot: 0.5 s.
+    /// Poses older than this stop the robot.
     #[serde(with = "push_mechanics::seconds")]
+    #[default(Duration::from_millis(500))]
+    #[schemars(with = "f64", range(max = 86400.0), extend("exclusiveMinimum" = 0.0, "unit" = "s"))]
     pub max_pose_age: Duration,
-    /// Poses stamped later than `now` by more than this stop the robot: 50 ms (clock
-    /// offsets between the pose source and the coordinator must stay below it).
+    /// Poses stamped later than `now` by more than this stop the robot (clock offsets
+    /// between the pose source and the coordinator must stay below it).
     #[serde(with = "push_mechanics::seconds")]
+    #[default(Duration::from_millis(50))]
+    #[schemars(with = "f64", range(min = 0.0, max = 3600.0), extend("unit" = "s"))]
     pub max_pose_lead: Duration,
-    /// Predict poses that arrive late to the control instant (`true`): the robot through
-    /// the commands it was sent since their stamp, the object with it while pushed in
-    /// proper contact (held otherwise), so that the tree, the MPC and the contact tests act
-    /// on where things are, not where they were. A pose stamped `now` is used as it is.
+    /// Predict poses that arrive late to the control instant: the robot through the
+    /// commands it was sent since their stamp, the object with it while pushed in proper
+    /// contact (held otherwise), so that the tree, the MPC and the contact tests act on
+    /// where things are, not where they were. A pose stamped `now` is used as it is.
+    #[default(true)]
     pub latency_compensation: bool,
     /// A step whose `now` is more than this after the last one's is a clock jump: the
-    /// robot is stopped and the gap counts as one control period of pause: 1 s. A `now`
+    /// robot is stopped and the gap counts as one control period of pause. A `now`
     /// behind the newest one seen by at most this holds a stop until the clock passes it;
-    /// further behind, it is a reset and the task goes on from the new time.
+    /// further behind, it is a reset and the task goes on from the new time. At least the
+    /// tick and control periods.
     #[serde(with = "push_mechanics::seconds")]
+    #[default(Duration::from_secs(1))]
+    #[schemars(with = "f64", range(max = 86400.0), extend("exclusiveMinimum" = 0.0, "unit" = "s"))]
     pub max_clock_jump: Duration,
     /// Planner settings, with the standoff and the pushing radius.
     pub planner: PlannerConfig,
-    /// How the planner runs: on a thread.
+    /// How the planner runs.
     pub planning: PlanningMode,
-    /// Give up a repositioning move after this long: 30 s. With `recovery`, the side then
-    /// counts as unreachable and is replanned, as a side with no path to it is.
+    /// Give up a repositioning move after this long. With `recovery`, the side then counts
+    /// as unreachable and is replanned, as a side with no path to it is.
     #[serde(with = "push_mechanics::seconds")]
+    #[default(Duration::from_secs(30))]
+    #[schemars(with = "f64", range(max = 86400.0), extend("exclusiveMinimum" = 0.0, "unit" = "s"))]
     pub move_timeout: Duration,
-    /// Recovery: `true` (default) the shipped tree is `RecoveringTask`
+    /// Recovery: `true`, the shipped tree is `RecoveringTask`
     /// ([`recovery_tree`](crate::recovery_tree)), where a failed plan is retried (3 times,
     /// the tree's `RetryUntilSuccessful`; each attempt from the object's pose of that
     /// moment, with the RRT* guide's sampler reseeded: `planner.seed + failures`), then an
-    /// escape push is sought, and the leaves replan an unreachable side; `false` the
+    /// escape push is sought, and the leaves replan an unreachable side; `false`, the
     /// paper's Fig. 6 exactly (`PaperTask`, [`paper_tree`](crate::paper_tree)), where any
     /// failure ends the task.
+    #[default(true)]
     pub recovery: bool,
     /// A BehaviorTree.CPP v4 file to run instead of the shipped trees: its
     /// `main_tree_to_execute` (or its only tree), over the coordinator's leaves
     /// ([`tree_registry`](crate::tree_registry)), read as bt-core reads files (regular
     /// files only, bounded, with `<include>`s). Start from a copy of
     /// [`PUSHING_TREES`](crate::PUSHING_TREES). A bad tree is refused when the coordinator
-    /// is made, with a typed error naming the line and column. Default: none.
+    /// is made, with a typed error naming the line and column. Null: the shipped trees.
     pub tree_file: Option<std::path::PathBuf>,
     /// With `recovery`, how many times in a row a side the robot cannot reach is replanned
-    /// before the move fails: 3.
+    /// before the move fails.
+    #[default(3)]
+    #[schemars(range(min = 1, max = 100))]
     pub side_replans: u32,
     /// When every attempt has failed with no plan found, EscapePush! seeks a plan that
     /// starts with an escape push (a straight or turning push of a reachable side into
     /// more room, `Planner::escape_push`), at most this many times in a row before an
-    /// ordinary plan succeeds: 2. 0: fail the task once the attempts have failed.
+    /// ordinary plan succeeds. 0: fail the task once the attempts have failed.
+    #[default(2)]
+    #[schemars(range(max = 100))]
     pub escape_pushes: u32,
     /// ComputePlan! plans from an object at rest: it waits while the object's measured
-    /// speed (over the last second) is above this (m/s): 0.02, ten times what 2 mm of
+    /// speed (over the last second) is above this: by default ten times what 2 mm of
     /// motion-capture noise fakes…
+    #[default(0.02)]
+    #[schemars(extend("exclusiveMinimum" = 0.0, "unit" = "m/s"))]
     pub rest_speed: f64,
-    /// …but at most this long: 2 s (a box that keeps moving is planned from anyway).
+    /// …but at most this long (a box that keeps moving is planned from anyway).
     #[serde(with = "push_mechanics::seconds")]
+    #[default(Duration::from_secs(2))]
+    #[schemars(with = "f64", range(max = 86400.0), extend("exclusiveMinimum" = 0.0, "unit" = "s"))]
     pub rest_wait: Duration,
-    /// When a task that is not getting nearer its target ends with a verdict: after 120 s
-    /// without 5 cm of progress along its plans, or at a time limit.
+    /// When a task that is not getting nearer its target ends with a verdict: after a
+    /// stall without progress along its plans, or at a time limit.
     pub progress: crate::ProgressBound,
 }
 
-impl Default for CoordinatorConfig {
-    fn default() -> Self {
-        CoordinatorConfig {
-            tick_period: Duration::from_millis(200),
-            control_period: Duration::from_millis(100),
-            target_tolerance: PoseTolerance {
-                distance: 0.10,
-                heading: 0.2,
-            },
-            target_window: 5,
-            target_margin: 0.005,
-            contact: ContactTolerance::default(),
-            condition_window: 3,
-            contact_hold: ContactTolerance {
-                along: 0.025,
-                heading: 0.15,
-                overhang: 0.01,
-            },
-            contact_break: ContactTolerance {
-                along: 0.05,
-                heading: 0.25,
-                overhang: 0.015,
-            },
-            push_done: PoseTolerance {
-                distance: 0.01,
-                heading: 0.1,
-            },
-            push_overrun: Duration::from_secs(10),
-            align_tolerance: PoseTolerance {
-                distance: 0.02,
-                heading: 0.06,
-            },
-            waypoints: WaypointTolerance::default(),
-            feasibility: FeasibilityCondition::Dubins,
-            dubins: FeasibilityConfig {
-                tube: Some(ReferenceTube::default()),
-                ..FeasibilityConfig::default()
-            },
-            mpc: MpcSettings::default(),
-            convergence: ConvergenceMetric::default(),
-            max_prediction_age: Duration::from_millis(500),
-            mu_contact: 0.2,
-            max_pose_age: Duration::from_millis(500),
-            max_pose_lead: Duration::from_millis(50),
-            latency_compensation: true,
-            max_clock_jump: Duration::from_secs(1),
-            planner: PlannerConfig::default(),
-            planning: PlanningMode::Background,
-            move_timeout: Duration::from_secs(30),
-            recovery: true,
-            tree_file: None,
-            side_replans: 3,
-            escape_pushes: 2,
-            rest_speed: 0.02,
-            rest_wait: Duration::from_secs(2),
-            progress: crate::ProgressBound::default(),
-        }
-    }
-}
-
-impl CoordinatorConfig {
-    /// Checks every setting (the planner's with [`PlannerConfig::validate`]).
-    pub fn validate(&self) -> Result<(), Error> {
+impl Validate for CoordinatorConfig {
+    type Error = Error;
+    /// Every setting, the nested ones with their own [`Validate`] impls.
+    fn validate(&self) -> Result<(), Error> {
         let bad = |what: &str| Err(Error::Config(what.to_string()));
         let hour = Duration::from_secs(3600);
         for (d, what) in [
@@ -272,20 +258,20 @@ impl CoordinatorConfig {
         if self.max_clock_jump < self.tick_period.max(self.control_period) {
             return bad("max_clock_jump must be at least the tick and control periods");
         }
-        let c = self.convergence;
-        let usable = |v: f64| v.is_finite() && v >= 0.0;
-        if !usable(c.tolerance) || !usable(c.heading_weight) {
-            return bad("convergence tolerance and heading weight must be ≥ 0 and finite");
+        self.convergence
+            .validate()
+            .map_err(|e| Error::Config(e.to_string()))?;
+        for (t, what) in [
+            (self.target_tolerance, "target_tolerance"),
+            (self.push_done, "push_done"),
+            (self.align_tolerance, "align_tolerance"),
+        ] {
+            t.validate()
+                .map_err(|e| Error::Config(format!("{what}: {e}")))?;
         }
         for (v, what) in [
-            (self.target_tolerance.distance, "target_tolerance distance"),
-            (self.push_done.distance, "push_done distance"),
-            (self.push_done.heading, "push_done heading"),
-            (self.align_tolerance.distance, "align_tolerance distance"),
-            (self.align_tolerance.heading, "align_tolerance heading"),
             (self.mu_contact, "mu_contact"),
             (self.rest_speed, "rest_speed"),
-            (self.target_tolerance.heading, "target_tolerance heading"),
         ] {
             if !(v.is_finite() && v > 0.0) {
                 return bad(&format!("{what} must be positive and finite"));
@@ -310,16 +296,18 @@ impl CoordinatorConfig {
         if self.mpc.sample_time != self.planner.sample_time {
             return bad("mpc.sample_time must equal planner.sample_time (the reference's samples)");
         }
-        MpcConfig::builder()
-            .settings(self.mpc.clone())
-            .build()
+        self.mpc
+            .validate()
             .map_err(|e| Error::Config(format!("mpc: {e}")))?;
         self.waypoints.validate()?;
         self.progress.validate()?;
         self.planner.validate()?;
+        self.dubins.validate()?;
         Ok(())
     }
+}
 
+impl CoordinatorConfig {
     /// The contact tests' settings: the hold at least ProperContact?'s, the break at least
     /// the hold, tolerance by tolerance.
     fn validate_contact(&self) -> Result<(), Error> {
@@ -329,7 +317,7 @@ impl CoordinatorConfig {
             (self.contact_hold, "contact_hold"),
             (self.contact_break, "contact_break"),
         ] {
-            t.validated()
+            t.validate()
                 .map_err(|e| Error::Config(format!("{what}: {e}")))?;
         }
         if !(self.contact_hold.contains(&self.contact)

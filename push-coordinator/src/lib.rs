@@ -13,6 +13,7 @@ mod log;
 mod progress;
 mod safety;
 pub mod scenario;
+mod settings;
 mod sim;
 mod task_clock;
 #[cfg(feature = "tracing")]
@@ -28,8 +29,11 @@ pub use events::{CoordinatorEvent, ReplanReason};
 pub use leaves::names as leaf_names;
 pub use log::{RunLog, RunRecord};
 pub use progress::{BoundCause, ProgressBound, Recoveries};
+/// The settings types' one validation idiom (re-exported from push-mechanics).
+pub use push_mechanics::Validate;
 pub use safety::{PoseGuard, SafeRobot, SafetyCause};
 pub use scenario::{Episode, GridSpec, MismatchSpec, Scenario};
+pub use settings::{settings_reference, settings_schema};
 pub use sim::{Disturbance, SimConfig, SimHandles, SimWorld};
 pub use traits::{Localization, Obstacles, Robot, Stamped};
 pub use tree::{

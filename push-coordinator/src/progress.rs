@@ -2,7 +2,10 @@
 //! when it stalls or the task's time runs out, so that no task runs forever.
 
 use crate::events::CoordinatorEvent;
+use push_mechanics::Validate;
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
+use smart_default::SmartDefault;
 use std::time::Duration;
 
 /// When a task that is not getting nearer its target ends (task time).
@@ -16,47 +19,44 @@ use std::time::Duration;
 /// left out; durations as [`push_mechanics::seconds`] reads them.
 ///
 /// ```
-/// use push_coordinator::ProgressBound;
+/// use push_coordinator::{ProgressBound, Validate};
 /// use std::time::Duration;
 /// let b = ProgressBound::default();
 /// assert_eq!(b.stall, Some(Duration::from_secs(120)));
 /// assert!(b.validate().is_ok());
 /// assert!(ProgressBound { min_progress: -1.0, ..b }.validate().is_err());
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema, SmartDefault)]
 #[serde(default, deny_unknown_fields)]
 pub struct ProgressBound {
     /// The task fails when the distance to go has not shrunk by `min_progress` for this
-    /// long: 120 s, four times a repositioning move's timeout (a shove that costs a
-    /// realignment and 0.5 m of pushing again needs about 40 s). `None`: never.
+    /// long: by default four times a repositioning move's timeout (a shove that costs a
+    /// realignment and 0.5 m of pushing again needs about 40 s). Null: never.
     #[serde(with = "push_mechanics::seconds::option")]
+    #[default(Some(Duration::from_secs(120)))]
+    #[schemars(with = "Option<f64>", range(max = 1e7), extend("exclusiveMinimum" = 0.0, "unit" = "s"))]
     pub stall: Option<Duration>,
-    /// What counts as progress (m): 0.05, ten times the motion capture's noise.
+    /// What counts as progress: by default ten times the motion capture's noise.
+    #[default(0.05)]
+    #[schemars(range(max = 100.0), extend("exclusiveMinimum" = 0.0, "unit" = "m"))]
     pub min_progress: f64,
-    /// Setbacks that restart the stall's clock, at most: 3 (a task shoved back three times
+    /// Setbacks that restart the stall's clock, at most (a task shoved back that often
     /// still gets its full stall after each).
+    #[default(3)]
+    #[schemars(range(max = 1000))]
     pub max_setbacks: u32,
-    /// The task fails when its time reaches this: `None` (a scenario sets its
+    /// The task fails when its time reaches this; null: never (a scenario sets its
     /// `time_limit` here, so that every driver of it, the bridge included, honours it).
     #[serde(with = "push_mechanics::seconds::option")]
+    #[schemars(with = "Option<f64>", range(max = 1e7), extend("exclusiveMinimum" = 0.0, "unit" = "s"))]
     pub time_limit: Option<Duration>,
 }
 
-impl Default for ProgressBound {
-    fn default() -> Self {
-        ProgressBound {
-            stall: Some(Duration::from_secs(120)),
-            min_progress: 0.05,
-            max_setbacks: 3,
-            time_limit: None,
-        }
-    }
-}
-
-impl ProgressBound {
-    /// Checks the settings: durations positive and at most 10⁷ s (as a scenario's
-    /// `time_limit`), `min_progress` positive and at most 100 m.
-    pub fn validate(&self) -> Result<(), crate::Error> {
+impl Validate for ProgressBound {
+    type Error = crate::Error;
+    /// Durations positive and at most 10⁷ s (as a scenario's `time_limit`),
+    /// `min_progress` positive and at most 100 m.
+    fn validate(&self) -> Result<(), crate::Error> {
         let most = Duration::from_secs(10_000_000);
         for (d, what) in [(self.stall, "stall"), (self.time_limit, "time_limit")] {
             if d.is_some_and(|d| d.is_zero() || d > most) {

@@ -1,8 +1,11 @@
 //! Contact geometry: the ideal full-side contact pose and the paper's proper-contact test (Fig. 5).
 
 use crate::error::{non_negative, Error};
+use crate::settings::Validate;
 use crate::{normalize_angle, ObjectShape, Pose2, PusherGeometry};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
+use smart_default::SmartDefault;
 
 /// The object's pose in the robot frame when `side` lies flat and centred on the bumper.
 ///
@@ -68,38 +71,37 @@ pub fn object_pose_in_contact(
 /// How far off a contact may be and still count as proper: the one type for every
 /// contact tolerance (ProperContact?'s rectangle, its hold while a push is underway, the
 /// break that stops a push).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+///
+/// The default is the authors' test: 0.025 m, 0.1 rad, no overhang.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema, SmartDefault)]
 #[serde(deny_unknown_fields)]
 pub struct ContactTolerance {
-    /// Allowed distance error along the robot's x axis (m), for measurement noise.
+    /// Allowed distance error along the robot's x axis, for measurement noise.
+    #[default(0.025)]
+    #[schemars(range(min = 0.0), extend("unit" = "m"))]
     pub along: f64,
-    /// Allowed heading error (rad).
+    /// Allowed heading error.
+    #[default(0.1)]
+    #[schemars(range(min = 0.0), extend("unit" = "rad"))]
     pub heading: f64,
-    /// How far the side may overhang a bumper's end (m): none in the authors' test.
+    /// How far the side may overhang a bumper's end: none in the authors' test.
     #[serde(default)]
+    #[schemars(range(min = 0.0), extend("unit" = "m"))]
     pub overhang: f64,
 }
 
-impl Default for ContactTolerance {
-    /// The authors': 0.025 m and 0.1 rad, no overhang.
-    fn default() -> Self {
-        ContactTolerance {
-            along: 0.025,
-            heading: 0.1,
-            overhang: 0.0,
-        }
+impl Validate for ContactTolerance {
+    type Error = Error;
+    /// Every tolerance finite and not negative.
+    fn validate(&self) -> Result<(), Error> {
+        non_negative("contact tolerance along x", self.along)?;
+        non_negative("contact heading tolerance", self.heading)?;
+        non_negative("contact overhang tolerance", self.overhang)?;
+        Ok(())
     }
 }
 
 impl ContactTolerance {
-    /// Checks the tolerances are finite and not negative.
-    pub fn validated(self) -> Result<Self, Error> {
-        non_negative("contact tolerance along x", self.along)?;
-        non_negative("contact heading tolerance", self.heading)?;
-        non_negative("contact overhang tolerance", self.overhang)?;
-        Ok(self)
-    }
-
     /// Whether every tolerance is at least `other`'s: a looser test.
     pub fn contains(&self, other: &ContactTolerance) -> bool {
         self.along >= other.along

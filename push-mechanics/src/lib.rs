@@ -6,6 +6,8 @@ mod error;
 mod input_file;
 mod pose;
 pub mod seconds;
+pub mod settings;
+pub use settings::Validate;
 mod shape;
 
 pub use error::Error;

@@ -5,6 +5,7 @@
 //! parameters; measurement noise replaces the motion capture's.
 
 use crate::error::{at_most, non_negative, positive};
+use crate::settings::Validate;
 use crate::{Error, PlantParams, PoseNoise, QuasiStaticPlant, SplitMix64, StepOutcome, Unicycle};
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
@@ -19,7 +20,7 @@ pub const MAX_DELAY: f64 = 2.0;
 /// In a scenario file: `"mismatch": "paper"`, or the fields below.
 ///
 /// ```
-/// use push_mechanics::{ModelMismatch, PlantParams};
+/// use push_mechanics::{ModelMismatch, PlantParams, Validate};
 /// let paper = ModelMismatch::paper();
 /// let plant = paper.apply(PlantParams::default(), 0.0287)?;
 /// assert!((plant.mu_contact - 0.25).abs() < 1e-12);
@@ -135,42 +136,6 @@ impl ModelMismatch {
         .validated()
     }
 
-    /// Checks every field.
-    pub fn validated(self) -> Result<Self, Error> {
-        at_most(
-            "mismatch delay",
-            non_negative("mismatch delay", self.delay)?,
-            MAX_DELAY,
-        )?;
-        for (what, gain) in [
-            ("mismatch v_gain", self.v_gain),
-            ("mismatch omega_gain", self.omega_gain),
-            ("mismatch mu_contact_factor", self.mu_contact_factor),
-            ("mismatch mu_ground_factor", self.mu_ground_factor),
-            ("mismatch limit_surface_factor", self.limit_surface_factor),
-        ] {
-            at_most(what, positive(what, gain)?, 10.0)?;
-        }
-        at_most(
-            "mismatch wheel_slip",
-            non_negative("mismatch wheel_slip", self.wheel_slip)?,
-            0.3,
-        )?;
-        if let Some(n) = self.noise {
-            at_most(
-                "mismatch noise position",
-                non_negative("mismatch noise position", n.position)?,
-                1.0,
-            )?;
-            at_most(
-                "mismatch noise heading",
-                non_negative("mismatch noise heading", n.heading)?,
-                1.0,
-            )?;
-        }
-        Ok(self)
-    }
-
     /// The plant's parameters under this mismatch: frictions and limit surface scaled
     /// (`shape_c`: the shape's own limit-surface constant, used when the plant has none),
     /// the noise replaced when set.
@@ -284,6 +249,45 @@ impl Actuator {
             self.queue.pop_front();
         }
         self.executing
+    }
+}
+
+impl Validate for ModelMismatch {
+    type Error = Error;
+    /// Checks every field.
+    fn validate(&self) -> Result<(), Error> {
+        at_most(
+            "mismatch delay",
+            non_negative("mismatch delay", self.delay)?,
+            MAX_DELAY,
+        )?;
+        for (what, gain) in [
+            ("mismatch v_gain", self.v_gain),
+            ("mismatch omega_gain", self.omega_gain),
+            ("mismatch mu_contact_factor", self.mu_contact_factor),
+            ("mismatch mu_ground_factor", self.mu_ground_factor),
+            ("mismatch limit_surface_factor", self.limit_surface_factor),
+        ] {
+            at_most(what, positive(what, gain)?, 10.0)?;
+        }
+        at_most(
+            "mismatch wheel_slip",
+            non_negative("mismatch wheel_slip", self.wheel_slip)?,
+            0.3,
+        )?;
+        if let Some(n) = self.noise {
+            at_most(
+                "mismatch noise position",
+                non_negative("mismatch noise position", n.position)?,
+                1.0,
+            )?;
+            at_most(
+                "mismatch noise heading",
+                non_negative("mismatch noise heading", n.heading)?,
+                1.0,
+            )?;
+        }
+        Ok(())
     }
 }
 

@@ -4,6 +4,7 @@ use crate::collide::{manifold, overlap, penetration, place, Manifold};
 use crate::error::{at_most, finite, non_negative, positive, Error};
 use crate::pose::arc_chord;
 use crate::rng::SplitMix64;
+use crate::settings::Validate;
 use crate::shape::convex_ccw;
 use crate::{normalize_angle, ObjectShape, Pose2, PusherGeometry, Unicycle};
 use nalgebra::{Vector2, Vector3};
@@ -73,51 +74,6 @@ impl Default for PlantParams {
             noise: PoseNoise::default(),
             seed: 0,
         }
-    }
-}
-
-impl PlantParams {
-    /// Checks every parameter.
-    pub fn validated(self) -> Result<Self, Error> {
-        // Bounds far past physical values, so that nothing derived from them overflows.
-        at_most(
-            "plant mu_contact",
-            non_negative("plant mu_contact", self.mu_contact)?,
-            1e3,
-        )?;
-        at_most(
-            "plant mu_ground",
-            positive("plant mu_ground", self.mu_ground)?,
-            1e3,
-        )?;
-        at_most(
-            "object mass",
-            positive("object mass", self.object_mass)?,
-            1e6,
-        )?;
-        if let Some(c) = self.limit_surface_c {
-            at_most(
-                "plant limit-surface constant",
-                positive("plant limit-surface constant", c)?,
-                1e6,
-            )?;
-        }
-        at_most(
-            "max substep",
-            positive("max substep", self.max_substep)?,
-            1.0,
-        )?;
-        at_most(
-            "position noise",
-            non_negative("position noise", self.noise.position)?,
-            1.0,
-        )?;
-        at_most(
-            "heading noise",
-            non_negative("heading noise", self.noise.heading)?,
-            1.0,
-        )?;
-        Ok(self)
     }
 }
 
@@ -795,4 +751,50 @@ fn aabb(points: &[Vector2<f64>]) -> [f64; 4] {
         .fold([f64::MAX, f64::MAX, f64::MIN, f64::MIN], |a, p| {
             [a[0].min(p.x), a[1].min(p.y), a[2].max(p.x), a[3].max(p.y)]
         })
+}
+
+impl Validate for PlantParams {
+    type Error = Error;
+    /// Checks every parameter.
+    fn validate(&self) -> Result<(), Error> {
+        // Bounds far past physical values, so that nothing derived from them overflows.
+        at_most(
+            "plant mu_contact",
+            non_negative("plant mu_contact", self.mu_contact)?,
+            1e3,
+        )?;
+        at_most(
+            "plant mu_ground",
+            positive("plant mu_ground", self.mu_ground)?,
+            1e3,
+        )?;
+        at_most(
+            "object mass",
+            positive("object mass", self.object_mass)?,
+            1e6,
+        )?;
+        if let Some(c) = self.limit_surface_c {
+            at_most(
+                "plant limit-surface constant",
+                positive("plant limit-surface constant", c)?,
+                1e6,
+            )?;
+        }
+        at_most(
+            "max substep",
+            positive("max substep", self.max_substep)?,
+            1.0,
+        )?;
+        at_most(
+            "position noise",
+            non_negative("position noise", self.noise.position)?,
+            1.0,
+        )?;
+        at_most(
+            "heading noise",
+            non_negative("heading noise", self.noise.heading)?,
+            1.0,
+        )?;
+        Ok(())
+    }
 }

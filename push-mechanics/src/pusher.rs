@@ -1,6 +1,7 @@
 //! The pushing robot: bumper, footprint and velocity limits.
 
 use crate::error::{positive, Error};
+use crate::settings::Validate;
 use crate::shape::convex_ccw;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
@@ -27,15 +28,6 @@ impl VelocityLimits {
         accel_max: 1.0,
         alpha_max: 5.0,
     };
-
-    /// Checks every limit is positive and finite.
-    pub fn validated(self) -> Result<Self, Error> {
-        positive("v_max", self.v_max)?;
-        positive("omega_max", self.omega_max)?;
-        positive("accel_max", self.accel_max)?;
-        positive("alpha_max", self.alpha_max)?;
-        Ok(self)
-    }
 }
 
 /// A robot with a flat front bumper, in its own frame: origin at the axle centre, x forward,
@@ -190,5 +182,17 @@ impl PusherGeometry {
     /// bumper (m).
     pub fn contact_distance(&self, side: &crate::Side) -> f64 {
         self.bumper_x + side.offset
+    }
+}
+
+impl Validate for VelocityLimits {
+    type Error = Error;
+    /// Checks every limit is positive and finite.
+    fn validate(&self) -> Result<(), Error> {
+        positive("v_max", self.v_max)?;
+        positive("omega_max", self.omega_max)?;
+        positive("accel_max", self.accel_max)?;
+        positive("alpha_max", self.alpha_max)?;
+        Ok(())
     }
 }

@@ -2,7 +2,9 @@
 //! push's end, an alignment, a repositioning move's arrival).
 
 use crate::error::non_negative;
+use crate::settings::Validate;
 use crate::{normalize_angle, Error, Pose2};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// A distance and a heading within which two poses count as the same (SI units).
@@ -16,12 +18,14 @@ use serde::{Deserialize, Serialize};
 /// assert!(!within.holds(Pose2::new(1.02, 0.0, 3.1).unwrap(), goal));
 /// assert!(PoseTolerance::new(f64::NAN, 0.1).is_err());
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PoseTolerance {
-    /// Between the positions (m).
+    /// Between the positions.
+    #[schemars(range(min = 0.0), extend("unit" = "m"))]
     pub distance: f64,
-    /// Between the headings (rad).
+    /// Between the headings.
+    #[schemars(range(min = 0.0), extend("unit" = "rad"))]
     pub heading: f64,
 }
 
@@ -31,16 +35,19 @@ impl PoseTolerance {
         PoseTolerance { distance, heading }.validated()
     }
 
-    /// Checks both are finite and not negative.
-    pub fn validated(self) -> Result<Self, Error> {
-        non_negative("pose tolerance distance", self.distance)?;
-        non_negative("pose tolerance heading", self.heading)?;
-        Ok(self)
-    }
-
     /// Whether `pose` is within this tolerance of `goal` (both in one frame).
     pub fn holds(&self, pose: Pose2, goal: Pose2) -> bool {
         pose.distance(goal) <= self.distance
             && normalize_angle(pose.theta - goal.theta).abs() <= self.heading
+    }
+}
+
+impl Validate for PoseTolerance {
+    type Error = Error;
+    /// Both finite and not negative.
+    fn validate(&self) -> Result<(), Error> {
+        non_negative("pose tolerance distance", self.distance)?;
+        non_negative("pose tolerance heading", self.heading)?;
+        Ok(())
     }
 }

@@ -1,8 +1,11 @@
 //! The MPC's settings, as a validated builder.
 
 use crate::Error;
+use push_mechanics::Validate;
 use push_mechanics::{MotionCone, ObjectShape, PusherGeometry, SideContact, StickingModel};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
+use smart_default::SmartDefault;
 
 /// A circle of a footprint, in the robot frame (m): obstacle constraints keep its centre at
 /// least `radius` (plus the margin) from every obstacle.
@@ -78,15 +81,11 @@ impl MpcConfig {
     }
 }
 
-/// Builds an [`MpcConfig`]. Defaults: the paper's task (9 cm box pushed on side 2 by a
-/// Turtlebot3 Burger, μ_c = 0.2), N = 25, T = 0.1 s, Q = diag(200, 200, 2),
-/// R = diag(1, 0.05), terminal 5·Q, 0 ≤ v ≤ v_max and |ω| ≤ ω_max of the pushing robot
-/// (the Burger's 0.22 m/s and 2.84 rad/s), no rate bounds,
-/// footprints: the object's circumcircle and one circle round the robot, 1 cm margin,
-/// obstacles considered within 0.3 m, slack weight 1e4, at most 50 interior-point
-/// iterations, **no wall-clock deadline** (a solve is a function of its inputs alone: the
-/// same on a loaded machine as on an idle one), at most 3 consecutive missed solves bridged
-/// by the previous solution (see [`LtvMpc::solve`](crate::LtvMpc::solve)).
+/// Builds an [`MpcConfig`]. It starts from the paper's task (9 cm box pushed on side 2 by a
+/// Turtlebot3 Burger, μ_c = 0.2) and [`MpcSettings`]' defaults (`docs/SETTINGS.md` lists
+/// them, under `mpc.`); the footprints are the object's circumcircle and one circle round
+/// the robot. There is **no wall-clock deadline** unless one is set: a solve is a function
+/// of its inputs alone, the same on a loaded machine as on an idle one.
 ///
 /// ```
 /// use push_mpc::MpcConfig;
@@ -104,66 +103,139 @@ pub struct MpcConfigBuilder {
 
 /// The MPC's numbers, as a file holds them (serde: missing fields take their defaults,
 /// unknown ones are refused); the model, cone and footprints come from the contact model
-/// given to [`MpcConfigBuilder::pushing`]. Defaults and meaning per field are those of the
-/// builder's methods.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// given to [`MpcConfigBuilder::pushing`]. The builder's methods set them one by one.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema, SmartDefault)]
 #[serde(default, deny_unknown_fields)]
 pub struct MpcSettings {
-    /// Horizon N: 25.
+    /// Horizon N, in steps of `sample_time` (the paper's Table I: 25, 50, 75).
+    #[default(25)]
+    #[schemars(range(min = 1, max = 1000))]
     pub horizon: usize,
     /// Control horizon Nc, 1 ≤ Nc ≤ N: the inputs of steps Nc … N − 1 are held at the
     /// input of step Nc − 1 (move blocking: the prediction runs N steps, the optimiser
-    /// chooses Nc inputs); none: all N inputs free (the default).
+    /// chooses Nc inputs); null: all N inputs free.
+    #[schemars(range(min = 1, max = 1000))]
     pub control_horizon: Option<usize>,
-    /// Sample time T (s): 0.1.
+    /// Sample time T.
+    #[default(0.1)]
+    #[schemars(range(max = 10.0), extend("exclusiveMinimum" = 0.0, "unit" = "s"))]
     pub sample_time: f64,
-    /// Stage weights on (x, y, θ) errors: 200, 200, 2.
+    /// Stage weights on the (x, y, θ) errors.
+    #[default([200.0, 200.0, 2.0])]
+    #[schemars(inner(range(min = 0.0, max = 1e12)))]
     pub q: [f64; 3],
-    /// Weights on (v, ω) deviations: 1, 0.05.
+    /// Weights on the (v, ω) deviations from the reference.
+    #[default([1.0, 0.05])]
+    #[schemars(inner(range(max = 1e12)), extend("exclusiveMinimum" = 0.0))]
     pub r: [f64; 2],
-    /// Terminal weights: 1000, 1000, 10.
+    /// Terminal weights on the last predicted state's error.
+    #[default([1000.0, 1000.0, 10.0])]
+    #[schemars(inner(range(min = 0.0, max = 1e12)))]
     pub terminal: [f64; 3],
-    /// Largest forward speed (m/s): none, the pushing robot's (the Burger's 0.22); never
-    /// more than the robot's.
+    /// Largest forward speed; null: the pushing robot's (the Burger's 0.22); never more
+    /// than the robot's.
+    #[schemars(range(max = 1e3), extend("exclusiveMinimum" = 0.0, "unit" = "m/s"))]
     pub v_max: Option<f64>,
-    /// Largest turn rate (rad/s): none, the pushing robot's (the Burger's 2.84); never
-    /// more than the robot's.
+    /// Largest turn rate; null: the pushing robot's (the Burger's 2.84); never more than
+    /// the robot's.
+    #[schemars(range(max = 1e3), extend("exclusiveMinimum" = 0.0, "unit" = "rad/s"))]
     pub omega_max: Option<f64>,
-    /// Rate bounds on (v, ω) per step: none.
+    /// Bounds on the change of (v, ω) between consecutive steps (m/s, rad/s per step);
+    /// null: none.
+    #[schemars(inner(range(max = 1e12)), extend("exclusiveMinimum" = 0.0))]
     pub rate: Option<[f64; 2]>,
-    /// Obstacle clearance margin (m): 0.01.
+    /// Obstacle clearance margin.
+    #[default(0.01)]
+    #[schemars(range(min = 0.0, max = 1e12), extend("unit" = "m"))]
     pub obstacle_margin: f64,
-    /// Obstacles nearer than this constrain a step (m): 0.3.
+    /// Obstacles nearer than this constrain a step.
+    #[default(0.3)]
+    #[schemars(range(max = 1e12), extend("exclusiveMinimum" = 0.0, "unit" = "m"))]
     pub activation_distance: f64,
-    /// Exact-penalty weight of the obstacle slacks: 1e4.
+    /// Exact-penalty weight of the obstacle slacks.
+    #[default(1e4)]
+    #[schemars(range(max = 1e12), extend("exclusiveMinimum" = 0.0))]
     pub slack_weight: f64,
-    /// Interior-point iterations per solve: 50.
+    /// Interior-point iterations per solve: the only solver limit in simulation.
+    #[default(50)]
+    #[schemars(range(min = 1, max = 10000))]
     pub max_iter: u32,
-    /// Wall-clock deadline per solve (s), hardware only: none.
+    /// Wall-clock deadline per solve, **for hardware only**; null: none. With a deadline,
+    /// a solve's result depends on the machine's load.
+    #[schemars(range(max = 3600.0), extend("exclusiveMinimum" = 0.0, "unit" = "s"))]
     pub deadline: Option<f64>,
-    /// Consecutive misses bridged by the shifted previous solution: 3.
+    /// Consecutive missed solves (iteration limit, deadline, numerical failure) bridged by
+    /// the shifted previous solution before `solve` fails; 0 turns the bridging off.
+    #[default(3)]
+    #[schemars(range(max = 100))]
     pub max_misses: u32,
 }
 
-impl Default for MpcSettings {
-    fn default() -> Self {
-        MpcSettings {
-            horizon: 25,
-            control_horizon: None,
-            sample_time: 0.1,
-            q: [200.0, 200.0, 2.0],
-            r: [1.0, 0.05],
-            terminal: [1000.0, 1000.0, 10.0],
-            v_max: None,
-            omega_max: None,
-            rate: None,
-            obstacle_margin: 0.01,
-            activation_distance: 0.3,
-            slack_weight: 1e4,
-            max_iter: 50,
-            deadline: None,
-            max_misses: 3,
+impl Validate for MpcSettings {
+    type Error = Error;
+    fn validate(&self) -> Result<(), Error> {
+        let c = self;
+        let bad = |field: &'static str, problem: &str| Error::Config {
+            field,
+            problem: problem.to_string(),
+        };
+        if c.horizon == 0 {
+            return Err(bad("horizon", "must be at least 1"));
         }
+        if c.horizon > 1000 {
+            return Err(bad("horizon", "must be at most 1000"));
+        }
+        if c.control_horizon
+            .is_some_and(|nc| nc == 0 || nc > c.horizon)
+        {
+            return Err(bad("control_horizon", "must be in 1..=horizon"));
+        }
+        // Bounds far past useful values, so that no QP coefficient overflows.
+        let positive = |v: f64| v.is_finite() && v > 0.0 && v <= 1e12;
+        let non_negative = |v: f64| (0.0..=1e12).contains(&v);
+        if !positive(c.sample_time) || c.sample_time > 10.0 {
+            return Err(bad("sample_time", "must be positive, at most 10 s"));
+        }
+        if !c.q.iter().chain(&c.terminal).all(|&w| non_negative(w)) {
+            return Err(bad(
+                "weights",
+                "state weights must be finite and not negative",
+            ));
+        }
+        if !c.r.iter().all(|&w| positive(w)) {
+            return Err(bad("weights", "input weights must be positive and finite"));
+        }
+        let bound = |v: Option<f64>| v.is_none_or(|v| positive(v) && v <= 1e3);
+        if !bound(c.v_max) || !bound(c.omega_max) {
+            return Err(bad(
+                "input_bounds",
+                "v_max and omega_max must be in (0, 1000]",
+            ));
+        }
+        if let Some(r) = c.rate {
+            if !r.iter().all(|&w| positive(w)) {
+                return Err(bad("rate_bounds", "must be positive"));
+            }
+        }
+        if !non_negative(c.obstacle_margin)
+            || !positive(c.activation_distance)
+            || !positive(c.slack_weight)
+        {
+            return Err(bad(
+                "obstacles",
+                "margin ≥ 0, activation distance and slack weight > 0",
+            ));
+        }
+        if c.max_iter == 0 || c.max_iter > 10_000 {
+            return Err(bad("max_iterations", "must be in 1..=10000"));
+        }
+        if c.deadline.is_some_and(|d| !positive(d) || d > 3600.0) {
+            return Err(bad("deadline", "must be positive, at most an hour"));
+        }
+        if c.max_misses > 100 {
+            return Err(bad("max_consecutive_misses", "must be at most 100"));
+        }
+        Ok(())
     }
 }
 
@@ -262,7 +334,7 @@ impl MpcConfigBuilder {
         self.config.slack_weight = slack_weight;
         self
     }
-    /// Interior-point iterations per solve (≥ 1; default 50). The only solver limit in
+    /// Interior-point iterations per solve (≥ 1). The only solver limit in
     /// simulation.
     pub fn max_iterations(mut self, max_iter: u32) -> Self {
         self.config.max_iter = max_iter;
@@ -276,76 +348,22 @@ impl MpcConfigBuilder {
         self
     }
     /// How many consecutive missed solves (iteration limit, deadline, numerical failure)
-    /// the previous solution, shifted in time, may bridge before `solve` fails (default 3;
-    /// 0 turns the bridging off).
+    /// the previous solution, shifted in time, may bridge before `solve` fails (0 turns
+    /// the bridging off).
     pub fn max_consecutive_misses(mut self, k: u32) -> Self {
         self.config.max_misses = k;
         self
     }
 
-    /// Checks everything and derives the model, cone and footprints.
+    /// Checks everything ([`MpcSettings::validate`]) and derives the model, cone and
+    /// footprints.
     pub fn build(self) -> Result<MpcConfig, Error> {
+        self.config.validate()?;
         let c = self.config;
         let bad = |field: &'static str, problem: &str| Error::Config {
             field,
             problem: problem.to_string(),
         };
-        if c.horizon == 0 {
-            return Err(bad("horizon", "must be at least 1"));
-        }
-        if c.horizon > 1000 {
-            return Err(bad("horizon", "must be at most 1000"));
-        }
-        if c.control_horizon
-            .is_some_and(|nc| nc == 0 || nc > c.horizon)
-        {
-            return Err(bad("control_horizon", "must be in 1..=horizon"));
-        }
-        // Bounds far past useful values, so that no QP coefficient overflows.
-        let positive = |v: f64| v.is_finite() && v > 0.0 && v <= 1e12;
-        let non_negative = |v: f64| (0.0..=1e12).contains(&v);
-        if !positive(c.sample_time) || c.sample_time > 10.0 {
-            return Err(bad("sample_time", "must be positive, at most 10 s"));
-        }
-        if !c.q.iter().chain(&c.terminal).all(|&w| non_negative(w)) {
-            return Err(bad(
-                "weights",
-                "state weights must be finite and not negative",
-            ));
-        }
-        if !c.r.iter().all(|&w| positive(w)) {
-            return Err(bad("weights", "input weights must be positive and finite"));
-        }
-        let bound = |v: Option<f64>| v.is_none_or(|v| positive(v) && v <= 1e3);
-        if !bound(c.v_max) || !bound(c.omega_max) {
-            return Err(bad(
-                "input_bounds",
-                "v_max and omega_max must be in (0, 1000]",
-            ));
-        }
-        if let Some(r) = c.rate {
-            if !r.iter().all(|&w| positive(w)) {
-                return Err(bad("rate_bounds", "must be positive"));
-            }
-        }
-        if !non_negative(c.obstacle_margin)
-            || !positive(c.activation_distance)
-            || !positive(c.slack_weight)
-        {
-            return Err(bad(
-                "obstacles",
-                "margin ≥ 0, activation distance and slack weight > 0",
-            ));
-        }
-        if c.max_iter == 0 || c.max_iter > 10_000 {
-            return Err(bad("max_iterations", "must be in 1..=10000"));
-        }
-        if c.deadline.is_some_and(|d| !positive(d) || d > 3600.0) {
-            return Err(bad("deadline", "must be positive, at most an hour"));
-        }
-        if c.max_misses > 100 {
-            return Err(bad("max_consecutive_misses", "must be at most 100"));
-        }
         let Some(contact) = self.pushing else {
             return Err(bad("pushing", "no side contact given"));
         };

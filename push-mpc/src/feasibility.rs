@@ -1,24 +1,36 @@
 //! The paper's second feasibility condition: does the MPC's prediction converge to the reference?
 
 use push_mechanics::{normalize_angle, Pose2};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
+use smart_default::SmartDefault;
 
 /// How far a pose is from a reference: `min over samples of ‖Δp‖ + heading_weight·|Δθ|`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema, SmartDefault)]
 pub struct ConvergenceMetric {
     /// Metres counted per radian of heading error.
+    #[default(0.05)]
+    #[schemars(range(min = 0.0), extend("unit" = "m/rad"))]
     pub heading_weight: f64,
-    /// Distances at or below this count as "on the reference" (m): a prediction that starts
+    /// Distances at or below this count as "on the reference": a prediction that starts
     /// and ends on it converges, though its final distance need not be smaller than noise.
+    #[default(0.01)]
+    #[schemars(range(min = 0.0), extend("unit" = "m"))]
     pub tolerance: f64,
 }
 
-impl Default for ConvergenceMetric {
-    /// 0.05 m per rad, 1 cm tolerance.
-    fn default() -> Self {
-        ConvergenceMetric {
-            heading_weight: 0.05,
-            tolerance: 0.01,
+impl push_mechanics::Validate for ConvergenceMetric {
+    type Error = crate::Error;
+    /// Both finite and not negative.
+    fn validate(&self) -> Result<(), crate::Error> {
+        let usable = |v: f64| v.is_finite() && v >= 0.0;
+        if usable(self.tolerance) && usable(self.heading_weight) {
+            Ok(())
+        } else {
+            Err(crate::Error::Config {
+                field: "convergence",
+                problem: "tolerance and heading weight must be ≥ 0 and finite".into(),
+            })
         }
     }
 }

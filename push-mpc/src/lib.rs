@@ -13,4 +13,6 @@ pub use config::{FootprintCircle, MpcConfig, MpcConfigBuilder, MpcSettings};
 pub use error::Error;
 pub use feasibility::{prediction_converges, ConvergenceMetric};
 pub use ltv::{LtvMpc, MpcSolution, SolveStatus};
+/// The settings types' one validation idiom (re-exported from push-mechanics).
+pub use push_mechanics::Validate;
 pub use robot::{PoseController, WaypointTolerance, TURN_IN_PLACE_BEYOND};

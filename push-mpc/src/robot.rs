@@ -1,9 +1,10 @@
 //! Driving the robot alone to a pose (repositioning), with a closed-form controller.
 
 use crate::Error;
-use push_mechanics::{normalize_angle, Pose2, PoseTolerance, Unicycle, VelocityLimits};
-
+use push_mechanics::{normalize_angle, Pose2, PoseTolerance, Unicycle, Validate, VelocityLimits};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
+use smart_default::SmartDefault;
 
 /// Closer than this to the goal position (m), only the heading is steered.
 const NEAR: f64 = 0.03;
@@ -19,32 +20,23 @@ pub const TURN_IN_PLACE_BEYOND: f64 = 0.15;
 pub const LEG_LOOKAHEAD: f64 = 0.15;
 
 /// When a waypoint of a repositioning move counts as reached.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema, SmartDefault)]
 #[serde(default, deny_unknown_fields)]
 pub struct WaypointTolerance {
-    /// An intermediate waypoint: within this distance (m), any heading: 0.04.
+    /// An intermediate waypoint: within this distance, any heading.
+    #[default(0.04)]
+    #[schemars(range(min = 0.0), extend("unit" = "m"))]
     pub pass: f64,
-    /// The last waypoint: within 0.01 m and 0.04 rad (a corner: within `arrive.distance`
-    /// along its heading).
+    /// The last waypoint (a corner: within `arrive.distance` along its heading).
+    #[default(PoseTolerance { distance: 0.01, heading: 0.04 })]
     pub arrive: PoseTolerance,
 }
 
-impl Default for WaypointTolerance {
-    fn default() -> Self {
-        WaypointTolerance {
-            pass: 0.04,
-            arrive: PoseTolerance {
-                distance: 0.01,
-                heading: 0.04,
-            },
-        }
-    }
-}
-
-impl WaypointTolerance {
-    /// Checks the tolerances are finite and not negative.
-    pub fn validate(&self) -> Result<(), Error> {
-        if self.pass.is_finite() && self.pass >= 0.0 && self.arrive.validated().is_ok() {
+impl Validate for WaypointTolerance {
+    type Error = Error;
+    /// The tolerances finite and not negative.
+    fn validate(&self) -> Result<(), Error> {
+        if self.pass.is_finite() && self.pass >= 0.0 && self.arrive.validate().is_ok() {
             Ok(())
         } else {
             Err(Error::Config {

@@ -1,28 +1,24 @@
 //! The paper's Alg. 1: is the current reference still reachable by a collision-free Dubins path?
 
 use crate::{CollisionWorld, DubinsPath, Error, Footprint};
-use push_mechanics::{normalize_angle, Pose2, ReferenceTrajectory, SideContact};
+use push_mechanics::{normalize_angle, Pose2, ReferenceTrajectory, SideContact, Validate};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
+use smart_default::SmartDefault;
 
 /// How paths are checked: a pose every `step` metres of arc length; with
 /// `guaranteed_gap`, each checked pose must also keep `step·(1 + r/ρ)/2` from obstacles
 /// (r: the footprint's radius), so nothing between two checked poses can touch one.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+///
+/// The default is the authors': every 0.1 m, no inflation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema, SmartDefault)]
 pub struct Sampling {
-    /// Arc length between checked poses (m).
+    /// Arc length between checked poses.
+    #[default(0.1)]
+    #[schemars(range(min = 1e-4), extend("unit" = "m"))]
     pub step: f64,
     /// Make the check conservative between samples.
     pub guaranteed_gap: bool,
-}
-
-impl Default for Sampling {
-    /// The authors': every 0.1 m, no inflation.
-    fn default() -> Self {
-        Sampling {
-            step: 0.1,
-            guaranteed_gap: false,
-        }
-    }
 }
 
 impl Sampling {
@@ -88,52 +84,77 @@ pub const MAX_PATH_CHECKS: usize = 1_000_000;
 /// sample (its ideal pushing state against the sample's) is on the reference, feasible
 /// without a Dubins path. Pure Alg. 1 needs a full Dubins loop to rejoin a pose a
 /// millimetre to the side, which near walls collides: the paper's false negatives.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema, SmartDefault)]
 #[serde(deny_unknown_fields)]
 pub struct ReferenceTube {
-    /// Position tolerance (m): 0.02, the motion-capture noise's order.
+    /// Position tolerance: the motion-capture noise's order.
+    #[default(0.02)]
+    #[schemars(range(min = 0.0), extend("unit" = "m"))]
     pub distance: f64,
-    /// Heading tolerance (rad): 0.1.
+    /// Heading tolerance.
+    #[default(0.1)]
+    #[schemars(range(min = 0.0), extend("unit" = "rad"))]
     pub heading: f64,
-}
-
-impl Default for ReferenceTube {
-    fn default() -> Self {
-        ReferenceTube {
-            distance: 0.02,
-            heading: 0.1,
-        }
-    }
 }
 
 /// Alg. 1's settings (the turning radius is the planner's, given to
 /// [`FeasibilityChecker::new`], so the two cannot differ).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema, SmartDefault)]
 #[serde(default, deny_unknown_fields)]
 pub struct FeasibilityConfig {
-    /// How each candidate path is checked: every 0.1 m, no inflation (the authors').
+    /// How each candidate path is checked (the authors': every 0.1 m, no inflation).
     pub sampling: Sampling,
-    /// Candidates start this far (m, along the reference) ahead of the nearest sample: a
-    /// pose right beside the object needs a full Dubins loop, one a little ahead only an
-    /// S-curve. Changes the order of examination, never the verdict: 0.25.
+    /// Candidates start this far (along the reference) ahead of the nearest sample: a pose
+    /// right beside the object needs a full Dubins loop, one a little ahead only an
+    /// S-curve. Changes the order of examination, never the verdict.
+    #[default(0.25)]
+    #[schemars(range(min = 0.0, max = 1e4), extend("unit" = "m"))]
     pub lookahead: f64,
-    /// The on-reference tube tested before the Dubins paths (`None`: the paper's Alg. 1
-    /// alone, the default).
+    /// The on-reference tube tested before the Dubins paths (null: the paper's Alg. 1
+    /// alone).
     pub tube: Option<ReferenceTube>,
-    /// Clearance (m) every checked pose of a candidate path must keep from obstacles and
-    /// the map's edge: 0, the authors' (touching is free). The knob that trades Alg. 1's
-    /// false negatives against its false positives (`table1`'s curves sweep it).
+    /// Clearance every checked pose of a candidate path must keep from obstacles and the
+    /// map's edge (0, the authors': touching is free). The knob that trades Alg. 1's false
+    /// negatives against its false positives (`table1`'s curves sweep it).
+    #[schemars(range(min = 0.0, max = 1.0), extend("unit" = "m"))]
     pub clearance: f64,
 }
 
-impl Default for FeasibilityConfig {
-    fn default() -> Self {
-        FeasibilityConfig {
-            sampling: Sampling::default(),
-            lookahead: 0.25,
-            tube: None,
-            clearance: 0.0,
+impl Validate for FeasibilityConfig {
+    type Error = Error;
+    fn validate(&self) -> Result<(), Error> {
+        let config = self;
+        if !(config.lookahead.is_finite() && config.lookahead >= 0.0 && config.lookahead <= 1e4) {
+            return Err(Error::BadStep {
+                what: "lookahead",
+                value: config.lookahead,
+            });
         }
+        if !(config.sampling.step.is_finite() && config.sampling.step >= 1e-4) {
+            return Err(Error::BadStep {
+                what: "sampling step",
+                value: config.sampling.step,
+            });
+        }
+        if !(config.clearance.is_finite() && (0.0..=1.0).contains(&config.clearance)) {
+            return Err(Error::BadStep {
+                what: "clearance",
+                value: config.clearance,
+            });
+        }
+        if let Some(t) = config.tube {
+            if !(t.distance.is_finite()
+                && t.distance >= 0.0
+                && t.heading.is_finite()
+                && t.heading >= 0.0)
+            {
+                return Err(Error::BadStep {
+                    what: "reference tube",
+                    value: t.distance,
+                });
+            }
+        }
+        Ok(())
     }
 }
 
@@ -231,36 +252,7 @@ impl FeasibilityChecker {
                 min_radius: contact.min_radius(),
             });
         }
-        if !(config.lookahead.is_finite() && config.lookahead >= 0.0 && config.lookahead <= 1e4) {
-            return Err(Error::BadStep {
-                what: "lookahead",
-                value: config.lookahead,
-            });
-        }
-        if !(config.sampling.step.is_finite() && config.sampling.step >= 1e-4) {
-            return Err(Error::BadStep {
-                what: "sampling step",
-                value: config.sampling.step,
-            });
-        }
-        if !(config.clearance.is_finite() && (0.0..=1.0).contains(&config.clearance)) {
-            return Err(Error::BadStep {
-                what: "clearance",
-                value: config.clearance,
-            });
-        }
-        if let Some(t) = config.tube {
-            if !(t.distance.is_finite()
-                && t.distance >= 0.0
-                && t.heading.is_finite()
-                && t.heading >= 0.0)
-            {
-                return Err(Error::BadStep {
-                    what: "reference tube",
-                    value: t.distance,
-                });
-            }
-        }
+        config.validate()?;
         Ok(FeasibilityChecker {
             footprint: Footprint::in_contact(contact)?,
             contact: contact.clone(),

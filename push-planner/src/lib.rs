@@ -29,6 +29,8 @@ pub use planner::{
     FINEST_GUIDE_CELL, MAX_ESCAPE_PLANS, MAX_GUIDE_CELLS, MAX_PLACEMENT_PLANS,
     MAX_REFERENCE_SAMPLES, MAX_WAYPOINTS, PLACEMENT_LENGTHS,
 };
+/// The settings types' one validation idiom (re-exported from push-mechanics).
+pub use push_mechanics::Validate;
 pub use reposition::{RepositionConfig, GUARD_CLEARANCE};
 pub use robot_motion::{robot_path, RobotGoal, RobotMotionConfig};
 pub use svg::{nice_step, render_svg, Mark, SvgFrame, SIDE_COLOURS};

@@ -3,38 +3,36 @@
 //! that a side change is possible and the tree's moves that carry it out.
 
 use crate::{CollisionWorld, Error, Footprint, RobotMotionConfig};
-use push_mechanics::{Pose2, SideContact};
+use push_mechanics::{Pose2, SideContact, Validate};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
+use smart_default::SmartDefault;
 
 /// How the robot repositions (SI units).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema, SmartDefault)]
 #[serde(default, deny_unknown_fields)]
 pub struct RepositionConfig {
-    /// Distance behind the contact pose the robot backs off to and approaches from (m):
-    /// 0.25, the authors'. FarFromObject? holds at this distance from the object.
+    /// Distance behind the contact pose the robot backs off to and approaches from (the
+    /// authors'). FarFromObject? holds at this distance from the object.
+    #[default(0.25)]
+    #[schemars(range(max = 1e3), extend("exclusiveMinimum" = 0.0, "unit" = "m"))]
     pub standoff: f64,
     /// Where obstacles leave no room at the full standoff, these shares of it are tried in
-    /// turn: 1.0, 0.8, 0.6, 0.45, 0.32 (the last 8 cm at the authors' standoff).
+    /// turn (the last 8 cm at the authors' standoff).
+    #[default([1.0, 0.8, 0.6, 0.45, 0.32])]
+    #[schemars(inner(range(max = 1.0)), extend("exclusiveMinimum" = 0.0))]
     pub approach_shares: [f64; 5],
     /// At the approach pose the robot should turn in place: its footprint radius plus this
-    /// clear of obstacles (m): 0.01.
+    /// clear of obstacles.
+    #[default(0.01)]
+    #[schemars(range(min = 0.0, max = 1e3), extend("unit" = "m"))]
     pub turn_margin: f64,
-    /// MoveAway! backs off until this much beyond the standoff (m): 0.05.
+    /// MoveAway! backs off until this much beyond the standoff.
+    #[default(0.05)]
+    #[schemars(range(min = 0.0, max = 1e3), extend("unit" = "m"))]
     pub back_off_margin: f64,
     /// The robot-alone paths of MoveAway! and AlignWithSide! ([`crate::robot_path`]).
     pub motion: RobotMotionConfig,
-}
-
-impl Default for RepositionConfig {
-    fn default() -> Self {
-        RepositionConfig {
-            standoff: 0.25,
-            approach_shares: [1.0, 0.8, 0.6, 0.45, 0.32],
-            turn_margin: 0.01,
-            back_off_margin: 0.05,
-            motion: RobotMotionConfig::default(),
-        }
-    }
 }
 
 /// How near an obstacle a moving robot, or the object it pushes, may come while getting
@@ -51,9 +49,9 @@ fn backed_off(pose: Pose2, d: f64) -> Pose2 {
     }
 }
 
-impl RepositionConfig {
-    /// Checks every setting.
-    pub fn validate(&self) -> Result<(), Error> {
+impl Validate for RepositionConfig {
+    type Error = Error;
+    fn validate(&self) -> Result<(), Error> {
         let positive = |v: f64| v.is_finite() && v > 0.0 && v <= 1e3;
         let bad = |field, problem| Err(Error::Config { field, problem });
         if !positive(self.standoff) {
@@ -74,7 +72,9 @@ impl RepositionConfig {
         }
         self.motion.validate()
     }
+}
 
+impl RepositionConfig {
     /// FarFromObject?: the robot is at least the standoff from the object.
     pub fn far_from_object(&self, robot: Pose2, object: Pose2) -> bool {
         robot.distance(object) >= self.standoff

@@ -11,6 +11,7 @@ use crate::safety::{PoseGuard, SafeRobot, SafetyCause};
 use crate::task_clock::TaskClock;
 use crate::{Error, Localization, Obstacles, Robot};
 use bt_core::{Status, Tree};
+use push_mechanics::Validate;
 use push_mechanics::{Pose2, SideContact, Unicycle};
 use push_mpc::PoseController;
 use push_planner::{Footprint, Planner};

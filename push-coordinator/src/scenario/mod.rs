@@ -48,6 +48,7 @@ pub use episode::Episode;
 pub use specs::{GridSpec, MismatchSpec};
 
 use crate::{CoordinatorConfig, Disturbance, Error, FeasibilityCondition, PlanningMode};
+use push_mechanics::Validate;
 use push_mechanics::{
     ConvexPolygon, ObjectShape, Pose2, PoseNoise, PusherGeometry, Vector2, MAX_SETTINGS_BYTES,
 };

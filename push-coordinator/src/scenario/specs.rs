@@ -1,6 +1,7 @@
 //! A scenario file's model mismatch and occupancy grid.
 
 use crate::Error;
+use push_mechanics::Validate;
 use push_mechanics::{ModelMismatch, MAX_SETTINGS_BYTES};
 use serde::{Deserialize, Serialize};
 

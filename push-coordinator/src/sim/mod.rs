@@ -7,6 +7,7 @@ mod robot;
 
 use localization::SimLocalization;
 use obstacles::SimObstacles;
+use push_mechanics::Validate;
 use robot::SimRobot;
 
 use crate::{Localization, Obstacles, Robot};
@@ -89,9 +90,10 @@ pub struct SimConfig {
     pub mismatch: ModelMismatch,
 }
 
-impl SimConfig {
-    /// Checks the bounds, disturbances and dropouts: each finite and in order, each
-    /// disturbance's outline a convex polygon (a bad scenario, not a miss later).
+impl Validate for SimConfig {
+    type Error = push_mechanics::Error;
+    /// The bounds, disturbances and dropouts: each finite and in order, each disturbance's
+    /// outline a convex polygon (a bad scenario, not a miss later).
     fn validate(&self) -> Result<(), push_mechanics::Error> {
         use push_mechanics::Error;
         let [x0, y0, x1, y1] = self.bounds;

@@ -26,6 +26,7 @@ pub use primitives::{Primitive, SidePush};
 pub use timing::MAX_REFERENCE_SAMPLES;
 
 use crate::{CollisionWorld, DubinsPath, Error, Footprint, Placement, Sampling};
+use push_mechanics::Validate;
 use push_mechanics::{ObjectShape, Pose2, PusherGeometry, ReferenceTrajectory, SideContact};
 use std::time::{Duration, Instant};
 

@@ -23,6 +23,7 @@ pub use config::RobotMotionConfig;
 
 use crate::open_list::Open;
 use crate::{CollisionWorld, Error, Footprint, NoPlan};
+use push_mechanics::Validate;
 use push_mechanics::{normalize_angle, ConvexPolygon, Pose2, Vector2};
 use std::collections::{BinaryHeap, HashMap};
 use std::f64::consts::FRAC_PI_4;

@@ -12,30 +12,29 @@ pub use clearance_grid::FINEST_GUIDE_CELL;
 use super::{Deadline, Planner};
 use crate::{Error, Placement};
 use push_mechanics::Vector2;
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
+use smart_default::SmartDefault;
 
 /// Which first layer finds the object's path (see [`PlannerConfig::guide`](super::PlannerConfig::guide)).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema, SmartDefault)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum PathGuide {
     /// A* over the cells of a grid laid on the map, `cells` of them at most (the resolution
     /// follows the map's area, never finer than 2.5 cm), each step kept clear as the path
     /// asks: complete at that resolution, deterministic, and bounded by the cell count on
     /// any map, with no setting to tune per map.
+    #[default]
     ClearanceGrid {
-        /// Most cells of the grid (1 000 ..= 4 194 304): 250 000, 2.5 cm on the authors'
-        /// arena, 4.3 cm on Nav2's depot, 7.7 cm on a 50 × 30 m building.
+        /// Most cells of the grid: the default 250 000 are 2.5 cm on the authors' arena,
+        /// 4.3 cm on Nav2's depot, 7.7 cm on a 50 × 30 m building.
+        #[default(250_000)]
+        #[schemars(range(min = 1000, max = 4_194_304))]
         cells: usize,
     },
     /// The paper's RRT\*: [`PlannerConfig::iterations`](super::PlannerConfig::iterations)
     /// samples, steps of [`PlannerConfig::step`](super::PlannerConfig::step), seeded.
     RrtStar,
-}
-
-impl Default for PathGuide {
-    fn default() -> Self {
-        PathGuide::ClearanceGrid { cells: 250_000 }
-    }
 }
 
 /// Most waypoints of one plan's path (10⁴: 6 km at the default spacing, past the 5 km a
