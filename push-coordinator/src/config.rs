@@ -258,16 +258,13 @@ impl Validate for CoordinatorConfig {
         if self.max_clock_jump < self.tick_period.max(self.control_period) {
             return bad("max_clock_jump must be at least the tick and control periods");
         }
-        self.convergence
-            .validate()
-            .map_err(|e| Error::Config(e.to_string()))?;
+        nested("convergence", self.convergence.validate())?;
         for (t, what) in [
             (self.target_tolerance, "target_tolerance"),
             (self.push_done, "push_done"),
             (self.align_tolerance, "align_tolerance"),
         ] {
-            t.validate()
-                .map_err(|e| Error::Config(format!("{what}: {e}")))?;
+            nested(what, t.validate())?;
         }
         for (v, what) in [
             (self.mu_contact, "mu_contact"),
@@ -296,9 +293,7 @@ impl Validate for CoordinatorConfig {
         if self.mpc.sample_time != self.planner.sample_time {
             return bad("mpc.sample_time must equal planner.sample_time (the reference's samples)");
         }
-        self.mpc
-            .validate()
-            .map_err(|e| Error::Config(format!("mpc: {e}")))?;
+        nested("mpc", self.mpc.validate())?;
         self.waypoints.validate()?;
         self.progress.validate()?;
         self.planner.validate()?;
@@ -317,8 +312,7 @@ impl CoordinatorConfig {
             (self.contact_hold, "contact_hold"),
             (self.contact_break, "contact_break"),
         ] {
-            t.validate()
-                .map_err(|e| Error::Config(format!("{what}: {e}")))?;
+            nested(what, t.validate())?;
         }
         if !(self.contact_hold.contains(&self.contact)
             && self.contact_break.contains(&self.contact_hold))
@@ -327,4 +321,9 @@ impl CoordinatorConfig {
         }
         Ok(())
     }
+}
+
+/// A nested setting's own check, its error named after the setting.
+fn nested<E: std::fmt::Display>(what: &str, checked: Result<(), E>) -> Result<(), Error> {
+    checked.map_err(|e| Error::Config(format!("{what}: {e}")))
 }

@@ -35,6 +35,16 @@ fn refused(config: Value) -> bool {
     }
 }
 
+/// How far past a bound of `row` at `v` a value is just out (or just in): a whole step
+/// for whole numbers.
+fn step(row: &Setting, v: f64) -> f64 {
+    if row.integer {
+        1.0
+    } else {
+        (v.abs() * 1e-3).max(1e-6)
+    }
+}
+
 /// The defaults with the setting at `row.name` set to `v` (each element, for an array).
 fn with(row: &Setting, v: f64) -> Value {
     let mut config = serde_json::to_value(CoordinatorConfig::default()).unwrap();
@@ -94,14 +104,7 @@ fn every_value_within_a_declared_range_is_accepted() {
     let mut wrong = Vec::new();
     for row in reference::<CoordinatorConfig>().iter().filter(|r| !r.group) {
         let (lo, hi) = row.bounds;
-        // Just past a bound: a whole step for whole numbers.
-        let step = |v: f64| {
-            if row.integer {
-                1.0
-            } else {
-                (v.abs() * 1e-3).max(1e-6)
-            }
-        };
+        let step = |v: f64| step(row, v);
         let inside = [
             lo.map(|(v, i)| if i { v } else { v + step(v) }),
             hi.map(|(v, i)| if i { v } else { v - step(v) }),
@@ -126,8 +129,8 @@ fn every_declared_range_is_enforced_and_holds_its_default() {
     // them, are accepted, and so is a bound itself where nothing else forbids it.
     let defaults = serde_json::to_value(CoordinatorConfig::default()).unwrap();
     assert!(!refused(defaults));
-    let step = rows.iter().find(|r| r.name == "planner.step").unwrap();
-    assert!(!refused(with(step, 0.01)) && refused(with(step, 0.0099)));
+    let rrt_step = rows.iter().find(|r| r.name == "planner.step").unwrap();
+    assert!(!refused(with(rrt_step, 0.01)) && refused(with(rrt_step, 0.0099)));
     let mut checked = 0;
     for row in rows.iter().filter(|r| !r.group) {
         assert!(
@@ -136,14 +139,7 @@ fn every_declared_range_is_enforced_and_holds_its_default() {
             row.name
         );
         let (lo, hi) = row.bounds;
-        // Just past a bound: a whole step for whole numbers.
-        let step = |v: f64| {
-            if row.integer {
-                1.0
-            } else {
-                (v.abs() * 1e-3).max(1e-6)
-            }
-        };
+        let step = |v: f64| step(row, v);
         if let Some((v, inclusive)) = lo {
             let out = if inclusive { v - step(v) } else { v };
             assert!(refused(with(row, out)), "{} = {out} is accepted", row.name);
