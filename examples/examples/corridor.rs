@@ -5,11 +5,15 @@
 //!
 //! `cargo run --release -p push-examples --example corridor -- [--scenario FILE] [--seed N] [--out DIR]`
 //!
+//! Record it as a ROS 2 bag (rosbag2, MCAP; see `push_coordinator::RosBag` for the topics)
+//! with `--bag DIR`.
+//!
 //! Watch it live in Groot2 (connect to localhost:1667) or with `btview watch --port 1667`:
 //! add `--groot2 1667 --real-time`.
 
 use bt_core::groot2::Groot2Publisher;
 use clap::Parser;
+use push_coordinator::{Coordinator, RosBag, StepReport};
 use push_examples::cli::CorridorCli;
 use std::io::{IsTerminal, Write};
 use std::time::{Duration, Instant};
@@ -32,7 +36,20 @@ fn main() {
             println!("t = {t:6.1} s  {active:<22} {distance:6.3} m to target");
         }
     };
-    let episode = scenario.run_with(progress, |t, coordinator, _, _| {
+    let mut bag = cli.bag.as_deref().map(|dir| {
+        RosBag::create(dir).unwrap_or_else(|e| {
+            eprintln!("cannot record the bag: {e}");
+            std::process::exit(2);
+        })
+    });
+    let record = |t: Duration, c: &Coordinator, r: &StepReport| match bag.as_mut() {
+        Some(b) => b.record(t, c, r),
+        None => Ok(()),
+    };
+    let tick = |t: f64,
+                coordinator: &Coordinator,
+                _: &push_coordinator::SimWorld,
+                _: &[push_coordinator::CoordinatorEvent]| {
         if let Some(port) = cli.groot2 {
             let p = publisher.get_or_insert_with(|| {
                 Groot2Publisher::new(coordinator.tree(), port).unwrap_or_else(|e| {
@@ -46,7 +63,22 @@ fn main() {
             let ahead = Duration::from_secs_f64(t).saturating_sub(started.elapsed());
             std::thread::sleep(ahead);
         }
-    });
+    };
+    let episode = scenario.run_with_steps(progress, tick, record);
+    if let Some(bag) = bag {
+        match bag.finish() {
+            Ok(counts) => {
+                let total: u64 = counts.iter().map(|(_, n)| n).sum();
+                let dir = cli.bag.as_deref().unwrap_or(std::path::Path::new(""));
+                println!(
+                    "bag: {total} messages on {} topics in {}",
+                    counts.len(),
+                    dir.display()
+                );
+            }
+            Err(e) => eprintln!("cannot finish the bag: {e}"),
+        }
+    }
     if terminal {
         println!();
     }

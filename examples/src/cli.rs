@@ -79,6 +79,10 @@ pub struct CorridorCli {
     /// Run no faster than real time, to watch it live.
     #[arg(long)]
     pub real_time: bool,
+    /// Record the run as a ROS 2 bag (rosbag2, MCAP storage) in this folder, which must not
+    /// exist or be empty.
+    #[arg(long, value_name = "DIR")]
+    pub bag: Option<std::path::PathBuf>,
 }
 
 /// `adversary`: the paper's Fig. 8 in simulation.

@@ -44,4 +44,7 @@ pub enum Error {
     /// The robot refused a command.
     #[error("robot: {0}")]
     Robot(HardwareError),
+    /// A run could not be recorded (a bag's folder or file).
+    #[error("recording: {0}")]
+    Record(String),
 }

@@ -2,6 +2,7 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+mod bag;
 mod blackboard;
 mod config;
 mod coordinator;
@@ -21,6 +22,7 @@ mod trace;
 mod traits;
 mod tree;
 
+pub use bag::{RosBag, TOPICS as BAG_TOPICS};
 pub use blackboard::Blackboard;
 pub use config::{CoordinatorConfig, FeasibilityCondition, PlanningMode, PushingTask};
 pub use coordinator::{Coordinator, StepReport};

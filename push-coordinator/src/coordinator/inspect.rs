@@ -47,6 +47,10 @@ impl Coordinator {
     pub fn mpc_solution(&self) -> Option<&MpcSolution> {
         self.bb.solution.as_ref().map(|s| &s.1)
     }
+    /// The obstacles' version as last read ([`Obstacles::version`](crate::Obstacles::version)).
+    pub fn obstacles_version(&self) -> u64 {
+        self.obstacles_version
+    }
     /// The last poses read (world frame): robot, object.
     pub fn poses(&self) -> (Pose2, Pose2) {
         (self.bb.robot, self.bb.object)

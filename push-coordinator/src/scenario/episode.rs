@@ -4,6 +4,7 @@
 use super::Scenario;
 use crate::{
     Coordinator, CoordinatorEvent, Error, PushingTask, RunLog, RunRecord, SimConfig, SimWorld,
+    StepReport,
 };
 use push_mechanics::{PlantParams, Pose2};
 use push_planner::CollisionWorld;
@@ -76,8 +77,20 @@ impl Scenario {
     /// the simulated world and the tick's events (for studies that look over its shoulder).
     pub fn run_with(
         &self,
+        progress: impl FnMut(f64, &str, f64),
+        hook: impl FnMut(f64, &Coordinator, &SimWorld, &[CoordinatorEvent]),
+    ) -> Result<Episode, Error> {
+        self.run_with_steps(progress, hook, |_, _, _| Ok(()))
+    }
+
+    /// [`Scenario::run_with`], also calling `each_step` after every coordinator step with
+    /// its task time and report (a recorder's hook, e.g. [`RosBag::record`](crate::RosBag::record));
+    /// an error from it ends the run with that error.
+    pub fn run_with_steps(
+        &self,
         mut progress: impl FnMut(f64, &str, f64),
         mut hook: impl FnMut(f64, &Coordinator, &SimWorld, &[CoordinatorEvent]),
+        mut each_step: impl FnMut(Duration, &Coordinator, &StepReport) -> Result<(), Error>,
     ) -> Result<Episode, Error> {
         let (mut sim, mut coordinator) = self.build()?;
         let tolerance = self.coordinator_config()?.target_tolerance.distance;
@@ -91,7 +104,9 @@ impl Scenario {
         let mut pending_events: Vec<CoordinatorEvent> = Vec::new();
         loop {
             let t = step as f64 * dt;
-            let report = coordinator.step(Duration::from_secs_f64(t))?;
+            let now = Duration::from_secs_f64(t);
+            let report = coordinator.step(now)?;
+            each_step(now, &coordinator, &report)?;
             pending_events.extend(report.events);
             if log.plans.last().map(|p| p.0) != Some(coordinator.plan_version()) {
                 if let Some(plan) = coordinator.plan() {
