@@ -3,7 +3,7 @@
 //! later displaces it so that the plan becomes infeasible (the tree replans). Prints the
 //! events in order, writes the log and the picture, exits 0 on success.
 //!
-//! `cargo run --release -p push-examples --example adversary -- [--scenario FILE] [--seed N] [--out DIR]`
+//! `cargo run --release -p push-examples --example adversary -- [--scenario FILE] [--seed N] [--out DIR] [--bag DIR]`
 
 use clap::Parser;
 use push_examples::cli::AdversaryCli;
@@ -18,7 +18,7 @@ fn main() {
             std::process::exit(2);
         });
     let out = cli.out.dir("adversary");
-    let episode = match scenario.run(|_, _, _| {}) {
+    let episode = match cli.bag.run(&scenario, |_, _, _| {}, |_, _, _, _| {}) {
         Ok(e) => e,
         Err(e) => {
             eprintln!("failure: {e}");

@@ -3,7 +3,7 @@
 //! plant friction as the scenario says). Prints progress, writes the run log (JSON lines)
 //! and an SVG picture, exits 0 on success and 1 with the reason on failure.
 //!
-//! `cargo run --release -p push-examples --example corridor -- [--scenario FILE] [--seed N] [--out DIR]`
+//! `cargo run --release -p push-examples --example corridor -- [--scenario FILE] [--seed N] [--out DIR] [--bag DIR]`
 //!
 //! Record it as a ROS 2 bag (rosbag2, MCAP; see `push_coordinator::RosBag` for the topics)
 //! with `--bag DIR`.
@@ -13,7 +13,7 @@
 
 use bt_core::groot2::Groot2Publisher;
 use clap::Parser;
-use push_coordinator::{Coordinator, RosBag, StepReport};
+use push_coordinator::Coordinator;
 use push_examples::cli::CorridorCli;
 use std::io::{IsTerminal, Write};
 use std::time::{Duration, Instant};
@@ -36,16 +36,6 @@ fn main() {
             println!("t = {t:6.1} s  {active:<22} {distance:6.3} m to target");
         }
     };
-    let mut bag = cli.bag.as_deref().map(|dir| {
-        RosBag::create(dir).unwrap_or_else(|e| {
-            eprintln!("cannot record the bag: {e}");
-            std::process::exit(2);
-        })
-    });
-    let record = |t: Duration, c: &Coordinator, r: &StepReport| match bag.as_mut() {
-        Some(b) => b.record(t, c, r),
-        None => Ok(()),
-    };
     let tick = |t: f64,
                 coordinator: &Coordinator,
                 _: &push_coordinator::SimWorld,
@@ -64,21 +54,7 @@ fn main() {
             std::thread::sleep(ahead);
         }
     };
-    let episode = scenario.run_with_steps(progress, tick, record);
-    if let Some(bag) = bag {
-        match bag.finish() {
-            Ok(counts) => {
-                let total: u64 = counts.iter().map(|(_, n)| n).sum();
-                let dir = cli.bag.as_deref().unwrap_or(std::path::Path::new(""));
-                println!(
-                    "bag: {total} messages on {} topics in {}",
-                    counts.len(),
-                    dir.display()
-                );
-            }
-            Err(e) => eprintln!("cannot finish the bag: {e}"),
-        }
-    }
+    let episode = cli.bag.run(&scenario, progress, tick);
     if terminal {
         println!();
     }

@@ -5,7 +5,7 @@
 //! model's) and prints how many succeed on the true pose and how many obstacle contacts the
 //! plant refused; then simulates one episode and writes its log and picture.
 //!
-//! `cargo run --release -p push-examples --example depot -- [--scenario FILE] [--plans 20] [--episodes 0] [--seed N] [--out DIR]`
+//! `cargo run --release -p push-examples --example depot -- [--scenario FILE] [--plans 20] [--episodes 0] [--seed N] [--out DIR] [--bag DIR]`
 
 use clap::Parser;
 use push_coordinator::SideContact;
@@ -113,11 +113,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
 
     let started = Instant::now();
-    let episode = scenario.run(|t, active, d| {
+    let progress = |t: f64, active: &str, d: f64| {
         if (t as u64).is_multiple_of(30) && t.fract() < 0.05 {
             println!("t = {t:6.1} s  {active:<22} {d:6.2} m to target");
         }
-    })?;
+    };
+    let episode = cli.bag.run(&scenario, progress, |_, _, _, _| {})?;
     std::fs::create_dir_all(&out)?;
     let mut f = std::fs::File::create(format!("{out}/run.jsonl"))?;
     episode.log.write_jsonl(&mut f)?;

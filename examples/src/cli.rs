@@ -1,9 +1,10 @@
 //! The command lines of the examples and the bridge (clap, derive): `--help` on each, typed
 //! values, an error and exit code 2 for anything unknown or malformed, and the same flag
-//! for the same thing everywhere (`--scenario FILE`, `--seed N`, `--out DIR`).
+//! for the same thing everywhere (`--scenario FILE`, `--seed N`, `--out DIR`, `--bag DIR`).
 
 use crate::Scenario;
 use clap::{Args, Parser};
+use push_coordinator::{Coordinator, CoordinatorEvent, Episode, RosBag, SimWorld};
 use std::path::PathBuf;
 
 /// Which scenario to run, shared by every example.
@@ -45,6 +46,40 @@ pub struct OutArgs {
     pub out: Option<PathBuf>,
 }
 
+/// Recording the example's (last) episode as a ROS 2 bag.
+#[derive(Debug, Clone, Args)]
+pub struct BagArgs {
+    /// Record the run as a ROS 2 bag (rosbag2, MCAP storage; topics in
+    /// push_coordinator::RosBag) in this folder, which must not exist or be empty
+    #[arg(long, value_name = "DIR")]
+    pub bag: Option<PathBuf>,
+}
+
+impl BagArgs {
+    /// Runs `scenario` as [`Scenario::run_with`] does, recording it into `--bag` if given
+    /// (and saying where and how much).
+    pub fn run(
+        &self,
+        scenario: &Scenario,
+        progress: impl FnMut(f64, &str, f64),
+        hook: impl FnMut(f64, &Coordinator, &SimWorld, &[CoordinatorEvent]),
+    ) -> Result<Episode, push_coordinator::Error> {
+        let Some(dir) = &self.bag else {
+            return scenario.run_with(progress, hook);
+        };
+        let mut bag = RosBag::create(dir)?;
+        let episode = scenario.run_with_steps(progress, hook, |t, c, r| bag.record(t, c, r))?;
+        let counts = bag.finish()?;
+        let total: u64 = counts.iter().map(|(_, n)| n).sum();
+        println!(
+            "bag: {total} messages on {} topics in {}",
+            counts.len(),
+            dir.display()
+        );
+        Ok(episode)
+    }
+}
+
 impl OutArgs {
     /// `--out`, else `target/<example>`.
     pub fn dir(&self, example: &str) -> String {
@@ -79,10 +114,9 @@ pub struct CorridorCli {
     /// Run no faster than real time, to watch it live.
     #[arg(long)]
     pub real_time: bool,
-    /// Record the run as a ROS 2 bag (rosbag2, MCAP storage) in this folder, which must not
-    /// exist or be empty.
-    #[arg(long, value_name = "DIR")]
-    pub bag: Option<std::path::PathBuf>,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub bag: BagArgs,
 }
 
 /// `adversary`: the paper's Fig. 8 in simulation.
@@ -99,6 +133,9 @@ pub struct AdversaryCli {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub out: OutArgs,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub bag: BagArgs,
 }
 
 /// `depot`: long pushes across Nav2's depot map.
@@ -122,6 +159,9 @@ pub struct DepotCli {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub out: OutArgs,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub bag: BagArgs,
 }
 
 /// `custom_robot`: a robot reached over UDP on loopback.
@@ -372,6 +412,9 @@ mod tests {
         assert_eq!(ok.out.dir("corridor"), "x");
         let default = CorridorCli::try_parse_from(["corridor"]).unwrap();
         assert_eq!(default.out.dir("corridor"), "target/corridor");
+        assert_eq!(default.bag.bag, None);
+        let bag = AdversaryCli::try_parse_from(["adversary", "--bag", "b"]).unwrap();
+        assert_eq!(bag.bag.bag.as_deref(), Some(std::path::Path::new("b")));
     }
 
     #[test]
