@@ -1,13 +1,10 @@
 #!/bin/bash
-# The Table I study on a Slurm cluster: one array task per shard, then a merge job.
-#
-#   cargo build --release -p push-examples --example table1
-#   jobid=$(sbatch --parsable examples/cluster/table1.slurm)
-#   sbatch --dependency=afterok:"$jobid" --wrap \
-#     "target/release/examples/table1 --mode designed --out results --merge results/designed_shard*of8.csv"
+# The Table I study on a Slurm cluster: one array task per shard. Submit it with
+# examples/cluster/submit_table1.sh, which creates results/ (Slurm opens the log files
+# below before the script runs) and queues the merge after every shard, in the same mode.
 #
 # MODE (designed, driving or shadow) and MISMATCH (ideal, paper or a file) may be exported
-# before sbatch; the shards write results/<mode>_shardKof8.csv.
+# before submitting; the shards write results/<mode>_shardKof8.csv.
 #
 # Each task runs `--shard auto/8`: its index is SLURM_ARRAY_TASK_ID minus
 # SLURM_ARRAY_TASK_MIN, so --array may start at 0 or 1. The merged table equals the one
