@@ -6,7 +6,8 @@
 //! `cargo run --release -p push-examples --example corridor -- [--scenario FILE] [--seed N] [--out DIR] [--bag DIR]`
 //!
 //! Record it as a ROS 2 bag (rosbag2, MCAP; see `push_coordinator::RosBag` for the topics)
-//! with `--bag DIR`.
+//! with `--bag DIR`; serve the same topics live to the Foxglove app with `--foxglove 8765
+//! --real-time`.
 //!
 //! Watch it live in Groot2 (connect to localhost:1667) or with `btview watch --port 1667`:
 //! add `--groot2 1667 --real-time`.

@@ -4,7 +4,7 @@
 
 use crate::Scenario;
 use clap::{Args, Parser};
-use push_coordinator::{Coordinator, CoordinatorEvent, Episode, RosBag, SimWorld};
+use push_coordinator::{Coordinator, CoordinatorEvent, Episode, LiveView, RosBag, SimWorld};
 use std::path::PathBuf;
 
 /// Which scenario to run, shared by every example.
@@ -46,36 +46,57 @@ pub struct OutArgs {
     pub out: Option<PathBuf>,
 }
 
-/// Recording the example's (last) episode as a ROS 2 bag.
+/// Recording the example's (last) episode as a ROS 2 bag, or serving it live to Foxglove.
 #[derive(Debug, Clone, Args)]
 pub struct BagArgs {
     /// Record the run as a ROS 2 bag (rosbag2, MCAP storage; topics in
     /// push_coordinator::RosBag) in this folder, which must not exist or be empty
     #[arg(long, value_name = "DIR")]
     pub bag: Option<PathBuf>,
+    /// Serve the same topics live to the Foxglove app on ws://localhost:PORT (Foxglove
+    /// uses 8765; add --real-time to the corridor to watch at the robot's pace)
+    #[arg(long, value_name = "PORT")]
+    pub foxglove: Option<u16>,
 }
 
 impl BagArgs {
-    /// Runs `scenario` as [`Scenario::run_with`] does, recording it into `--bag` if given
-    /// (and saying where and how much).
+    /// Runs `scenario` as [`Scenario::run_with`] does, recording it into `--bag` and serving
+    /// it on `--foxglove` if given (and saying where and how much).
     pub fn run(
         &self,
         scenario: &Scenario,
         progress: impl FnMut(f64, &str, f64),
         hook: impl FnMut(f64, &Coordinator, &SimWorld, &[CoordinatorEvent]),
     ) -> Result<Episode, push_coordinator::Error> {
-        let Some(dir) = &self.bag else {
+        if self.bag.is_none() && self.foxglove.is_none() {
             return scenario.run_with(progress, hook);
-        };
-        let mut bag = RosBag::create(dir)?;
-        let episode = scenario.run_with_steps(progress, hook, |t, c, r| bag.record(t, c, r))?;
-        let counts = bag.finish()?;
-        let total: u64 = counts.iter().map(|(_, n)| n).sum();
-        println!(
-            "bag: {total} messages on {} topics in {}",
-            counts.len(),
-            dir.display()
-        );
+        }
+        let mut bag = self.bag.as_deref().map(RosBag::create).transpose()?;
+        let mut live = self.foxglove.map(LiveView::serve).transpose()?;
+        if let Some(live) = &live {
+            println!(
+                "serving the run to Foxglove on ws://localhost:{}",
+                live.port()
+            );
+        }
+        let episode = scenario.run_with_steps(progress, hook, |t, c, r| {
+            if let Some(bag) = bag.as_mut() {
+                bag.record(t, c, r)?;
+            }
+            match live.as_mut() {
+                Some(live) => live.record(t, c, r),
+                None => Ok(()),
+            }
+        })?;
+        if let (Some(bag), Some(dir)) = (bag, &self.bag) {
+            let counts = bag.finish()?;
+            let total: u64 = counts.iter().map(|(_, n)| n).sum();
+            println!(
+                "bag: {total} messages on {} topics in {}",
+                counts.len(),
+                dir.display()
+            );
+        }
         Ok(episode)
     }
 }
@@ -415,6 +436,12 @@ mod tests {
         assert_eq!(default.bag.bag, None);
         let bag = AdversaryCli::try_parse_from(["adversary", "--bag", "b"]).unwrap();
         assert_eq!(bag.bag.bag.as_deref(), Some(std::path::Path::new("b")));
+        let live = CorridorCli::try_parse_from(["corridor", "--foxglove", "8765"]).unwrap();
+        assert_eq!(live.bag.foxglove, Some(8765));
+        assert_eq!(
+            kind(&["corridor", "--foxglove", "70000"]),
+            ErrorKind::ValueValidation
+        );
     }
 
     #[test]

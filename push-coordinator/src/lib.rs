@@ -22,6 +22,8 @@ mod trace;
 mod traits;
 mod tree;
 
+#[cfg(feature = "foxglove")]
+pub use bag::LiveView;
 pub use bag::{RosBag, TOPICS as BAG_TOPICS};
 pub use blackboard::Blackboard;
 pub use config::{CoordinatorConfig, FeasibilityCondition, PlanningMode, PushingTask};

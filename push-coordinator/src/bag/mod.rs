@@ -19,7 +19,12 @@
 //! Humble's.
 
 mod cdr;
+#[cfg(feature = "foxglove")]
+mod live;
 mod messages;
+
+#[cfg(feature = "foxglove")]
+pub use live::LiveView;
 
 use crate::{Coordinator, Error, StepReport};
 use messages::Outline;
@@ -53,6 +58,21 @@ const FOOTPRINTS: usize = 7;
 const STATUS: usize = 8;
 const ACTIVE_LEAF: usize = 9;
 
+/// Where a recorded run's messages go (a bag's MCAP file, a live server): each topic's
+/// messages, by index into [`TOPICS`], with their task time.
+pub(crate) trait Sink {
+    fn write(&mut self, topic: usize, t: Duration, data: &[u8]) -> Result<(), Error>;
+}
+
+/// What each step puts on each topic, whatever the sink: the changes it has seen.
+#[derive(Default)]
+pub(crate) struct Topics {
+    started: bool,
+    plan_version: u32,
+    solution: Option<(u64, u32)>,
+    obstacles_version: Option<u64>,
+}
+
 /// A run being recorded as a rosbag2 folder; [`RosBag::finish`] (or dropping it) writes
 /// the MCAP file's summary and `metadata.yaml`.
 ///
@@ -66,6 +86,12 @@ const ACTIVE_LEAF: usize = 9;
 /// # Ok::<(), push_coordinator::Error>(())
 /// ```
 pub struct RosBag {
+    topics: Topics,
+    file: McapFile,
+}
+
+/// The bag's MCAP file and what it holds so far.
+struct McapFile {
     dir: PathBuf,
     file: String,
     writer: Option<mcap::Writer<BufWriter<File>>>,
@@ -73,9 +99,6 @@ pub struct RosBag {
     counts: Vec<u64>,
     first: Option<Duration>,
     last: Duration,
-    plan_version: u32,
-    solution: Option<(u64, u32)>,
-    obstacles_version: Option<u64>,
 }
 
 fn io(what: &str, e: impl std::fmt::Display) -> Error {
@@ -128,19 +151,40 @@ impl RosBag {
             channels.push(channel);
         }
         Ok(RosBag {
-            dir: dir.to_path_buf(),
-            file,
-            writer: Some(writer),
-            channels,
-            counts: vec![0; TOPICS.len()],
-            first: None,
-            last: Duration::ZERO,
-            plan_version: 0,
-            solution: None,
-            obstacles_version: None,
+            topics: Topics::default(),
+            file: McapFile {
+                dir: dir.to_path_buf(),
+                file,
+                writer: Some(writer),
+                channels,
+                counts: vec![0; TOPICS.len()],
+                first: None,
+                last: Duration::ZERO,
+            },
         })
     }
 
+    /// Records what the coordinator's step at task time `t` did (see the module docs for
+    /// what each topic gets when).
+    pub fn record(
+        &mut self,
+        t: Duration,
+        coordinator: &Coordinator,
+        report: &StepReport,
+    ) -> Result<(), Error> {
+        self.topics.record(&mut self.file, t, coordinator, report)
+    }
+
+    /// Ends the bag: the MCAP file's summary and index, then `metadata.yaml`. Returns how
+    /// many messages each topic holds.
+    pub fn finish(mut self) -> Result<Vec<(&'static str, u64)>, Error> {
+        self.file.close()?;
+        let counts = self.file.counts.clone();
+        Ok(TOPICS.iter().map(|(t, _)| *t).zip(counts).collect())
+    }
+}
+
+impl Sink for McapFile {
     fn write(&mut self, topic: usize, t: Duration, data: &[u8]) -> Result<(), Error> {
         let Some(writer) = self.writer.as_mut() else {
             return Err(Error::Record("the bag is finished".into()));
@@ -160,17 +204,20 @@ impl RosBag {
         self.last = self.last.max(t);
         Ok(())
     }
+}
 
-    /// Records what the coordinator's step at task time `t` did (see the module docs for
-    /// what each topic gets when).
-    pub fn record(
+impl Topics {
+    /// Puts on `sink` what the coordinator's step at task time `t` did.
+    pub(crate) fn record(
         &mut self,
+        sink: &mut impl Sink,
         t: Duration,
         coordinator: &Coordinator,
         report: &StepReport,
     ) -> Result<(), Error> {
-        if self.first.is_none() {
-            self.footprints(t, coordinator)?;
+        if !self.started {
+            self.started = true;
+            footprints(sink, t, coordinator)?;
         }
         if self.obstacles_version != Some(coordinator.obstacles_version()) {
             self.obstacles_version = Some(coordinator.obstacles_version());
@@ -186,21 +233,21 @@ impl RosBag {
                     color: [0.5, 0.5, 0.5, 1.0],
                 })
                 .collect();
-            self.write(OBSTACLES, t, &messages::marker_array(t, true, &outlines))?;
+            sink.write(OBSTACLES, t, &messages::marker_array(t, true, &outlines))?;
         }
         let (robot, object) = coordinator.poses();
-        self.write(ROBOT, t, &messages::pose_stamped(t, "map", robot))?;
-        self.write(OBJECT, t, &messages::pose_stamped(t, "map", object))?;
+        sink.write(ROBOT, t, &messages::pose_stamped(t, "map", robot))?;
+        sink.write(OBJECT, t, &messages::pose_stamped(t, "map", object))?;
         let frames = [("map", "base_link", robot), ("map", "object", object)];
-        self.write(TF, t, &messages::transforms(t, &frames))?;
+        sink.write(TF, t, &messages::transforms(t, &frames))?;
         if let Some(u) = report.command {
-            self.write(CMD_VEL, t, &messages::twist(u))?;
+            sink.write(CMD_VEL, t, &messages::twist(u))?;
             if let Some(s) = coordinator.mpc_solution() {
                 let key = (s.cost.to_bits(), s.iterations);
                 if self.solution != Some(key) {
                     self.solution = Some(key);
                     let path = messages::path(t, "map", &s.prediction);
-                    self.write(PREDICTION, t, &path)?;
+                    sink.write(PREDICTION, t, &path)?;
                 }
             }
         }
@@ -212,51 +259,42 @@ impl RosBag {
                     .iter()
                     .flat_map(|a| a.trajectory.samples().iter().map(|s| s.state))
                     .collect();
-                self.write(PLAN, t, &messages::path(t, "map", &states))?;
+                sink.write(PLAN, t, &messages::path(t, "map", &states))?;
             }
         }
         if let Some(status) = report.status {
-            self.write(STATUS, t, &messages::string(status.as_str()))?;
-            self.write(ACTIVE_LEAF, t, &messages::string(report.active))?;
+            sink.write(STATUS, t, &messages::string(status.as_str()))?;
+            sink.write(ACTIVE_LEAF, t, &messages::string(report.active))?;
         }
         Ok(())
     }
+}
 
-    /// The robot's footprint and the object's outline, each in its own frame.
-    fn footprints(&mut self, t: Duration, coordinator: &Coordinator) -> Result<(), Error> {
-        let Some(contact) = coordinator.contacts().iter().flatten().next() else {
-            return Ok(());
-        };
-        let outlines = [
-            Outline {
-                ns: "robot",
-                id: 0,
-                frame: "base_link",
-                points: contact.pusher().footprint(),
-                color: [0.1, 0.4, 0.9, 1.0],
-            },
-            Outline {
-                ns: "object",
-                id: 0,
-                frame: "object",
-                points: contact.shape().vertices(),
-                color: [0.9, 0.5, 0.1, 1.0],
-            },
-        ];
-        self.write(FOOTPRINTS, t, &messages::marker_array(t, false, &outlines))
-    }
+/// The robot's footprint and the object's outline, each in its own frame.
+fn footprints(sink: &mut impl Sink, t: Duration, coordinator: &Coordinator) -> Result<(), Error> {
+    let Some(contact) = coordinator.contacts().iter().flatten().next() else {
+        return Ok(());
+    };
+    let outlines = [
+        Outline {
+            ns: "robot",
+            id: 0,
+            frame: "base_link",
+            points: contact.pusher().footprint(),
+            color: [0.1, 0.4, 0.9, 1.0],
+        },
+        Outline {
+            ns: "object",
+            id: 0,
+            frame: "object",
+            points: contact.shape().vertices(),
+            color: [0.9, 0.5, 0.1, 1.0],
+        },
+    ];
+    sink.write(FOOTPRINTS, t, &messages::marker_array(t, false, &outlines))
+}
 
-    /// Ends the bag: the MCAP file's summary and index, then `metadata.yaml`. Returns how
-    /// many messages each topic holds.
-    pub fn finish(mut self) -> Result<Vec<(&'static str, u64)>, Error> {
-        self.close()?;
-        Ok(TOPICS
-            .iter()
-            .map(|(t, _)| *t)
-            .zip(self.counts.clone())
-            .collect())
-    }
-
+impl McapFile {
     fn close(&mut self) -> Result<(), Error> {
         let Some(mut writer) = self.writer.take() else {
             return Ok(());
@@ -299,7 +337,7 @@ impl RosBag {
     }
 }
 
-impl Drop for RosBag {
+impl Drop for McapFile {
     /// A bag dropped unfinished is finished (errors can no longer be reported).
     fn drop(&mut self) {
         let _ = self.close();
