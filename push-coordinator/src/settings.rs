@@ -26,8 +26,9 @@ pub fn settings_reference() -> String {
          a unit, `\"200 ms\"`). A settings file may leave any setting out (its default \
          applies) and may not name one that is not here. \
          `coordinator-settings.schema.json` is the same as a JSON Schema, for editors.\n\n\
-         {} settings.\n\n{}",
-        rows.len(),
+         {} settings in {} groups.\n\n{}",
+        rows.iter().filter(|r| !r.group).count(),
+        rows.iter().filter(|r| r.group).count(),
         markdown_table(&rows)
     )
 }
