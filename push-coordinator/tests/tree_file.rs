@@ -113,8 +113,18 @@ fn the_coordinator_runs_the_tree_the_file_names() {
 
 #[test]
 fn a_bad_tree_file_is_refused_with_its_place() {
-    let h = world().handles();
-    let path = write(
+    let refusal = |name: &str, xml: &str| {
+        let h = world().handles();
+        let config = CoordinatorConfig {
+            tree_file: Some(write(name, xml)),
+            ..CoordinatorConfig::default()
+        };
+        Coordinator::new(task(), config, h.robot, h.localization, h.obstacles)
+            .err()
+            .expect("refused")
+            .to_string()
+    };
+    let err = refusal(
         "typo.xml",
         r#"<root BTCPP_format="4"><BehaviorTree ID="T">
   <ReactiveFallback>
@@ -122,37 +132,18 @@ fn a_bad_tree_file_is_refused_with_its_place() {
     <PushAlongTrajectroy/>
   </ReactiveFallback></BehaviorTree></root>"#,
     );
-    let config = CoordinatorConfig {
-        tree_file: Some(path),
-        ..CoordinatorConfig::default()
-    };
-    let err = Coordinator::new(task(), config, h.robot, h.localization, h.obstacles)
-        .err()
-        .expect("refused");
     assert!(
-        err.to_string()
-            .contains("unknown node 'PushAlongTrajectroy' at 4:5"),
+        err.contains("unknown node 'PushAlongTrajectroy' at 4:5"),
         "{err}"
     );
     // A port the leaf does not have, with the ports it has.
-    let h = world().handles();
-    let path = write(
+    let err = refusal(
         "bad_port.xml",
         r#"<root BTCPP_format="4"><BehaviorTree ID="T">
   <ComputePlan path="{plan}"/></BehaviorTree></root>"#,
     );
-    let config = CoordinatorConfig {
-        tree_file: Some(path),
-        ..CoordinatorConfig::default()
-    };
-    let err = Coordinator::new(task(), config, h.robot, h.localization, h.obstacles)
-        .err()
-        .expect("refused");
     assert!(
-        err.to_string().contains("2:3")
-            && err
-                .to_string()
-                .contains("is not a port of ComputePlan (its ports: plan)"),
+        err.contains("2:3") && err.contains("is not a port of ComputePlan (its ports: plan)"),
         "{err}"
     );
     // A missing file, too.
