@@ -69,7 +69,8 @@ pub(crate) trait Sink {
 pub(crate) struct Topics {
     started: bool,
     plan_version: u32,
-    solution: Option<(u64, u32)>,
+    /// When the last recorded MPC solution was computed.
+    solved: Option<Duration>,
     obstacles_version: Option<u64>,
 }
 
@@ -242,13 +243,11 @@ impl Topics {
         sink.write(TF, t, &messages::transforms(t, &frames))?;
         if let Some(u) = report.command {
             sink.write(CMD_VEL, t, &messages::twist(u))?;
-            if let Some(s) = coordinator.mpc_solution() {
-                let key = (s.cost.to_bits(), s.iterations);
-                if self.solution != Some(key) {
-                    self.solution = Some(key);
-                    let path = messages::path(t, "map", &s.prediction);
-                    sink.write(PREDICTION, t, &path)?;
-                }
+            let solved = coordinator.mpc_solution_time();
+            if let (Some(s), true) = (coordinator.mpc_solution(), solved != self.solved) {
+                self.solved = solved;
+                let path = messages::path(t, "map", &s.prediction);
+                sink.write(PREDICTION, t, &path)?;
             }
         }
         if coordinator.plan_version() != self.plan_version {

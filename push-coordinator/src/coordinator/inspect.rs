@@ -47,6 +47,10 @@ impl Coordinator {
     pub fn mpc_solution(&self) -> Option<&MpcSolution> {
         self.bb.solution.as_ref().map(|s| &s.1)
     }
+    /// The task time at which the latest MPC solution was computed, if any.
+    pub fn mpc_solution_time(&self) -> Option<Duration> {
+        self.bb.solution.as_ref().map(|s| s.0)
+    }
     /// The obstacles' version as last read ([`Obstacles::version`](crate::Obstacles::version)).
     pub fn obstacles_version(&self) -> u64 {
         self.obstacles_version
