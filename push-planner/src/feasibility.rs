@@ -271,6 +271,11 @@ impl FeasibilityChecker {
         self.radius
     }
 
+    /// The settings in force.
+    pub fn config(&self) -> &FeasibilityConfig {
+        &self.config
+    }
+
     /// Alg. 1 (after the tube, if configured) for the object at `object` (world frame)
     /// and `reference`.
     pub fn check(

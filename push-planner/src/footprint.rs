@@ -89,6 +89,11 @@ impl Footprint {
         Self::new(&[ConvexPolygon::new(&robot)?, ConvexPolygon::new(&object)?])
     }
 
+    /// The convex parts' vertices (footprint frame).
+    pub fn parts(&self) -> impl Iterator<Item = &[Vector2<f64>]> + '_ {
+        self.parts.iter().map(|p| p.local.as_slice())
+    }
+
     /// Largest distance of any footprint point from the body origin (m).
     pub fn radius(&self) -> f64 {
         self.radius
