@@ -6,7 +6,8 @@ plant, SimWorld episodes, the coordinator driving a robot stack written in Pytho
 behavior trees loaded from BehaviorTree.CPP XML with Python leaves. Poses are
 ``(x, y, theta)`` in the world frame (metres, radians in (-pi, pi]); pose lists are
 ``(n, 3)`` numpy arrays. Errors are ``PushingError`` subclasses whose ``kind`` names the
-Rust error's variant path.
+Rust error's variant path. ``pushing.pytrees`` (with py_trees installed) has the paper's
+conditions and actions as py_trees behaviours.
 
 >>> import pushing
 >>> plan = pushing.Scenario("corridor.json").planner().plan((-0.35, -0.5, 0.0), (1.9, 1.0))  # doctest: +SKIP
@@ -24,6 +25,7 @@ from ._pushing import (
     HardwareError,
     InvalidInputError,
     LeafError,
+    Leaves,
     ManipulationPlan,
     Mpc,
     MpcError,
@@ -54,6 +56,7 @@ __all__ = [
     "HardwareError",
     "InvalidInputError",
     "LeafError",
+    "Leaves",
     "ManipulationPlan",
     "Mpc",
     "MpcError",

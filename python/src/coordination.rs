@@ -1,19 +1,21 @@
 //! Scenarios, SimWorld episodes, and the coordinator on a robot stack written in Python.
 
 use crate::convert::{from_python, path_of, pose, pose_array, poses, to_python};
-use crate::errors::{ConfigError, OrRaise};
+use crate::errors::{ConfigError, LeafError, OrRaise, TreeError};
 use crate::geometry::PyCollisionWorld;
 use crate::planning::{shape, target, PyPlan, PyPlanner};
+use bt_core::Tree;
 use numpy::{PyArray1, PyArray2};
 use push_coordinator::{
-    Coordinator, CoordinatorConfig, HardwareError, Localization, Obstacles, PushingTask, Robot,
-    RosBag, Scenario, SimWorld, Stamped, Status, StepReport,
+    leaf_names, tree_registry, Blackboard, Coordinator, CoordinatorConfig, HardwareError,
+    Localization, Obstacles, PushingTask, Robot, RosBag, Scenario, SimWorld, Stamped, Status,
+    StepReport,
 };
 use push_mechanics::{ConvexPolygon, Pose2, PusherGeometry, Unicycle};
 use push_planner::CollisionWorld;
 use pyo3::prelude::*;
 use pyo3::types::PyList;
-use std::sync::{Arc, Mutex, PoisonError};
+use std::sync::{mpsc, Arc, Mutex, PoisonError};
 use std::time::Duration;
 
 /// A tree status as py_trees spells it.
@@ -144,7 +146,7 @@ impl PyScenario {
     /// `coordinator.step(t)` then `sim.advance(dt)`.
     fn build(&self, py: Python<'_>) -> PyResult<(PySimWorld, PyCoordinator)> {
         let (sim, coordinator) = py.detach(|| self.0.build()).or_raise()?;
-        Ok((PySimWorld(sim), PyCoordinator(Mutex::new(coordinator))))
+        Ok((PySimWorld(sim), PyCoordinator::of(coordinator)?))
     }
 
     /// The coordinator for this scenario's task and settings on a robot stack of Python
@@ -465,7 +467,11 @@ impl Obstacles for PyObstacles {
 /// An exception in a callback is a hardware fault: a safety stop naming it, then a
 /// resume when the calls succeed again.
 #[pyclass(name = "Coordinator", module = "pushing", frozen)]
-pub(crate) struct PyCoordinator(pub(crate) Mutex<Coordinator>);
+pub(crate) struct PyCoordinator {
+    coordinator: Mutex<Coordinator>,
+    /// The paper's leaves, each a tree of one, for trees ticked from Python (`step_with`).
+    leaves: Mutex<Vec<(&'static str, Tree<Blackboard>)>>,
+}
 
 impl PyCoordinator {
     fn on(
@@ -501,12 +507,39 @@ impl PyCoordinator {
             Box::new(PyLocalization(localization)),
             Box::new(obstacles),
         )
-        .map(|c| Self(Mutex::new(c)))
         .or_raise()
+        .and_then(Self::of)
     }
 
-    fn lock(&self) -> std::sync::MutexGuard<'_, Coordinator> {
-        self.0.lock().unwrap_or_else(PoisonError::into_inner)
+    fn of(coordinator: Coordinator) -> PyResult<Self> {
+        let registry = tree_registry();
+        let leaves = leaf_names::ALL
+            .iter()
+            .map(|name| {
+                let id = name.trim_end_matches(['?', '!']);
+                let xml = format!(
+                    r#"<root BTCPP_format="4"><BehaviorTree ID="Leaf"><{id} name="{name}"/></BehaviorTree></root>"#
+                );
+                let tree = registry.load_tree(&xml).map_err(|e| TreeError::new_err(e.to_string()))?;
+                Ok((*name, tree))
+            })
+            .collect::<PyResult<_>>()?;
+        Ok(Self {
+            coordinator: Mutex::new(coordinator),
+            leaves: Mutex::new(leaves),
+        })
+    }
+
+    /// The coordinator, or an error while a step holds it (a tree's tick reading it
+    /// during `step_with`, another thread stepping): never a wait that could deadlock.
+    fn lock(&self) -> PyResult<std::sync::MutexGuard<'_, Coordinator>> {
+        match self.coordinator.try_lock() {
+            Ok(c) => Ok(c),
+            Err(std::sync::TryLockError::Poisoned(p)) => Ok(p.into_inner()),
+            Err(std::sync::TryLockError::WouldBlock) => Err(TreeError::new_err(
+                "the coordinator is in a step: read it before or after step/step_with",
+            )),
+        }
     }
 }
 
@@ -540,27 +573,48 @@ impl PyCoordinator {
     /// tree, run the MPC, command the robot. Runs without the interpreter lock (the
     /// callbacks take it).
     fn step(&self, py: Python<'_>, now: f64) -> PyResult<PyStepReport> {
-        if !(now.is_finite() && (0.0..1e12).contains(&now)) {
-            return Err(crate::errors::InvalidInputError::new_err(format!(
-                "now must be a time in seconds in [0, 1e12), got {now}"
-            )));
-        }
-        let report = py
-            .detach(|| self.lock().step(Duration::from_secs_f64(now)))
-            .or_raise()?;
+        let now = step_time(now)?;
+        let mut coordinator = self.lock()?;
+        let coordinator: &mut Coordinator = &mut coordinator;
+        let report = py.detach(|| coordinator.step(now)).or_raise()?;
         PyStepReport::of(py, report)
+    }
+
+    /// `step` with the tree ticked from Python: when a tick is due, `tick(leaves)` is
+    /// called and returns the root's status (as `BehaviorTree` leaves do); `leaves.tick(name)`
+    /// ticks one of the paper's leaves (`"ComputePlan!"`, ...) on the coordinator's
+    /// blackboard and `leaves.halt(name)` cancels it. `pushing.pytrees` builds py_trees
+    /// behaviours on this. An exception in `tick` fails the tick, ending the task, and is
+    /// raised as `LeafError` with it as the cause.
+    fn step_with(&self, py: Python<'_>, now: f64, tick: Py<PyAny>) -> PyResult<PyStepReport> {
+        let now = step_time(now)?;
+        let mut raised: Option<PyErr> = None;
+        let mut coordinator = self.lock()?;
+        let coordinator: &mut Coordinator = &mut coordinator;
+        let report = py.detach(|| {
+            let mut leaves = self.leaves.lock().unwrap_or_else(PoisonError::into_inner);
+            coordinator.step_with_tree(now, &mut |bb| {
+                let (status, err) = tick_from_python(&tick, bb, &mut leaves);
+                raised = raised.take().or(err);
+                status
+            })
+        });
+        if let Some(e) = raised {
+            return Err(e);
+        }
+        PyStepReport::of(py, report.or_raise()?)
     }
 
     /// The plan under way, if any.
     #[getter]
-    fn plan(&self) -> Option<PyPlan> {
-        self.lock().plan().map(|p| PyPlan(Arc::new(p.clone())))
+    fn plan(&self) -> PyResult<Option<PyPlan>> {
+        Ok(self.lock()?.plan().map(|p| PyPlan(Arc::new(p.clone()))))
     }
 
     /// How many plans were made.
     #[getter]
-    fn plan_version(&self) -> u32 {
-        self.lock().plan_version()
+    fn plan_version(&self) -> PyResult<u32> {
+        Ok(self.lock()?.plan_version())
     }
 
     /// The last measured `(robot, object)` poses (world frame).
@@ -568,45 +622,182 @@ impl PyCoordinator {
     fn poses<'py>(
         &self,
         py: Python<'py>,
-    ) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
-        let (r, o) = self.lock().poses();
-        (pose_array(py, r), pose_array(py, o))
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+        let (r, o) = self.lock()?.poses();
+        Ok((pose_array(py, r), pose_array(py, o)))
     }
 
     /// `None` while running, else `"SUCCESS"` or `"FAILURE"`.
     #[getter]
-    fn finished(&self) -> Option<&'static str> {
-        self.lock().finished().map(status_name)
+    fn finished(&self) -> PyResult<Option<&'static str>> {
+        Ok(self.lock()?.finished().map(status_name))
     }
 
     /// The leaf that last ran.
     #[getter]
-    fn active(&self) -> &'static str {
-        self.lock().active()
+    fn active(&self) -> PyResult<&'static str> {
+        Ok(self.lock()?.active())
     }
 
     /// The last MPC prediction, an `(N + 1, 3)` array of pushing states, if any.
     #[getter]
-    fn mpc_prediction<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray2<f64>>> {
-        self.lock().mpc_solution().map(|s| poses(py, &s.prediction))
+    fn mpc_prediction<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArray2<f64>>>> {
+        Ok(self
+            .lock()?
+            .mpc_solution()
+            .map(|s| poses(py, &s.prediction)))
     }
 
     /// The safety stop in force, as text, if any.
     #[getter]
-    fn safety_fault(&self) -> Option<String> {
-        self.lock().safety_fault().map(|c| c.to_string())
+    fn safety_fault(&self) -> PyResult<Option<String>> {
+        Ok(self.lock()?.safety_fault().map(|c| c.to_string()))
     }
 
     /// Task time (s).
     #[getter]
-    fn task_time(&self) -> f64 {
-        self.lock().task_time().as_secs_f64()
+    fn task_time(&self) -> PyResult<f64> {
+        Ok(self.lock()?.task_time().as_secs_f64())
     }
 
     /// The tree as text.
-    fn render_tree(&self) -> String {
-        self.lock().tree().render_text(bt_core::Symbols::Ascii)
+    fn render_tree(&self) -> PyResult<String> {
+        Ok(self.lock()?.tree().render_text(bt_core::Symbols::Ascii))
     }
+}
+
+fn step_time(now: f64) -> PyResult<Duration> {
+    if !(now.is_finite() && (0.0..1e12).contains(&now)) {
+        return Err(crate::errors::InvalidInputError::new_err(format!(
+            "now must be a time in seconds in [0, 1e12), got {now}"
+        )));
+    }
+    Ok(Duration::from_secs_f64(now))
+}
+
+/// What a Python tree asks of the paper's leaves during a tick.
+enum Request {
+    Tick(String, mpsc::Sender<Result<Status, String>>),
+    Halt(String, mpsc::Sender<Result<(), String>>),
+    Done,
+}
+
+/// The paper's leaves as a Python tree sees them during one tick.
+#[pyclass(name = "Leaves", module = "pushing", frozen)]
+pub(crate) struct PyLeaves(Arc<Mutex<Option<mpsc::Sender<Request>>>>);
+
+impl PyLeaves {
+    fn ask<T: Send>(
+        &self,
+        py: Python<'_>,
+        request: impl FnOnce(mpsc::Sender<Result<T, String>>) -> Request,
+    ) -> PyResult<T> {
+        let sender = self
+            .0
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .clone();
+        let Some(sender) = sender else {
+            return Err(TreeError::new_err(
+                "the leaves can be ticked only during step_with's tick",
+            ));
+        };
+        let (reply, answer) = mpsc::channel();
+        sender
+            .send(request(reply))
+            .map_err(|_| TreeError::new_err("the tick has ended"))?;
+        py.detach(move || answer.recv())
+            .map_err(|_| TreeError::new_err("the tick has ended"))?
+            .map_err(TreeError::new_err)
+    }
+}
+
+#[pymethods]
+impl PyLeaves {
+    /// Ticks the paper's leaf `name` (e.g. `"ReferenceFeasible?"`); returns its status.
+    fn tick(&self, py: Python<'_>, name: String) -> PyResult<&'static str> {
+        self.ask(py, |reply| Request::Tick(name, reply))
+            .map(status_name)
+    }
+
+    /// Halts the leaf `name` if it is running (its cancellation, as a preempted py_trees
+    /// behaviour's `terminate(INVALID)`).
+    fn halt(&self, py: Python<'_>, name: String) -> PyResult<()> {
+        self.ask(py, |reply| Request::Halt(name, reply))
+    }
+
+    /// The leaves' names, in the paper's order.
+    #[staticmethod]
+    fn names() -> Vec<&'static str> {
+        leaf_names::ALL.to_vec()
+    }
+}
+
+/// One tick of a Python tree: `tick` runs on a Python thread of its own while this thread,
+/// which holds the blackboard, ticks the leaves it asks for (so no borrow crosses into
+/// Python). Returns the root's status and the exception `tick` raised, if any.
+fn tick_from_python(
+    tick: &Py<PyAny>,
+    bb: &mut Blackboard,
+    leaves: &mut [(&'static str, Tree<Blackboard>)],
+) -> (Status, Option<PyErr>) {
+    let (sender, requests) = mpsc::channel();
+    let handle = Arc::new(Mutex::new(Some(sender.clone())));
+    std::thread::scope(|scope| {
+        let worker = {
+            let handle = handle.clone();
+            scope.spawn(move || {
+                let result = Python::attach(|py| {
+                    let leaves = Py::new(py, PyLeaves(handle.clone()))?;
+                    let got = tick.call1(py, (leaves,))?;
+                    crate::tree::status_of(got.bind(py))
+                });
+                *handle.lock().unwrap_or_else(PoisonError::into_inner) = None;
+                let _ = sender.send(Request::Done);
+                result
+            })
+        };
+        for request in &requests {
+            match request {
+                Request::Tick(name, reply) => {
+                    let answer = match leaves.iter_mut().find(|(n, _)| *n == name) {
+                        Some((_, tree)) => Ok(tree.tick(bb)),
+                        None => Err(format!("no leaf '{name}' (Leaves.names())")),
+                    };
+                    let _ = reply.send(answer);
+                }
+                Request::Halt(name, reply) => {
+                    let answer = match leaves.iter_mut().find(|(n, _)| *n == name) {
+                        Some((_, tree)) => {
+                            tree.halt(bb);
+                            Ok(())
+                        }
+                        None => Err(format!("no leaf '{name}' (Leaves.names())")),
+                    };
+                    let _ = reply.send(answer);
+                }
+                Request::Done => break,
+            }
+        }
+        match worker.join() {
+            Ok(Ok(status)) => (status, None),
+            Ok(Err(e)) => {
+                let err = Python::attach(|py| {
+                    let err = LeafError::new_err(format!(
+                        "the Python tree's tick raised {}",
+                        e.value(py)
+                    ));
+                    err.set_cause(py, Some(e));
+                    err
+                });
+                (Status::Failure, Some(err))
+            }
+            Err(_) => (
+                Status::Failure,
+                Some(LeafError::new_err("the Python tree's tick panicked")),
+            ),
+        }
+    })
 }
 
 /// What one coordinator step did.
@@ -657,5 +848,6 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySimWorld>()?;
     m.add_class::<PyCoordinator>()?;
     m.add_class::<PyStepReport>()?;
+    m.add_class::<PyLeaves>()?;
     Ok(())
 }

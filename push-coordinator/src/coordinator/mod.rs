@@ -233,7 +233,7 @@ impl Coordinator {
     pub fn step(&mut self, now: Duration) -> Result<StepReport, Error> {
         #[cfg(feature = "tracing")]
         let before = self.active;
-        let report = self.step_at(now);
+        let report = self.step_at(now, None);
         #[cfg(feature = "tracing")]
         if let Ok(r) = &report {
             crate::trace::trace_step(now, before, r);
@@ -241,7 +241,38 @@ impl Coordinator {
         report
     }
 
-    fn step_at(&mut self, now: Duration) -> Result<StepReport, Error> {
+    /// [`Coordinator::step`] with the tree ticked by `tick` instead of the coordinator's
+    /// own: when a tick is due, `tick` gets the blackboard and returns the root's status.
+    /// This is the seam for a tree that lives outside bt-core, e.g. a py_trees tree whose
+    /// behaviours tick the paper's leaves, each a one-leaf tree from
+    /// [`tree_registry`](crate::tree_registry). Everything else (poses, safety stops, the
+    /// MPC, the task's bound) is as in `step`; the report's `active` leaf is the
+    /// coordinator's own tree's, so it stays empty.
+    ///
+    /// ```
+    /// use push_coordinator::{tree_registry, Scenario, Status};
+    /// let scenario = Scenario::from_yaml("object: {x: -0.35, y: -0.5, theta: 0}\ntarget: {x: 1.9, y: 1.0}").unwrap();
+    /// let (_sim, mut coordinator) = scenario.build().unwrap();
+    /// // ObjectAtTarget? alone, as a tree of one leaf ticked from outside.
+    /// let mut at_target = bt_core::Tree::new(tree_registry().load(
+    ///     r#"<root BTCPP_format="4"><BehaviorTree ID="T"><ObjectAtTarget/></BehaviorTree></root>"#,
+    /// ).unwrap()).unwrap();
+    /// let report = coordinator.step_with_tree(std::time::Duration::ZERO, &mut |bb| at_target.tick(bb)).unwrap();
+    /// assert_eq!(report.status, Some(Status::Failure)); // the box starts far from the target
+    /// ```
+    pub fn step_with_tree(
+        &mut self,
+        now: Duration,
+        tick: &mut dyn FnMut(&mut Blackboard) -> Status,
+    ) -> Result<StepReport, Error> {
+        self.step_at(now, Some(tick))
+    }
+
+    fn step_at(
+        &mut self,
+        now: Duration,
+        tick: Option<&mut dyn FnMut(&mut Blackboard) -> Status>,
+    ) -> Result<StepReport, Error> {
         let mut report = StepReport {
             status: None,
             command: None,
@@ -278,7 +309,7 @@ impl Coordinator {
             return Ok(report);
         }
         if self.clock.tick_due() {
-            report.status = Some(self.tick_tree());
+            report.status = Some(self.tick_tree(tick));
         }
         let fault = self.command(&mut report);
         if let Some(leaf) = self.running_leaf() {
@@ -308,9 +339,12 @@ impl Coordinator {
     }
 
     /// One tick of the tree on task time; a finished task stops, a failed one says why.
-    fn tick_tree(&mut self) -> Status {
+    fn tick_tree(&mut self, tick: Option<&mut dyn FnMut(&mut Blackboard) -> Status>) -> Status {
         self.tree_clock.advance_to(self.bb.now);
-        let status = self.tree.tick(&mut self.bb);
+        let status = match tick {
+            Some(tick) => tick(&mut self.bb),
+            None => self.tree.tick(&mut self.bb),
+        };
         if status != Status::Running {
             self.finished = Some(status);
             self.bb.mode = Mode::Idle;
