@@ -1,6 +1,6 @@
 //! One MPC solve and its prediction; the quasi-static plant the simulator pushes with.
 
-use crate::convert::{from_python, pose, pose_array, poses};
+use crate::convert::{from_python, pose, pose_array, poses, PosePair};
 use crate::errors::OrRaise;
 use crate::planning::{reference_of, shape};
 use numpy::{PyArray1, PyArray2};
@@ -282,10 +282,7 @@ impl PyPlant {
     }
 
     /// Noisy measurements of `(robot, object)`, as motion capture gives them.
-    fn measure<'py>(
-        &mut self,
-        py: Python<'py>,
-    ) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+    fn measure<'py>(&mut self, py: Python<'py>) -> PosePair<'py> {
         let (r, o) = self.0.measure();
         (pose_array(py, r), pose_array(py, o))
     }

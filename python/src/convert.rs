@@ -22,6 +22,9 @@ pub(crate) fn pose(obj: &Bound<'_, PyAny>) -> PyResult<Pose2> {
     Pose2::new(x, y, theta).or_raise()
 }
 
+/// `(robot, object)` poses as numpy arrays.
+pub(crate) type PosePair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+
 /// A pose as a numpy array `[x, y, theta]`.
 pub(crate) fn pose_array<'py>(py: Python<'py>, p: Pose2) -> Bound<'py, PyArray1<f64>> {
     PyArray1::from_slice(py, &[p.x, p.y, p.theta])

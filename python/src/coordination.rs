@@ -1,6 +1,6 @@
 //! Scenarios, SimWorld episodes, and the coordinator on a robot stack written in Python.
 
-use crate::convert::{from_python, path_of, pose, pose_array, poses, to_python};
+use crate::convert::{from_python, path_of, pose, pose_array, poses, to_python, PosePair};
 use crate::errors::{ConfigError, LeafError, OrRaise, TreeError};
 use crate::geometry::PyCollisionWorld;
 use crate::planning::{shape, target, PyPlan, PyPlanner};
@@ -294,10 +294,7 @@ impl PySimWorld {
 
     /// True `(robot, object)` poses (world frame).
     #[getter]
-    fn true_poses<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+    fn true_poses<'py>(&self, py: Python<'py>) -> PosePair<'py> {
         let (r, o) = self.0.true_poses();
         (pose_array(py, r), pose_array(py, o))
     }
@@ -619,10 +616,7 @@ impl PyCoordinator {
 
     /// The last measured `(robot, object)` poses (world frame).
     #[getter]
-    fn poses<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+    fn poses<'py>(&self, py: Python<'py>) -> PyResult<PosePair<'py>> {
         let (r, o) = self.lock()?.poses();
         Ok((pose_array(py, r), pose_array(py, o)))
     }
