@@ -6,8 +6,11 @@ import json
 import subprocess
 import sys
 
+# The main workspace, or the one whose manifest is given (python/Cargo.toml).
+manifest = sys.argv[1:2]
 meta = json.loads(subprocess.check_output(
-    ["cargo", "metadata", "--format-version", "1", "--locked"]))
+    ["cargo", "metadata", "--format-version", "1", "--locked"]
+    + (["--manifest-path", manifest[0]] if manifest else [])))
 ours = set(meta["workspace_members"])
 
 
