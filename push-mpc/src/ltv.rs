@@ -252,6 +252,27 @@ impl LtvMpc {
         self.misses
     }
 
+    /// The box `[x0, y0, x1, y1]` (world frame) around `state` and the reference window a
+    /// solve from sample `start` looks at: the obstacles within
+    /// [`obstacle_reach`](Self::obstacle_reach) of it are all that can constrain the solve
+    /// (a map may hold thousands).
+    pub fn window_bounds(
+        &self,
+        state: Pose2,
+        reference: &ReferenceTrajectory,
+        start: usize,
+    ) -> [f64; 4] {
+        let samples = reference.samples();
+        let last = samples.len() - 1;
+        samples[start.min(last)..=(start + self.full.config.horizon).min(last)]
+            .iter()
+            .map(|s| s.state)
+            .chain([state])
+            .fold([f64::MAX, f64::MAX, f64::MIN, f64::MIN], |a, p| {
+                [a[0].min(p.x), a[1].min(p.y), a[2].max(p.x), a[3].max(p.y)]
+            })
+    }
+
     /// Solves for the command at pushing state `state` (world frame), tracking `reference`
     /// from sample `start`, keeping clear of `obstacles` (world frame).
     ///

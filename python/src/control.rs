@@ -41,6 +41,12 @@ impl PyMpc {
             world: world.clone(),
         })
     }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, LtvMpc> {
+        self.mpc
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
 }
 
 #[pymethods]
@@ -58,24 +64,12 @@ impl PyMpc {
     ) -> PyResult<PyMpcSolution> {
         let state = pose(state)?;
         let reference = reference_of(reference, self.side)?;
-        let mut guard = self
-            .mpc
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        let mut guard = self.lock();
         let mpc: &mut LtvMpc = &mut guard;
-        let horizon = mpc.config().horizon();
-        let samples = reference.samples();
-        let last = samples.len() - 1;
-        let aabb = samples[start.min(last)..=(start + horizon).min(last)]
-            .iter()
-            .map(|s| s.state)
-            .chain([state])
-            .fold([f64::MAX, f64::MAX, f64::MIN, f64::MIN], |a, p| {
-                [a[0].min(p.x), a[1].min(p.y), a[2].max(p.x), a[3].max(p.y)]
-            });
+        let window = mpc.window_bounds(state, &reference, start);
         let obstacles: Vec<ConvexPolygon> = self
             .world
-            .obstacles_near(aabb, mpc.obstacle_reach())
+            .obstacles_near(window, mpc.obstacle_reach())
             .into_iter()
             .cloned()
             .collect();
@@ -88,29 +82,18 @@ impl PyMpc {
     /// The prediction horizon N (steps).
     #[getter]
     fn horizon(&self) -> usize {
-        self.mpc
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner)
-            .config()
-            .horizon()
+        self.lock().config().horizon()
     }
 
     /// The sample time (s).
     #[getter]
     fn sample_time(&self) -> f64 {
-        self.mpc
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner)
-            .config()
-            .sample_time()
+        self.lock().config().sample_time()
     }
 
     /// Forgets the previous solutions (a new reference, a new start).
     fn reset(&self) {
-        self.mpc
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner)
-            .reset()
+        self.lock().reset()
     }
 }
 

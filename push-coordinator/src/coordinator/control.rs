@@ -94,19 +94,10 @@ impl Coordinator {
         {
             let reference = &action.trajectory;
             if let Some(mpc) = bb.mode().and_then(|m| bb.mpc.get_mut(m)) {
-                // Only the obstacles that can constrain this window (a map may hold thousands).
-                let samples = reference.samples();
-                let last = samples.len() - 1;
-                let window = samples[start.min(last)..=(start + mpc.config().horizon()).min(last)]
-                    .iter()
-                    .map(|s| s.state)
-                    .chain([state]);
-                let aabb = window.fold([f64::MAX, f64::MAX, f64::MIN, f64::MIN], |a, p| {
-                    [a[0].min(p.x), a[1].min(p.y), a[2].max(p.x), a[3].max(p.y)]
-                });
+                let window = mpc.window_bounds(state, reference, start);
                 let obstacles: Vec<ConvexPolygon> = bb
                     .world
-                    .obstacles_near(aabb, mpc.obstacle_reach())
+                    .obstacles_near(window, mpc.obstacle_reach())
                     .into_iter()
                     .cloned()
                     .collect();
