@@ -1,8 +1,11 @@
 # The Table I study on Kubernetes: an Indexed Job runs one pod per shard (each reads its
 # shard from JOB_COMPLETION_INDEX through `--shard auto/8`) into a shared volume (a
-# ReadWriteMany claim `table1-results`); a second Job waits for the eight shards' CSVs and
-# merges them (the merged table equals the one-process run). The mode is `designed`; for
-# another, change `--mode` and the file names (`<mode>_shardKof8.csv`) in both Jobs.
+# ReadWriteMany claim `table1-results`); a second Job waits until the shards Job itself has
+# completed (every shard succeeded: asked of the API server, so CSVs left from an earlier
+# run, or a shard still writing, never start the merge) and merges them (the merged table
+# equals the one-process run). If the shards Job fails, the merge fails at once. The mode
+# is `designed`; for another, change `--mode` and the file names (`<mode>_shardKof8.csv`)
+# in both Jobs. Delete both Jobs before applying the file again.
 #
 #   kubectl apply -f examples/cluster/table1-indexed-job.yaml
 #   kubectl wait --for=condition=complete job/table1-merge --timeout=2h
@@ -35,21 +38,54 @@ spec:
         - name: results
           persistentVolumeClaim: {claimName: table1-results}
 ---
+# The merge's right to read the shards Job's status, and nothing else.
+apiVersion: v1
+kind: ServiceAccount
+metadata:
+  name: table1-merge
+---
+apiVersion: rbac.authorization.k8s.io/v1
+kind: Role
+metadata:
+  name: table1-read-jobs
+rules:
+  - apiGroups: ["batch"]
+    resources: ["jobs"]
+    verbs: ["get"]
+---
+apiVersion: rbac.authorization.k8s.io/v1
+kind: RoleBinding
+metadata:
+  name: table1-merge-reads-jobs
+subjects:
+  - {kind: ServiceAccount, name: table1-merge}
+roleRef:
+  {apiGroup: rbac.authorization.k8s.io, kind: Role, name: table1-read-jobs}
+---
 apiVersion: batch/v1
 kind: Job
 metadata:
   name: table1-merge
 spec:
+  backoffLimit: 0
   template:
     spec:
-      restartPolicy: OnFailure
+      serviceAccountName: table1-merge
+      restartPolicy: Never
       initContainers:
-        # Waits until all eight shards have written their checks.
+        # Waits for the shards Job's Complete condition; its Failed condition ends the wait
+        # (and the merge) with an error.
         - name: wait-for-shards
-          image: busybox:1.36
-          command: ["sh", "-c", "until [ $(ls /results/designed_shard*of8.csv 2>/dev/null | wc -l) -eq 8 ]; do sleep 10; done"]
-          volumeMounts:
-            - {name: results, mountPath: /results}
+          image: bitnami/kubectl:1.31
+          command:
+            - sh
+            - -c
+            - |
+              cond() { kubectl get job table1-shards -o jsonpath="{.status.conditions[?(@.type==\"$1\")].status}"; }
+              until [ "$(cond Complete)" = True ]; do
+                if [ "$(cond Failed)" = True ]; then echo "table1-shards failed: no merge" >&2; exit 1; fi
+                sleep 10
+              done
       containers:
         - name: merge
           image: push-examples:latest
