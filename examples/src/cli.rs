@@ -242,6 +242,12 @@ pub struct Table1Cli {
     /// own knob instead
     #[arg(long, value_name = "M", default_value_t = 0.01, value_parser = tolerance)]
     pub mpc_tolerance: f64,
+    /// Driving mode: the MPC condition's rule. `ours`: the prediction's first and last
+    /// poses against the nearest reference pose, with `--mpc-tolerance`; `authors`: against
+    /// the reference poses of the same time, positions only, no tolerance (the authors'
+    /// code; `ConvergenceMetric::authors`)
+    #[arg(long, value_enum, default_value_t = MpcRule::Ours)]
+    pub mpc_rule: MpcRule,
     /// Also run at mismatch levels 0 and 2 and draw FN against the level
     #[arg(long, conflicts_with = "merge")]
     pub sensitivity: bool,
@@ -287,6 +293,15 @@ fn tolerance(s: &str) -> Result<f64, String> {
     } else {
         Err(format!("{v} is not in [0, 1] m"))
     }
+}
+
+/// The MPC feasibility condition's rule in `table1`'s driving mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum MpcRule {
+    /// Nearest reference pose, heading counted, 1 cm tolerance (the coordinator's default).
+    Ours,
+    /// The reference poses of the same time, positions only, no tolerance.
+    Authors,
 }
 
 /// The `table1` study's modes.

@@ -5,7 +5,8 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use smart_default::SmartDefault;
 
-/// How far a pose is from a reference: `min over samples of ‖Δp‖ + heading_weight·|Δθ|`.
+/// How far a pose is from a reference: `min over samples of ‖Δp‖ + heading_weight·|Δθ|`
+/// (or, `time_aligned`, from the reference pose of the same time).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema, SmartDefault)]
 pub struct ConvergenceMetric {
     /// Metres counted per radian of heading error.
@@ -17,6 +18,13 @@ pub struct ConvergenceMetric {
     #[default(0.01)]
     #[schemars(range(min = 0.0), extend("unit" = "m"))]
     pub tolerance: f64,
+    /// Compare the prediction's first and last poses with the reference window's first and
+    /// last (the poses of the same time), not with the nearest reference pose: the authors'
+    /// code (`CheckPushingPaths` in ARSControl/pushing_behaviour_tree compares
+    /// `mpc_path[0]` with `mpc_ref[0]` and `mpc_path[-1]` with `mpc_ref[-1]`). A prediction
+    /// that lags the reference in time is then judged as not converging.
+    #[serde(default)]
+    pub time_aligned: bool,
 }
 
 impl push_mechanics::Validate for ConvergenceMetric {
@@ -36,6 +44,57 @@ impl push_mechanics::Validate for ConvergenceMetric {
 }
 
 impl ConvergenceMetric {
+    /// The authors' rule: positions only, the poses of the same time, no tolerance
+    /// ("the final position not closer to the reference than the initial one" is
+    /// infeasible).
+    ///
+    /// ```
+    /// use push_mechanics::Pose2;
+    /// use push_mpc::{prediction_converges, ConvergenceMetric};
+    /// let at = |x: f64, y: f64| Pose2 { x, y, theta: 0.0 };
+    /// let reference: Vec<Pose2> = (0..10).map(|i| at(0.05 * i as f64, 0.0)).collect();
+    /// // On the reference's path but a step behind it in time: ours converges (nearest
+    /// // pose), the authors' does not (the pose of the same time is 5 cm ahead).
+    /// let lagging: Vec<Pose2> = (0..10).map(|i| at(0.05 * (i as f64 - 1.0).max(0.0), 0.0)).collect();
+    /// assert!(prediction_converges(&lagging, &reference, ConvergenceMetric::default()));
+    /// assert!(!prediction_converges(&lagging, &reference, ConvergenceMetric::authors()));
+    /// ```
+    pub fn authors() -> Self {
+        ConvergenceMetric {
+            heading_weight: 0.0,
+            tolerance: 0.0,
+            time_aligned: true,
+        }
+    }
+
+    /// The prediction's first and last distances from `reference` (pushing states, world
+    /// frame; time-aligned: the reference window of the prediction's times), or `None` for
+    /// an empty or non-finite input.
+    pub fn endpoint_distances(
+        &self,
+        prediction: &[Pose2],
+        reference: &[Pose2],
+    ) -> Option<(f64, f64)> {
+        let (first, last) = (prediction.first()?, prediction.last()?);
+        if reference.is_empty() || !first.is_finite() || !last.is_finite() {
+            return None;
+        }
+        let (d0, d1) = if self.time_aligned {
+            // A window shorter than the prediction is padded with its last pose.
+            let at = |k: usize| reference[k.min(reference.len() - 1)];
+            let gap = |p: Pose2, r: Pose2| {
+                p.distance(r) + self.heading_weight * normalize_angle(p.theta - r.theta).abs()
+            };
+            (gap(*first, at(0)), gap(*last, at(prediction.len() - 1)))
+        } else {
+            (
+                self.distance(*first, reference),
+                self.distance(*last, reference),
+            )
+        };
+        (d0.is_finite() && d1.is_finite()).then_some((d0, d1))
+    }
+
     /// The distance of `pose` from the nearest of `reference`'s poses.
     pub fn distance(&self, pose: Pose2, reference: &[Pose2]) -> f64 {
         reference
@@ -70,13 +129,7 @@ pub fn prediction_converges(
     reference: &[Pose2],
     metric: ConvergenceMetric,
 ) -> bool {
-    let (Some(first), Some(last)) = (prediction.first(), prediction.last()) else {
-        return false;
-    };
-    if reference.is_empty() || !first.is_finite() || !last.is_finite() {
-        return false;
-    }
-    let d0 = metric.distance(*first, reference);
-    let d1 = metric.distance(*last, reference);
-    d1.is_finite() && (d1 < d0 || d1 <= metric.tolerance)
+    metric
+        .endpoint_distances(prediction, reference)
+        .is_some_and(|(d0, d1)| d1 < d0 || d1 <= metric.tolerance)
 }

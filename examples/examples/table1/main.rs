@@ -35,10 +35,11 @@ mod stats;
 mod study;
 mod truth;
 
-use clap::Parser;
+use clap::{CommandFactory, Parser};
 use modes::{DrivenRun, Settings, DRIVERS};
-use push_examples::cli::{Table1Cli, Table1Mode};
+use push_examples::cli::{MpcRule, Table1Cli, Table1Mode};
 use push_examples::MismatchSpec;
+use push_mpc::ConvergenceMetric;
 use stats::{pct, wilson, Rate};
 use std::time::Instant;
 use study::{Check, CONDITIONS};
@@ -358,6 +359,15 @@ fn study(
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let cli = Table1Cli::parse();
+    if cli.mpc_rule == MpcRule::Authors && cli.mode != Table1Mode::Driving {
+        // Designed and shadow modes keep our metric's distances in their CSV.
+        Table1Cli::command()
+            .error(
+                clap::error::ErrorKind::ArgumentConflict,
+                "--mpc-rule authors is a driving-mode setting",
+            )
+            .exit();
+    }
     let out = cli.out.dir("table1");
     std::fs::create_dir_all(&out)?;
     let base = MismatchSpec::from_arg(&cli.mismatch).map_err(|e| e.to_string())?;
@@ -366,12 +376,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             seed: cli.seed,
             mismatch: base.scaled(level).map_err(|e| e.to_string())?,
             control_horizon: (cli.control_horizon > 0).then_some(cli.control_horizon as usize),
-            mpc_tolerance: cli.mpc_tolerance,
+            convergence: match cli.mpc_rule {
+                MpcRule::Ours => ConvergenceMetric {
+                    tolerance: cli.mpc_tolerance,
+                    ..ConvergenceMetric::default()
+                },
+                MpcRule::Authors => ConvergenceMetric::authors(),
+            },
             check_every: cli.check_every as usize,
             states: cli.states as usize,
         })
     };
-    let mode = format!("{:?}", cli.mode).to_lowercase();
+    let mut mode = format!("{:?}", cli.mode).to_lowercase();
+    if cli.mpc_rule == MpcRule::Authors {
+        // Its own files and charts: `driving_authors-mpc_*`.
+        mode += "_authors-mpc";
+        println!("the MPC conditions use the authors' rule (ConvergenceMetric::authors)");
+    }
     let main = study(&cli, &settings(cli.mismatch_level)?, &out, &mode)?;
     if cli.sensitivity {
         let mut lines: Vec<charts::Line> = Vec::new();
@@ -425,7 +446,7 @@ mod tests {
             seed: 5,
             mismatch: MismatchSpec::default(),
             control_horizon: Some(10),
-            mpc_tolerance: 0.01,
+            convergence: ConvergenceMetric::default(),
             check_every: 10,
             states: 4,
         }

@@ -21,8 +21,8 @@ pub struct Settings {
     pub mismatch: MismatchSpec,
     /// The MPC conditions' control horizon (`None`: inputs free).
     pub control_horizon: Option<usize>,
-    /// Driving: the MPC condition's convergence tolerance (m).
-    pub mpc_tolerance: f64,
+    /// Driving: the MPC condition's convergence test.
+    pub convergence: push_mpc::ConvergenceMetric,
     /// Shadow: check every this many ticks.
     pub check_every: usize,
     /// Designed: states per episode.
@@ -177,7 +177,7 @@ pub fn driving_trial(trial: u64, driver: usize, s: &Settings) -> Result<DrivenRu
             scenario.feasibility = "mpc".into();
             c.mpc.horizon = n;
             c.mpc.control_horizon = s.control_horizon.map(|nc| nc.min(n));
-            c.convergence.tolerance = s.mpc_tolerance;
+            c.convergence = s.convergence;
         }
         Driver::TubeDubins => {}
     }
