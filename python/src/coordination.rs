@@ -1,21 +1,22 @@
 //! Scenarios, SimWorld episodes, and the coordinator on a robot stack written in Python.
 
-use crate::convert::{from_python, path_of, pose, pose_array, poses, to_python, PosePair};
-use crate::errors::{ConfigError, LeafError, OrRaise, TreeError};
+use crate::convert::{from_python, path_of, pose_array, poses, to_python, PosePair};
+use crate::errors::{ConfigError, OrRaise, TreeError};
 use crate::geometry::PyCollisionWorld;
+use crate::leaves::tick_from_python;
 use crate::planning::{shape, target, PyPlan, PyPlanner};
+use crate::stack::{PyLocalization, PyObstacles, PyRobot};
 use bt_core::Tree;
 use numpy::{PyArray1, PyArray2};
 use push_coordinator::{
-    leaf_names, tree_registry, Blackboard, Coordinator, CoordinatorConfig, HardwareError,
-    Localization, Obstacles, PushingTask, Robot, RosBag, Scenario, SimWorld, Stamped, Status,
-    StepReport,
+    leaf_names, tree_registry, Blackboard, Coordinator, CoordinatorConfig, PushingTask, RosBag,
+    Scenario, SimWorld, Status, StepReport,
 };
-use push_mechanics::{ConvexPolygon, Pose2, PusherGeometry, Unicycle};
+use push_mechanics::{ConvexPolygon, Pose2, PusherGeometry};
 use push_planner::CollisionWorld;
 use pyo3::prelude::*;
 use pyo3::types::PyList;
-use std::sync::{mpsc, Arc, Mutex, PoisonError};
+use std::sync::{Arc, Mutex, PoisonError};
 use std::time::Duration;
 
 /// A tree status as py_trees spells it.
@@ -313,145 +314,6 @@ impl PySimWorld {
     }
 }
 
-/// A Python robot: `send_velocity(v, omega)`, optional `stop()`, optional `geometry`
-/// (a dict in the scenario's `pusher` form).
-struct PyRobot {
-    obj: Py<PyAny>,
-    geometry: PusherGeometry,
-}
-
-fn hardware(e: PyErr) -> HardwareError {
-    HardwareError::Other(Python::attach(|py| {
-        let name = e
-            .get_type(py)
-            .name()
-            .map(|n| n.to_string())
-            .unwrap_or_default();
-        format!("{name}: {}", e.value(py))
-    }))
-}
-
-impl Robot for PyRobot {
-    fn send_velocity(&mut self, u: Unicycle) -> Result<(), HardwareError> {
-        Python::attach(|py| {
-            self.obj
-                .call_method1(py, "send_velocity", (u.v, u.omega))
-                .map(drop)
-        })
-        .map_err(hardware)
-    }
-    fn stop(&mut self) -> Result<(), HardwareError> {
-        Python::attach(|py| {
-            let obj = self.obj.bind(py);
-            if obj.hasattr("stop")? {
-                obj.call_method0("stop").map(drop)
-            } else {
-                obj.call_method1("send_velocity", (0.0, 0.0)).map(drop)
-            }
-        })
-        .map_err(hardware)
-    }
-    fn geometry(&self) -> PusherGeometry {
-        self.geometry.clone()
-    }
-}
-
-/// A Python localization: `robot_pose()` and `object_pose()`, each `(stamp, (x, y,
-/// theta))` with the stamp in seconds on the clock given to `step`, or `None` for no data.
-struct PyLocalization(Py<PyAny>);
-
-impl PyLocalization {
-    fn read(&self, method: &str) -> Result<Stamped<Pose2>, HardwareError> {
-        Python::attach(|py| {
-            let got = self.0.call_method0(py, method).map_err(hardware)?;
-            let got = got.bind(py);
-            if got.is_none() {
-                return Err(HardwareError::NoData(format!("{method}() returned None")));
-            }
-            let (stamp, p): (f64, Bound<'_, PyAny>) = got.extract().map_err(|_| {
-                HardwareError::Other(format!("{method}() must return (stamp, (x, y, theta))"))
-            })?;
-            if !(0.0..1e12).contains(&stamp) {
-                return Err(HardwareError::Other(format!(
-                    "{method}(): stamp {stamp} s is not a time"
-                )));
-            }
-            let value = pose(&p).map_err(|e| HardwareError::Other(format!("{method}(): {e}")))?;
-            Ok(Stamped {
-                stamp: Duration::from_secs_f64(stamp),
-                value,
-            })
-        })
-    }
-}
-
-impl Localization for PyLocalization {
-    fn robot_pose(&mut self) -> Result<Stamped<Pose2>, HardwareError> {
-        self.read("robot_pose")
-    }
-    fn object_pose(&mut self) -> Result<Stamped<Pose2>, HardwareError> {
-        self.read("object_pose")
-    }
-}
-
-/// Python obstacles: `obstacles()` (a list of `(n, 2)` vertex arrays), `bounds()`
-/// (`(x0, y0, x1, y1)`) and optional `version()`. Read when the version changes; a set that
-/// cannot be read keeps the last good one and warns (Python's `warnings`).
-struct PyObstacles {
-    obj: Py<PyAny>,
-    last: Mutex<(Vec<ConvexPolygon>, [f64; 4])>,
-}
-
-impl PyObstacles {
-    fn fetch(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<(Vec<ConvexPolygon>, [f64; 4])> {
-        let bounds: [f64; 4] = obj.call_method0("bounds")?.extract()?;
-        let list = obj.call_method0("obstacles")?;
-        let mut polys = Vec::new();
-        for o in list.try_iter()? {
-            polys.push(ConvexPolygon::new(&crate::convert::vertices(&o?)?).or_raise()?);
-        }
-        let _ = py;
-        Ok((polys, bounds))
-    }
-
-    fn current(&self) -> (Vec<ConvexPolygon>, [f64; 4]) {
-        Python::attach(|py| {
-            let mut last = self.last.lock().unwrap_or_else(PoisonError::into_inner);
-            match Self::fetch(py, self.obj.bind(py)) {
-                Ok(now) => *last = now,
-                Err(e) => {
-                    let msg = format!("obstacles kept from the last good read: {e}");
-                    let _ = py
-                        .import("warnings")
-                        .and_then(|w| w.call_method1("warn", (msg,)));
-                }
-            }
-            last.clone()
-        })
-    }
-}
-
-impl Obstacles for PyObstacles {
-    fn obstacles(&self) -> Vec<ConvexPolygon> {
-        self.current().0
-    }
-    fn bounds(&self) -> [f64; 4] {
-        self.current().1
-    }
-    fn version(&self) -> u64 {
-        Python::attach(|py| {
-            let obj = self.obj.bind(py);
-            match obj.hasattr("version") {
-                Ok(true) => obj
-                    .call_method0("version")
-                    .and_then(|v| v.extract())
-                    .unwrap_or(0),
-                _ => 0,
-            }
-        })
-    }
-}
-
 /// The paper's coordinator: the behavior tree every 200 ms and the MPC every 100 ms,
 /// commanding a robot through Python objects:
 ///
@@ -669,131 +531,6 @@ fn step_time(now: f64) -> PyResult<Duration> {
     Ok(Duration::from_secs_f64(now))
 }
 
-/// What a Python tree asks of the paper's leaves during a tick.
-enum Request {
-    Tick(String, mpsc::Sender<Result<Status, String>>),
-    Halt(String, mpsc::Sender<Result<(), String>>),
-    Done,
-}
-
-/// The paper's leaves as a Python tree sees them during one tick.
-#[pyclass(name = "Leaves", module = "pushing", frozen)]
-pub(crate) struct PyLeaves(Arc<Mutex<Option<mpsc::Sender<Request>>>>);
-
-impl PyLeaves {
-    fn ask<T: Send>(
-        &self,
-        py: Python<'_>,
-        request: impl FnOnce(mpsc::Sender<Result<T, String>>) -> Request,
-    ) -> PyResult<T> {
-        let sender = self
-            .0
-            .lock()
-            .unwrap_or_else(PoisonError::into_inner)
-            .clone();
-        let Some(sender) = sender else {
-            return Err(TreeError::new_err(
-                "the leaves can be ticked only during step_with's tick",
-            ));
-        };
-        let (reply, answer) = mpsc::channel();
-        sender
-            .send(request(reply))
-            .map_err(|_| TreeError::new_err("the tick has ended"))?;
-        py.detach(move || answer.recv())
-            .map_err(|_| TreeError::new_err("the tick has ended"))?
-            .map_err(TreeError::new_err)
-    }
-}
-
-#[pymethods]
-impl PyLeaves {
-    /// Ticks the paper's leaf `name` (e.g. `"ReferenceFeasible?"`); returns its status.
-    fn tick(&self, py: Python<'_>, name: String) -> PyResult<&'static str> {
-        self.ask(py, |reply| Request::Tick(name, reply))
-            .map(status_name)
-    }
-
-    /// Halts the leaf `name` if it is running (its cancellation, as a preempted py_trees
-    /// behaviour's `terminate(INVALID)`).
-    fn halt(&self, py: Python<'_>, name: String) -> PyResult<()> {
-        self.ask(py, |reply| Request::Halt(name, reply))
-    }
-
-    /// The leaves' names, in the paper's order.
-    #[staticmethod]
-    fn names() -> Vec<&'static str> {
-        leaf_names::ALL.to_vec()
-    }
-}
-
-/// One tick of a Python tree: `tick` runs on a Python thread of its own while this thread,
-/// which holds the blackboard, ticks the leaves it asks for (so no borrow crosses into
-/// Python). Returns the root's status and the exception `tick` raised, if any.
-fn tick_from_python(
-    tick: &Py<PyAny>,
-    bb: &mut Blackboard,
-    leaves: &mut [(&'static str, Tree<Blackboard>)],
-) -> (Status, Option<PyErr>) {
-    let (sender, requests) = mpsc::channel();
-    let handle = Arc::new(Mutex::new(Some(sender.clone())));
-    std::thread::scope(|scope| {
-        let worker = {
-            let handle = handle.clone();
-            scope.spawn(move || {
-                let result = Python::attach(|py| {
-                    let leaves = Py::new(py, PyLeaves(handle.clone()))?;
-                    let got = tick.call1(py, (leaves,))?;
-                    crate::tree::status_of(got.bind(py))
-                });
-                *handle.lock().unwrap_or_else(PoisonError::into_inner) = None;
-                let _ = sender.send(Request::Done);
-                result
-            })
-        };
-        for request in &requests {
-            match request {
-                Request::Tick(name, reply) => {
-                    let answer = match leaves.iter_mut().find(|(n, _)| *n == name) {
-                        Some((_, tree)) => Ok(tree.tick(bb)),
-                        None => Err(format!("no leaf '{name}' (Leaves.names())")),
-                    };
-                    let _ = reply.send(answer);
-                }
-                Request::Halt(name, reply) => {
-                    let answer = match leaves.iter_mut().find(|(n, _)| *n == name) {
-                        Some((_, tree)) => {
-                            tree.halt(bb);
-                            Ok(())
-                        }
-                        None => Err(format!("no leaf '{name}' (Leaves.names())")),
-                    };
-                    let _ = reply.send(answer);
-                }
-                Request::Done => break,
-            }
-        }
-        match worker.join() {
-            Ok(Ok(status)) => (status, None),
-            Ok(Err(e)) => {
-                let err = Python::attach(|py| {
-                    let err = LeafError::new_err(format!(
-                        "the Python tree's tick raised {}",
-                        e.value(py)
-                    ));
-                    err.set_cause(py, Some(e));
-                    err
-                });
-                (Status::Failure, Some(err))
-            }
-            Err(_) => (
-                Status::Failure,
-                Some(LeafError::new_err("the Python tree's tick panicked")),
-            ),
-        }
-    })
-}
-
 /// What one coordinator step did.
 #[pyclass(name = "StepReport", module = "pushing", frozen, get_all)]
 pub(crate) struct PyStepReport {
@@ -842,6 +579,6 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySimWorld>()?;
     m.add_class::<PyCoordinator>()?;
     m.add_class::<PyStepReport>()?;
-    m.add_class::<PyLeaves>()?;
+    m.add_class::<crate::leaves::PyLeaves>()?;
     Ok(())
 }

@@ -3,7 +3,8 @@
 //! One file per part of the paper, as in the Rust crates: [`geometry`] (Dubins paths and the
 //! collision world), [`planning`] (the two-layer planner, Alg. 1), [`control`] (the LTV-MPC
 //! and the quasi-static plant), [`coordination`] (scenarios, SimWorld episodes and the
-//! coordinator on Python robot stacks), [`tree`] (BehaviorTree.CPP XML with Python leaves).
+//! coordinator), [`stack`] (a robot stack written in Python), [`leaves`] (a Python tree
+//! ticking the paper's leaves), [`tree`] (BehaviorTree.CPP XML with Python leaves).
 //! Long calls run with the interpreter detached, so other Python threads go on.
 #![forbid(unsafe_code)]
 
@@ -12,7 +13,9 @@ mod convert;
 mod coordination;
 mod errors;
 mod geometry;
+mod leaves;
 mod planning;
+mod stack;
 mod tree;
 
 use pyo3::prelude::*;
