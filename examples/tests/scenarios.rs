@@ -318,15 +318,16 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 /// very bytes of the run logs the Rust-built tree wrote (`ed0f91d`, the commit before).
 /// A change that alters these runs on purpose updates the digests and says why: the
 /// repositioning moves steered along their legs' lines (`PoseController::follow`, session
-/// 15) changed both.
+/// 15) changed both; the last push to a position target going straight in
+/// (`regression_pure_alg1_replanned_the_last_turn_…` in push-planner) changed the corridor's.
 #[test]
 fn the_tree_file_runs_the_scenarios_to_the_rust_built_trees_bytes() {
     for (name, text, digest, len) in [
         (
             "corridor",
             include_str!("../scenarios/corridor.json"),
-            0x4f4f_e0c1_d534_5f1a_u64,
-            117_387,
+            0xd787_5db7_5d20_946a_u64,
+            117_409,
         ),
         (
             "adversary",

@@ -1,7 +1,7 @@
 //! Dubins shortest paths (forward only, the six words), after Walker's reference library.
 
 use crate::Error;
-use push_mechanics::{normalize_angle, Pose2};
+use push_mechanics::{normalize_angle, Pose2, Vector2};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -238,6 +238,48 @@ impl DubinsPath {
             word,
             params,
         })
+    }
+
+    /// The heading a forward path at turning radius `rho` arrives with at the point `p`
+    /// when the heading there is free and the path is one turn then a straight (the
+    /// shortest such path, left or right): the path that ends straight, so a tracker a
+    /// little off it can still rejoin before the end. `None` where `p` lies inside both
+    /// turning circles (only a turn-turn path reaches it) or an input is not finite.
+    ///
+    /// ```
+    /// use push_planner::DubinsPath;
+    /// use push_mechanics::{Pose2, Vector2};
+    /// // A point straight ahead is reached straight; (0.5, 2) after a quarter turn left at
+    /// // ρ = 0.5 and 1.5 m straight on.
+    /// let q0 = Pose2::new(0.0, 0.0, 0.0).unwrap();
+    /// assert!(DubinsPath::heading_to_point(q0, Vector2::new(2.0, 0.0), 0.5).unwrap().abs() < 1e-12);
+    /// let h = DubinsPath::heading_to_point(q0, Vector2::new(0.5, 2.0), 0.5).unwrap();
+    /// assert!((h - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+    /// ```
+    pub fn heading_to_point(q0: Pose2, p: Vector2<f64>, rho: f64) -> Option<f64> {
+        if !(rho.is_finite() && rho > 0.0 && p.x.is_finite() && p.y.is_finite()) {
+            return None;
+        }
+        let q0 = q0.validated().ok()?;
+        let (s, c) = q0.theta.sin_cos();
+        // Left turn (+1) and right turn (−1): the circle's centre, the tangent from it to
+        // `p`, and the length of the arc plus the straight.
+        let mut best: Option<(f64, f64)> = None;
+        for turn in [1.0, -1.0] {
+            let centre = Vector2::new(q0.x - turn * rho * s, q0.y + turn * rho * c);
+            let d = (p - centre).norm();
+            if d < rho {
+                continue;
+            }
+            let bearing = (p.y - centre.y).atan2(p.x - centre.x);
+            let heading = bearing - turn * (rho / d).acos() + turn * 0.5 * PI;
+            let arc = (turn * (heading - q0.theta)).rem_euclid(2.0 * PI) * rho;
+            let length = arc + (d * d - rho * rho).sqrt();
+            if best.is_none_or(|b| length < b.0) {
+                best = Some((length, normalize_angle(heading)));
+            }
+        }
+        best.map(|b| b.1)
     }
 
     /// A cheap lower bound on any Dubins path's length between two poses: their distance.

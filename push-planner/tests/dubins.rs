@@ -177,3 +177,42 @@ fn regression_a_straight_push_is_not_a_full_circle() {
     }
     assert!(worst < 1e-6, "a path {worst} m longer than the push");
 }
+
+proptest::proptest! {
+    /// `heading_to_point`: the path to the point at that heading is one turn and a straight
+    /// (its third segment vanishes), and no heading of 720 reaches the point by a shorter
+    /// Dubins path when the point lies beyond 3ρ of both turning circles (there a turn and
+    /// a straight is the shortest way to a point); `None` only inside both circles.
+    #[test]
+    fn heading_to_point_ends_straight_and_is_shortest(
+        x in -3.0f64..3.0, y in -3.0f64..3.0, th in -PI..PI,
+        px in -3.0f64..3.0, py in -3.0f64..3.0, rho in 0.1f64..1.0,
+    ) {
+        let q0 = Pose2::new(x, y, th).unwrap();
+        let p = push_mechanics::Vector2::new(px, py);
+        let (s, c) = th.sin_cos();
+        let left = (p - push_mechanics::Vector2::new(x - rho * s, y + rho * c)).norm();
+        let right = (p - push_mechanics::Vector2::new(x + rho * s, y - rho * c)).norm();
+        let Some(h) = DubinsPath::heading_to_point(q0, p, rho) else {
+            proptest::prop_assert!(left < rho && right < rho);
+            return Ok(());
+        };
+        let end = Pose2::new(px, py, h).unwrap();
+        let cs = [DubinsWord::Lsl, DubinsWord::Lsr, DubinsWord::Rsr, DubinsWord::Rsl]
+            .into_iter()
+            .filter_map(|w| DubinsPath::with_word(q0, end, rho, w).ok())
+            .filter(|path| path.segment_lengths()[2] < 1e-6)
+            .map(|path| path.length())
+            .fold(f64::INFINITY, f64::min);
+        proptest::prop_assert!(cs.is_finite(), "no turn-and-straight path at {h}");
+        if left > 3.0 * rho && right > 3.0 * rho {
+            let best = (0..720)
+                .map(|k| {
+                    let e = Pose2::new(px, py, -PI + PI * k as f64 / 360.0).unwrap();
+                    DubinsPath::shortest(q0, e, rho).unwrap().length()
+                })
+                .fold(f64::INFINITY, f64::min);
+            proptest::prop_assert!(cs <= best + 1e-9, "{cs} against {best}");
+        }
+    }
+}

@@ -366,3 +366,62 @@ fn each_side_is_pushed_centred_then_off_centre_where_its_cone_turns_within_the_r
     assert_eq!(p.contact_mode(2, -0.04), Some(9));
     assert_eq!(p.contact_mode(2, 0.03), None);
 }
+
+/// Regression (the paper's Alg. 1 alone replanned the corridor's last turn over and over,
+/// 138 times a trial in `table1 --mode driving`): the last push arrived at the position
+/// target still turning at the pushing radius, so a box a few millimetres outside that turn
+/// had no reference pose left that a Dubins path could rejoin without a loop into the
+/// walls. The last push now turns and then goes straight in, and the box anywhere along
+/// the last turn, 5 mm outside it and 0.03 rad behind it, is still feasible.
+#[test]
+fn regression_pure_alg1_replanned_the_last_turn_a_position_target_is_reached_straight_in() {
+    let planner = planner(PlannerConfig::default());
+    let plan = planner.plan(START, target()).unwrap();
+    let action = plan.actions.last().unwrap();
+    let contact = &planner.contact_modes()[action.contact];
+    let samples = action.trajectory.samples();
+    let straight = samples[..samples.len() - 1]
+        .iter()
+        .rev()
+        .take_while(|s| s.u.omega == 0.0)
+        .count();
+    let length: f64 = samples[samples.len() - 1 - straight..]
+        .windows(2)
+        .map(|w| w[0].state.distance(w[1].state))
+        .sum();
+    assert!(
+        length >= 0.15,
+        "the last push ends with {length} m straight"
+    );
+    let turn_end = samples.len() - 1 - straight;
+    let left = samples[turn_end - 1].u.omega > 0.0;
+    let turn_start = samples[..turn_end]
+        .iter()
+        .rposition(|s| s.u.omega == 0.0 || (s.u.omega > 0.0) != left)
+        .map_or(0, |k| k + 1);
+    assert!(turn_end - turn_start >= 20, "a last turn to test");
+    let checker = FeasibilityChecker::new(
+        contact,
+        planner.radius(),
+        FeasibilityConfig {
+            tube: None,
+            ..FeasibilityConfig::default()
+        },
+    )
+    .unwrap();
+    for s in &samples[turn_start..turn_end] {
+        let outside = if left { -0.005 } else { 0.005 };
+        let (sin, cos) = s.state.theta.sin_cos();
+        let behind = if left { -0.03 } else { 0.03 };
+        let object = Pose2::new(
+            s.state.x - outside * sin,
+            s.state.y + outside * cos,
+            normalize_angle(s.state.theta + behind - contact.heading_offset()),
+        )
+        .unwrap();
+        let verdict = checker
+            .check(&action.trajectory, object, planner.world())
+            .unwrap();
+        assert!(verdict.is_feasible(), "{verdict:?} at {:?}", s.state);
+    }
+}

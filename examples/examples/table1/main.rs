@@ -588,17 +588,15 @@ mod tests {
         );
     }
 
-    /// A shove that throws the box off its reference makes the paper's Alg. 1 replan, and
-    /// the replan is judged.
+    /// The replans a condition starts are judged: MPC T = 5 s (driver 2) replans in every
+    /// trial. (The paper's Alg. 1 rarely does since the last push to a position target goes
+    /// straight in: in none of `table1 --mode driving --seed 5 --trials 40`.)
     #[test]
     fn a_driving_trial_judges_the_replans_its_condition_starts() {
         let s = settings();
-        // The first shoved trial of seed 5.
-        let trial = (0..20)
-            .find(|&t| modes::driving_trial(t, 0, &s).is_ok_and(|r| r.replans > 0))
-            .expect("a trial where Alg. 1 replans");
-        let run = modes::driving_trial(trial, 0, &s).unwrap();
+        let run = modes::driving_trial(0, 2, &s).unwrap();
+        assert!(run.replans > 0, "{run:?}");
         assert!(run.judged >= 1 && run.judged <= run.replans && run.unknown <= run.judged);
-        assert_eq!(run, modes::driving_trial(trial, 0, &s).unwrap(), "seeded");
+        assert_eq!(run, modes::driving_trial(0, 2, &s).unwrap(), "seeded");
     }
 }

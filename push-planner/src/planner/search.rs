@@ -242,24 +242,24 @@ impl Planner {
             // Push with the same contact to a later waypoint.
             #[allow(clippy::needless_range_loop)] // j is also the new node's waypoint
             for j in node.progress + 1..=(node.progress + c.lookahead_waypoints).min(last) {
-                // At a position target any heading will do: also try arriving along the
-                // chord from here and with the heading we have (short final hops).
-                let here = node.position;
-                let chord = (waypoints[j].y - here.y).atan2(waypoints[j].x - here.x);
-                let free_end = j == last && matches!(target, Target::Position(_));
-                let candidates =
-                    c.extra_headings + 1 + if free_end { 2 + free_ends.len() } else { 0 };
-                for extra in 0..candidates {
-                    let end_heading = match (j == last, target) {
-                        (true, Target::Pose(_)) if extra > 0 => continue,
-                        (true, Target::Pose(p)) => p.theta + side_angle(node.mode),
-                        _ if extra == c.extra_headings + 1 => chord,
-                        _ if extra == c.extra_headings + 2 => node.heading,
-                        _ if extra > c.extra_headings + 2 => {
-                            free_ends[extra - c.extra_headings - 3]
-                        }
-                        _ => direction(j) + offset(extra),
-                    };
+                let mut ends: Vec<f64> = (0..=c.extra_headings)
+                    .map(|extra| direction(j) + offset(extra))
+                    .collect();
+                match (j == last, target) {
+                    (true, Target::Pose(p)) => ends = vec![p.theta + side_angle(node.mode)],
+                    // At a position target any heading will do: also try arriving along
+                    // the chord from here, with the heading we have (short final hops),
+                    // the free ends, and straight in after one turn.
+                    (true, Target::Position(_)) => {
+                        let here = node.position;
+                        ends.push((waypoints[j].y - here.y).atan2(waypoints[j].x - here.x));
+                        ends.push(node.heading);
+                        ends.extend(&free_ends);
+                        ends.extend(self.straight_in(start_pose, waypoints[j], node.mode));
+                    }
+                    (false, _) => {}
+                }
+                for end_heading in ends {
                     let end_pose = self.robot_at(waypoints[j], end_heading, node.mode);
                     let Some(path) = primitive.join(start_pose, end_pose) else {
                         continue;
