@@ -8,7 +8,7 @@ pub type BarRow = (String, String, Vec<(f64, f64, f64)>);
 pub type Line = (String, Vec<(f64, f64, f64, f64)>);
 
 /// A bar per series for each row, with its 95 % interval and value.
-pub fn bars(title: &str, series: &[&str], rows: &[BarRow]) -> String {
+pub fn bars(title: &str, made: &str, series: &[&str], rows: &[BarRow]) -> String {
     const BAR: f64 = 34.0;
     let group = (BAR + 6.0) * series.len() as f64 + 30.0;
     let (left, plot_h, top) = (60.0, 260.0, 56.0);
@@ -17,7 +17,7 @@ pub fn bars(title: &str, series: &[&str], rows: &[BarRow]) -> String {
     let h = top + plot_h + 70.0;
     let y = |p: f64| top + plot_h * (1.0 - p);
     const COLOURS: [&str; 4] = ["#1f77b4", "#9ecae1", "#d62728", "#2ca02c"];
-    let mut s = header(w, h, title);
+    let mut s = header(w, h, title, made);
     for (k, name) in series.iter().enumerate() {
         let x = left + 230.0 * k as f64;
         s += &format!(
@@ -77,7 +77,7 @@ pub type Curve = (String, String, Vec<(f64, f64, f64)>, Option<usize>);
 
 /// FN per check (y) against FP per check (x) for each condition as its knob sweeps; the
 /// operating point is the larger marker, labelled with its knob.
-pub fn curves(title: &str, curves: &[Curve]) -> String {
+pub fn curves(title: &str, made: &str, curves: &[Curve]) -> String {
     const PALETTE: [&str; 7] = [
         "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
     ];
@@ -85,7 +85,7 @@ pub fn curves(title: &str, curves: &[Curve]) -> String {
     let (w, h) = (left + size + 330.0, top + size + 60.0);
     let x = |p: f64| left + size * p;
     let y = |p: f64| top + size * (1.0 - p);
-    let mut s = header(w, h, title);
+    let mut s = header(w, h, title, made);
     s += &grid(left, left + size, &y, "false negatives per check");
     for p in [0.0, 0.25, 0.5, 0.75, 1.0] {
         s += &format!(
@@ -148,7 +148,7 @@ pub fn curves(title: &str, curves: &[Curve]) -> String {
 }
 
 /// FN (y) against the mismatch level (x) per condition.
-pub fn sensitivity(title: &str, lines: &[Line]) -> String {
+pub fn sensitivity(title: &str, made: &str, lines: &[Line]) -> String {
     const PALETTE: [&str; 7] = [
         "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
     ];
@@ -160,7 +160,7 @@ pub fn sensitivity(title: &str, lines: &[Line]) -> String {
         .fold(1.0, f64::max);
     let x = |l: f64| left + pw * l / max_level;
     let y = |p: f64| top + ph * (1.0 - p);
-    let mut s = header(w, h, title);
+    let mut s = header(w, h, title, made);
     s += &grid(left, left + pw, &y, "FN");
     for l in 0..=(max_level.round() as usize) {
         s += &format!(
@@ -207,12 +207,20 @@ pub fn sensitivity(title: &str, lines: &[Line]) -> String {
     s + "</svg>\n"
 }
 
-fn header(w: f64, h: f64, title: &str) -> String {
+/// The picture's frame: its title at the top and, in a strip below the drawing (`h` high),
+/// what made it (`made`: the command and the commit), so a figure names its own source.
+fn header(w: f64, h: f64, title: &str, made: &str) -> String {
     format!(
-        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" font-family="Helvetica, Arial, sans-serif" font-size="12"><rect width="100%" height="100%" fill="white"/><text x="10" y="20" font-size="14">{}</text>"##,
-        escape(title)
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{:.0}" font-family="Helvetica, Arial, sans-serif" font-size="12"><rect width="100%" height="100%" fill="white"/><text x="10" y="20" font-size="14">{}</text><text x="10" y="{:.0}" font-size="9" fill="#777">made by: {}</text>"##,
+        h + MADE_STRIP,
+        escape(title),
+        h + MADE_STRIP - 6.0,
+        escape(made)
     )
 }
+
+/// Height of the strip naming what made a picture (px).
+const MADE_STRIP: f64 = 16.0;
 
 /// Horizontal lines at 0–100 % with their labels, `axis` written beside them.
 fn grid(x0: f64, x1: f64, y: &dyn Fn(f64) -> f64, axis: &str) -> String {

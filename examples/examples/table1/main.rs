@@ -44,6 +44,55 @@ use stats::{pct, wilson, Rate};
 use std::time::Instant;
 use study::{Check, CONDITIONS};
 
+/// What makes this run's figures, as each picture names it: the command line (without
+/// `--threads` and `--out`, which change no result) and the commit of the source tree it
+/// runs from (`-dirty` with uncommitted changes; `unknown` outside a git checkout).
+fn made_by() -> &'static str {
+    static MADE: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    MADE.get_or_init(|| {
+        let git = |what: &[&str]| {
+            std::process::Command::new("git")
+                .args(what)
+                .current_dir(env!("CARGO_MANIFEST_DIR"))
+                .output()
+                .ok()
+                .filter(|o| o.status.success())
+                .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        };
+        let commit = match (
+            git(&["rev-parse", "--short=7", "HEAD"]),
+            git(&["status", "--porcelain", "--untracked-files=no"]),
+        ) {
+            (Some(c), Some(changes)) if changes.is_empty() => c,
+            (Some(c), Some(_)) => format!("{c}-dirty"),
+            _ => "unknown".to_string(),
+        };
+        format!(
+            "{} · commit {commit}",
+            results_command(std::env::args().skip(1))
+        )
+    })
+}
+
+/// The command line `table1 ARGS…` less the options that change no result (`--threads`,
+/// `--out`, with their values, as `--out DIR` or `--out=DIR`).
+fn results_command(args: impl IntoIterator<Item = String>) -> String {
+    let mut kept = vec!["table1".to_string()];
+    let mut skip = false;
+    for a in args {
+        if std::mem::take(&mut skip) {
+            continue;
+        }
+        let flag = a.split('=').next().unwrap_or_default();
+        if flag == "--threads" || flag == "--out" {
+            skip = !a.contains('=');
+            continue;
+        }
+        kept.push(a);
+    }
+    kept.join(" ")
+}
+
 /// A rate with its 95 % interval: `(rate, low, high)`.
 type Interval = (f64, f64, f64);
 
@@ -153,6 +202,7 @@ fn report_checks(
     let series: Vec<&str> = series.iter().map(String::as_str).collect();
     let bars = charts::bars(
         &format!("Feasibility conditions ({mode:?} mode): FN and FP, 95 % Wilson intervals"),
+        made_by(),
         &series,
         &rows,
     );
@@ -180,6 +230,7 @@ fn report_checks(
     }
     let svg = charts::curves(
         &format!("FN against FP per check as each condition's knob sweeps ({mode:?} mode)"),
+        made_by(),
         &curves,
     );
     std::fs::write(format!("{out}/curves_{tag}.svg"), svg)?;
@@ -221,6 +272,7 @@ fn report_driven(
     }
     let svg = charts::bars(
         "Each condition driving the tree: false negatives per trial and success, 95 % Wilson intervals",
+        made_by(),
         &["trials with an unnecessary replan", "object at target"],
         &rows,
     );
@@ -429,6 +481,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 "False negatives per {unit} against the mismatch level ({mode} mode, profile {})",
                 cli.mismatch
             ),
+            made_by(),
             &lines,
         );
         std::fs::write(format!("{out}/sensitivity_{mode}.svg"), svg)?;
@@ -576,6 +629,15 @@ mod tests {
         assert!(!single.is_empty());
         assert_eq!(study::csv(&merged), study::csv(&single));
         let _ = std::fs::remove_dir_all(dir);
+    }
+
+    #[test]
+    fn a_figure_names_the_command_less_the_options_that_change_no_result() {
+        let args = "--mode driving --threads 2 --trials=10 --out=/tmp/x --out /tmp/y --seed 3";
+        assert_eq!(
+            results_command(args.split(' ').map(String::from)),
+            "table1 --mode driving --trials=10 --seed 3"
+        );
     }
 
     #[test]
