@@ -411,6 +411,8 @@ fn study(
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let cli = Table1Cli::parse();
+    // The source tree as the run starts, not as it may be by its end.
+    made_by();
     if cli.mpc_rule == MpcRule::Authors && cli.mode != Table1Mode::Driving {
         // Designed and shadow modes keep our metric's distances in their CSV.
         Table1Cli::command()
