@@ -71,18 +71,23 @@ pub fn bars(title: &str, made: &str, series: &[&str], rows: &[BarRow]) -> String
     s + "</svg>\n"
 }
 
-/// One curve per condition: `(name, knob, points (FP, FN, knob value), operating point's
-/// index)`.
-pub type Curve = (String, String, Vec<(f64, f64, f64)>, Option<usize>);
+/// One curve per condition: `(name, knob, points, operating point's index)`.
+pub type Curve = (String, String, Vec<CurvePoint>, Option<usize>);
 
-/// FN per check (y) against FP per check (x) for each condition as its knob sweeps; the
-/// operating point is the larger marker, labelled with its knob.
+/// A point of a curve: FP and FN per check, each `(rate, low, high)` with its 95 %
+/// interval, and the knob's value there.
+pub type CurvePoint = ((f64, f64, f64), (f64, f64, f64), f64);
+
+/// FN per check (y) against FP per check (x) for each condition as its knob sweeps, each
+/// point with its intervals as a cross; the operating point is a ring with the condition's
+/// number set beside it, each number in its own direction, so points that coincide stay
+/// visible.
 pub fn curves(title: &str, made: &str, curves: &[Curve]) -> String {
     const PALETTE: [&str; 7] = [
         "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
     ];
     let (left, top, size) = (70.0, 50.0, 420.0);
-    let (w, h) = (left + size + 330.0, top + size + 60.0);
+    let (w, h) = (left + size + 350.0, top + size + 60.0);
     let x = |p: f64| left + size * p;
     let y = |p: f64| top + size * (1.0 - p);
     let mut s = header(w, h, title, made);
@@ -102,48 +107,83 @@ pub fn curves(title: &str, made: &str, curves: &[Curve]) -> String {
         left + size / 2.0,
         top + size + 36.0
     );
-    for (i, (name, knob, points, op)) in curves.iter().enumerate() {
+    let finite = |p: &&CurvePoint| p.0 .0.is_finite() && p.1 .0.is_finite();
+    for (i, (_, _, points, _)) in curves.iter().enumerate() {
         let colour = PALETTE[i % PALETTE.len()];
         let pts: Vec<String> = points
             .iter()
-            .filter(|p| p.0.is_finite() && p.1.is_finite())
-            .map(|p| format!("{:.1},{:.1}", x(p.0), y(p.1)))
+            .filter(finite)
+            .map(|p| format!("{:.1},{:.1}", x(p.0 .0), y(p.1 .0)))
             .collect();
         s += &format!(
             r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="1.5"/>"#,
             pts.join(" ")
         );
-        for (j, p) in points.iter().enumerate() {
-            if !(p.0.is_finite() && p.1.is_finite()) {
-                continue;
-            }
-            let r = if Some(j) == *op { 6.0 } else { 2.5 };
+        for (fp, fn_, _) in points.iter().filter(finite) {
             s += &format!(
-                r#"<circle cx="{:.1}" cy="{:.1}" r="{r}" fill="{colour}"/>"#,
-                x(p.0),
-                y(p.1)
+                r#"<path d="M{:.1},{:.1}H{:.1}M{:.1},{:.1}V{:.1}" stroke="{colour}" stroke-opacity="0.45"/><circle cx="{:.1}" cy="{:.1}" r="2.5" fill="{colour}"/>"#,
+                x(fp.1),
+                y(fn_.0),
+                x(fp.2),
+                x(fp.0),
+                y(fn_.1),
+                y(fn_.2),
+                x(fp.0),
+                y(fn_.0)
             );
         }
+    }
+    // The operating points over every curve, each numbered in its own direction.
+    for (i, (_, _, points, op)) in curves.iter().enumerate() {
+        let Some(p) = op.and_then(|o| points.get(o)).filter(|p| finite(p)) else {
+            continue;
+        };
+        let colour = PALETTE[i % PALETTE.len()];
+        let a = std::f64::consts::TAU * i as f64 / curves.len() as f64;
+        let (cx, cy) = (x(p.0 .0), y(p.1 .0));
+        s += &format!(
+            r##"<circle cx="{cx:.1}" cy="{cy:.1}" r="6" fill="none" stroke="{colour}" stroke-width="2.5"/><line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{colour}"/><text x="{:.1}" y="{:.1}" text-anchor="middle" font-size="11" font-weight="bold" fill="{colour}">{}</text>"##,
+            cx + 6.0 * a.cos(),
+            cy - 6.0 * a.sin(),
+            cx + 15.0 * a.cos(),
+            cy - 15.0 * a.sin(),
+            cx + 21.0 * a.cos(),
+            cy - 21.0 * a.sin() + 4.0,
+            i + 1
+        );
+    }
+    for (i, (name, knob, points, op)) in curves.iter().enumerate() {
+        let colour = PALETTE[i % PALETTE.len()];
         let ly = top + 10.0 + 34.0 * i as f64;
         let at = op
             .and_then(|o| points.get(o))
             .map_or(String::new(), |p| format!(", operating point {}", p.2));
         s += &format!(
-            r##"<circle cx="{:.1}" cy="{ly:.1}" r="6" fill="{colour}"/><text x="{:.1}" y="{:.1}" fill="#222">{}</text><text x="{:.1}" y="{:.1}" font-size="10" fill="#666">knob: {}{at}</text>"##,
+            r##"<circle cx="{:.1}" cy="{ly:.1}" r="6" fill="{colour}"/><text x="{:.1}" y="{:.1}" fill="#222">{}. {}</text><text x="{:.1}" y="{:.1}" font-size="10" fill="#666">knob: {}{at}</text>"##,
             left + size + 20.0,
             left + size + 32.0,
             ly + 4.0,
+            i + 1,
             escape(name),
             left + size + 32.0,
             ly + 17.0,
             escape(knob),
         );
     }
-    s += &format!(
-        r##"<text x="{:.1}" y="{:.1}" font-size="10" fill="#666">large marker: operating point (the paper's for its conditions)</text>"##,
-        left + size + 20.0,
-        top + 10.0 + 34.0 * curves.len() as f64
-    );
+    let note = top + 10.0 + 34.0 * curves.len() as f64;
+    for (k, line) in [
+        "ring and number: operating point (the paper's for its conditions)",
+        "crosses: 95 % bootstrap intervals over trials",
+    ]
+    .iter()
+    .enumerate()
+    {
+        s += &format!(
+            r##"<text x="{:.1}" y="{:.1}" font-size="10" fill="#666">{line}</text>"##,
+            left + size + 20.0,
+            note + 13.0 * k as f64
+        );
+    }
     s + "</svg>\n"
 }
 

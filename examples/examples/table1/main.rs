@@ -223,7 +223,8 @@ fn report_checks(
                 r.fn_check.text(),
                 r.fp_check.text()
             );
-            points.push((r.fp_check.wilson.0, r.fn_check.wilson.0, x));
+            let with_boot = |r: &Rate| (r.wilson.0, r.boot.0, r.boot.1);
+            points.push((with_boot(&r.fp_check), with_boot(&r.fn_check), x));
         }
         let op = c.sweep.iter().position(|&x| x == c.operating);
         curves.push((c.name.to_string(), c.knob.to_string(), points, op));
