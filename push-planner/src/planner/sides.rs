@@ -1,7 +1,6 @@
 //! Whether a side can be taken up: by the robot driving there, or from a free approach.
 
 use super::Planner;
-use crate::DubinsPath;
 use push_mechanics::{normalize_angle, Pose2, Vector2};
 
 impl Planner {
@@ -11,33 +10,6 @@ impl Planner {
             y: object_position.y,
             theta: normalize_angle(heading),
         })
-    }
-
-    /// The heading at which the robot, pushing in mode `m` from `from`, brings the object
-    /// to `object_position` by one turn at the pushing radius and then a straight push:
-    /// the free-heading end that leaves a tracker room to rejoin before the target (an
-    /// end reached turning leaves none). Found by fixed-point steps, since where
-    /// the robot must end depends on the heading it ends with; `None` where no turn and
-    /// straight reach it.
-    pub(super) fn straight_in(
-        &self,
-        from: Pose2,
-        object_position: Vector2<f64>,
-        m: usize,
-    ) -> Option<f64> {
-        let mut heading = (object_position.y - from.y).atan2(object_position.x - from.x);
-        // Each step moves the heading by about b/d of the last (b: the contact's offset, d:
-        // the distance to go), so a dozen settle it far below a sample's turn.
-        for _ in 0..12 {
-            let end = self.robot_at(object_position, heading, m).position();
-            let next = DubinsPath::heading_to_point(from, end, self.radius)?;
-            let settled = normalize_angle(next - heading).abs() < 1e-12;
-            heading = next;
-            if settled {
-                break;
-            }
-        }
-        Some(heading)
     }
 
     /// Can the robot alone reach full contact in mode `to` with the object at `object`?
