@@ -53,6 +53,7 @@ pub use push_mechanics::{
 };
 pub use push_mpc::{ConvergenceMetric, WaypointTolerance};
 pub use push_planner::{
-    CollisionWorld, FeasibilityConfig, MapOptions, OccupancyGrid, PathGuide, PlannerConfig,
-    ReferenceTube, RepositionConfig, Target, AUTHORS_ARENA_RECTANGLES, MAX_MAP_EXTENT,
+    CollisionRule, CollisionWorld, FeasibilityConfig, MapOptions, OccupancyGrid, OccupiedCellRule,
+    PathGuide, PlannerConfig, ReferenceTube, RepositionConfig, Target, AUTHORS_ARENA_RECTANGLES,
+    MAX_MAP_EXTENT,
 };

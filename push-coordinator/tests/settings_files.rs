@@ -57,6 +57,10 @@ fn planner_feasibility_and_reposition_settings() {
         tube: Some(ReferenceTube::default()),
         ..FeasibilityConfig::default()
     });
+    round_trip(&FeasibilityConfig {
+        rule: CollisionRule::OccupiedCells(OccupiedCellRule::default()),
+        ..FeasibilityConfig::default()
+    });
     round_trip(&WaypointTolerance::default());
     refuses_unknown::<RepositionConfig>(r#"{"stand_off": 1}"#);
     refuses_unknown::<FeasibilityConfig>(r#"{"radius": 0.47}"#);

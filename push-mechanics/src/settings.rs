@@ -262,8 +262,28 @@ fn range_text(s: &Value, defs: &Map<String, Value>, b: Bounds, nullable: bool) -
                     .map(Value::to_string)
                     .or_else(|| v.get("enum").map(Value::to_string))
                     .or_else(|| {
-                        let keys = v.get("properties")?.as_object()?;
-                        Some(keys.keys().map(|k| format!("{{\"{k}\": …}}")).collect())
+                        // An object variant (a tagged enum's): its tag first, then each
+                        // field with its range and unit.
+                        let props = v.get("properties")?.as_object()?;
+                        let (tags, fields): (Vec<_>, Vec<_>) =
+                            props.iter().partition(|(_, p)| p.get("const").is_some());
+                        let parts: Vec<String> = tags
+                            .iter()
+                            .map(|(k, p)| format!("\"{k}\": {}", p["const"]))
+                            .chain(fields.iter().map(|(k, p)| {
+                                let p = resolve(p, defs).0;
+                                let unit = p.get("unit").and_then(Value::as_str);
+                                let mut range = range_text(p, defs, bounds(p), false);
+                                if range.is_empty() {
+                                    range = "…".into();
+                                }
+                                match unit {
+                                    Some(u) => format!("\"{k}\": {range} {u}"),
+                                    None => format!("\"{k}\": {range}"),
+                                }
+                            }))
+                            .collect();
+                        Some(format!("{{{}}}", parts.join(", ")))
                     })
             })
             .collect(),

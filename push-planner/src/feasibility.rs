@@ -1,5 +1,6 @@
 //! The paper's Alg. 1: is the current reference still reachable by a collision-free Dubins path?
 
+use crate::index::occupied_cells::OccupiedCells;
 use crate::{CollisionWorld, DubinsPath, Error, Footprint};
 use push_mechanics::{normalize_angle, Pose2, ReferenceTrajectory, SideContact, Validate};
 use schemars::JsonSchema;
@@ -97,6 +98,38 @@ pub struct ReferenceTube {
     pub heading: f64,
 }
 
+/// The authors' collision rule (their Alg. 1, as their code runs it): the world as an
+/// occupancy grid of `resolution` cells, a candidate path free when the object's centre,
+/// at every checked pose, keeps `distance` from the centre of every occupied cell. No
+/// footprint: a point kept far from the walls. On the authors' arena at 5 cm, 0.4 m
+/// closes the 0.5 m corridor (its centre line is 0.275 m from the nearest occupied
+/// centre).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema, SmartDefault)]
+#[serde(default, deny_unknown_fields)]
+pub struct OccupiedCellRule {
+    /// Cell side: the authors' map is 5 cm a pixel.
+    #[default(0.05)]
+    #[schemars(range(min = 0.001, max = 10.0), extend("unit" = "m"))]
+    pub resolution: f64,
+    /// How far the object's centre keeps from occupied cell centres (issue #30's reading of
+    /// the authors' validator).
+    #[default(0.4)]
+    #[schemars(range(min = 0.0, max = 10.0), extend("unit" = "m"))]
+    pub distance: f64,
+}
+
+/// How Alg. 1 judges a candidate path free.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema, SmartDefault)]
+#[serde(rename_all = "snake_case", tag = "kind")]
+pub enum CollisionRule {
+    /// Robot and object in contact, their footprints against the obstacles and the map's
+    /// edge (ours).
+    #[default]
+    Footprint,
+    /// The authors' point-and-cells rule.
+    OccupiedCells(OccupiedCellRule),
+}
+
 /// Alg. 1's settings (the turning radius is the planner's, given to
 /// [`FeasibilityChecker::new`], so the two cannot differ).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema, SmartDefault)]
@@ -116,8 +149,11 @@ pub struct FeasibilityConfig {
     /// Clearance every checked pose of a candidate path must keep from obstacles and the
     /// map's edge (0, the authors': touching is free). The knob that trades Alg. 1's false
     /// negatives against its false positives (`table1`'s curves sweep it).
+    /// Under [`CollisionRule::OccupiedCells`], it adds to the rule's distance.
     #[schemars(range(min = 0.0, max = 1.0), extend("unit" = "m"))]
     pub clearance: f64,
+    /// What a free path is: our footprints (the default) or the authors' occupied cells.
+    pub rule: CollisionRule,
 }
 
 impl Validate for FeasibilityConfig {
@@ -141,6 +177,20 @@ impl Validate for FeasibilityConfig {
                 what: "clearance",
                 value: config.clearance,
             });
+        }
+        if let CollisionRule::OccupiedCells(r) = config.rule {
+            if !(r.resolution.is_finite() && (0.001..=10.0).contains(&r.resolution)) {
+                return Err(Error::BadStep {
+                    what: "occupied-cell resolution",
+                    value: r.resolution,
+                });
+            }
+            if !(r.distance.is_finite() && (0.0..=10.0).contains(&r.distance)) {
+                return Err(Error::BadStep {
+                    what: "occupied-cell distance",
+                    value: r.distance,
+                });
+            }
         }
         if let Some(t) = config.tube {
             if !(t.distance.is_finite()
@@ -297,37 +347,46 @@ impl FeasibilityChecker {
             }
         }
         let robot = self.contact.robot_pose(object);
-        if world.collides(&self.footprint, robot) {
+        let cells = match self.config.rule {
+            CollisionRule::Footprint => None,
+            CollisionRule::OccupiedCells(rule) => Some((
+                world.occupied_cells(rule.resolution)?,
+                rule.distance + self.config.clearance,
+            )),
+        };
+        let start_collides = match &cells {
+            None => world.collides(&self.footprint, robot),
+            Some((cells, d)) => cells.distance_within(object.position(), *d) < *d,
+        };
+        if start_collides {
             return Ok(Feasibility::Infeasible {
                 reason: Infeasibility::StartInCollision,
                 examined: 0,
             });
         }
-        let model = self.contact.model();
-        let here = model.object_state(robot);
-        let nearest = reference.nearest_index(here);
-        let mut first = nearest;
-        let mut along = 0.0;
-        while first + 1 < samples.len() && along < self.config.lookahead {
-            along += samples[first].state.distance(samples[first + 1].state);
-            first += 1;
-        }
-        // From `first` to the end, then back from `first − 1` to the start.
-        let order = (first..samples.len()).chain((0..first).rev());
         let mut examined = 0;
-        for index in order {
+        for (index, path) in self.candidates(reference, robot)? {
             examined += 1;
-            let goal = model.robot_pose(samples[index].state);
-            let path = DubinsPath::shortest(robot, goal, self.radius)?;
-            if world
-                .path_clearance_violation(
-                    &self.footprint,
-                    &path,
-                    self.config.sampling,
-                    self.config.clearance,
-                )
-                .is_none()
-            {
+            let free = match &cells {
+                None => world
+                    .path_clearance_violation(
+                        &self.footprint,
+                        &path,
+                        self.config.sampling,
+                        self.config.clearance,
+                    )
+                    .is_none(),
+                Some((cells, d)) => {
+                    // Stop at the first pose nearer than d: the path is refused then.
+                    let floor = if *d > 0.0 {
+                        f64::from_bits(d.to_bits() - 1)
+                    } else {
+                        -1.0
+                    };
+                    self.cell_margin(&path, cells, *d, floor) >= *d
+                }
+            };
+            if free {
                 return Ok(Feasibility::Feasible {
                     index,
                     path,
@@ -339,6 +398,115 @@ impl FeasibilityChecker {
             reason: Infeasibility::EveryPathCollides,
             examined,
         })
+    }
+
+    /// The largest distance, up to `rule.distance`, that Alg. 1 under `rule` (no tube, no
+    /// clearance) could require and still find `reference` feasible from the object at
+    /// `object` (world frame): over the candidate paths, the best least distance of the
+    /// object's centre from occupied cell centres. Feasible at distance d ⇔ margin ≥ d, so
+    /// one call gives the verdict at every distance (`table1`'s curves).
+    ///
+    /// ```
+    /// use push_planner::*;
+    /// use push_mechanics::*;
+    /// let contact = SideContact::new(&ObjectShape::square(0.09).unwrap(), 2,
+    ///     &PusherGeometry::turtlebot3_burger(), 0.2).unwrap();
+    /// let world = CollisionWorld::authors_arena();
+    /// // A push along the corridor's centre line, the object 2 cm to its side.
+    /// let start = Pose2::new(0.3, 0.5, 0.0).unwrap();
+    /// let reference = ReferenceTrajectory::from_commands(start, &[Unicycle::new(0.05, 0.0); 100], 0.1, contact.model(), 2).unwrap();
+    /// let checker = FeasibilityChecker::new(&contact, 0.47, FeasibilityConfig::default()).unwrap();
+    /// let object = Pose2::new(0.3, 0.52, 0.0).unwrap();
+    /// let rule = OccupiedCellRule::default();
+    /// let margin = checker.occupied_cell_margin(&reference, object, &world, rule).unwrap();
+    /// // The corridor's centres are 0.275 m from the walls' cells: closed at 0.4 m.
+    /// assert!(margin < 0.275 && margin < rule.distance);
+    /// let strict = FeasibilityConfig { rule: CollisionRule::OccupiedCells(rule), ..FeasibilityConfig::default() };
+    /// let strict = FeasibilityChecker::new(&contact, 0.47, strict).unwrap();
+    /// assert!(!strict.check(&reference, object, &world).unwrap().is_feasible());
+    /// ```
+    pub fn occupied_cell_margin(
+        &self,
+        reference: &ReferenceTrajectory,
+        object: Pose2,
+        world: &CollisionWorld,
+        rule: OccupiedCellRule,
+    ) -> Result<f64, Error> {
+        let object = object.validated()?;
+        let probe = FeasibilityConfig {
+            rule: CollisionRule::OccupiedCells(rule),
+            ..FeasibilityConfig::default()
+        };
+        probe.validate()?;
+        let cells = world.occupied_cells(rule.resolution)?;
+        let cap = rule.distance;
+        let mut best = cells.distance_within(object.position(), cap);
+        if best <= 0.0 {
+            return Ok(0.0);
+        }
+        let robot = self.contact.robot_pose(object);
+        let mut paths_best: f64 = 0.0;
+        for (_, path) in self.candidates(reference, robot)? {
+            paths_best = paths_best.max(self.cell_margin(&path, &cells, best, paths_best));
+            if paths_best >= best {
+                break;
+            }
+        }
+        best = best.min(paths_best);
+        Ok(best)
+    }
+
+    /// The candidate paths in Alg. 1's order: to each reference sample's robot pose from
+    /// `robot`, starting `lookahead` past the nearest sample, forward to the end, then
+    /// back to the start.
+    fn candidates<'a>(
+        &'a self,
+        reference: &'a ReferenceTrajectory,
+        robot: Pose2,
+    ) -> Result<impl Iterator<Item = (usize, DubinsPath)> + 'a, Error> {
+        let samples = reference.samples();
+        let model = self.contact.model();
+        let here = model.object_state(robot);
+        let nearest = reference.nearest_index(here);
+        let mut first = nearest;
+        let mut along = 0.0;
+        while first + 1 < samples.len() && along < self.config.lookahead {
+            along += samples[first].state.distance(samples[first + 1].state);
+            first += 1;
+        }
+        let radius = self.radius;
+        Ok((first..samples.len())
+            .chain((0..first).rev())
+            .filter_map(move |index| {
+                let goal = model.robot_pose(samples[index].state);
+                // Poses are validated and the radius positive: a path always exists.
+                DubinsPath::shortest(robot, goal, radius)
+                    .ok()
+                    .map(|path| (index, path))
+            }))
+    }
+
+    /// The least distance (capped at `cap`) of the object's centre from occupied cell
+    /// centres at `path`'s checked poses; once it falls to `floor` or below it is not
+    /// refined (the caller needs no less). An oversized path is 0, as it is refused.
+    fn cell_margin(&self, path: &DubinsPath, cells: &OccupiedCells, cap: f64, floor: f64) -> f64 {
+        let step = self.config.sampling.step;
+        let length = path.length();
+        let n = (length / step).ceil();
+        if n.is_nan() || n > MAX_PATH_CHECKS as f64 {
+            return 0.0;
+        }
+        let model = self.contact.model();
+        let mut least = cap;
+        for i in 0..=n as usize {
+            let s = (i as f64 * step).min(length);
+            let centre = model.object_state(path.sample(s));
+            least = least.min(cells.distance_within(centre.position(), least));
+            if least <= floor {
+                break;
+            }
+        }
+        least
     }
 }
 

@@ -18,10 +18,11 @@ mod world;
 pub use dubins::{DubinsPath, DubinsWord, Segment};
 pub use error::{Error, MapError, NoPlan, Placement};
 pub use feasibility::{
-    is_reference_feasible, Feasibility, FeasibilityChecker, FeasibilityConfig, Infeasibility,
-    ReferenceTube, Sampling, MAX_PATH_CHECKS,
+    is_reference_feasible, CollisionRule, Feasibility, FeasibilityChecker, FeasibilityConfig,
+    Infeasibility, OccupiedCellRule, ReferenceTube, Sampling, MAX_PATH_CHECKS,
 };
 pub use footprint::{Footprint, MAX_PART_VERTICES};
+pub use index::occupied_cells::MAX_OCCUPIED_CELLS;
 pub use map::occupancy_grid::{OccupancyGrid, MAX_GRID_OBSTACLES};
 pub use map::ros_map::{MapMode, MapOptions, RosMapMeta, MAX_MAP_PIXELS, MAX_MAP_YAML_BYTES};
 pub use planner::{

@@ -4,11 +4,12 @@
 use crate::footprint::{place, Footprint, MAX_PART_VERTICES};
 use crate::index::clearance_field::ClearanceField;
 use crate::index::obstacle_grid::ObstacleGrid;
+use crate::index::occupied_cells::OccupiedCells;
 use crate::Error;
 use parry2d_f64::math::{Pose as ParryPose, Vector as ParryVector};
 use parry2d_f64::shape::ConvexPolygon as ParryPolygon;
 use push_mechanics::{polygon_distance, separation, ConvexPolygon, Pose2, Vector2};
-use std::sync::{Arc, OnceLock};
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// Up to this many obstacles a query scans them all (faster than the grid for a
 /// hand-written arena: measured in BENCHMARKS.md); beyond, it asks the obstacle grid.
@@ -90,6 +91,9 @@ pub struct CollisionWorld {
     grid_built_for: usize,
     /// The clearance field, built at the first bound asked for.
     field: Arc<OnceLock<ClearanceField>>,
+    /// The authors' occupancy cells, built at the first query of their rule (at the
+    /// resolution it asked for; another resolution rebuilds them).
+    cells: Arc<Mutex<Option<Arc<OccupiedCells>>>>,
 }
 
 impl CollisionWorld {
@@ -121,6 +125,7 @@ impl CollisionWorld {
             grid: None,
             grid_built_for: 0,
             field: Arc::new(OnceLock::new()),
+            cells: Arc::default(),
         })
     }
 
@@ -134,6 +139,7 @@ impl CollisionWorld {
             grid: None,
             grid_built_for: 0,
             field: Arc::new(OnceLock::new()),
+            cells: Arc::default(),
         };
         for r in AUTHORS_ARENA_RECTANGLES {
             if let Ok(p) = ConvexPolygon::rectangle(r[0], r[1], r[2], r[3]) {
@@ -164,6 +170,7 @@ impl CollisionWorld {
         });
         let n = self.obstacles.len();
         self.field = Arc::new(OnceLock::new());
+        self.cells = Arc::default();
         match &mut self.grid {
             Some(grid) if n < 2 * self.grid_built_for => Arc::make_mut(grid).insert(id, aabb),
             _ if n > LINEAR_SCAN_LIMIT => {
@@ -261,7 +268,13 @@ impl CollisionWorld {
     /// [`CollisionWorld::point_clearance`], or `cap` if that is smaller: a query that
     /// needs only to know whether the clearance reaches `cap` looks no farther.
     pub fn point_clearance_within(&self, p: Vector2<f64>, cap: f64) -> f64 {
-        let edge = self.edge_distance(p).min(cap);
+        self.obstacle_distance_within(p, self.edge_distance(p).min(cap))
+    }
+
+    /// Distance from `p` to the nearest obstacle, the map's edge aside (m), or `cap` if
+    /// that is smaller.
+    pub(crate) fn obstacle_distance_within(&self, p: Vector2<f64>, cap: f64) -> f64 {
+        let edge = cap;
         let point = [p.x, p.y, p.x, p.y];
         // A box no nearer than the best so far holds no nearer obstacle: no exact distance.
         let distance = |o: &Obstacle, best: f64| {
@@ -299,6 +312,19 @@ impl CollisionWorld {
             )
         });
         field.lower_bound(p).min(self.edge_distance(p)).min(cap)
+    }
+
+    /// The world as occupancy cells of side `resolution` (m), built once per resolution
+    /// asked for in a row (the authors' collision rule, [`crate::OccupiedCellRule`]).
+    pub(crate) fn occupied_cells(&self, resolution: f64) -> Result<Arc<OccupiedCells>, Error> {
+        // A poisoned lock only means another thread panicked while building: rebuild.
+        let mut slot = self.cells.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(cells) = slot.as_ref().filter(|c| c.resolution() == resolution) {
+            return Ok(cells.clone());
+        }
+        let cells = Arc::new(OccupiedCells::new(self, resolution)?);
+        *slot = Some(cells.clone());
+        Ok(cells)
     }
 
     /// Distance from `p` to the nearest map edge (m); negative outside the map.

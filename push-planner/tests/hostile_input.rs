@@ -292,13 +292,17 @@ proptest! {
     #[test]
     fn feasibility_config_over_the_whole_f64_range(
         radius in any_f64(), step in any_f64(), lookahead in any_f64(), clearance in any_f64(),
+        resolution in any_f64(), distance in any_f64(),
     ) {
+        let rule = CollisionRule::OccupiedCells(OccupiedCellRule { resolution, distance });
         let config = FeasibilityConfig {
             lookahead, sampling: Sampling { step, guaranteed_gap: true }, tube: None, clearance,
+            rule,
         };
         if FeasibilityChecker::new(&contact(), radius, config).is_ok() {
             prop_assert!(radius.is_finite() && radius >= 0.40 && step >= 1e-4);
             prop_assert!((0.0..=1.0).contains(&clearance));
+            prop_assert!((0.001..=10.0).contains(&resolution) && (0.0..=10.0).contains(&distance));
         }
     }
 }

@@ -26,7 +26,7 @@ pub(crate) struct ClearanceField {
 }
 
 /// One dimension of the squared distance transform: `d[q] = min_p (q − p)² + f[p]`.
-fn transform_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
+pub(super) fn transform_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
     let n = f.len();
     let mut k = 0;
     v[0] = 0;

@@ -1,9 +1,10 @@
 //! Spatial indexes: what makes the planner's queries visit only what is near (RRT*'s
-//! k-d tree, the obstacles' bucket grid, the clearance field).
+//! k-d tree, the obstacles' bucket grid, the clearance field, the authors' occupied cells).
 
 pub(crate) mod clearance_field;
 pub(crate) mod kdtree;
 pub(crate) mod obstacle_grid;
+pub(crate) mod occupied_cells;
 
 /// The cell (0 to `n − 1`, clamped) that coordinate `v` falls in on an axis of `n` cells of
 /// side `h` from `origin`; a NaN falls in cell 0. Truncation is the floor for the positive
