@@ -248,6 +248,11 @@ pub struct Table1Cli {
     /// code; `ConvergenceMetric::authors`)
     #[arg(long, value_enum, default_value_t = MpcRule::Ours)]
     pub mpc_rule: MpcRule,
+    /// Driving mode: the distance (m) the authors' collision rule keeps the object's centre
+    /// from occupied 5 cm cells in the `Dubins, authors' cells` condition (theirs: 0.4).
+    /// Designed and shadow modes sweep it from 0 to 0.4 instead
+    #[arg(long, value_name = "M", default_value_t = 0.4, value_parser = tolerance)]
+    pub cells_distance: f64,
     /// Also run at mismatch levels 0 and 2 and draw FN against the level
     #[arg(long, conflicts_with = "merge")]
     pub sensitivity: bool,

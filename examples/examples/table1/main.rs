@@ -374,7 +374,7 @@ fn study(
     if cli.mode == Table1Mode::Driving {
         let runs = if cli.merge.is_empty() {
             let runs = run_driven(&mine, threads, settings);
-            timed("trials × 5 conditions");
+            timed(&format!("trials × {} conditions", DRIVERS.len()));
             write_whole(&csv_path, &driven_csv(&runs))?;
             println!("wrote {csv_path}");
             runs
@@ -415,11 +415,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // The source tree as the run starts, not as it may be by its end.
     made_by();
     if cli.mpc_rule == MpcRule::Authors && cli.mode != Table1Mode::Driving {
-        // Designed and shadow modes keep our metric's distances in their CSV.
+        // Designed and shadow modes judge both rules at every check, as named conditions.
         Table1Cli::command()
             .error(
                 clap::error::ErrorKind::ArgumentConflict,
-                "--mpc-rule authors is a driving-mode setting",
+                "--mpc-rule authors is a driving-mode setting: designed and shadow modes \
+                 judge the authors' rule at every check (the `authors' rule` conditions)",
             )
             .exit();
     }
@@ -438,6 +439,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 },
                 MpcRule::Authors => ConvergenceMetric::authors(),
             },
+            cells_distance: cli.cells_distance,
             check_every: cli.check_every as usize,
             states: cli.states as usize,
         })
@@ -503,6 +505,7 @@ mod tests {
             mismatch: MismatchSpec::default(),
             control_horizon: Some(10),
             convergence: ConvergenceMetric::default(),
+            cells_distance: 0.4,
             check_every: 10,
             states: 4,
         }
@@ -514,8 +517,10 @@ mod tests {
             trial,
             t: 1.0,
             alg1: [feasible; 5],
+            cells: if feasible { 0.4 } else { 0.1 },
             tube: 0.5,
             mpc: [Some((0.01, if feasible { 0.0 } else { 0.1 })); 3],
+            mpc_authors: [Some((0.01, if feasible { 0.0 } else { 0.1 })); 3],
             clearance: [Some(0.01); 3],
             truth,
             contact_lost: truth == Some(false) && trial == 1,
@@ -531,7 +536,9 @@ mod tests {
             c(2, false, None),
         ];
         checks[4].mpc = [None; 3];
-        for condition in [0, 1] {
+        checks[4].mpc_authors = [None; 3];
+        // The paper's Alg. 1 and MPC 2.5 s, and the same two by the authors' rules.
+        for condition in [0, 1, 4, 5] {
             let r = rates_at(&checks, condition, CONDITIONS[condition].operating);
             assert!((r.fn_trial.0 - 1.0 / 3.0).abs() < 1e-12);
             assert!((r.fn_check.wilson.0 - 1.0 / 3.0).abs() < 1e-12);
@@ -542,6 +549,8 @@ mod tests {
         // CSV exactly (a rounded CSV flipped d1 < d0 verdicts in a merge).
         checks[1].mpc[0] = Some((0.1 + 0.2, 1.0 / 3.0));
         checks[1].mpc[1] = Some((1.0 / 3.0, 1.0 / 3.0 + 1e-12));
+        checks[1].mpc_authors[2] = Some((0.7 / 3.0, 0.7 / 3.0));
+        checks[1].cells = 0.1 + 0.2;
         checks[1].tube = f64::INFINITY;
         let path = std::env::temp_dir().join(format!("table1_roundtrip{}.csv", std::process::id()));
         let path = path.to_string_lossy().to_string();

@@ -4,7 +4,9 @@
 
 use crate::study::{Check, Judges};
 use crate::truth::GroundTruth;
-use push_coordinator::{CoordinatorEvent, Disturbance, ReplanReason};
+use push_coordinator::{
+    CollisionRule, CoordinatorEvent, Disturbance, OccupiedCellRule, ReplanReason,
+};
 use push_examples::{MismatchSpec, Scenario};
 use push_mechanics::{Actuator, Pose2, ReferenceTrajectory, SideContact, SplitMix64};
 use std::io::IsTerminal;
@@ -23,6 +25,8 @@ pub struct Settings {
     pub control_horizon: Option<usize>,
     /// Driving: the MPC condition's convergence test.
     pub convergence: push_mpc::ConvergenceMetric,
+    /// Driving: the distance the authors' collision rule keeps (m).
+    pub cells_distance: f64,
     /// Shadow: check every this many ticks.
     pub check_every: usize,
     /// Designed: states per episode.
@@ -131,15 +135,18 @@ pub enum Driver {
     Mpc(usize),
     /// The tree's default: the on-reference tube, then Alg. 1.
     TubeDubins,
+    /// Alg. 1 by the authors' collision rule (`CollisionRule::OccupiedCells`), no tube.
+    AuthorsCells,
 }
 
 /// The drivers in the tables' order.
-pub const DRIVERS: [(Driver, &str, &str); 5] = [
+pub const DRIVERS: [(Driver, &str, &str); 6] = [
     (Driver::Dubins, "Dubins (Alg. 1)", "40 %"),
     (Driver::Mpc(25), "MPC T=2.5 s", "5 %"),
     (Driver::Mpc(50), "MPC T=5.0 s", "20 %"),
     (Driver::Mpc(75), "MPC T=7.5 s", "35 %"),
     (Driver::TubeDubins, "tube + Alg. 1 (ours)", "—"),
+    (Driver::AuthorsCells, "Dubins, authors' cells", "40 %"),
 ];
 
 /// One driven trial.
@@ -180,6 +187,13 @@ pub fn driving_trial(trial: u64, driver: usize, s: &Settings) -> Result<DrivenRu
             c.convergence = s.convergence;
         }
         Driver::TubeDubins => {}
+        Driver::AuthorsCells => {
+            c.dubins.tube = None;
+            c.dubins.rule = CollisionRule::OccupiedCells(OccupiedCellRule {
+                distance: s.cells_distance,
+                ..OccupiedCellRule::default()
+            });
+        }
     }
     let mut run = DrivenRun {
         driver,

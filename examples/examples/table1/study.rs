@@ -8,10 +8,14 @@
 
 use push_mechanics::{normalize_angle, Pose2, ReferenceTrajectory, SideContact};
 use push_mpc::{ConvergenceMetric, LtvMpc, MpcConfig};
-use push_planner::{CollisionWorld, FeasibilityChecker, FeasibilityConfig};
+use push_planner::{CollisionWorld, FeasibilityChecker, FeasibilityConfig, OccupiedCellRule};
 
 /// Alg. 1's clearances (m) judged at each check: the paper's 0 first.
 pub const CLEARANCES: [f64; 5] = [0.0, 0.005, 0.01, 0.02, 0.03];
+/// The largest distance the authors' collision rule is judged at (m): theirs, 0.4.
+pub const CELLS_CAP: f64 = 0.4;
+/// The authors' collision rule's distances along its curve (m).
+const CELL_DISTANCES: &[f64] = &[0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4];
 /// The MPC conditions' horizons (samples of 0.1 s): T = 2.5, 5.0 and 7.5 s.
 pub const HORIZONS: [usize; 3] = [25, 50, 75];
 
@@ -24,12 +28,19 @@ pub struct Check {
     pub t: f64,
     /// Alg. 1 feasible at each of [`CLEARANCES`].
     pub alg1: [bool; 5],
+    /// The authors' collision rule (`CollisionRule::OccupiedCells`, 5 cm cells): the largest
+    /// distance (m, up to [`CELLS_CAP`]) from occupied cell centres at which Alg. 1 still
+    /// finds the reference feasible; feasible at distance d ⇔ `cells ≥ d`.
+    pub cells: f64,
     /// Distance (m) of the object to the on-reference tube's nearest sample:
     /// `max(‖Δp‖, |Δθ| / 5)` (a 2 cm tube is 2 cm and 0.1 rad).
     pub tube: f64,
     /// Per horizon: the prediction's start and end distances from the reference (the
     /// paper's metric), `None` when the solve gave no fresh prediction.
     pub mpc: [Option<(f64, f64)>; 3],
+    /// Per horizon: the same prediction's start and end distances by the authors' rule
+    /// (`ConvergenceMetric::authors`: the reference poses of the same time, positions only).
+    pub mpc_authors: [Option<(f64, f64)>; 3],
     /// Per horizon: the least clearance (m) of robot and object in contact along the
     /// prediction (exact below 5 cm, capped there), `None` with no fresh prediction.
     pub clearance: [Option<f64>; 3],
@@ -68,11 +79,18 @@ fn converges(d: Option<(f64, f64)>, ratio: f64, tolerance: f64) -> Option<bool> 
     Some(d1.is_finite() && (d1 < ratio * d0 || d1 <= tolerance))
 }
 
+/// The authors' MPC test: the end distance below `ratio` times the start's, no tolerance.
+fn converges_authors(d: Option<(f64, f64)>, ratio: f64) -> Option<bool> {
+    let (d0, d1) = d?;
+    Some(d1.is_finite() && d1 < ratio * d0)
+}
+
 const RATIOS: &[f64] = &[0.1, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 4.0];
 const TUBES: &[f64] = &[0.0, 0.005, 0.01, 0.02, 0.03, 0.05];
 
-/// The conditions, in the tables' order: the paper's four, then ours.
-pub const CONDITIONS: [Condition; 7] = [
+/// The conditions, in the tables' order: the paper's four as we build them, the same four
+/// by the authors' rules, then ours.
+pub const CONDITIONS: [Condition; 11] = [
     Condition {
         name: "Dubins (Alg. 1)",
         paper_fn: "40 %",
@@ -104,6 +122,38 @@ pub const CONDITIONS: [Condition; 7] = [
         sweep: RATIOS,
         operating: 1.0,
         verdict: |c, x| converges(c.mpc[2], x, 0.01),
+    },
+    Condition {
+        name: "Dubins, authors' cells (0.4 m)",
+        paper_fn: "40 %",
+        knob: "distance from occupied cells (m)",
+        sweep: CELL_DISTANCES,
+        operating: CELLS_CAP,
+        verdict: |c, x| Some(c.cells >= x),
+    },
+    Condition {
+        name: "MPC T=2.5 s, authors' rule",
+        paper_fn: "5 %",
+        knob: "end / start distance",
+        sweep: RATIOS,
+        operating: 1.0,
+        verdict: |c, x| converges_authors(c.mpc_authors[0], x),
+    },
+    Condition {
+        name: "MPC T=5.0 s, authors' rule",
+        paper_fn: "20 %",
+        knob: "end / start distance",
+        sweep: RATIOS,
+        operating: 1.0,
+        verdict: |c, x| converges_authors(c.mpc_authors[1], x),
+    },
+    Condition {
+        name: "MPC T=7.5 s, authors' rule",
+        paper_fn: "35 %",
+        knob: "end / start distance",
+        sweep: RATIOS,
+        operating: 1.0,
+        verdict: |c, x| converges_authors(c.mpc_authors[2], x),
     },
     Condition {
         name: "tube + Alg. 1 (ours, the tree's)",
@@ -212,8 +262,10 @@ impl Judges {
             trial,
             t,
             alg1: [false; 5],
+            cells: 0.0,
             tube: f64::INFINITY,
             mpc: [None; 3],
+            mpc_authors: [None; 3],
             clearance: [None; 3],
             truth: None,
             contact_lost: false,
@@ -232,6 +284,13 @@ impl Judges {
                     break;
                 }
             }
+            let rule = OccupiedCellRule {
+                distance: CELLS_CAP,
+                ..OccupiedCellRule::default()
+            };
+            check.cells = checkers[0]
+                .occupied_cell_margin(reference, object, world, rule)
+                .unwrap_or(0.0);
         }
         let ideal = contact.ideal_pushing_state(object);
         check.tube = reference
@@ -273,6 +332,8 @@ impl Judges {
                     metric.distance(*first, &sol.reference),
                     metric.distance(*last, &sol.reference),
                 ));
+                check.mpc_authors[i] = ConvergenceMetric::authors()
+                    .endpoint_distances(&sol.prediction, &sol.reference);
                 if let Some(f) = &footprint {
                     // Robot and object in contact at each predicted robot pose: what Alg. 1
                     // checks along its paths, here along the controller's own prediction.
@@ -290,7 +351,7 @@ impl Judges {
 }
 
 /// The first line of [`csv`]'s output.
-pub const CSV_HEADER: &str = "trial,t,alg1_0mm,alg1_5mm,alg1_10mm,alg1_20mm,alg1_30mm,tube,mpc25_d0,mpc25_d1,mpc50_d0,mpc50_d1,mpc75_d0,mpc75_d1,mpc25_clearance,mpc50_clearance,mpc75_clearance,truth,contact_lost";
+pub const CSV_HEADER: &str = "trial,t,alg1_0mm,alg1_5mm,alg1_10mm,alg1_20mm,alg1_30mm,tube,mpc25_d0,mpc25_d1,mpc50_d0,mpc50_d1,mpc75_d0,mpc75_d1,mpc25_clearance,mpc50_clearance,mpc75_clearance,truth,contact_lost,alg1_cells_margin,mpc25_authors_d0,mpc25_authors_d1,mpc50_authors_d0,mpc50_authors_d1,mpc75_authors_d0,mpc75_authors_d1";
 
 /// The checks as CSV: one line each, verdict inputs and truth (`S`: none).
 pub fn csv(checks: &[Check]) -> String {
@@ -301,14 +362,15 @@ pub fn csv(checks: &[Check]) -> String {
     let mut out = format!("{CSV_HEADER}\n");
     for c in checks {
         let alg1: Vec<&str> = c.alg1.iter().map(|&v| b(v)).collect();
-        let mpc: Vec<String> = c
-            .mpc
-            .iter()
-            .flat_map(|d| [opt(d.map(|d| d.0)), opt(d.map(|d| d.1))])
-            .collect();
+        let pairs = |m: &[Option<(f64, f64)>; 3]| -> Vec<String> {
+            m.iter()
+                .flat_map(|d| [opt(d.map(|d| d.0)), opt(d.map(|d| d.1))])
+                .collect()
+        };
+        let (mpc, authors) = (pairs(&c.mpc), pairs(&c.mpc_authors));
         let clearance: Vec<String> = c.clearance.iter().map(|&x| opt(x)).collect();
         out += &format!(
-            "{},{:.1},{},{},{},{},{},{}\n",
+            "{},{:.1},{},{},{},{},{},{},{},{}\n",
             c.trial,
             c.t,
             alg1.join(","),
@@ -316,7 +378,9 @@ pub fn csv(checks: &[Check]) -> String {
             mpc.join(","),
             clearance.join(","),
             c.truth.map_or("S", b),
-            b(c.contact_lost)
+            b(c.contact_lost),
+            c.cells,
+            authors.join(",")
         );
     }
     out
@@ -336,8 +400,8 @@ pub fn read_csv(path: &str) -> Result<Vec<Check>, String> {
     for (i, line) in text.lines().enumerate().skip(1) {
         let at = |what: &str| format!("{path}:{}: {what}", i + 1);
         let f: Vec<&str> = line.split(',').collect();
-        if f.len() != 19 {
-            return Err(at("expected 19 fields"));
+        if f.len() != 26 {
+            return Err(at("expected 26 fields"));
         }
         let flag = |s: &str| match s {
             "1" => Ok(true),
@@ -350,19 +414,24 @@ pub fn read_csv(path: &str) -> Result<Vec<Check>, String> {
         for (k, slot) in alg1.iter_mut().enumerate() {
             *slot = flag(f[2 + k])?;
         }
-        let mut mpc = [None; 3];
-        for (k, slot) in mpc.iter_mut().enumerate() {
-            *slot = match (opt(f[8 + 2 * k])?, opt(f[9 + 2 * k])?) {
-                (Some(a), Some(b)) => Some((a, b)),
-                _ => None,
-            };
-        }
+        let pairs = |from: usize| -> Result<[Option<(f64, f64)>; 3], String> {
+            let mut m = [None; 3];
+            for (k, slot) in m.iter_mut().enumerate() {
+                *slot = match (opt(f[from + 2 * k])?, opt(f[from + 1 + 2 * k])?) {
+                    (Some(a), Some(b)) => Some((a, b)),
+                    _ => None,
+                };
+            }
+            Ok(m)
+        };
         out.push(Check {
             trial: f[0].parse().map_err(|_| at("bad trial"))?,
             t: num(f[1])?,
             alg1,
+            cells: num(f[19])?,
             tube: num(f[7])?,
-            mpc,
+            mpc: pairs(8)?,
+            mpc_authors: pairs(20)?,
             clearance: [opt(f[14])?, opt(f[15])?, opt(f[16])?],
             truth: if f[17] == "S" {
                 None
