@@ -78,14 +78,18 @@ pub type Curve = (String, String, Vec<CurvePoint>, Option<usize>);
 /// interval, and the knob's value there.
 pub type CurvePoint = ((f64, f64, f64), (f64, f64, f64), f64);
 
+/// One colour per condition (as many as `study::CONDITIONS`), the curves' and the
+/// sensitivity lines' alike.
+const PALETTE: [&str; 11] = [
+    "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
+    "#bcbd22", "#17becf", "#393b79",
+];
+
 /// FN per check (y) against FP per check (x) for each condition as its knob sweeps, each
 /// point with its intervals as a cross; the operating point is a ring with the condition's
 /// number set beside it, each number in its own direction, so points that coincide stay
 /// visible.
 pub fn curves(title: &str, made: &str, curves: &[Curve]) -> String {
-    const PALETTE: [&str; 7] = [
-        "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
-    ];
     let (left, top, size) = (70.0, 50.0, 420.0);
     let (w, h) = (left + size + 350.0, top + size + 60.0);
     let x = |p: f64| left + size * p;
@@ -189,9 +193,6 @@ pub fn curves(title: &str, made: &str, curves: &[Curve]) -> String {
 
 /// FN (y) against the mismatch level (x) per condition.
 pub fn sensitivity(title: &str, made: &str, lines: &[Line]) -> String {
-    const PALETTE: [&str; 7] = [
-        "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
-    ];
     let (left, top, pw, ph) = (70.0, 50.0, 420.0, 300.0);
     let (w, h) = (left + pw + 260.0, top + ph + 60.0);
     let max_level = lines
