@@ -245,8 +245,8 @@ fn report_driven(
     out: &str,
     tag: &str,
 ) -> Result<Vec<Interval>, Box<dyn std::error::Error>> {
-    println!("| condition driving | paper FN | FN per trial [Wilson] | replans per trial | success | mean task time | trials |");
-    println!("|---|---|---|---|---|---|---|");
+    println!("| condition driving | paper FN | FN per trial [Wilson] | replans per trial | of which before a push (not judged) | success | mean task time | trials |");
+    println!("|---|---|---|---|---|---|---|---|");
     let mut rows = Vec::new();
     let mut out_fn = Vec::new();
     for (d, (_, name, paper)) in DRIVERS.iter().enumerate() {
@@ -255,13 +255,15 @@ fn report_driven(
         let fn_trials = mine.iter().filter(|r| r.unnecessary_at.is_some()).count();
         let success = mine.iter().filter(|r| r.success).count();
         let replans: usize = mine.iter().map(|r| r.replans).sum();
+        let unpushed: usize = mine.iter().map(|r| r.unpushed).sum();
         let time = mine.iter().map(|r| r.time).sum::<f64>() / n.max(1) as f64;
         let fn_rate = wilson(fn_trials, n);
         let success_rate = wilson(success, n);
         println!(
-            "| {name} | {paper} | {} | {:.2} | {} | {time:.1} s | {n} |",
+            "| {name} | {paper} | {} | {:.2} | {:.2} | {} | {time:.1} s | {n} |",
             pct(fn_rate),
             replans as f64 / n.max(1) as f64,
+            unpushed as f64 / n.max(1) as f64,
             pct(success_rate),
         );
         out_fn.push(fn_rate);
@@ -283,13 +285,14 @@ fn report_driven(
 }
 
 /// The first line of a driving-mode CSV.
-const DRIVEN_HEADER: &str = "trial,driver,success,time,replans,judged,unnecessary_at,unknown";
+const DRIVEN_HEADER: &str =
+    "trial,driver,success,time,replans,judged,unnecessary_at,unknown,unpushed";
 
 fn driven_csv(runs: &[DrivenRun]) -> String {
     let mut out = format!("{DRIVEN_HEADER}\n");
     for r in runs {
         out += &format!(
-            "{},{},{},{:.1},{},{},{},{}\n",
+            "{},{},{},{:.1},{},{},{},{},{}\n",
             r.trial,
             r.driver,
             u8::from(r.success),
@@ -298,7 +301,8 @@ fn driven_csv(runs: &[DrivenRun]) -> String {
             r.judged,
             r.unnecessary_at
                 .map_or("-".to_string(), |t| format!("{t:.1}")),
-            r.unknown
+            r.unknown,
+            r.unpushed
         );
     }
     out
@@ -314,11 +318,9 @@ fn read_driven(path: &str) -> Result<Vec<DrivenRun>, String> {
     }
     let mut runs = Vec::new();
     for (i, line) in text.lines().enumerate().skip(1) {
-        let bad = || {
-            format!("{path}:{}: expected trial,driver,success,time,replans,judged,unnecessary_at,unknown", i + 1)
-        };
+        let bad = || format!("{path}:{}: expected {DRIVEN_HEADER}", i + 1);
         let f: Vec<&str> = line.split(',').collect();
-        if f.len() != 8 {
+        if f.len() != 9 {
             return Err(bad());
         }
         let int = |s: &str| s.parse::<usize>().map_err(|_| bad());
@@ -338,6 +340,7 @@ fn read_driven(path: &str) -> Result<Vec<DrivenRun>, String> {
                 t => Some(t.parse().map_err(|_| bad())?),
             },
             unknown: int(f[7])?,
+            unpushed: int(f[8])?,
         });
     }
     Ok(runs)
@@ -567,6 +570,7 @@ mod tests {
                 judged: 2,
                 unnecessary_at: Some(30.2),
                 unknown: 0,
+                unpushed: 3,
             },
             DrivenRun {
                 driver: 0,
@@ -577,6 +581,7 @@ mod tests {
                 judged: 1,
                 unnecessary_at: None,
                 unknown: 1,
+                unpushed: 0,
             },
         ];
         std::fs::write(&path, driven_csv(&runs)).unwrap();

@@ -170,6 +170,9 @@ pub struct DrivenRun {
     pub unnecessary_at: Option<f64>,
     /// Judged replans where no rollout gave a truth.
     pub unknown: usize,
+    /// Replans the condition started before its plan was pushed at all (not judged: the
+    /// truth rolls a push out from the robot in contact).
+    pub unpushed: usize,
 }
 
 /// Driving mode: the condition drives the tree; each replan it starts is judged by the
@@ -204,6 +207,7 @@ pub fn driving_trial(trial: u64, driver: usize, s: &Settings) -> Result<DrivenRu
         judged: 0,
         unnecessary_at: None,
         unknown: 0,
+        unpushed: 0,
     };
     // The plan under way: (version, action, reference, tracked sample, time seen).
     let mut pushing: Option<(u32, usize, ReferenceTrajectory, usize, f64)> = None;
@@ -224,6 +228,7 @@ pub fn driving_trial(trial: u64, driver: usize, s: &Settings) -> Result<DrivenRu
                 });
                 if by_condition {
                     run.replans += 1;
+                    run.unpushed += usize::from(pushing.is_none());
                 }
                 if let (true, None, Some((_, _, reference, k, seen))) =
                     (by_condition, run.unnecessary_at, &pushing)
