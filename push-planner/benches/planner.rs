@@ -1,4 +1,5 @@
-//! Dubins paths, Alg. 1 (worst and typical case) and a full plan in the authors' arena.
+//! Dubins paths, Alg. 1 (worst and typical case, by our footprint rule and by the authors'
+//! occupied cells) and a full plan in the authors' arena.
 //!
 //! `cargo bench -p push-planner --bench planner`
 
@@ -7,8 +8,8 @@ use push_mechanics::{
     ObjectShape, Pose2, PusherGeometry, ReferenceTrajectory, SideContact, Unicycle, Vector2,
 };
 use push_planner::{
-    CollisionWorld, DubinsPath, Feasibility, FeasibilityChecker, FeasibilityConfig, PathGuide,
-    Planner, PlannerConfig, Target,
+    CollisionRule, CollisionWorld, DubinsPath, Feasibility, FeasibilityChecker, FeasibilityConfig,
+    OccupiedCellRule, PathGuide, Planner, PlannerConfig, Target,
 };
 use std::hint::black_box;
 
@@ -58,6 +59,39 @@ fn bench(c: &mut Criterion) {
     assert!(checker.check(&ahead, near, &world).unwrap().is_feasible());
     c.bench_function("alg1_typical_200_poses", |bench| {
         bench.iter(|| black_box(checker.check(&ahead, black_box(near), &world)))
+    });
+
+    // The authors' collision rule (their point kept 0.2 m from occupied 5 cm cells, so the
+    // start is free), the same two cases, and the margin table1 takes at every check.
+    let rule = OccupiedCellRule {
+        distance: 0.2,
+        ..OccupiedCellRule::default()
+    };
+    let cells = FeasibilityChecker::new(
+        &contact,
+        0.47,
+        FeasibilityConfig {
+            rule: CollisionRule::OccupiedCells(rule),
+            ..FeasibilityConfig::default()
+        },
+    )
+    .unwrap();
+    match cells.check(&beyond, object, &world).unwrap() {
+        Feasibility::Infeasible { examined, .. } => assert_eq!(examined, 200),
+        other => panic!("worst case must examine everything: {other:?}"),
+    }
+    assert!(cells.check(&ahead, near, &world).unwrap().is_feasible());
+    c.bench_function("alg1_occupied_cells_worst_case_200_poses", |bench| {
+        bench.iter(|| black_box(cells.check(&beyond, black_box(object), &world)))
+    });
+    c.bench_function("alg1_occupied_cells_typical_200_poses", |bench| {
+        bench.iter(|| black_box(cells.check(&ahead, black_box(near), &world)))
+    });
+    let authors = OccupiedCellRule::default();
+    c.bench_function("alg1_occupied_cell_margin_worst_case_200_poses", |bench| {
+        bench.iter(|| {
+            black_box(checker.occupied_cell_margin(&beyond, black_box(object), &world, authors))
+        })
     });
 
     let planner = Planner::new(&contacts, world, PlannerConfig::default()).unwrap();
