@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# Table I from one command: every `table1` run whose figures README.md and docs/ show, with
+# the options they name, writing each committed chart and one Markdown file of every
+# table the runs print (progress, timing and file lines left out: they vary by machine).
+#
+#   examples/report/table1.sh full docs      # about 2 h 20 min on 2 cores: docs/*.svg and
+#                                            # docs/table1_tables.md, as committed
+#   examples/report/table1.sh small OUT      # the same runs at a few trials each
+#   examples/report/table1.sh check          # small, compared with examples/report/
+#                                            # table1-small/ (CI): fails when the code no
+#                                            # longer produces the committed small figures
+#
+# Every run is seeded and bounded by iterations, so the same commit gives the same bytes
+# on any machine and thread count; each chart names its command and commit.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+size=${1:?usage: table1.sh full|small OUT, or check}
+if [ "$size" = check ]; then
+    fresh=$(mktemp -d)
+    "$0" small "$fresh" > /dev/null
+    committed=examples/report/table1-small
+    # The charts name their commit; everything else must be the same bytes.
+    same() { diff <(sed -E 's/ · commit [0-9a-f]+(-dirty)?//' "$1") \
+        <(sed -E 's/ · commit [0-9a-f]+(-dirty)?//' "$2"); }
+    status=0
+    if [ "$(ls "$committed")" != "$(ls "$fresh")" ]; then
+        echo "table1 report: the files differ from $committed" >&2
+        status=1
+    fi
+    for f in "$committed"/*; do
+        if ! same "$f" "$fresh/$(basename "$f")" > /dev/null; then
+            echo "table1 report: $(basename "$f") is no longer what the code produces" >&2
+            status=1
+        fi
+    done
+    if [ $status != 0 ]; then
+        echo "regenerate with: examples/report/table1.sh small $committed" \
+            "(and the full figures with: examples/report/table1.sh full docs)" >&2
+    fi
+    rm -rf "$fresh"
+    exit $status
+fi
+out=${2:?usage: table1.sh full|small OUT, or check}
+case "$size" in
+full) driving=100 authors=200 designed=500 sensitivity=150 heldout=150 shadow=40 ;;
+small) driving=2 authors=2 designed=3 sensitivity=2 heldout=2 shadow=1 ;;
+*) echo "size must be full or small" >&2 && exit 2 ;;
+esac
+cargo build --release --locked -q -p push-examples --example table1
+bin=target/release/examples/table1
+runs=$(mktemp -d)
+trap 'rm -rf "$runs"' EXIT
+mkdir -p "$out"
+tables="$out/table1_tables.md"
+echo "# Table I: every table, as \`examples/report/table1.sh $size\` printed it" > "$tables"
+n=0
+# run CHARTS -- ARGS: one table1 run; CHARTS (comma-separated, may be empty) are the
+# charts of it that are committed, copied to OUT.
+run() {
+    local charts=$1
+    shift 2
+    n=$((n + 1))
+    local dir="$runs/$n"
+    printf '\n## `table1 %s`\n\n' "$*" >> "$tables"
+    "$bin" "$@" --out "$dir" | grep -Ev 'ETA|^wrote |thread\(s\) in ' >> "$tables"
+    local chart
+    for chart in ${charts//,/ }; do
+        cp "$dir/$chart" "$out/$chart"
+    done
+}
+run table1_driving.svg,sensitivity_driving.svg -- \
+    --mode driving --trials "$driving" --mismatch paper --sensitivity
+run table1_driving_authors-mpc.svg -- \
+    --mode driving --trials "$authors" --mismatch paper --mpc-rule authors
+run "" -- --mode driving --trials "$driving" --mismatch paper --cells-distance 0.2
+# The sensitivity table's other settings, one run each.
+run "" -- --mode driving --trials "$driving" --mismatch paper --control-horizon 25
+run "" -- --mode driving --trials "$driving" --mismatch paper --control-horizon 0
+run "" -- --mode driving --trials "$driving" --mismatch paper --mpc-tolerance 0.03
+run "" -- --mode driving --trials "$driving" --mismatch examples/mismatch/heading-noise.json
+run table1_designed.svg,curves_designed.svg -- \
+    --mode designed --trials "$designed" --mismatch paper
+run sensitivity_designed.svg -- \
+    --mode designed --trials "$sensitivity" --mismatch paper --sensitivity
+run "" -- --mode designed --trials "$heldout" --seed 2 --mismatch paper
+run "" -- --mode shadow --trials "$shadow" --mismatch paper
+echo "wrote $tables and the charts into $out"
