@@ -25,8 +25,53 @@ pub(crate) struct ClearanceField {
     dist: Vec<f32>,
 }
 
+/// Unmarked cells' value in [`distance_transform`]'s input: farther than any map.
+pub(super) const UNMARKED: f64 = 1e18;
+
+/// The exact Euclidean distance transform of `f` (`cols × rows` cells of side `h`, row-major
+/// from the bottom; 0 on marked cells, [`UNMARKED`] elsewhere): each cell centre's distance
+/// (m) to the nearest marked centre, rounded down to f32 (still a lower bound). Columns,
+/// then rows, in cell units squared.
+pub(super) fn distance_transform(mut f: Vec<f64>, cols: usize, rows: usize, h: f64) -> Vec<f32> {
+    let n = cols.max(rows);
+    let (mut line, mut out, mut v, mut z) = (
+        vec![0.0; n],
+        vec![0.0; n],
+        vec![0usize; n],
+        vec![0.0; n + 1],
+    );
+    for x in 0..cols {
+        for y in 0..rows {
+            line[y] = f[y * cols + x];
+        }
+        transform_1d(&line[..rows], &mut out[..rows], &mut v, &mut z);
+        for y in 0..rows {
+            f[y * cols + x] = out[y];
+        }
+    }
+    let mut dist = vec![0f32; cols * rows];
+    for y in 0..rows {
+        transform_1d(
+            &f[y * cols..(y + 1) * cols],
+            &mut out[..cols],
+            &mut v,
+            &mut z,
+        );
+        for x in 0..cols {
+            let d = out[x].min(UNMARKED).sqrt() * h;
+            let d32 = d as f32;
+            dist[y * cols + x] = if f64::from(d32) > d {
+                f32::from_bits(d32.to_bits() - 1).max(0.0)
+            } else {
+                d32
+            };
+        }
+    }
+    dist
+}
+
 /// One dimension of the squared distance transform: `d[q] = min_p (q − p)² + f[p]`.
-pub(super) fn transform_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
+fn transform_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
     let n = f.len();
     let mut k = 0;
     v[0] = 0;
@@ -77,8 +122,7 @@ impl ClearanceField {
             }
             h *= 1.01;
         }
-        let big = 1e18;
-        let mut f = vec![big; cols * rows];
+        let mut f = vec![UNMARKED; cols * rows];
         let reach = h * std::f64::consts::FRAC_1_SQRT_2;
         let centre = |x: usize, y: usize| {
             Vector2::new(
@@ -104,38 +148,7 @@ impl ClearanceField {
                 }
             }
         }
-        // Columns, then rows, in cell units squared.
-        let n = cols.max(rows);
-        let (mut line, mut out, mut v, mut z) = (
-            vec![0.0; n],
-            vec![0.0; n],
-            vec![0usize; n],
-            vec![0.0; n + 1],
-        );
-        for x in 0..cols {
-            for y in 0..rows {
-                line[y] = f[y * cols + x];
-            }
-            transform_1d(&line[..rows], &mut out[..rows], &mut v, &mut z);
-            for y in 0..rows {
-                f[y * cols + x] = out[y];
-            }
-        }
-        let mut dist = vec![0f32; cols * rows];
-        for y in 0..rows {
-            let row = &f[y * cols..(y + 1) * cols];
-            transform_1d(row, &mut out[..cols], &mut v, &mut z);
-            for x in 0..cols {
-                // Rounded down to f32: still a lower bound.
-                let d = out[x].min(big).sqrt() * h;
-                let d32 = d as f32;
-                dist[y * cols + x] = if f64::from(d32) > d {
-                    f32::from_bits(d32.to_bits() - 1).max(0.0)
-                } else {
-                    d32
-                };
-            }
-        }
+        let dist = distance_transform(f, cols, rows, h);
         ClearanceField {
             origin: [bounds[0], bounds[1]],
             h,

@@ -9,7 +9,7 @@
 //! `D(p) ≥ D(c) − |p − c|` and `D(p) ≤ D(c) + |p − c|`; nearer points scan the centres
 //! within that upper bound.
 
-use super::clearance_field::transform_1d;
+use super::clearance_field::{distance_transform, UNMARKED};
 use crate::{CollisionWorld, Error};
 use push_mechanics::Vector2;
 
@@ -50,45 +50,11 @@ impl OccupiedCells {
             // cell it covers, not its free neighbour.
             *cell = world.obstacle_distance_within(c, h) < 0.5 * h - 1e-12;
         }
-        let big = 1e18;
-        let mut f: Vec<f64> = occupied
+        let f = occupied
             .iter()
-            .map(|&o| if o { 0.0 } else { big })
+            .map(|&o| if o { 0.0 } else { UNMARKED })
             .collect();
-        let n = cols.max(rows);
-        let (mut line, mut out, mut v, mut z) = (
-            vec![0.0; n],
-            vec![0.0; n],
-            vec![0usize; n],
-            vec![0.0; n + 1],
-        );
-        for x in 0..cols {
-            for y in 0..rows {
-                line[y] = f[y * cols + x];
-            }
-            transform_1d(&line[..rows], &mut out[..rows], &mut v, &mut z);
-            for y in 0..rows {
-                f[y * cols + x] = out[y];
-            }
-        }
-        let mut dist = vec![0f32; cols * rows];
-        for y in 0..rows {
-            transform_1d(
-                &f[y * cols..(y + 1) * cols],
-                &mut out[..cols],
-                &mut v,
-                &mut z,
-            );
-            for x in 0..cols {
-                let d = out[x].min(big).sqrt() * h;
-                let d32 = d as f32;
-                dist[y * cols + x] = if f64::from(d32) > d {
-                    f32::from_bits(d32.to_bits() - 1).max(0.0)
-                } else {
-                    d32
-                };
-            }
-        }
+        let dist = distance_transform(f, cols, rows, h);
         Ok(OccupiedCells {
             origin: [b[0], b[1]],
             h,
