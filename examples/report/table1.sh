@@ -9,6 +9,9 @@
 #   examples/report/table1.sh check          # small, compared with examples/report/
 #                                            # table1-small/ (CI): fails when the code no
 #                                            # longer produces the committed small figures
+#   examples/report/table1.sh full docs 1,4  # runs 1 and 4 only (numbered as below): the
+#                                            # other runs' sections of OUT/table1_tables.md
+#                                            # and their charts are kept as they are
 #
 # Every run is seeded and bounded by iterations, so the same commit gives the same bytes
 # on any machine and thread count; each chart names its command and commit.
@@ -40,7 +43,8 @@ if [ "$size" = check ]; then
     rm -rf "$fresh"
     exit $status
 fi
-out=${2:?usage: table1.sh full|small OUT, or check}
+out=${2:?usage: table1.sh full|small OUT [RUNS], or check}
+only=${3:-}
 case "$size" in
 full) driving=100 authors=200 designed=500 sensitivity=150 heldout=150 shadow=40 ;;
 small) driving=2 authors=2 designed=3 sensitivity=2 heldout=2 shadow=1 ;;
@@ -52,6 +56,10 @@ runs=$(mktemp -d)
 trap 'rm -rf "$runs"' EXIT
 mkdir -p "$out"
 tables="$out/table1_tables.md"
+if [ -n "$only" ]; then
+    [ -f "$tables" ] || { echo "$tables is needed to keep the runs not in $only" >&2; exit 2; }
+    cp "$tables" "$runs/previous.md"
+fi
 echo "# Table I: every table, as \`examples/report/table1.sh $size\` printed it" > "$tables"
 n=0
 # run CHARTS -- ARGS: one table1 run; CHARTS (comma-separated, may be empty) are the
@@ -61,6 +69,15 @@ run() {
     shift 2
     n=$((n + 1))
     local dir="$runs/$n"
+    if [ -n "$only" ] && [[ ",$only," != *",$n,"* ]]; then
+        # Kept: the n-th section as it was, less the blank line that opens the next one.
+        printf '\n' >> "$tables"
+        local last
+        last=$(grep -c '^## `table1 ' "$runs/previous.md")
+        awk -v n="$n" '/^## `table1 /{k++} k==n' "$runs/previous.md" |
+            if [ "$n" -lt "$last" ]; then sed '$d'; else cat; fi >> "$tables"
+        return
+    fi
     printf '\n## `table1 %s`\n\n' "$*" >> "$tables"
     "$bin" "$@" --out "$dir" | grep -Ev 'ETA|^wrote |thread\(s\) in ' >> "$tables"
     local chart
