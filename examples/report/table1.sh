@@ -79,7 +79,10 @@ run() {
         return
     fi
     printf '\n## `table1 %s`\n\n' "$*" >> "$tables"
-    "$bin" "$@" --out "$dir" | grep -Ev 'ETA|^wrote |thread\(s\) in ' >> "$tables"
+    "$bin" "$@" --out "$dir" > "$dir.out"
+    grep -Ev 'ETA|^wrote |thread\(s\) in ' "$dir.out" >> "$tables"
+    # The run's time is left out of the tables (it varies by machine), shown here instead.
+    grep -E 'thread\(s\) in ' "$dir.out" | sed "s|^|run $n: |" >&2 || true
     local chart
     for chart in ${charts//,/ }; do
         cp "$dir/$chart" "$out/$chart"
