@@ -3,7 +3,7 @@
 # the options they name, writing each committed chart and one Markdown file of every
 # table the runs print (progress, timing and file lines left out: they vary by machine).
 #
-#   examples/report/table1.sh full docs      # about 2 h 20 min on 2 cores: docs/*.svg and
+#   examples/report/table1.sh full docs      # about 2 h on 2 cores: docs/*.svg and
 #                                            # docs/table1_tables.md, as committed
 #   examples/report/table1.sh small OUT      # the same runs at a few trials each
 #   examples/report/table1.sh check          # small, compared with examples/report/
@@ -54,11 +54,15 @@ cargo build --release --locked -q -p push-examples --example table1
 bin=target/release/examples/table1
 runs=$(mktemp -d)
 trap 'rm -rf "$runs"' EXIT
-mkdir -p "$out"
-tables="$out/table1_tables.md"
+# Tables and charts are gathered here and written to OUT only once every run is done, so
+# that the checkout stays as committed while the runs read its state: each chart then
+# names its commit without "-dirty" when OUT is the committed docs/.
+mkdir -p "$runs/charts"
+tables="$runs/tables.md"
 if [ -n "$only" ]; then
-    [ -f "$tables" ] || { echo "$tables is needed to keep the runs not in $only" >&2; exit 2; }
-    cp "$tables" "$runs/previous.md"
+    [ -f "$out/table1_tables.md" ] ||
+        { echo "$out/table1_tables.md is needed to keep the runs not in $only" >&2; exit 2; }
+    cp "$out/table1_tables.md" "$runs/previous.md"
 fi
 echo "# Table I: every table, as \`examples/report/table1.sh $size\` printed it" > "$tables"
 n=0
@@ -85,7 +89,7 @@ run() {
     grep -E 'thread\(s\) in ' "$dir.out" | sed "s|^|run $n: |" >&2 || true
     local chart
     for chart in ${charts//,/ }; do
-        cp "$dir/$chart" "$out/$chart"
+        cp "$dir/$chart" "$runs/charts/$chart"
     done
 }
 run table1_driving.svg,sensitivity_driving.svg -- \
@@ -104,4 +108,7 @@ run sensitivity_designed.svg -- \
     --mode designed --trials "$sensitivity" --mismatch paper --sensitivity
 run "" -- --mode designed --trials "$heldout" --seed 2 --mismatch paper
 run "" -- --mode shadow --trials "$shadow" --mismatch paper
-echo "wrote $tables and the charts into $out"
+mkdir -p "$out"
+cp "$tables" "$out/table1_tables.md"
+cp "$runs"/charts/* "$out"/ 2> /dev/null || true
+echo "wrote $out/table1_tables.md and the charts into $out"
