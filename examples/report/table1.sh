@@ -110,5 +110,6 @@ run "" -- --mode designed --trials "$heldout" --seed 2 --mismatch paper
 run "" -- --mode shadow --trials "$shadow" --mismatch paper
 mkdir -p "$out"
 cp "$tables" "$out/table1_tables.md"
-cp "$runs"/charts/* "$out"/ 2> /dev/null || true
+made=("$runs"/charts/*.svg)
+[ -e "${made[0]}" ] && cp "${made[@]}" "$out"/
 echo "wrote $out/table1_tables.md and the charts into $out"
