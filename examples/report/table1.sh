@@ -46,7 +46,7 @@ fi
 out=${2:?usage: table1.sh full|small OUT [RUNS], or check}
 only=${3:-}
 case "$size" in
-full) driving=100 authors=200 designed=500 sensitivity=150 heldout=150 shadow=40 ;;
+full) driving=100 authors=200 designed=500 sensitivity=150 heldout=500 shadow=40 ;;
 small) driving=2 authors=2 designed=3 sensitivity=2 heldout=2 shadow=1 ;;
 *) echo "size must be full or small" >&2 && exit 2 ;;
 esac
