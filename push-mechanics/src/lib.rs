@@ -25,6 +25,7 @@ mod kinematics;
 mod pusher;
 mod reference;
 mod side_contact;
+mod sliding_turn;
 
 pub use cone::MotionCone;
 pub use contact::{
@@ -35,6 +36,7 @@ pub use kinematics::{Discretization, StickingModel};
 pub use pusher::{PusherGeometry, VelocityLimits};
 pub use reference::{ReferenceSample, ReferenceTrajectory};
 pub use side_contact::SideContact;
+pub use sliding_turn::{SlidingTurn, TurnDirection};
 mod collide;
 mod plant;
 mod rng;
