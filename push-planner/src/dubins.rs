@@ -240,6 +240,45 @@ impl DubinsPath {
         })
     }
 
+    /// One arc of `angle` (rad, its magnitude; at most a full turn) at radius `rho` from
+    /// `q0`, turning left or right: a word with empty second and third segments.
+    ///
+    /// ```
+    /// use push_planner::{DubinsPath, DubinsWord};
+    /// use push_mechanics::{Pose2, TurnDirection};
+    /// let q0 = Pose2::new(0.0, 0.0, 0.0).unwrap();
+    /// let quarter = DubinsPath::arc(q0, 0.5, TurnDirection::Right, std::f64::consts::FRAC_PI_2).unwrap();
+    /// assert_eq!(quarter.word(), DubinsWord::Rsr);
+    /// let end = quarter.end();
+    /// assert!((end.x - 0.5).abs() < 1e-12 && (end.y + 0.5).abs() < 1e-12);
+    /// assert!(DubinsPath::arc(q0, 0.5, TurnDirection::Left, f64::NAN).is_err());
+    /// ```
+    pub fn arc(
+        q0: Pose2,
+        rho: f64,
+        direction: push_mechanics::TurnDirection,
+        angle: f64,
+    ) -> Result<Self, Error> {
+        let q0 = check(q0, rho)?;
+        let angle = angle.abs();
+        if !(angle.is_finite() && angle <= 2.0 * PI) {
+            return Err(Error::Config {
+                field: "arc angle",
+                problem: "must be finite and at most a full turn",
+            });
+        }
+        let word = match direction {
+            push_mechanics::TurnDirection::Left => DubinsWord::Lsl,
+            push_mechanics::TurnDirection::Right => DubinsWord::Rsr,
+        };
+        Ok(DubinsPath {
+            start: q0,
+            rho,
+            word,
+            params: [angle, 0.0, 0.0],
+        })
+    }
+
     /// The heading a forward path at turning radius `rho` arrives with at the point `p`
     /// when the heading there is free and the path is one turn then a straight (the
     /// shortest such path, left or right): the path that ends straight, so a tracker a

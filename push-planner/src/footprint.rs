@@ -89,6 +89,48 @@ impl Footprint {
         Self::new(&[ConvexPolygon::new(&robot)?, ConvexPolygon::new(&object)?])
     }
 
+    /// Robot and object while `contact`'s side slides along the bumper from placement
+    /// `from` to `to` (m, robot +y), in the robot frame: the robot, and the hull of the
+    /// object at both placements (the slide is a straight line in the robot's frame, so
+    /// the hull holds every object pose between).
+    ///
+    /// ```
+    /// use push_planner::Footprint;
+    /// use push_mechanics::*;
+    /// let contact = SideContact::new(&ObjectShape::square(0.09).unwrap(), 2,
+    ///     &PusherGeometry::turtlebot3_burger(), 0.2).unwrap();
+    /// let sliding = Footprint::sliding_contact(&contact, 0.04, 0.0).unwrap();
+    /// let object = sliding.parts().nth(1).unwrap();
+    /// let ys = object.iter().map(|v| v.y);
+    /// assert!((ys.clone().fold(f64::MIN, f64::max) - 0.085).abs() < 1e-12);
+    /// assert!((ys.fold(f64::MAX, f64::min) + 0.045).abs() < 1e-12);
+    /// ```
+    pub fn sliding_contact(contact: &SideContact, from: f64, to: f64) -> Result<Self, Error> {
+        let (shape, pusher) = (contact.shape(), contact.pusher());
+        let o = contact.contact_offset();
+        let (s, c) = o.theta.sin_cos();
+        let mut points = Vec::with_capacity(2 * shape.vertices().len());
+        for lateral in [from, to] {
+            let y = o.y - contact.lateral() + lateral;
+            points.extend(shape.vertices().iter().map(|p| {
+                parry2d_f64::math::Vector::new(o.x + c * p.x - s * p.y, y + s * p.x + c * p.y)
+            }));
+        }
+        // Parry's hull keeps points on its edges (two placements of a side share a line):
+        // those are dropped, since a polygon here must be strictly convex.
+        let hull = parry2d_f64::transformation::convex_hull(&points);
+        let n = hull.len();
+        let hull: Vec<[f64; 2]> = (0..n)
+            .filter(|&i| {
+                let (a, b, c) = (hull[(i + n - 1) % n], hull[i], hull[(i + 1) % n]);
+                ((b - a).perp_dot(c - b)).abs() > 1e-12 * (1.0 + (c - a).length_squared())
+            })
+            .map(|i| [hull[i].x, hull[i].y])
+            .collect();
+        let robot: Vec<[f64; 2]> = pusher.footprint().iter().map(|p| [p.x, p.y]).collect();
+        Self::new(&[ConvexPolygon::new(&robot)?, ConvexPolygon::new(&hull)?])
+    }
+
     /// The convex parts' vertices (footprint frame).
     pub fn parts(&self) -> impl Iterator<Item = &[Vector2<f64>]> + '_ {
         self.parts.iter().map(|p| p.local.as_slice())

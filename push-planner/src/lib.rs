@@ -26,9 +26,9 @@ pub use index::occupied_cells::MAX_OCCUPIED_CELLS;
 pub use map::occupancy_grid::{OccupancyGrid, MAX_GRID_OBSTACLES};
 pub use map::ros_map::{MapMode, MapOptions, RosMapMeta, MAX_MAP_PIXELS, MAX_MAP_YAML_BYTES};
 pub use planner::{
-    ManipulationPlan, PathGuide, Planner, PlannerConfig, Primitive, PushAction, SidePush, Target,
-    FINEST_GUIDE_CELL, MAX_ESCAPE_PLANS, MAX_GUIDE_CELLS, MAX_PLACEMENT_PLANS,
-    MAX_REFERENCE_SAMPLES, MAX_WAYPOINTS, PLACEMENT_LENGTHS,
+    ManipulationPlan, PathGuide, Planner, PlannerConfig, Primitive, PushAction, PushMotion,
+    SidePush, SlidingTurnPush, Target, FINEST_GUIDE_CELL, MAX_ESCAPE_PLANS, MAX_GUIDE_CELLS,
+    MAX_PLACEMENT_PLANS, MAX_REFERENCE_SAMPLES, MAX_WAYPOINTS, PLACEMENT_LENGTHS,
 };
 /// The settings types' one validation idiom (re-exported from push-mechanics).
 pub use push_mechanics::Validate;

@@ -97,6 +97,16 @@ pub struct PlannerConfig {
     #[default(0.04)]
     #[schemars(range(min = 0.0, max = 10.0), extend("unit" = "m"))]
     pub lateral_contact: f64,
+    /// Where no plan with sticking pushes exists (the last of the search's passes), the
+    /// search also takes sliding turns ([`SlidingTurnPush`](crate::SlidingTurnPush)) at
+    /// this axle radius: from a side placed off centre (`lateral_contact`) to the side
+    /// centred, turning the box 42.5° at 0.15 m with the authors' box and friction, where
+    /// a sticking push has no room to turn. Below `b/μ_c − room` for every side (it must
+    /// slide; 0.36 m for the authors'), and wide enough that the side does not pivot off
+    /// the bumper. Null: sticking pushes only, as in the paper.
+    #[default(Some(0.15))]
+    #[schemars(range(max = 10.0), extend("exclusiveMinimum" = 0.0, "unit" = "m"))]
+    pub sliding_turn_radius: Option<f64>,
     /// How the robot repositions between pushes.
     pub reposition: RepositionConfig,
     /// How A* edges and escape pushes are checked: each checked pose clear by the
@@ -213,6 +223,12 @@ impl Validate for PlannerConfig {
                 c.tight_end_ramp.is_none_or(|r| positive(r) && r <= 100.0),
                 "tight_end_ramp",
                 "must be in (0, 100] or none",
+            ),
+            (
+                c.sliding_turn_radius
+                    .is_none_or(|r| positive(r) && r <= 10.0),
+                "sliding_turn_radius",
+                "must be in (0, 10] m or none",
             ),
             (
                 non_negative(c.side_change_cost),

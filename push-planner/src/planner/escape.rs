@@ -61,7 +61,7 @@ impl Planner {
                     if self.push_collides(s, &path, false) {
                         continue;
                     }
-                    let Ok(trajectory) = self.timed(&[path], s) else {
+                    let Ok(trajectory) = self.timed(&[path], s, 0) else {
                         continue;
                     };
                     let last = trajectory.last().state;
@@ -93,7 +93,7 @@ impl Planner {
             let Ok(mut rest) = self.plan_or_place(to, target, Some(robot)) else {
                 continue;
             };
-            rest.actions.insert(0, self.action(mode, trajectory));
+            rest.actions.insert(0, self.action(mode, 0, trajectory));
             rest.object_path.insert(0, object.position());
             rest.length += path.length();
             rest.side_changes = rest.actions.len() - 1;

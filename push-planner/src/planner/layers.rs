@@ -69,15 +69,18 @@ impl Planner {
         let timer = Instant::now();
         // Centred contacts first; off-centre ones too where the centred search has no plan
         // (not where it ran out of budget or time: a larger search would too); then, still
-        // without a plan, the lattice's free end poses from where the joins are stuck.
+        // without a plan, the lattice's free end poses from where the joins are stuck, and
+        // last the sliding turns among them.
         let centred: Vec<usize> = (0..self.modes.len())
             .filter(|&m| self.modes[m].lateral() == 0.0)
             .collect();
         let all: Vec<usize> = (0..self.modes.len()).collect();
-        let search = |modes: &[usize], lattice: bool| {
-            self.search(object, target, &waypoints, robot, began, modes, lattice)
+        let search = |modes: &[usize], lattice: bool, turns: bool| {
+            self.search(
+                object, target, &waypoints, robot, began, modes, lattice, turns,
+            )
         };
-        let mut result = search(&centred, false);
+        let mut result = search(&centred, false, false);
         if matches!(
             result,
             Err(Error::NoPlan(
@@ -85,13 +88,19 @@ impl Planner {
             ))
         ) && all.len() > centred.len()
         {
-            result = search(&all, false);
+            result = search(&all, false, false);
         }
         if matches!(result, Err(Error::NoPlan(NoPlan::NoSideSequence { .. })))
             && lattice
             && self.config.lattice_reach > 0.0
         {
-            result = search(&all, true);
+            result = search(&all, true, false);
+            // Still none: sliding turns too, where a sticking push has no room to turn.
+            if matches!(result, Err(Error::NoPlan(NoPlan::NoSideSequence { .. })))
+                && self.config.sliding_turn_radius.is_some()
+            {
+                result = search(&all, true, true);
+            }
         }
         let (actions, length, side_changes) = result?;
         #[cfg(feature = "tracing")]

@@ -21,8 +21,8 @@ pub use config::PlannerConfig;
 pub use escape::MAX_ESCAPE_PLANS;
 pub use guide::{PathGuide, FINEST_GUIDE_CELL, MAX_GUIDE_CELLS, MAX_WAYPOINTS};
 pub use placement::{MAX_PLACEMENT_PLANS, PLACEMENT_LENGTHS};
-pub use plan::{ManipulationPlan, PushAction, Target};
-pub use primitives::{Primitive, SidePush};
+pub use plan::{ManipulationPlan, PushAction, PushMotion, Target};
+pub use primitives::{Primitive, SidePush, SlidingTurnPush};
 pub use timing::MAX_REFERENCE_SAMPLES;
 
 use crate::{CollisionWorld, DubinsPath, Error, Footprint, Placement, Sampling};
@@ -66,8 +66,10 @@ pub struct Planner {
     radius: f64,
     /// The contacts the search pushes with: each pushable side centred, then off centre.
     modes: Vec<SideContact>,
-    /// The primitive of each mode (same index).
-    primitives: Vec<std::sync::Arc<dyn Primitive>>,
+    /// The primitives that start in each mode (same index): first the push that holds
+    /// the mode's contact (joins, escape and placement pushes use it), then any that end
+    /// in another mode.
+    primitives: Vec<Vec<std::sync::Arc<dyn Primitive>>>,
     robot: Footprint,
     object: Footprint,
 }
@@ -127,13 +129,25 @@ impl Planner {
                 }));
             }
         }
-        let primitives = modes
-            .iter()
-            .map(|m| {
-                SidePush::new(m.clone(), radius, config.lattice_step)
-                    .map(|p| std::sync::Arc::new(p) as std::sync::Arc<dyn Primitive>)
-            })
-            .collect::<Result<_, _>>()?;
+        let mut primitives = Vec::with_capacity(modes.len());
+        for m in &modes {
+            let mut here: Vec<std::sync::Arc<dyn Primitive>> = vec![std::sync::Arc::new(
+                SidePush::new(m.clone(), radius, config.lattice_step)?,
+            )];
+            let centred = modes
+                .iter()
+                .position(|c| c.side() == m.side() && c.lateral() == 0.0);
+            if let (Some(r), Some(centred), true) =
+                (config.sliding_turn_radius, centred, m.lateral() != 0.0)
+            {
+                here.push(std::sync::Arc::new(SlidingTurnPush::new(
+                    m.clone(),
+                    centred,
+                    r,
+                )?));
+            }
+            primitives.push(here);
+        }
         Ok(Planner {
             modes,
             robot: Footprint::robot(pusher)?,
@@ -163,7 +177,12 @@ impl Planner {
     /// The primitive that pushes with contact mode `m` (an index of
     /// [`Planner::contact_modes`]), if there is one.
     pub fn primitive(&self, m: usize) -> Option<&dyn Primitive> {
-        self.primitives.get(m).map(|p| p.as_ref())
+        self.primitives.get(m).map(|p| p[0].as_ref())
+    }
+    /// Every primitive that starts in contact mode `m`: [`Planner::primitive`]'s first,
+    /// then those that end in another mode (the sliding turn).
+    pub fn primitives(&self, m: usize) -> &[std::sync::Arc<dyn Primitive>] {
+        self.primitives.get(m).map_or(&[], |p| p.as_slice())
     }
     /// The index in [`Planner::contact_modes`] of `side` placed `lateral` on the bumper, as
     /// a [`PushAction`] names it.
@@ -199,7 +218,7 @@ impl Planner {
     }
     /// The robot+object footprint in contact on `side`, centred (robot frame).
     pub fn contact_footprint(&self, side: usize) -> Option<&Footprint> {
-        Some(self.primitives[self.contact_mode(side, 0.0)?].footprint())
+        Some(self.primitives[self.contact_mode(side, 0.0)?][0].footprint())
     }
 
     /// The contact model of mode `m` (an index of [`Planner::contact_modes`]).
@@ -207,13 +226,14 @@ impl Planner {
         &self.modes[m]
     }
 
-    /// The action that pushes with mode `m` along `trajectory`.
-    fn action(&self, m: usize, trajectory: ReferenceTrajectory) -> PushAction {
+    /// The action that pushes with mode `m`'s primitive `k` along `trajectory`.
+    fn action(&self, m: usize, k: usize, trajectory: ReferenceTrajectory) -> PushAction {
         PushAction {
             contact: m,
             side: self.modes[m].side(),
             lateral: self.modes[m].lateral(),
             trajectory,
+            motion: self.primitives[m][k].motion(),
         }
     }
 
@@ -224,7 +244,11 @@ impl Planner {
     /// a box set down beside a wall, nor put one down there. (Between the ends of a plan
     /// the full gap is kept.)
     fn push_collides(&self, m: usize, path: &DubinsPath, at_target: bool) -> bool {
-        let footprint = self.primitives[m].footprint();
+        self.motion_collides(self.primitives[m][0].footprint(), path, at_target)
+    }
+
+    /// [`Planner::push_collides`] for any footprint (a primitive's).
+    fn motion_collides(&self, footprint: &Footprint, path: &DubinsPath, at_target: bool) -> bool {
         let sampling = self.config.sampling;
         match self.world.path_collision(footprint, path, sampling) {
             // Refused at its first pose, or at its last at the target: an end is within the

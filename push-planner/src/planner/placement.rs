@@ -120,13 +120,13 @@ impl Planner {
             let Ok(mut plan) = self.plan_layers(object, Target::Pose(pre), robot, true) else {
                 continue;
             };
-            let Ok(trajectory) = self.timed(&[path], m) else {
+            let Ok(trajectory) = self.timed(&[path], m, 0) else {
                 continue;
             };
             if plan.actions.last().map(|a| a.contact) != Some(m) {
                 plan.side_changes += 1;
             }
-            plan.actions.push(self.action(m, trajectory));
+            plan.actions.push(self.action(m, 0, trajectory));
             plan.object_path.push(goal);
             plan.length += path.length();
             return Some(plan);

@@ -90,8 +90,31 @@ impl Target {
     }
 }
 
+/// How an action moves the object: what its executor does.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PushMotion {
+    /// The side sticks to the bumper: a controller tracks the reference (the paper's push).
+    Sticking,
+    /// A [`SlidingTurn`](push_mechanics::SlidingTurn): the robot's axle turns `angle` (rad,
+    /// positive) at `radius` (m) in `direction`, the side sliding along the bumper from the
+    /// action's placement to that of contact mode `ends_in`, in which the next action starts.
+    /// The sticking model does not hold: the reference is the sliding model's, for pictures
+    /// and progress, and the turn is carried out as commanded.
+    SlidingTurn {
+        /// Which way the robot turns.
+        direction: push_mechanics::TurnDirection,
+        /// The axle's turning radius (m).
+        radius: f64,
+        /// How far it turns (rad, positive).
+        angle: f64,
+        /// The contact mode the side ends in (an index of
+        /// [`contact_modes`](crate::Planner::contact_modes)).
+        ends_in: usize,
+    },
+}
+
 /// One pushing action: push with contact `contact` (side `side`, placed `lateral` along the
-/// bumper) along `trajectory` (timed pushing states).
+/// bumper) along `trajectory` (timed pushing states), moving as `motion` says.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PushAction {
     /// The action's contact: its index in the planner's
@@ -104,6 +127,8 @@ pub struct PushAction {
     pub lateral: f64,
     /// The timed reference, a pose every `sample_time` at the pushing speed.
     pub trajectory: ReferenceTrajectory,
+    /// How the action moves the object.
+    pub motion: PushMotion,
 }
 
 /// A manipulation plan: pushing actions in order, and how it was found.

@@ -1,9 +1,9 @@
 //! The A* layer: pushing states joined along the guide's waypoints, and off it by the
-//! primitives' lattice steps where no join leaves; one contact per action.
+//! primitives' lattice steps where no join leaves; one contact and primitive per action.
 
 use super::{Deadline, Planner, PushAction, Target};
 use crate::open_list::Open;
-use crate::{DubinsPath, Error, NoPlan};
+use crate::{DubinsPath, Error, Footprint, NoPlan, PushMotion};
 use push_mechanics::{normalize_angle, Pose2, SideContact, Vector2};
 use std::collections::{BinaryHeap, HashMap};
 
@@ -24,6 +24,9 @@ struct SearchNode {
     off_guide: f64,
     parent: Option<usize>,
     path: Option<DubinsPath>,
+    /// The mode and the index of its primitive that `path` pushed with (the mode is the
+    /// parent's: a sliding turn ends in another).
+    pushed: (usize, usize),
     cost: f64,
 }
 
@@ -53,21 +56,21 @@ impl Planner {
         (g.norm() > 1e-6).then(|| g.y.atan2(g.x))
     }
 
-    /// Whether a lattice step with mode `m` along `path` collides: checked as a join is,
+    /// Whether a lattice step of `footprint` along `path` collides: checked as a join is,
     /// except that a step starting within the guaranteed gap of an obstacle (a box beside
     /// a wall) is checked densely only if it ends farther from obstacles than it starts.
     /// A join from a tight start is one push that leaves it; lattice steps chain, and
     /// without this a plan could run along a wall inside the gap for the lattice's whole
     /// reach, closer than the controller tracks.
-    fn lattice_step_collides(&self, m: usize, path: &DubinsPath) -> bool {
-        let footprint = self.primitives[m].footprint();
+    fn lattice_step_collides(&self, footprint: &Footprint, path: &DubinsPath) -> bool {
         let sampling = self.config.sampling;
         match self.world.path_collision(footprint, path, sampling) {
             None => false,
             Some(s) if s == 0.0 && sampling.guaranteed_gap => {
                 let gap = sampling.gap(footprint, path);
                 let room = |q| self.world.separation(footprint, q, gap);
-                room(path.end()) <= room(path.start()) || self.push_collides(m, path, false)
+                room(path.end()) <= room(path.start())
+                    || self.motion_collides(footprint, path, false)
             }
             Some(_) => true,
         }
@@ -132,8 +135,9 @@ impl Planner {
     /// `lattice`, a state no join leaves (and every state off the guide) also takes each
     /// primitive's lattice steps, with free end poses, up to
     /// [`PlannerConfig::lattice_reach`](super::PlannerConfig::lattice_reach) from where it
-    /// left the guide: pushes along a wall before turning away from it. The heuristic is
-    /// the straight line to the target, or with `lattice` the guide's length still to go.
+    /// left the guide: pushes along a wall before turning away from it; with `turns` also
+    /// the primitives that end in another mode (sliding turns). The heuristic is the
+    /// straight line to the target, or with `lattice` the guide's length still to go.
     #[allow(clippy::type_complexity, clippy::too_many_arguments)]
     pub(super) fn search(
         &self,
@@ -144,6 +148,7 @@ impl Planner {
         deadline: Deadline,
         modes: &[usize],
         lattice: bool,
+        turns: bool,
     ) -> Result<(Vec<PushAction>, f64, usize), Error> {
         let c = &self.config;
         let last = waypoints.len() - 1;
@@ -231,6 +236,7 @@ impl Planner {
                 off_guide: 0.0,
                 parent: None,
                 path: None,
+                pushed: (s, 0),
                 cost: c.side_change_cost,
             };
             open(node, &mut nodes, &mut heap, &mut best);
@@ -263,7 +269,7 @@ impl Planner {
                 found = Some(id);
                 break;
             }
-            let primitive = self.primitives[node.mode].as_ref();
+            let primitive = self.primitives[node.mode][0].as_ref();
             let start_pose = self.robot_at(node.position, node.heading, node.mode);
             let mut joined = false;
             // Push with the same contact to a later waypoint.
@@ -299,6 +305,7 @@ impl Planner {
                         off_guide: 0.0,
                         parent: Some(id),
                         path: Some(path),
+                        pushed: (node.mode, 0),
                         cost: cost + path.length(),
                         ..node
                     };
@@ -326,29 +333,92 @@ impl Planner {
                     open(child, &mut nodes, &mut heap, &mut best);
                 }
             }
-            // Off the guide: the primitive's lattice steps, where no join leaves.
-            if lattice && (node.waypoint.is_none() || !joined) {
+            // With sliding turns: each aimed at the target, after a join to where it starts.
+            if turns {
+                for (k, turn) in self.primitives[node.mode].iter().enumerate().skip(1) {
+                    let PushMotion::SlidingTurn { ends_in, .. } = turn.motion() else {
+                        continue;
+                    };
+                    let headings: Vec<f64> = match target {
+                        Target::Pose(p) => vec![p.theta],
+                        Target::Position(_) => free_ends.clone(),
+                    };
+                    for object_heading in headings {
+                        let end =
+                            self.robot_at(goal, object_heading + side_angle(ends_in), ends_in);
+                        let Some(arc) = turn.ending_at(end) else {
+                            continue;
+                        };
+                        let Some(path) = primitive.join(start_pose, arc.start()) else {
+                            continue;
+                        };
+                        let before = SearchNode {
+                            waypoint: None,
+                            position: primitive.pushing_state(&path, path.length()).position(),
+                            heading: arc.start().theta,
+                            off_guide: node.off_guide + path.length(),
+                            parent: Some(id),
+                            path: Some(path),
+                            pushed: (node.mode, 0),
+                            cost: cost + path.length() + self.narrow_turning(&path),
+                            ..node
+                        };
+                        let at = SearchNode {
+                            waypoint: Some(last),
+                            progress: last,
+                            position: goal,
+                            mode: ends_in,
+                            heading: end.theta,
+                            parent: Some(nodes.len()),
+                            path: Some(arc),
+                            pushed: (node.mode, k),
+                            cost: before.cost + arc.length(),
+                            ..before
+                        };
+                        if best.get(&cell(&at)).is_some_and(|&b| b <= at.cost)
+                            || self.push_collides(node.mode, &path, false)
+                            || self.motion_collides(turn.footprint(), &arc, true)
+                        {
+                            continue;
+                        }
+                        open(before, &mut nodes, &mut heap, &mut best);
+                        open(at, &mut nodes, &mut heap, &mut best);
+                    }
+                }
+            }
+            // Off the guide: the primitives' lattice steps, where no join leaves.
+            let here = &self.primitives[node.mode];
+            let usable = if turns { here.len() } else { 1 };
+            for (k, primitive) in here.iter().enumerate().take(usable) {
+                if !(lattice && (node.waypoint.is_none() || !joined)) {
+                    break;
+                }
+                let mode = match primitive.motion() {
+                    PushMotion::Sticking => node.mode,
+                    PushMotion::SlidingTurn { ends_in, .. } => ends_in,
+                };
                 for path in primitive.steps(start_pose) {
                     let off_guide = node.off_guide + path.length();
                     if off_guide > c.lattice_reach + 1e-9 {
                         continue;
                     }
-                    let end = path.end();
                     let child = SearchNode {
                         waypoint: None,
-                        position: self.contact(node.mode).model().object_state(end).position(),
-                        heading: end.theta,
+                        position: primitive.pushing_state(&path, path.length()).position(),
+                        heading: path.end().theta,
+                        mode,
                         off_guide,
                         parent: Some(id),
                         path: Some(path),
+                        pushed: (node.mode, k),
                         cost: cost + path.length() + self.narrow_turning(&path),
                         ..node
                     };
-                    let k = cell(&child);
-                    if best.get(&k).is_some_and(|&b| b <= child.cost) {
+                    let cell = cell(&child);
+                    if best.get(&cell).is_some_and(|&b| b <= child.cost) {
                         continue;
                     }
-                    if self.lattice_step_collides(node.mode, &path) {
+                    if self.lattice_step_collides(primitive.footprint(), &path) {
                         continue;
                     }
                     open(child, &mut nodes, &mut heap, &mut best);
@@ -399,31 +469,42 @@ impl Planner {
                 reached: [waypoints[furthest].x, waypoints[furthest].y],
             }));
         };
-        // Walk back: (mode, path) segments in order.
-        let mut segments: Vec<(usize, DubinsPath)> = Vec::new();
+        // Walk back: ((mode, primitive), path) segments in order.
+        let mut segments: Vec<((usize, usize), DubinsPath)> = Vec::new();
         let mut k = Some(end);
         while let Some(i) = k {
             if let Some(p) = nodes[i].path {
-                segments.push((nodes[i].mode, p));
+                segments.push((nodes[i].pushed, p));
             }
             k = nodes[i].parent;
         }
         segments.reverse();
+        // One action per run of sticking pushes in one mode, and per sliding turn.
         let mut actions: Vec<PushAction> = Vec::new();
         let mut length = 0.0;
         let mut i = 0;
         while i < segments.len() {
-            let mode = segments[i].0;
+            let (mode, primitive) = segments[i].0;
             let mut run = vec![segments[i].1];
-            while i + 1 < segments.len() && segments[i + 1].0 == mode {
+            while primitive == 0 && i + 1 < segments.len() && segments[i + 1].0 == (mode, 0) {
                 i += 1;
                 run.push(segments[i].1);
             }
             i += 1;
             length += run.iter().map(|p| p.length()).sum::<f64>();
-            actions.push(self.action(mode, self.timed(&run, mode)?));
+            actions.push(self.action(mode, primitive, self.timed(&run, mode, primitive)?));
         }
-        let changes = actions.len().saturating_sub(1);
+        // Repositionings: an action that starts in another contact than the last ended in.
+        let changes = actions
+            .windows(2)
+            .filter(|w| {
+                let ended_in = match w[0].motion {
+                    PushMotion::SlidingTurn { ends_in, .. } => ends_in,
+                    PushMotion::Sticking => w[0].contact,
+                };
+                w[1].contact != ended_in
+            })
+            .count();
         Ok((actions, length, changes))
     }
 }

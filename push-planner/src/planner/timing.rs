@@ -8,15 +8,17 @@ use push_mechanics::{ReferenceSample, ReferenceTrajectory, Unicycle};
 pub const MAX_REFERENCE_SAMPLES: usize = 1_000_000;
 
 impl Planner {
-    /// Samples robot paths at the pushing speed into a timed reference of pushing states.
+    /// Samples robot paths, motions of mode `m`'s primitive `k`, at the pushing speed
+    /// into a timed reference of pushing states.
     pub(super) fn timed(
         &self,
         paths: &[DubinsPath],
         m: usize,
+        k: usize,
     ) -> Result<ReferenceTrajectory, Error> {
         let c = &self.config;
         let ds = c.push_speed * c.sample_time;
-        let model = self.contact(m).model();
+        let primitive = self.primitives[m][k].as_ref();
         let total: f64 = paths.iter().map(|p| p.length() / ds + 2.0).sum();
         if total.is_nan() || total > MAX_REFERENCE_SAMPLES as f64 {
             return Err(Error::TooLarge {
@@ -33,20 +35,18 @@ impl Planner {
             let first = if n == 0 { 0 } else { 1 };
             for k in first..=steps {
                 let s = k as f64 * ds;
-                let robot = path.sample(s);
                 let kappa = path.curvature_at(s);
                 samples.push(ReferenceSample {
                     t,
-                    state: model.object_state(robot),
+                    state: primitive.pushing_state(path, s),
                     u: Unicycle::new(c.push_speed, c.push_speed * kappa),
                 });
                 t += c.sample_time;
             }
             if length - steps as f64 * ds > 1e-9 {
-                let robot = path.end();
                 samples.push(ReferenceSample {
                     t: t - c.sample_time + (length - steps as f64 * ds) / c.push_speed,
-                    state: model.object_state(robot),
+                    state: primitive.pushing_state(path, length),
                     u: Unicycle::new(c.push_speed, 0.0),
                 });
                 t = samples.last().map_or(t, |s| s.t) + c.sample_time;

@@ -2,28 +2,31 @@
 //!
 //! A primitive owns its contact (one of [`Planner::contact_modes`](crate::Planner::contact_modes),
 //! named by its index), the robot+object footprint its motions sweep, its turning limit
-//! from the contact's motion cone, and its motions: the lattice steps the search takes
-//! off the guide's path (free end poses) and the joins that bring a push back onto it.
-//! The A* layer asks a primitive for its footprint, its lattice steps and its joins; a new
+//! from push-mechanics (the contact's motion cone, or the sliding model), its motions (the
+//! lattice steps the search takes off the guide's path, with free end poses, and the
+//! joins that bring a push back onto it), the object along them and how a plan's action
+//! carries them out ([`PushMotion`]). The A* layer asks primitives for all of it; a new
 //! way of pushing is one new file here, registered in [`Planner::new`](crate::Planner::new)
 //! (see "Adding a primitive" in docs/ARCHITECTURE.md). The escape and placement pushes
 //! still build their straight and turning pushes themselves, at the pushing radius.
 
 mod side_push;
+mod sliding_turn;
 
 pub(crate) use side_push::along_arc;
 
 pub use side_push::SidePush;
+pub use sliding_turn::SlidingTurnPush;
 
-use crate::{DubinsPath, Footprint};
+use crate::{DubinsPath, Footprint, PushMotion};
 use push_mechanics::{Pose2, SideContact};
 
 /// One way of pushing the object in one contact: what the planner's search may do with it.
 ///
 /// Every motion is a forward, curvature-bounded path of the robot's axle centre (world
-/// frame) along which the object stays in the primitive's contact; the object's pose
-/// along it follows from [`Primitive::contact`]'s sticking model, so that Alg. 1, the MPC
-/// and the timing treat every primitive alike.
+/// frame) along which the object stays on the bumper; the object along it is
+/// [`Primitive::pushing_state`]'s, and [`Primitive::motion`] says how a plan's action
+/// carries it out (a sticking push the MPC tracks, or a commanded sliding turn).
 ///
 /// ```
 /// use push_planner::{Primitive, SidePush};
@@ -47,13 +50,26 @@ pub trait Primitive: std::fmt::Debug + Send + Sync {
     fn contact(&self) -> &SideContact;
     /// Robot and object together while it pushes (robot frame): what its motions sweep.
     fn footprint(&self) -> &Footprint;
-    /// Its tightest turn (m): no motion of it curves more, and the contact's motion cone
-    /// allows every one (no slip).
+    /// Its tightest turn (m): no motion of it curves more. For a sticking push the
+    /// contact's motion cone allows it (no slip).
     fn turning_radius(&self) -> f64;
+    /// How a plan's action carries out its motions; [`PushMotion::Sticking`] motions keep
+    /// the contact mode they start in.
+    fn motion(&self) -> PushMotion;
+    /// The pushing state (object centre, robot heading; world frame) `s` metres along
+    /// `path`, one of its motions.
+    fn pushing_state(&self, path: &DubinsPath, s: f64) -> Pose2;
     /// The motions of one lattice step from the robot at `from` (world frame), ending
     /// wherever they end: the search's successors off the guide's path.
     fn steps(&self, from: Pose2) -> Vec<DubinsPath>;
     /// The motion from the robot at `from` to the robot at `to` (world frame), if this
     /// primitive can make one: how a push rejoins the guide's path or reaches the target.
     fn join(&self, from: Pose2, to: Pose2) -> Option<DubinsPath>;
+    /// Its motion that ends with the robot at `end` (world frame), if it has one whose
+    /// start it does not choose: how the search aims a primitive that joins no two poses
+    /// (the sliding turn) at the target. None by default.
+    fn ending_at(&self, end: Pose2) -> Option<DubinsPath> {
+        let _ = end;
+        None
+    }
 }

@@ -2,7 +2,7 @@
 //! robot driving Dubins paths at the pushing radius.
 
 use super::Primitive;
-use crate::{DubinsPath, Error, Footprint};
+use crate::{DubinsPath, Error, Footprint, PushMotion};
 use push_mechanics::{normalize_angle, Pose2, SideContact};
 
 /// A full-side push: the side lies flat on the bumper at the contact's lateral placement
@@ -80,6 +80,12 @@ impl Primitive for SidePush {
     }
     fn turning_radius(&self) -> f64 {
         self.radius
+    }
+    fn motion(&self) -> PushMotion {
+        PushMotion::Sticking
+    }
+    fn pushing_state(&self, path: &DubinsPath, s: f64) -> Pose2 {
+        self.contact.model().object_state(path.sample(s))
     }
     fn steps(&self, from: Pose2) -> Vec<DubinsPath> {
         [0.0, 1.0, -1.0]
