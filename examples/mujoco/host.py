@@ -284,6 +284,7 @@ def run(seed, args, scenario):
     measured = []
     target = scenario["target"]
     tolerance = scenario.get("coordinator", {}).get("target_tolerance", {}).get("distance", 0.10)
+    heading_tolerance = scenario.get("coordinator", {}).get("target_tolerance", {}).get("heading", 0.2)
     time_limit = scenario.get("time_limit", 300.0)
     bridge_scenario = dict(scenario, seed=seed)
     path = os.path.join(args.workdir, "mujoco_scenario_%d.json" % seed)
@@ -391,14 +392,17 @@ def run(seed, args, scenario):
         bridge.stdin.close()
         bridge.wait()
         os.remove(path)
-    ox, oy, _ = arena.pose(arena.object_body)
+    ox, oy, oth = arena.pose(arena.object_body)
     error = math.hypot(ox - target["x"], oy - target["y"])
+    # A pose target's heading too (the tree's ObjectAtTarget? compares it as given).
+    heading_error = abs(wrap(oth - target["theta"])) if "theta" in target else 0.0
     return {
         "seed": seed,
         "friction": mu_ground,
         "status": status,
-        "success": status == "success" and error <= tolerance,
+        "success": status == "success" and error <= tolerance and heading_error <= heading_tolerance,
         "error": error,
+        "heading_error": heading_error,
         "time": arena.data.time,
         "contacts": sum(contacts),
         "robot_contacts": contacts[0],
@@ -418,9 +422,10 @@ def describe(r):
             s[0], "%.3f m" % s[1] if not isinstance(s[1], tuple) else "?",
             " > ".join(s[2]))
         for s in r["shoves"])
-    line = ("seed %3d  mu %.3f  %-7s  true error %.3f m  %6.1f s  contacts %d  replans %d"
+    line = ("seed %3d  mu %.3f  %-7s  true error %.3f m%s  %6.1f s  contacts %d  replans %d"
             "  contact losses %d") % (
-        r["seed"], r["friction"], "success" if r["success"] else "MISS", r["error"], r["time"],
+        r["seed"], r["friction"], "success" if r["success"] else "MISS", r["error"],
+        " %.2f rad" % r["heading_error"] if r["heading_error"] else "", r["time"],
         r["contacts"], r["replans"], r["contact_losses"])
     if r["first_contact"]:
         line += "  (robot %d, box %d; first: %s at %.1f s in %s)" % (

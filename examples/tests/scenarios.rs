@@ -345,3 +345,41 @@ fn the_tree_file_runs_the_scenarios_to_the_rust_built_trees_bytes() {
         assert_eq!((fnv1a(&bytes), bytes.len()), (digest, len), "{name}");
     }
 }
+
+/// `narrow_turn.json`: the box set down turned 42.5° in a 45 cm corridor, where a sticking
+/// push has no room to turn it. A sliding turn does it, in the quasi-static plant (which
+/// slides the side along the bumper itself), over seeds with noise and wrong friction;
+/// without sliding turns there is no plan.
+#[test]
+fn narrow_turn_is_done_by_a_sliding_turn_over_20_seeds() {
+    let text = include_str!("../scenarios/narrow_turn.json");
+    let base = Scenario::from_json(text).unwrap();
+    let push_planner::Target::Pose(goal) = base.target else {
+        panic!("a pose target")
+    };
+    let mut successes = 0;
+    let mut failures = Vec::new();
+    for seed in 0..20u64 {
+        let mut rng = SplitMix64::new(2000 + seed);
+        let s = Scenario {
+            seed,
+            plant_mu_contact: 0.2 * (0.7 + 0.6 * rng.uniform()),
+            plant_mu_ground: 0.35 * (0.7 + 0.6 * rng.uniform()),
+            ..base.clone()
+        };
+        let e = s.run(|_, _, _| {}).expect("episode runs");
+        assert_eq!(e.collisions, 0, "seed {seed}");
+        // Turned on the true pose: from 0 to within the tolerance of 42.5°.
+        let heading = push_mechanics::normalize_angle(e.final_object.theta - goal.theta);
+        if e.success && heading.abs() <= 0.2 {
+            successes += 1;
+        } else {
+            failures.push((seed, e.reason, heading));
+        }
+    }
+    assert!(successes >= 19, "{successes} of 20; failures: {failures:?}");
+    let mut sticking = base.clone();
+    sticking.coordinator.planner.sliding_turn_radius = None;
+    let e = sticking.run(|_, _, _| {}).unwrap();
+    assert!(!e.success && e.reason.contains("no plan"), "{}", e.reason);
+}

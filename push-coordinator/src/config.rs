@@ -127,6 +127,12 @@ pub struct CoordinatorConfig {
     #[default(Duration::from_secs(10))]
     #[schemars(with = "f64", range(min = 0.0, max = 86400.0), extend("unit" = "s"))]
     pub push_overrun: Duration,
+    /// A sliding turn (an action whose side slides along the bumper as the robot turns
+    /// tighter than the motion cone) starts only with the object this close to the pose it
+    /// starts from: the slide is commanded, not tracked, so from elsewhere it would end
+    /// elsewhere. Past it the tree replans.
+    #[default(PoseTolerance { distance: 0.03, heading: 0.15 })]
+    pub turn_start: PoseTolerance,
     /// AlignWithSide! is done within this of its goal.
     #[default(PoseTolerance { distance: 0.02, heading: 0.06 })]
     pub align_tolerance: PoseTolerance,
@@ -262,6 +268,7 @@ impl Validate for CoordinatorConfig {
         for (t, what) in [
             (self.target_tolerance, "target_tolerance"),
             (self.push_done, "push_done"),
+            (self.turn_start, "turn_start"),
             (self.align_tolerance, "align_tolerance"),
         ] {
             nested(what, t.validate())?;

@@ -23,6 +23,8 @@ pub enum ReplanReason {
     /// Pushing would take the robot or the object into an obstacle again after a
     /// realignment.
     PushBlocked,
+    /// The object is not where the next sliding turn starts (`turn_start`).
+    TurnStartMissed,
 }
 
 impl std::fmt::Display for ReplanReason {
@@ -37,6 +39,7 @@ impl std::fmt::Display for ReplanReason {
             ReplanReason::PushBlocked => {
                 "pushing would take the robot or the object into an obstacle"
             }
+            ReplanReason::TurnStartMissed => "the object is not where the sliding turn starts",
         })
     }
 }

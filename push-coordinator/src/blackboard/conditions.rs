@@ -78,10 +78,18 @@ impl Blackboard {
         if self.plan_exhausted || self.mode().is_none() {
             return Some(ReplanReason::PlanExhausted);
         }
+        // A sliding turn is commanded, not tracked: neither Alg. 1 nor the MPC judges it
+        // (their models stick). Before it starts the object must be where it starts from;
+        // under way it runs to its angle, and the next action is judged from where it ends.
+        let sliding = self.sliding_turn().is_some();
+        if sliding && self.turn_start_missed() {
+            return Some(ReplanReason::TurnStartMissed);
+        }
         // Out of proper contact the MPC's prediction is no verdict on the push: Alg. 1
         // judges alone (documented on `FeasibilityCondition`).
         let in_contact = self.in_proper_contact();
         let (dubins, mpc) = match self.config.feasibility {
+            _ if sliding => (false, false),
             FeasibilityCondition::Dubins => (true, false),
             FeasibilityCondition::MpcPrediction => (!in_contact, in_contact),
             FeasibilityCondition::Both => (true, in_contact),
@@ -101,6 +109,26 @@ impl Blackboard {
             return Some(ReplanReason::PushBlocked);
         }
         None
+    }
+
+    /// Whether a sliding turn not yet under way finds the object (the filtered pose) off
+    /// the pose it starts from by more than `turn_start`.
+    fn turn_start_missed(&self) -> bool {
+        let (Some(reference), Some(contact)) = (self.reference(), self.contact()) else {
+            return true;
+        };
+        if self.push.is_some() {
+            return false;
+        }
+        let first = reference.samples()[0].state;
+        let start = Pose2 {
+            theta: normalize_angle(first.theta - contact.heading_offset()),
+            ..first
+        };
+        !self
+            .config
+            .turn_start
+            .holds(self.filtered_object(self.config.condition_window), start)
     }
 
     /// ProperContact? on the plan of its `plan` port: false for a plan not under way (the

@@ -5,12 +5,12 @@ use crate::config::{CoordinatorConfig, FeasibilityCondition};
 use crate::events::{CoordinatorEvent, ReplanReason};
 use bt_core::PortMap;
 use push_mechanics::{
-    integrate_arc, proper_contact, ConvexPolygon, Pose2, PoseTolerance, ProperContact,
-    ReferenceTrajectory, SideContact, Unicycle, Vector2,
+    integrate_arc, normalize_angle, proper_contact, ConvexPolygon, Pose2, PoseTolerance,
+    ProperContact, ReferenceTrajectory, SideContact, TurnDirection, Unicycle, Vector2,
 };
 use push_mpc::{prediction_converges, LtvMpc, MpcSolution};
 use push_planner::{
-    CollisionWorld, FeasibilityChecker, Footprint, ManipulationPlan, Planner, Target,
+    CollisionWorld, FeasibilityChecker, Footprint, ManipulationPlan, Planner, PushMotion, Target,
 };
 use std::sync::Arc;
 use std::time::Duration;
@@ -36,6 +36,8 @@ pub(crate) enum Mode {
 pub(crate) struct PushProgress {
     pub start: usize,
     pub since: Duration,
+    /// The robot's heading when it started (rad): how far a sliding turn has turned.
+    pub heading: f64,
 }
 
 /// The tree's context: everything the leaves read and write. All poses in the world frame.
@@ -183,6 +185,25 @@ impl Blackboard {
     /// The current action's contact model.
     pub(crate) fn contact(&self) -> Option<&SideContact> {
         self.planner.contact_modes().get(self.mode()?)
+    }
+
+    /// The current action's motion, if it is a sliding turn: `(direction, radius, angle)`.
+    pub(crate) fn sliding_turn(&self) -> Option<(TurnDirection, f64, f64)> {
+        match self.plan.as_ref()?.actions.get(self.action)?.motion {
+            PushMotion::SlidingTurn {
+                direction,
+                radius,
+                angle,
+                ..
+            } => Some((direction, radius, angle)),
+            PushMotion::Sticking => None,
+        }
+    }
+
+    /// How far the robot has turned since the push under way started (rad, magnitude).
+    pub(crate) fn turned(&self) -> f64 {
+        self.push
+            .map_or(0.0, |p| normalize_angle(self.robot.theta - p.heading).abs())
     }
 
     /// The current action's reference.

@@ -79,7 +79,10 @@ impl Coordinator {
         let bb = &mut self.bb;
         // The MPC runs while pushing, and whenever a plan exists if its prediction decides
         // feasibility.
-        let wanted = bb.mode == Mode::Push || bb.config.feasibility != FeasibilityCondition::Dubins;
+        // (Not for a sliding turn: its model is not the MPC's.)
+        let wanted = (bb.mode == Mode::Push
+            || bb.config.feasibility != FeasibilityCondition::Dubins)
+            && bb.sliding_turn().is_none();
         let start = match bb.push {
             Some(_) => bb.tracked_index(),
             None => bb
@@ -122,7 +125,14 @@ impl Coordinator {
                 if bb.contact_broken() {
                     return Ok(None);
                 }
-                let u = bb.solution.as_ref().map(|(_, s)| s.command);
+                // A sliding turn drives its arc at the reference's speed; a push, the MPC's.
+                let u = match bb.sliding_turn() {
+                    Some((direction, radius, _)) => bb.reference().map(|r| {
+                        let v = r.samples()[0].u.v;
+                        Unicycle::new(v, direction.sign() * v / radius)
+                    }),
+                    None => bb.solution.as_ref().map(|(_, s)| s.command),
+                };
                 if u.is_some_and(|u| bb.drives_into_obstacle(u) || bb.pushes_into_obstacle(u)) {
                     bb.push_blocked();
                     return Ok(None);

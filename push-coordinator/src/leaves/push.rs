@@ -21,10 +21,21 @@ impl Action<Blackboard> for Push {
         let (Some(reference), Some(state)) = (bb.reference(), bb.pushing_state()) else {
             return bb.fail(names::PUSH, "no reference or pushing state");
         };
+        // A sliding turn runs from its start; a sticking push from the sample nearest.
+        let start = if bb.sliding_turn().is_some() {
+            0
+        } else {
+            reference.nearest_index(state)
+        };
         bb.push = Some(PushProgress {
-            start: reference.nearest_index(state),
+            start,
             since: bb.now,
+            heading: bb.robot.theta,
         });
+        // The last MPC prediction is not this action's: no verdict until it runs again.
+        if bb.sliding_turn().is_some() {
+            bb.solution = None;
+        }
         bb.mode = Mode::Push;
         bb.was_pushing_in_contact = true;
         bb.recovery.unreachable_sides = 0;
@@ -44,8 +55,14 @@ impl Action<Blackboard> for Push {
         let end = reference.last();
         let elapsed = bb.now.saturating_sub(p.since).as_secs_f64();
         let remaining = end.t - reference.samples()[p.start].t - elapsed;
-        let near_end = bb.config.push_done.holds(state, end.state);
-        let at_end = bb.tracked_index().is_some_and(|k| k + 1 >= reference.len());
+        let (near_end, at_end) = match bb.sliding_turn() {
+            // Done once it has turned its angle.
+            Some((_, _, angle)) => (true, bb.turned() >= angle),
+            None => (
+                bb.config.push_done.holds(state, end.state),
+                bb.tracked_index().is_some_and(|k| k + 1 >= reference.len()),
+            ),
+        };
         let overdue = -remaining > bb.config.push_overrun.as_secs_f64();
         if (at_end && near_end) || overdue {
             bb.events

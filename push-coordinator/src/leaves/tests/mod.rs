@@ -289,6 +289,7 @@ fn push_tracks_by_time_finishes_actions_and_reports_lost_contact() {
     bb.push = Some(PushProgress {
         start: 0,
         since: bb.now - Duration::from_secs_f64(bb.reference().unwrap().duration() + 0.1),
+        heading: bb.robot.theta,
     });
     bb.events.clear();
     assert_eq!(push.on_running(bb), Status::Running);
