@@ -377,6 +377,7 @@ fn narrow_turn_is_done_by_a_sliding_turn_over_20_seeds() {
             failures.push((seed, e.reason, heading));
         }
     }
+    eprintln!("narrow_turn: {successes} of 20 seeds; failures: {failures:?}");
     assert!(successes >= 19, "{successes} of 20; failures: {failures:?}");
     let mut sticking = base.clone();
     sticking.coordinator.planner.sliding_turn_radius = None;

@@ -147,3 +147,43 @@ fn a_sliding_turn_radius_the_contact_sticks_at_is_refused() {
         );
     }
 }
+
+/// Box poses set down in corridors 36–50 cm wide (heading 0.6, 0.742 or 0.9 rad, 0–9 cm
+/// off the middle): the sliding turn plans some that sticking pushes cannot, and every task
+/// sticking pushes plan gets the same plan. Prints the counts (BENCHMARKS.md, "The sliding
+/// turn").
+#[test]
+fn in_corridors_sliding_turns_add_plans_and_change_none() {
+    let (mut sticking, mut with_turns, mut using) = (0, 0, 0);
+    let mut tasks = 0;
+    for width in [0.36, 0.40, 0.45, 0.50] {
+        let (without, with) = (planner(width, None), planner(width, Some(0.15)));
+        for y in [0.0, 0.03, 0.06, 0.09] {
+            for heading in [0.6, 0.742, 0.9] {
+                tasks += 1;
+                let target = Target::Pose(Pose2::new(1.5, y, heading).unwrap());
+                let a = without.plan(START, target);
+                let b = with.plan(START, target);
+                if let Ok(a) = &a {
+                    sticking += 1;
+                    assert_eq!(Some(a), b.as_ref().ok(), "{width} {y} {heading}");
+                }
+                if let Ok(b) = &b {
+                    with_turns += 1;
+                    let turns = b
+                        .actions
+                        .iter()
+                        .filter(|a| matches!(a.motion, PushMotion::SlidingTurn { .. }))
+                        .count();
+                    using += usize::from(turns > 0);
+                    assert_clear(&with, b);
+                }
+            }
+        }
+    }
+    eprintln!(
+        "{tasks} corridor tasks: {sticking} planned by sticking pushes, {with_turns} with sliding \
+         turns ({using} plans use one)"
+    );
+    assert!(with_turns > sticking && using == with_turns - sticking);
+}

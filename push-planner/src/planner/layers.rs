@@ -1,5 +1,5 @@
 //! The two layers in turn for one plan: the start and target checked, the guide's path,
-//! then the A* layer's passes (centred contacts, off centre, the lattice).
+//! then the A* layer's passes (centred contacts, off centre, the lattice, sliding turns).
 
 use super::{Deadline, ManipulationPlan, Planner, Target, MAX_WAYPOINTS};
 use crate::{Blocker, Error, NoPlan, Placement};

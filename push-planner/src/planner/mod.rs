@@ -46,7 +46,10 @@ use std::time::{Duration, Instant};
 ///    the sides centred on the bumper; where they give no plan, the search is run again
 ///    with the sides also placed off centre ([`PlannerConfig::lateral_contact`]), and then
 ///    again with the primitives' lattice steps from the states no join leaves (free end
-///    poses, [`PlannerConfig::lattice_step`], within [`PlannerConfig::lattice_reach`]).
+///    poses, [`PlannerConfig::lattice_step`], within [`PlannerConfig::lattice_reach`]),
+///    and last with sliding turns too ([`SlidingTurnPush`],
+///    [`PlannerConfig::sliding_turn_radius`]): among the lattice's steps, and aimed at the
+///    target from every state in a contact placed off centre.
 ///
 /// ```
 /// use push_planner::{CollisionWorld, Planner, PlannerConfig, Target};

@@ -14,7 +14,7 @@ use push_mechanics::{Pose2, SideContact, SlidingTurn, TurnDirection};
 ///
 /// Its model assumes what the sliding turn's does (quasi-static, Coulomb friction μ_c at
 /// the bumper). The slide's length depends on μ_c, so the turn ends at the centre, where
-/// the side has room to slide on either way (MuJoCo slides it 11–38 % farther than the
+/// the side has room to slide on either way (MuJoCo slides it 11–42 % farther than the
 /// model: `examples/mujoco/sliding_turn.py`); the executor turns the planned angle and the
 /// tree judges the contact after. It has one step (the whole turn) and no join (it does
 /// not connect arbitrary poses).
