@@ -252,6 +252,17 @@ impl PyPushAction {
         self.action().lateral
     }
 
+    /// How the action moves the object: `"sticking"` (the MPC tracks the reference) or
+    /// `"sliding_turn"` (the robot turns as the reference's commands say while the side
+    /// slides along the bumper; the next action starts in the contact it ends in).
+    #[getter]
+    fn motion(&self) -> &'static str {
+        match self.action().motion {
+            push_planner::PushMotion::Sticking => "sticking",
+            push_planner::PushMotion::SlidingTurn { .. } => "sliding_turn",
+        }
+    }
+
     /// The reference: an `(n, 6)` array of `[t, x, y, theta, v, omega]`, pushing states
     /// (object centre, robot heading; world frame) and nominal commands.
     #[getter]
@@ -262,9 +273,10 @@ impl PyPushAction {
     fn __repr__(&self) -> String {
         let a = self.action();
         format!(
-            "PushAction(side={}, lateral={:.3}, samples={})",
+            "PushAction(side={}, lateral={:.3}, motion={}, samples={})",
             a.side,
             a.lateral,
+            self.motion(),
             a.trajectory.len()
         )
     }

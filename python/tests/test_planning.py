@@ -75,3 +75,14 @@ def test_an_unreachable_target_is_a_no_plan_error():
     with pytest.raises(pushing.NoPlanError) as e:
         pushing.Planner(world).plan((0.0, 0.0, 0.0), (1.2, 1.2))
     assert e.value.kind.startswith("Planner.NoPlan")
+
+
+def test_a_box_turned_in_a_narrow_corridor_is_planned_with_a_sliding_turn():
+    scenario = pushing.Scenario(SCENARIOS / "narrow_turn.json")
+    plan = scenario.planner().plan(scenario.object, scenario.target)
+    motions = [a.motion for a in plan.actions]
+    assert motions[-1] == "sliding_turn" and set(motions[:-1]) == {"sticking"}
+    turn = plan.actions[-1].reference
+    # The turn's commands curve at its 0.15 m radius.
+    assert np.allclose(turn[:-1, 5] / turn[:-1, 4], 1 / 0.15)
+    assert "motion=sliding_turn" in repr(plan.actions[-1])
