@@ -316,6 +316,31 @@ mod tests {
         }
     }
 
+    proptest::proptest! {
+        /// The turn found between two placements slides the side from one to the other,
+        /// and a longer turn slides it further (towards the turn's outside, never past y*).
+        #[test]
+        fn the_turn_between_two_placements_slides_from_one_to_the_other(
+            from in -0.044f64..0.044,
+            to in -0.044f64..0.044,
+            radius in 0.06f64..0.35,
+            left in proptest::bool::ANY,
+        ) {
+            let direction = if left { TurnDirection::Left } else { TurnDirection::Right };
+            let turn = SlidingTurn::new(&contact(0.0), radius, direction).unwrap();
+            if let Some(angle) = turn.angle_between(from, to) {
+                proptest::prop_assert!(angle > 0.0);
+                proptest::prop_assert!((turn.lateral_after(from, angle) - to).abs() < 1e-9);
+                let further = turn.lateral_after(from, angle * 1.5);
+                proptest::prop_assert!(direction.sign() * (further - to) < 0.0);
+            } else {
+                // Refused only where the slide goes the other way or the side would pivot.
+                let outwards = direction.sign() * (to - from) < 0.0;
+                proptest::prop_assert!(!outwards || !turn.stays_flat(from));
+            }
+        }
+    }
+
     #[test]
     fn the_robot_follows_its_arc_and_holds_the_object_ahead() {
         let turn = SlidingTurn::new(&contact(0.0), 0.15, TurnDirection::Right).unwrap();

@@ -370,3 +370,93 @@ fn compute_plan_waits_for_a_sliding_box_to_come_to_rest_but_not_for_ever() {
     }
     assert_eq!(started, Some(30), "after rest_wait (2 s)");
 }
+
+/// The first action of a corridor plan turned into a sliding turn of 0.5 rad at 0.15 m:
+/// the plan on the port and under way.
+fn sliding(bb: &mut Blackboard) {
+    let mut plan = (**bb.plan.as_ref().unwrap()).clone();
+    let first = &mut plan.actions[0];
+    first.motion = push_planner::PushMotion::SlidingTurn {
+        direction: push_mechanics::TurnDirection::Left,
+        radius: 0.15,
+        angle: 0.5,
+        ends_in: first.contact,
+    };
+    let plan = std::sync::Arc::new(plan);
+    let ports = wired();
+    ports
+        .set(&mut bb.entries, ports::PLAN, plan.clone())
+        .unwrap();
+    bb.adopt(plan);
+}
+
+#[test]
+fn a_sliding_turn_is_driven_to_its_angle_not_tracked() {
+    let mut c = corridor();
+    let bb = planned(&mut c);
+    sliding(bb);
+    bb.now = Duration::from_secs(1000);
+    let mut push = Push { ports: wired() };
+    assert_eq!(push.on_start(bb), Status::Running);
+    assert_eq!(bb.push.unwrap().start, 0);
+    // Turned less than its angle, though near the reference's end: still running.
+    let end = bb.reference().unwrap().last().state;
+    place(bb, bb.contact().unwrap().model().robot_pose(end), bb.object);
+    bb.robot.theta = bb.push.unwrap().heading + 0.3;
+    bb.now += Duration::from_secs(1);
+    assert_eq!(push.on_running(bb), Status::Running);
+    assert!(bb.push.is_some() && bb.action == 0);
+    // Turned its angle: done, the next action under way.
+    bb.robot.theta += 0.21;
+    bb.events.clear();
+    push.on_running(bb);
+    assert!(matches!(
+        bb.events[..],
+        [CoordinatorEvent::ActionDone { action: 0 }]
+    ));
+    assert!(bb.push.is_none() && (bb.action == 1 || bb.plan_exhausted));
+    // Never for ever: past the reference's time and `push_overrun`, done whatever it turned.
+    (bb.action, bb.plan_exhausted) = (0, false);
+    push.on_start(bb);
+    bb.push = Some(PushProgress {
+        start: 0,
+        since: bb.now - Duration::from_secs_f64(bb.reference().unwrap().duration() + 10.1),
+        heading: bb.robot.theta,
+    });
+    bb.events.clear();
+    push.on_running(bb);
+    assert!(matches!(
+        bb.events[..],
+        [CoordinatorEvent::ActionDone { action: 0 }]
+    ));
+}
+
+#[test]
+fn a_sliding_turn_waits_for_the_object_at_its_start_or_replans() {
+    let mut c = corridor();
+    let bb = planned(&mut c);
+    sliding(bb);
+    // Where it starts (the planned first state): no reason to replan, though Alg. 1
+    // would judge the turn by a sticking model.
+    let robot = bb.robot;
+    for _ in 0..bb.config.condition_window {
+        bb.measured(robot, OBJECT);
+    }
+    assert_eq!(bb.plan_infeasibility(), None);
+    // The box 5 cm off it before the turn starts: the turn would end elsewhere.
+    let off = Pose2 {
+        y: OBJECT.y + 0.05,
+        ..OBJECT
+    };
+    for _ in 0..bb.config.condition_window {
+        bb.measured(robot, off);
+    }
+    assert_eq!(bb.plan_infeasibility(), Some(ReplanReason::TurnStartMissed));
+    // Under way, the turn runs on: it is judged where it ends.
+    bb.push = Some(PushProgress {
+        start: 0,
+        since: bb.now,
+        heading: bb.robot.theta,
+    });
+    assert_eq!(bb.plan_infeasibility(), None);
+}
