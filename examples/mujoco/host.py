@@ -287,7 +287,8 @@ def run(seed, args, scenario):
     heading_tolerance = scenario.get("coordinator", {}).get("target_tolerance", {}).get("heading", 0.2)
     time_limit = scenario.get("time_limit", 300.0)
     bridge_scenario = dict(scenario, seed=seed)
-    path = os.path.join(args.workdir, "mujoco_scenario_%d.json" % seed)
+    # Named by process too: two hosts run side by side must not share (and delete) it.
+    path = os.path.join(args.workdir, "mujoco_scenario_%d_%d.json" % (os.getpid(), seed))
     with open(path, "w") as f:
         json.dump(bridge_scenario, f)
     bridge = subprocess.Popen([args.bridge, "--scenario", path], stdin=subprocess.PIPE,
