@@ -177,18 +177,9 @@ impl SlidingTurn {
 
     /// The robot after turning `angle` (rad, its magnitude) from `robot` (world frame).
     pub fn robot_after(&self, robot: Pose2, angle: f64) -> Pose2 {
-        let phi = self.direction.sign() * angle.abs();
-        let (ahead, aside) = (
-            self.radius * phi.abs().sin(),
-            self.radius * (1.0 - phi.cos()),
-        );
-        let aside = self.direction.sign() * aside;
-        let (sin, cos) = robot.theta.sin_cos();
-        Pose2 {
-            x: robot.x + cos * ahead - sin * aside,
-            y: robot.y + sin * ahead + cos * aside,
-            theta: crate::normalize_angle(robot.theta + phi),
-        }
+        // One radian a second at `radius` metres a second, for `angle` seconds.
+        let u = crate::Unicycle::new(self.radius, self.direction.sign());
+        crate::integrate_arc(robot, u, angle.abs())
     }
 
     /// The object (world frame) held flat at placement `lateral` by the robot at `robot`.

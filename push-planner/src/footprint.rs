@@ -71,22 +71,13 @@ impl Footprint {
 
     /// The robot alone, in its frame (axle centre).
     pub fn robot(pusher: &PusherGeometry) -> Result<Self, Error> {
-        let v: Vec<[f64; 2]> = pusher.footprint().iter().map(|p| [p.x, p.y]).collect();
-        Self::new(&[ConvexPolygon::new(&v)?])
+        Self::new(&[robot_part(pusher)?])
     }
 
     /// Robot and object in full-side contact on `contact`'s side, in the robot frame.
     pub fn in_contact(contact: &SideContact) -> Result<Self, Error> {
-        let (shape, pusher) = (contact.shape(), contact.pusher());
-        let o = contact.contact_offset();
-        let (s, c) = o.theta.sin_cos();
-        let object: Vec<[f64; 2]> = shape
-            .vertices()
-            .iter()
-            .map(|p| [o.x + c * p.x - s * p.y, o.y + s * p.x + c * p.y])
-            .collect();
-        let robot: Vec<[f64; 2]> = pusher.footprint().iter().map(|p| [p.x, p.y]).collect();
-        Self::new(&[ConvexPolygon::new(&robot)?, ConvexPolygon::new(&object)?])
+        let object = placed_object(contact, contact.lateral());
+        Self::new(&[robot_part(contact.pusher())?, ConvexPolygon::new(&object)?])
     }
 
     /// Robot and object while `contact`'s side slides along the bumper from placement
@@ -106,16 +97,11 @@ impl Footprint {
     /// assert!((ys.fold(f64::MAX, f64::min) + 0.045).abs() < 1e-12);
     /// ```
     pub fn sliding_contact(contact: &SideContact, from: f64, to: f64) -> Result<Self, Error> {
-        let (shape, pusher) = (contact.shape(), contact.pusher());
-        let o = contact.contact_offset();
-        let (s, c) = o.theta.sin_cos();
-        let mut points = Vec::with_capacity(2 * shape.vertices().len());
-        for lateral in [from, to] {
-            let y = o.y - contact.lateral() + lateral;
-            points.extend(shape.vertices().iter().map(|p| {
-                parry2d_f64::math::Vector::new(o.x + c * p.x - s * p.y, y + s * p.x + c * p.y)
-            }));
-        }
+        let points: Vec<parry2d_f64::math::Vector> = [from, to]
+            .into_iter()
+            .flat_map(|lateral| placed_object(contact, lateral))
+            .map(|[x, y]| parry2d_f64::math::Vector::new(x, y))
+            .collect();
         // Parry's hull keeps points on its edges (two placements of a side share a line):
         // those are dropped, since a polygon here must be strictly convex.
         let hull = parry2d_f64::transformation::convex_hull(&points);
@@ -127,8 +113,7 @@ impl Footprint {
             })
             .map(|i| [hull[i].x, hull[i].y])
             .collect();
-        let robot: Vec<[f64; 2]> = pusher.footprint().iter().map(|p| [p.x, p.y]).collect();
-        Self::new(&[ConvexPolygon::new(&robot)?, ConvexPolygon::new(&hull)?])
+        Self::new(&[robot_part(contact.pusher())?, ConvexPolygon::new(&hull)?])
     }
 
     /// The convex parts' vertices (footprint frame).
@@ -161,4 +146,24 @@ pub(crate) fn place<'a>(
         ];
     }
     (&placed[..part.local.len()], aabb)
+}
+
+/// The object's vertices in the robot frame with `contact`'s side placed `lateral` (m)
+/// along the bumper.
+fn placed_object(contact: &SideContact, lateral: f64) -> Vec<[f64; 2]> {
+    let o = contact.contact_offset();
+    let y = o.y - contact.lateral() + lateral;
+    let (s, c) = o.theta.sin_cos();
+    contact
+        .shape()
+        .vertices()
+        .iter()
+        .map(|p| [o.x + c * p.x - s * p.y, y + s * p.x + c * p.y])
+        .collect()
+}
+
+/// The robot's outline as a footprint part (robot frame).
+fn robot_part(pusher: &PusherGeometry) -> Result<ConvexPolygon, Error> {
+    let v: Vec<[f64; 2]> = pusher.footprint().iter().map(|p| [p.x, p.y]).collect();
+    Ok(ConvexPolygon::new(&v)?)
 }
