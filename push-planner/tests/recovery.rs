@@ -319,3 +319,26 @@ fn regression_a_box_in_a_corner_pocket_is_reported_cornered_not_merely_without_e
         Err(Error::NoPlan(NoPlan::Cornered { .. }))
     ));
 }
+
+#[test]
+fn regression_mujoco_harsh_shove_a_box_pressed_against_a_block_is_cornered() {
+    // The MuJoCo host with three shoves and floor friction ±50 % (seeds 3 and 8): shoved
+    // against the lower block's corner (6 mm off it) and under the upper block (0.5 mm off
+    // it), each turned about 0.5 rad to the block's face. The sides the robot can stand
+    // behind all push the box nearer the block, and the others have the robot inside it:
+    // without contact with the block (which the plant does not model) no push is free.
+    let p = planner(PlannerConfig::default());
+    for (object, robot) in [
+        ((0.182, 0.264, -1.02), (0.051, 0.297, 0.58)),
+        ((0.266, 0.689, -1.10), (0.219, 0.595, 0.45)),
+    ] {
+        let object = Pose2::new(object.0, object.1, object.2).unwrap();
+        let robot = Pose2::new(robot.0, robot.1, robot.2).unwrap();
+        assert!(p.plan_for_robot(object, TARGET, robot).is_err());
+        let e = p.escape_push_for_robot(object, TARGET, robot).unwrap_err();
+        let Error::NoPlan(NoPlan::Cornered { modes, best, .. }) = e else {
+            panic!("{e}");
+        };
+        assert!(modes >= 5 && best == 0.0, "{e}");
+    }
+}
