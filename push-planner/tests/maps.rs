@@ -1,6 +1,6 @@
-//! Default settings on maps the planner was not developed on: Nav2's depot and a generated
-//! shelving warehouse, with starts and targets drawn anywhere in their free space; targets
-//! against walls; the guide's path keeps the clearance it asks.
+//! Default settings on maps the planner was not developed on: Nav2's depot, a generated
+//! shelving warehouse and an office floor, with starts and targets drawn anywhere in their
+//! free space; targets against walls; the guide's path keeps the clearance it asks.
 
 use push_mechanics::{ConvexPolygon, Pose2, SplitMix64, Vector2};
 use push_planner::*;
@@ -43,17 +43,18 @@ fn shelving_warehouse() -> CollisionWorld {
 }
 
 /// `n` seeded (start, target) pairs at least `apart` metres apart, each where the box's
-/// centre has `room` of clearance: drawn anywhere in the map's free space.
+/// centre has `room` of clearance: drawn anywhere in the map's free space; the box set down
+/// at heading 0, or `turned` at any heading.
 fn draws(
     world: &CollisionWorld,
     n: usize,
     apart: f64,
-    room: f64,
+    (room, turned): (f64, bool),
     seed: u64,
 ) -> Vec<(Pose2, Vector2<f64>)> {
     let mut rng = SplitMix64::new(seed);
     let b = world.bounds();
-    let mut free = || loop {
+    let free = |rng: &mut SplitMix64| loop {
         let p = Vector2::new(
             b[0] + rng.uniform() * (b[2] - b[0]),
             b[1] + rng.uniform() * (b[3] - b[1]),
@@ -64,13 +65,18 @@ fn draws(
     };
     let mut out = Vec::new();
     while out.len() < n {
-        let (s, t) = (free(), free());
+        let (s, t) = (free(&mut rng), free(&mut rng));
         if (s - t).norm() >= apart {
+            let theta = if turned {
+                std::f64::consts::PI * (2.0 * rng.uniform() - 1.0)
+            } else {
+                0.0
+            };
             out.push((
                 Pose2 {
                     x: s.x,
                     y: s.y,
-                    theta: 0.0,
+                    theta: push_mechanics::normalize_angle(theta),
                 },
                 t,
             ));
@@ -80,17 +86,18 @@ fn draws(
 }
 
 /// Plans `n` draws of pushes at least `apart` metres long in `world` with the default
-/// settings; prints how many planned (BENCHMARKS.md), and fails past `failures_allowed`,
-/// listing each failure with why.
+/// settings (starts and targets with `room`, turned or not, as [`draws`]); prints how many
+/// planned (BENCHMARKS.md), and fails past `failures_allowed`, listing each failure with
+/// why.
 fn plans_drawn(
     name: &str,
     world: CollisionWorld,
-    n: usize,
-    apart: f64,
+    (n, apart): (usize, f64),
+    room: (f64, bool),
     seed: u64,
     failures_allowed: usize,
 ) {
-    let pairs = draws(&world, n, apart, 0.3, seed);
+    let pairs = draws(&world, n, apart, room, seed);
     let planner = Planner::new(&contacts(), world, PlannerConfig::default()).unwrap();
     let failed: Vec<String> = pairs
         .iter()
@@ -115,12 +122,70 @@ fn plans_drawn(
 
 #[test]
 fn depot_with_default_settings_plans_99_of_100_pushes_of_10_m_drawn_anywhere() {
-    plans_drawn("depot", depot(), 100, 10.0, 7, 1);
+    plans_drawn("depot", depot(), (100, 10.0), (0.3, false), 7, 1);
 }
 
 #[test]
 fn a_generated_shelving_warehouse_with_default_settings_plans_95_percent_of_15_m_pushes() {
-    plans_drawn("shelving warehouse", shelving_warehouse(), 50, 15.0, 11, 2);
+    plans_drawn(
+        "shelving warehouse",
+        shelving_warehouse(),
+        (50, 15.0),
+        (0.3, false),
+        11,
+        2,
+    );
+}
+
+/// A 30 × 20 m office floor: a 2 m corridor along its middle, six 5 m rooms on each side
+/// behind 10 cm walls, each entered by a door `door` wide in the middle of its corridor
+/// wall, with two desks (1.2 × 0.6 m) in it.
+fn office_floor(door: f64) -> CollisionWorld {
+    let (w, h) = (30.0, 20.0);
+    let mut world = CollisionWorld::new(0.0, 0.0, w, h).unwrap();
+    let mut add = |x0: f64, y0: f64, x1: f64, y1: f64| {
+        world
+            .add_obstacle(ConvexPolygon::rectangle(x0, y0, x1, y1).unwrap())
+            .unwrap();
+    };
+    add(0.0, 0.0, w, 0.1);
+    add(0.0, h - 0.1, w, h);
+    add(0.0, 0.0, 0.1, h);
+    add(w - 0.1, 0.0, w, h);
+    for room in 0..6 {
+        let (x0, x1) = (room as f64 * 5.0, room as f64 * 5.0 + 5.0);
+        if room > 0 {
+            add(x0 - 0.05, 0.0, x0 + 0.05, 8.95);
+            add(x0 - 0.05, 11.05, x0 + 0.05, h);
+        }
+        let middle = x0 + 2.5;
+        for (y0, y1) in [(8.95, 9.05), (10.95, 11.05)] {
+            add(x0, y0, middle - door / 2.0, y1);
+            add(middle + door / 2.0, y0, x1, y1);
+        }
+        for centre in [4.5, 15.5] {
+            add(x0 + 1.0, centre - 0.3, x0 + 2.2, centre + 0.3);
+            add(x0 + 3.0, centre + 1.5, x0 + 4.2, centre + 2.1);
+        }
+    }
+    world
+}
+
+#[test]
+fn an_office_floor_with_narrow_doors_plans_10_m_pushes_drawn_anywhere_at_any_heading() {
+    // Starts and targets as little as 12 cm from the nearest obstacle (a box beside a desk
+    // or a wall), the box set down at any heading; at least 10 m apart, most pushes go
+    // from room to room through two doors.
+    for door in [0.6, 0.75, 1.2] {
+        plans_drawn(
+            &format!("office floor, {door} m doors"),
+            office_floor(door),
+            (30, 10.0),
+            (0.12, true),
+            3,
+            1,
+        );
+    }
 }
 
 /// The case: a target where the box stands 8 cm from a wall (a 3.5 cm gap) was
