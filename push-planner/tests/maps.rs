@@ -17,20 +17,28 @@ fn depot() -> CollisionWorld {
         .unwrap()
 }
 
+/// A `w` × `h` m map from the origin, inside outer walls `wall` thick.
+fn walled(w: f64, h: f64, wall: f64) -> CollisionWorld {
+    let mut world = CollisionWorld::new(0.0, 0.0, w, h).unwrap();
+    add_box(&mut world, 0.0, 0.0, w, wall);
+    add_box(&mut world, 0.0, h - wall, w, h);
+    add_box(&mut world, 0.0, 0.0, wall, h);
+    add_box(&mut world, w - wall, 0.0, w, h);
+    world
+}
+
+fn add_box(world: &mut CollisionWorld, x0: f64, y0: f64, x1: f64, y1: f64) {
+    world
+        .add_obstacle(ConvexPolygon::rectangle(x0, y0, x1, y1).unwrap())
+        .unwrap();
+}
+
 /// A 50 × 30 m warehouse: outer walls, and four bays of shelving rows (1 m deep, 8 m long)
 /// with 1.6 m aisles between them and 3 m cross-aisles between the bays.
 fn shelving_warehouse() -> CollisionWorld {
     let (w, h) = (50.0, 30.0);
-    let mut world = CollisionWorld::new(0.0, 0.0, w, h).unwrap();
-    let mut add = |x0: f64, y0: f64, x1: f64, y1: f64| {
-        world
-            .add_obstacle(ConvexPolygon::rectangle(x0, y0, x1, y1).unwrap())
-            .unwrap();
-    };
-    add(0.0, 0.0, w, 0.2);
-    add(0.0, h - 0.2, w, h);
-    add(0.0, 0.0, 0.2, h);
-    add(w - 0.2, 0.0, w, h);
+    let mut world = walled(w, h, 0.2);
+    let mut add = |x0: f64, y0: f64, x1: f64, y1: f64| add_box(&mut world, x0, y0, x1, y1);
     for bay in 0..4 {
         let x0 = 3.0 + bay as f64 * 11.5;
         let mut y = 3.0;
@@ -142,16 +150,8 @@ fn a_generated_shelving_warehouse_with_default_settings_plans_95_percent_of_15_m
 /// wall, with two desks (1.2 × 0.6 m) in it.
 fn office_floor(door: f64) -> CollisionWorld {
     let (w, h) = (30.0, 20.0);
-    let mut world = CollisionWorld::new(0.0, 0.0, w, h).unwrap();
-    let mut add = |x0: f64, y0: f64, x1: f64, y1: f64| {
-        world
-            .add_obstacle(ConvexPolygon::rectangle(x0, y0, x1, y1).unwrap())
-            .unwrap();
-    };
-    add(0.0, 0.0, w, 0.1);
-    add(0.0, h - 0.1, w, h);
-    add(0.0, 0.0, 0.1, h);
-    add(w - 0.1, 0.0, w, h);
+    let mut world = walled(w, h, 0.1);
+    let mut add = |x0: f64, y0: f64, x1: f64, y1: f64| add_box(&mut world, x0, y0, x1, y1);
     for room in 0..6 {
         let (x0, x1) = (room as f64 * 5.0, room as f64 * 5.0 + 5.0);
         if room > 0 {
